@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.22)
+project(quadtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QUADTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QUADTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt CONFIG REQUIRED)
+find_package(TBB REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(TARGET NLopt::nlopt_cxx)
+  set(QUADTUNE_NLOPT NLopt::nlopt_cxx)
+else()
+  set(QUADTUNE_NLOPT NLopt::nlopt)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Each library takes every source of its folder, so adding a concept is adding a file.
+file(GLOB QUADTUNE_TRAJGEN_SOURCES CONFIGURE_DEPENDS trajgen/*.cpp)
+add_library(quadtune_trajgen STATIC ${QUADTUNE_TRAJGEN_SOURCES})
+target_include_directories(quadtune_trajgen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_trajgen PUBLIC Eigen3::Eigen)
+
+# core/ holds the vehicle, the controllers and the closed-loop simulation; the simulation
+# reads its references from trajgen.
+file(GLOB_RECURSE QUADTUNE_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(quadtune_core STATIC ${QUADTUNE_CORE_SOURCES})
+target_include_directories(quadtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(quadtune_core PUBLIC QUADTUNE_VERSION="${PROJECT_VERSION}")
+
+file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
+add_library(quadtune_tuner STATIC ${QUADTUNE_TUNER_SOURCES})
+target_include_directories(quadtune_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_tuner PUBLIC quadtune_core ${QUADTUNE_NLOPT} TBB::tbb
+  spdlog::spdlog tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+
+file(GLOB QUADTUNE_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+add_executable(quadtune ${QUADTUNE_APP_SOURCES})
+target_link_libraries(quadtune PRIVATE quadtune_tuner CLI11::CLI11)
+
+if(QUADTUNE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One executable per test file: a broken file breaks only its own tests.
+  file(GLOB QUADTUNE_TESTS CONFIGURE_DEPENDS tests/*_test.cpp)
+  foreach(test_src ${QUADTUNE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src})
+    target_link_libraries(${test_name} PRIVATE quadtune_tuner GTest::gtest_main)
+    target_compile_definitions(${test_name} PRIVATE
+      QUADTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
+    add_dependencies(${test_name} quadtune)
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
+
+if(QUADTUNE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB QUADTUNE_BENCHES CONFIGURE_DEPENDS bench/*.cpp)
+  foreach(bench_src ${QUADTUNE_BENCHES})
+    get_filename_component(bench_name ${bench_src} NAME_WE)
+    add_executable(${bench_name} ${bench_src})
+    target_link_libraries(${bench_name} PRIVATE quadtune_tuner benchmark::benchmark)
+  endforeach()
+endif()
