@@ -49,9 +49,22 @@ target_include_directories(quadtune_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_tuner PUBLIC quadtune_core ${QUADTUNE_NLOPT} TBB::tbb
   spdlog::spdlog tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 
+# report/: SVG plots and the HTML report; no dependency on the simulation.
+file(GLOB QUADTUNE_REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
+add_library(quadtune_report STATIC ${QUADTUNE_REPORT_SOURCES})
+target_include_directories(quadtune_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_report PUBLIC nlohmann_json::nlohmann_json)
+
+# service/: the durable job store (SQLite) and the workers that drain it.
+find_package(SQLite3 REQUIRED)
+file(GLOB QUADTUNE_SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
+add_library(quadtune_service STATIC ${QUADTUNE_SERVICE_SOURCES})
+target_include_directories(quadtune_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
+
 file(GLOB QUADTUNE_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
-target_link_libraries(quadtune PRIVATE quadtune_tuner CLI11::CLI11)
+target_link_libraries(quadtune PRIVATE quadtune_service quadtune_report quadtune_tuner CLI11::CLI11)
 
 if(QUADTUNE_BUILD_TESTS)
   enable_testing()
@@ -62,7 +75,8 @@ if(QUADTUNE_BUILD_TESTS)
   foreach(test_src ${QUADTUNE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
-    target_link_libraries(${test_name} PRIVATE quadtune_tuner GTest::gtest_main)
+    target_link_libraries(${test_name} PRIVATE quadtune_service quadtune_report quadtune_tuner
+      GTest::gtest_main GTest::gmock)
     target_compile_definitions(${test_name} PRIVATE
       QUADTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")

@@ -1,0 +1,1 @@
+// Temporary: deleted once the folder has a real source file.
