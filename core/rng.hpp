@@ -58,19 +58,12 @@ class Rng {
   /// Uniform on (0, 1]: safe under a logarithm.
   double uniform_open0() { return (static_cast<double>(next_u64() >> 11) + 1.0) * 0x1.0p-53; }
 
-  /// Uniform integer in [0, n).
+  /// Uniform integer in [0, n), n > 0: rejection of the low values that would bias the modulo.
   std::uint64_t below(std::uint64_t n) {
-    // Lemire's multiply-shift with rejection: unbiased.
-    unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
-    std::uint64_t low = static_cast<std::uint64_t>(m);
-    if (low < n) {
-      const std::uint64_t threshold = (0 - n) % n;
-      while (low < threshold) {
-        m = static_cast<unsigned __int128>(next_u64()) * n;
-        low = static_cast<std::uint64_t>(m);
-      }
-    }
-    return static_cast<std::uint64_t>(m >> 64);
+    const std::uint64_t threshold = (0 - n) % n;
+    std::uint64_t r = next_u64();
+    while (r < threshold) r = next_u64();
+    return r % n;
   }
 
   /// Standard normal by Box–Muller; each call consumes two uniforms and uses one, so the

@@ -1,0 +1,134 @@
+// `quadtune optimize-test`: runs one optimizer on a benchmark function and prints one JSON
+// object, to check and compare the optimizers apart from any quadrotor.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/command_registry.hpp"
+#include "tuner/batch_evaluator.hpp"
+#include "tuner/optimizer_factory.hpp"
+#include "tuner/test_functions.hpp"
+
+namespace quadtune::app {
+namespace {
+
+struct OptimizeTestArgs {
+  std::string function = "sphere";
+  int dim = 2;
+  std::string algorithm = "csa";
+  long evals = 3000;
+  std::uint64_t seed = 1;
+  int nests = CuckooOptions{}.nests;
+  double pa = CuckooOptions{}.pa;
+  int threads = 1;
+  double shift = 0.0;
+  double target = 0.0;
+  bool has_target = false;
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+double json_number(double v) { return std::isfinite(v) ? v : (v > 0 ? 1e308 : -1e308); }
+
+int run_optimize_test(const OptimizeTestArgs& a) {
+  const auto& fnames = test_function_names();
+  if (std::find(fnames.begin(), fnames.end(), a.function) == fnames.end())
+    throw UsageError("--function = " + a.function + ": expected one of " + join(fnames));
+  if (a.dim < 1) throw UsageError("--dim = " + std::to_string(a.dim) + ": must be at least 1");
+  if (a.function == "rosenbrock" && a.dim < 2)
+    throw UsageError("--dim = " + std::to_string(a.dim) + ": rosenbrock needs at least 2");
+  if (a.evals < 1) throw UsageError("--evals = " + std::to_string(a.evals) + ": must be at least 1");
+  if (a.threads < 0) throw UsageError("--threads = " + std::to_string(a.threads) + ": must be >= 0 (0 = all cores)");
+  if (!(std::abs(a.shift) <= 1.0)) throw UsageError("--shift = " + std::to_string(a.shift) + ": must be in [-1, 1]");
+
+  OptimizerOptions options;
+  options.seed = a.seed;
+  options.cuckoo.nests = a.nests;
+  options.cuckoo.pa = a.pa;
+  if (auto err = options.validate()) throw UsageError(*err);
+  std::unique_ptr<Optimizer> optimizer;
+  try {
+    optimizer = make_optimizer(a.algorithm, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--") + e.what());
+  }
+  if (optimizer->name() == "csa" && a.evals < a.nests) {
+    throw UsageError("--evals = " + std::to_string(a.evals) + ": cuckoo search needs at least one population (" +
+                     std::to_string(a.nests) + " nests)");
+  }
+
+  // --shift moves the minimiser by that fraction of the half-width in every coordinate.
+  TestFunction f = make_test_function(a.function, a.dim);
+  f.shift = Eigen::VectorXd::Constant(a.dim, a.shift * 0.5 * (f.upper - f.lower));
+
+  BatchEvaluator evaluator([&f](const Eigen::VectorXd& u) { return f(u); },
+                           BatchEvaluatorOptions{a.threads, 1e12});
+  StopCriteria stop;
+  stop.max_evaluations = a.evals;
+  if (a.has_target) stop.target_cost = a.target;
+  const OptimizerResult r = optimizer->minimize(evaluator.objective(), a.dim, std::nullopt, stop, {});
+
+  nlohmann::json out;
+  out["algorithm"] = optimizer->name();
+  out["function"] = f.name;
+  out["dim"] = a.dim;
+  out["seed"] = a.seed;
+  out["evals"] = r.evaluations;
+  out["max_evals"] = a.evals;
+  out["generations"] = r.generations;
+  out["best_f"] = json_number(r.best_cost);
+  const Eigen::VectorXd x = r.best_unit.size() ? f.to_domain(r.best_unit) : Eigen::VectorXd();
+  out["best_x"] = std::vector<double>(x.data(), x.data() + x.size());
+  out["wall_s"] = r.elapsed_s;
+  out["stop_reason"] = stop_reason_name(r.reason);
+  out["stop_sentence"] = stop_reason_sentence(r, stop);
+  out["threads"] = a.threads;
+  out["shift"] = a.shift;
+  if (optimizer->name() == "csa") {
+    out["nests"] = a.nests;
+    out["pa"] = a.pa;
+  }
+  std::cout << out.dump() << std::endl;
+  return r.reason == StopReason::Failed ? 1 : 0;
+}
+
+const CommandRegistrar reg(80, [](CLI::App& root, int& exit_code) {
+  auto args = std::make_shared<OptimizeTestArgs>();
+  CLI::App* sub = root.add_subcommand(
+      "optimize-test", "Run an optimizer on a benchmark function (sphere, rosenbrock, ackley, "
+                       "rastrigin, griewank) and print one JSON object");
+  sub->add_option("--function", args->function, "benchmark function: " + join(test_function_names()))
+      ->capture_default_str();
+  sub->add_option("--dim", args->dim, "dimension")->capture_default_str();
+  sub->add_option("--algorithm", args->algorithm, "csa or an NLopt name: " + join(nlopt_algorithm_names()))
+      ->capture_default_str();
+  sub->add_option("--evals", args->evals, "evaluation budget")->capture_default_str();
+  sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  sub->add_option("--nests", args->nests, "cuckoo search: number of nests")->capture_default_str();
+  sub->add_option("--pa", args->pa, "cuckoo search: discovery probability")->capture_default_str();
+  sub->add_option("--threads", args->threads, "evaluation threads (0 = all cores)")->capture_default_str();
+  sub->add_option("--shift", args->shift,
+                  "move the minimiser by this fraction of the half-width in every coordinate")
+      ->capture_default_str();
+  CLI::Option* target =
+      sub->add_option("--target", args->target, "stop once the best cost is at or below this");
+  sub->callback([args, target, &exit_code] {
+    args->has_target = target->count() > 0;
+    exit_code = run_optimize_test(*args);
+  });
+});
+
+}  // namespace
+}  // namespace quadtune::app

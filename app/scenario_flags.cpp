@@ -1,0 +1,74 @@
+#include "app/scenario_flags.hpp"
+
+#include "app/command_registry.hpp"
+
+namespace quadtune::app {
+
+void ScenarioFlags::add_to(CLI::App* cmd) {
+  cmd->add_option("--task", task, "p2p | helix (SPEC §5)")->capture_default_str();
+  cmd->add_option("--traj", traj, "NT (raw set points) | T (quintic trajectory design)")
+      ->capture_default_str();
+  cmd->add_option("--scenario", scenario,
+                  "nominal | perturbed (1.2x mass and inertia, noise, drag, gyroscopic torque)")
+      ->capture_default_str();
+  cmd->add_option("--profile", profile,
+                  "default (yaw shaped, feed-forward full) | paper (yaw steps; feed-forward "
+                  "none on p2p, full on helix)")
+      ->capture_default_str();
+  cmd->add_option("--yaw", yaw, "shaped | steps (overrides the profile)");
+  cmd->add_option("--feedforward", feedforward, "full | none (overrides the profile)");
+  cmd->add_option("--actuator", actuator, "ideal | clipped (SPEC §2)")->capture_default_str();
+  cmd->add_option("--integrator", integrator, "bs3 | rk4 | dp45")->capture_default_str();
+  cmd->add_option("--step", step, "integration step and recording grid [s]")->capture_default_str();
+  cmd->add_option("--electrical", electrical, "absolute | above_hover (cost's electrical term)")
+      ->capture_default_str();
+  cmd->add_option("--seed", seed, "measurement-noise seed (perturbed scenario)")
+      ->capture_default_str();
+}
+
+namespace {
+[[noreturn]] void fail(const std::string& flag, const std::string& value, const std::string& want) {
+  throw UsageError(flag + " = " + value + ": expected " + want);
+}
+}  // namespace
+
+Scenario ScenarioFlags::resolve() const {
+  Scenario s;
+  const auto kind = parse_task_kind(task);
+  if (!kind) fail("--task", task, "p2p or helix");
+  s.task.kind = *kind;
+  const auto tm = parse_traj_mode(traj);
+  if (!tm) fail("--traj", traj, "NT or T");
+  s.task.traj = *tm;
+  const auto pc = parse_plant_case(scenario);
+  if (!pc) fail("--scenario", scenario, "nominal or perturbed");
+  s.plant = *pc;
+  const auto pr = parse_profile(profile);
+  if (!pr) fail("--profile", profile, "default or paper");
+  apply_profile(s, *pr);
+  if (!yaw.empty()) {
+    const auto y = parse_yaw_mode(yaw);
+    if (!y) fail("--yaw", yaw, "shaped or steps");
+    s.task.yaw = *y;
+  }
+  if (!feedforward.empty()) {
+    const auto f = parse_feedforward(feedforward);
+    if (!f) fail("--feedforward", feedforward, "full or none");
+    s.feedforward = *f;
+  }
+  const auto act = parse_actuator(actuator);
+  if (!act) fail("--actuator", actuator, "ideal or clipped");
+  s.actuator = *act;
+  const auto m = parse_integrator(integrator);
+  if (!m) fail("--integrator", integrator, "bs3, rk4 or dp45");
+  s.method = *m;
+  const auto el = parse_electrical_term(electrical);
+  if (!el) fail("--electrical", electrical, "absolute or above_hover");
+  s.cost.electrical = *el;
+  s.step = step;
+  s.seed = seed;
+  if (auto e = s.validate()) throw UsageError(*e);
+  return s;
+}
+
+}  // namespace quadtune::app

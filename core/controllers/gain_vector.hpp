@@ -1,0 +1,55 @@
+#pragma once
+// What the four Gains structs share: their flat (name, value) form for the tuner and the
+// gain-set files, the check that every gain is a finite number >= 0, and the number format
+// used in messages (shortest text that reads back to the same double).
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+namespace quadtune {
+
+/// Shortest decimal text that parses back to `v` ("-1", "0.0926", "nan", "inf").
+inline std::string format_number(double v) {
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), res.ptr);
+}
+
+/// "<prefix>.<name> = <value>: must be a finite number >= 0" for the first bad gain.
+template <std::size_t N>
+std::optional<std::string> check_gain_vector(std::string_view prefix,
+                                             const std::array<std::string_view, N>& names,
+                                             const Eigen::VectorXd& v) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const double x = v[static_cast<Eigen::Index>(i)];
+    if (!(std::isfinite(x) && x >= 0.0))
+      return std::string(prefix) + "." + std::string(names[i]) + " = " + format_number(x) +
+             ": must be a finite number >= 0";
+  }
+  return std::nullopt;
+}
+
+/// Throws std::invalid_argument unless `v` has one entry per name.
+inline void require_gain_count(std::string_view prefix, std::size_t n, const Eigen::VectorXd& v) {
+  if (static_cast<std::size_t>(v.size()) != n)
+    throw std::invalid_argument(std::string(prefix) + " gains: expected " + std::to_string(n) +
+                                " values, got " + std::to_string(v.size()));
+}
+
+}  // namespace quadtune
+
+namespace quadtune {
+
+/// Throws std::invalid_argument with the message of a failed validate().
+inline void throw_if_invalid(const std::optional<std::string>& error) {
+  if (error) throw std::invalid_argument(*error);
+}
+
+}  // namespace quadtune

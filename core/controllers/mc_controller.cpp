@@ -1,0 +1,83 @@
+#include "core/controllers/mc_controller.hpp"
+
+#include <cmath>
+
+#include "core/command_filter.hpp"
+#include "core/controllers/gain_vector.hpp"
+
+namespace quadtune {
+
+namespace {
+constexpr std::array<std::string_view, McGains::size> kNames = {
+    "kp_x", "kp_y", "kp_z", "ki_x", "ki_y", "ki_z", "kd_x", "kd_y", "kd_z",
+    "kpo_phi", "kpo_theta", "kpo_psi", "kio_phi", "kio_theta", "kio_psi",
+    "kdo_phi", "kdo_theta", "kdo_psi"};
+}  // namespace
+
+const std::array<std::string_view, McGains::size>& McGains::names() { return kNames; }
+
+Eigen::VectorXd McGains::to_vector() const {
+  Eigen::VectorXd v(size);
+  v << kp, ki, kd, kpo, kio, kdo;
+  return v;
+}
+
+McGains McGains::from_vector(const Eigen::VectorXd& v) {
+  require_gain_count("mc", size, v);
+  McGains g;
+  g.kp = v.segment<3>(0);
+  g.ki = v.segment<3>(3);
+  g.kd = v.segment<3>(6);
+  g.kpo = v.segment<3>(9);
+  g.kio = v.segment<3>(12);
+  g.kdo = v.segment<3>(15);
+  return g;
+}
+
+std::optional<std::string> McGains::validate() const {
+  return check_gain_vector("mc", kNames, to_vector());
+}
+
+McController::McController(const McGains& gains, const ControllerContext& context)
+    : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
+  throw_if_invalid(g_.validate());
+  throw_if_invalid(ctx_.options.validate());
+  throw_if_invalid(ctx_.nominal.validate());
+}
+
+ControllerOutput McController::compute(const Measurement& y, const Reference& ref,
+                                       const ControllerState& s) const {
+  const QuadParams& p = ctx_.nominal;
+  const ControllerOptions& o = ctx_.options;
+  ControllerOutput out;
+
+  const Vec3 e_r = ref.pos - y.r_I;
+  const Vec3 e_v = ref.vel - y.v_I;
+  const Vec3 a_c = ref.acc + g_.kd.cwiseProduct(e_v) + g_.kp.cwiseProduct(e_r) +
+                   g_.ki.cwiseProduct(s.xi);
+  const double spd = std::sin(ref.psi), cpd = std::cos(ref.psi);
+  const Vec2 att_raw((a_c.x() * spd - a_c.y() * cpd) / p.g, (a_c.x() * cpd + a_c.y() * spd) / p.g);
+  const TiltLimited tilt = limit_tilt(att_raw, o);
+  out.att_cmd = tilt.att_cmd;
+  out.tilt_limit_active = tilt.active;
+  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
+  out.xi_dot = e_r;
+
+  double F = p.m * (p.g + a_c.z());
+  const double f_min = o.thrust_floor_factor * p.m * p.g;
+  if (o.thrust_floor && F < f_min) {
+    F = f_min;
+    out.thrust_floor_active = true;
+  }
+  out.command.F = F;
+
+  const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
+  const Vec3 e_o = d.eta - y.eta;
+  out.command.tau_B = I_hat_ * (d.eta_ddot + g_.kpo.cwiseProduct(e_o) +
+                                g_.kio.cwiseProduct(s.xi_eta) +
+                                g_.kdo.cwiseProduct(d.eta_dot - y.eta_dot));
+  out.xi_eta_dot = e_o;
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,82 @@
+#include "core/controllers/wc_controller.hpp"
+
+#include <cmath>
+
+#include "core/command_filter.hpp"
+#include "core/controllers/gain_vector.hpp"
+
+namespace quadtune {
+
+namespace {
+constexpr std::array<std::string_view, WcGains::size> kNames = {
+    "kpx", "kix", "kdx", "kpy", "kiy", "kdy", "kpz", "kiz", "kdz",
+    "kp_phi", "kd_phi", "kp_theta", "kd_theta", "kp_psi", "kd_psi"};
+}  // namespace
+
+const std::array<std::string_view, WcGains::size>& WcGains::names() { return kNames; }
+
+Eigen::VectorXd WcGains::to_vector() const {
+  Eigen::VectorXd v(size);
+  v << kp.x(), ki.x(), kd.x(), kp.y(), ki.y(), kd.y(), kp.z(), ki.z(), kd.z(),
+       kp_att.x(), kd_att.x(), kp_att.y(), kd_att.y(), kp_att.z(), kd_att.z();
+  return v;
+}
+
+WcGains WcGains::from_vector(const Eigen::VectorXd& v) {
+  require_gain_count("wc", size, v);
+  WcGains g;
+  for (int a = 0; a < 3; ++a) {
+    g.kp[a] = v[3 * a];
+    g.ki[a] = v[3 * a + 1];
+    g.kd[a] = v[3 * a + 2];
+    g.kp_att[a] = v[9 + 2 * a];
+    g.kd_att[a] = v[9 + 2 * a + 1];
+  }
+  return g;
+}
+
+std::optional<std::string> WcGains::validate() const {
+  return check_gain_vector("wc", kNames, to_vector());
+}
+
+WcController::WcController(const WcGains& gains, const ControllerContext& context)
+    : g_(gains), ctx_(context) {
+  throw_if_invalid(g_.validate());
+  throw_if_invalid(ctx_.options.validate());
+  throw_if_invalid(ctx_.nominal.validate());
+}
+
+ControllerOutput WcController::compute(const Measurement& y, const Reference& ref,
+                                       const ControllerState& s) const {
+  const QuadParams& p = ctx_.nominal;
+  const ControllerOptions& o = ctx_.options;
+  ControllerOutput out;
+
+  const Vec3 e_r = ref.pos - y.r_I;
+  const Vec3 e_v = ref.vel - y.v_I;
+  const Vec3 u = g_.kp.cwiseProduct(e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e_v);
+  const double spd = std::sin(ref.psi), cpd = std::cos(ref.psi);
+  const Vec2 att_raw(u.x() * spd - u.y() * cpd, u.x() * cpd + u.y() * spd);
+  const TiltLimited tilt = limit_tilt(att_raw, o);
+  out.att_cmd = tilt.att_cmd;
+  out.tilt_limit_active = tilt.active;
+  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
+  out.xi_dot = e_r;
+
+  const double cf = std::cos(y.eta[0]), ct = std::cos(y.eta[1]);
+  double F = p.m * p.g / (cf * ct) + u.z();
+  const double f_min = o.thrust_floor_factor * p.m * p.g;
+  if (o.thrust_floor && F < f_min) {
+    F = f_min;
+    out.thrust_floor_active = true;
+  }
+  out.command.F = F;
+
+  const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
+  out.command.tau_B = g_.kp_att.cwiseProduct(d.eta - y.eta) - g_.kd_att.cwiseProduct(y.eta_dot);
+  // WC has no attitude integrator; its state stays at zero.
+  out.xi_eta_dot.setZero();
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,52 @@
+#pragma once
+// The paper's cost index (eq. 54, SPEC §7):
+//   L = (1/Ts) int_0^Ts t ||r~|| dt + sqrt((1/Ts) int_0^Ts Pm^2 dt) + (1/Ts) int_0^Ts Pe dt
+// with Pm = (R e_z F) . v + tau . zeta and Pe = sum_k R_a i_k^2. The three integrals are
+// states of the simulation's ODE; this file turns them into the index and its terms.
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace quadtune {
+
+enum class ElectricalTerm {
+  Absolute,    ///< (1/Ts) int Pe dt, the paper's term
+  AboveHover,  ///< (1/Ts) int (Pe - Pe_hover) dt, Pe_hover of the nominal vehicle
+};
+
+enum class Objective { L, L_rms };
+
+struct CostOptions {
+  double w_tracking = 1.0;    ///< weight of the tracking term [1/m... as the paper: unitless]
+  double w_mechanical = 1.0;  ///< weight of the RMS mechanical power [1/W]
+  double w_electrical = 1.0;  ///< weight of the mean electrical power [1/W]
+  ElectricalTerm electrical = ElectricalTerm::Absolute;
+  Objective objective = Objective::L;  ///< what the tuner minimises
+
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// The running integrals at some time t (all from 0 to t).
+struct CostIntegrals {
+  double tracking = 0.0;  ///< int t ||r~|| dt [m s^2]
+  double pm_sq = 0.0;     ///< int Pm^2 dt [W^2 s]
+  double pe = 0.0;        ///< int Pe dt [J]
+};
+
+struct CostTerms {
+  double tracking = 0.0;    ///< (1/Ts) int t ||r~|| dt, unweighted
+  double mechanical = 0.0;  ///< sqrt((1/Ts) int Pm^2 dt) [W], unweighted
+  double electrical = 0.0;  ///< (1/Ts) int Pe dt or its above-hover form [W], unweighted
+  double L = 0.0;           ///< weighted sum
+};
+
+/// The running index L(t): integrals up to t, still divided by Ts, so L(Ts) = L.
+CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, double Ts,
+                     double pe_hover);
+
+std::string_view electrical_term_name(ElectricalTerm e);
+std::optional<ElectricalTerm> parse_electrical_term(std::string_view s);
+std::string_view objective_name(Objective o);
+std::optional<Objective> parse_objective(std::string_view s);
+
+}  // namespace quadtune

@@ -1,0 +1,84 @@
+#include "core/scenario.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace quadtune {
+
+namespace {
+std::string bad(const char* field, double v, const char* want) {
+  std::ostringstream os;
+  os << "scenario." << field << " = " << v << ": " << want;
+  return os.str();
+}
+}  // namespace
+
+std::optional<std::string> Scenario::validate() const {
+  if (auto e = task.validate()) return e;
+  if (auto e = vehicle.validate()) return e;
+  if (auto e = controller.validate()) return e;
+  if (auto e = cost.validate()) return e;
+  if (!(perturbation_factor > 0.0) || !std::isfinite(perturbation_factor))
+    return bad("perturbation_factor", perturbation_factor, "must be a finite number > 0");
+  if (!(noise.variance >= 0.0) || !std::isfinite(noise.variance))
+    return bad("noise.variance", noise.variance, "must be a finite number >= 0");
+  if (!(noise.sensor_period > 0.0) || !std::isfinite(noise.sensor_period))
+    return bad("noise.sensor_period", noise.sensor_period, "must be a finite number > 0 [s]");
+  if (!(step > 0.0) || !(step <= 0.1))
+    return bad("step", step, "must lie in (0, 0.1] s");
+  if (method == IntegratorMethod::DP45 && (!(dp45_rtol > 0.0) || !(dp45_atol > 0.0)))
+    return bad("dp45_rtol", dp45_rtol, "DP45 tolerances must be > 0");
+  if (!wind_I.allFinite()) return "scenario.wind: must be finite";
+  if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
+    return bad("divergence.max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
+  if (!(divergence.max_position_error > 0.0))
+    return bad("divergence.max_position_error", divergence.max_position_error, "must be > 0 m");
+  if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
+    return bad("divergence.penalty", divergence.penalty, "must be a finite number > 0");
+  return std::nullopt;
+}
+
+QuadParams Scenario::true_vehicle() const {
+  return perturbed() ? vehicle.scaled_mass_inertia(perturbation_factor) : vehicle;
+}
+
+void apply_profile(Scenario& s, Profile p) {
+  if (p == Profile::Default) {
+    s.task.yaw = YawMode::Shaped;
+    s.feedforward = FeedForward::Full;
+  } else {
+    s.task.yaw = YawMode::Steps;
+    s.feedforward = s.task.kind == TaskKind::Helix ? FeedForward::Full : FeedForward::None;
+  }
+}
+
+std::string_view plant_case_name(PlantCase c) {
+  return c == PlantCase::Nominal ? "nominal" : "perturbed";
+}
+std::optional<PlantCase> parse_plant_case(std::string_view s) {
+  if (s == "nominal") return PlantCase::Nominal;
+  if (s == "perturbed") return PlantCase::Perturbed;
+  return std::nullopt;
+}
+std::string_view feedforward_name(FeedForward f) { return f == FeedForward::Full ? "full" : "none"; }
+std::optional<FeedForward> parse_feedforward(std::string_view s) {
+  if (s == "full") return FeedForward::Full;
+  if (s == "none") return FeedForward::None;
+  return std::nullopt;
+}
+std::string_view profile_name(Profile p) { return p == Profile::Default ? "default" : "paper"; }
+std::optional<Profile> parse_profile(std::string_view s) {
+  if (s == "default") return Profile::Default;
+  if (s == "paper") return Profile::Paper;
+  return std::nullopt;
+}
+std::string_view actuator_name(ActuatorMode m) {
+  return m == ActuatorMode::Ideal ? "ideal" : "clipped";
+}
+std::optional<ActuatorMode> parse_actuator(std::string_view s) {
+  if (s == "ideal") return ActuatorMode::Ideal;
+  if (s == "clipped") return ActuatorMode::Clipped;
+  return std::nullopt;
+}
+
+}  // namespace quadtune

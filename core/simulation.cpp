@@ -1,0 +1,353 @@
+#include "core/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <variant>
+
+#include "core/controllers/any_controller.hpp"
+#include "core/integrators/bs3.hpp"
+#include "core/integrators/dp45.hpp"
+#include "core/integrators/rk4.hpp"
+#include "core/kinematics.hpp"
+#include "core/motor.hpp"
+#include "core/plant.hpp"
+#include "core/rng.hpp"
+
+namespace quadtune {
+
+namespace {
+
+namespace ix = sim_index;
+using SimState = StateVec<ix::size>;
+
+// A fixed key so the noise stream of a scenario seed never coincides with other streams.
+constexpr std::uint64_t kNoiseStream = 0x6E6F697365ull;  // "noise"
+
+/// What one right-hand-side evaluation knows besides the derivative; filled only when the
+/// caller records or scores the sample.
+struct StageInfo {
+  Measurement y;
+  Reference ref;
+  ControllerOutput out;
+  ActuatorOutput act;
+  Vec4 currents = Vec4::Zero();
+  double Pm = 0.0, Pe = 0.0;
+};
+
+template <class Controller>
+class ClosedLoop {
+ public:
+  ClosedLoop(const Scenario& s, const Controller& c)
+      : s_(s),
+        c_(c),
+        truth_(s.true_vehicle()),
+        plant_(truth_, PlantOptions{s.perturbed(), s.perturbed(), s.perturbed() ? s.wind_I
+                                                                                  : Vec3::Zero()}),
+        task_(s.task),
+        feedforward_(s.feedforward == FeedForward::Full) {}
+
+  double duration() const { return task_.duration(); }
+
+  Reference reference(double t) const {
+    Reference r = task_.at(t);
+    if (!feedforward_) {
+      r.vel.setZero();
+      r.acc.setZero();
+      r.jerk.setZero();
+      r.psi_dot = r.psi_ddot = r.psi_dddot = 0.0;
+    }
+    return r;
+  }
+
+  /// Measurement noise held for the current sensor period (zero in the nominal case).
+  void set_noise(const Vec3& r, const Vec3& eta) {
+    noise_r_ = r;
+    noise_eta_ = eta;
+  }
+
+  SimState derivative(double t, const SimState& x, StageInfo* info) const {
+    RigidState rs;
+    rs.r_I = x.segment<3>(ix::r);
+    rs.v_I = x.segment<3>(ix::v);
+    rs.eta = x.segment<3>(ix::eta);
+    rs.zeta_B = x.segment<3>(ix::zeta);
+
+    ControllerState cs;
+    cs.xi = x.segment<3>(ix::xi);
+    cs.xi_eta = x.segment<3>(ix::xi_eta);
+    cs.att_d = x.segment<2>(ix::att_d);
+    cs.att_d_dot = x.segment<2>(ix::att_d_dot);
+
+    const Reference ref = reference(t);
+    Measurement y;
+    y.r_I = rs.r_I + noise_r_;
+    y.v_I = rs.v_I;
+    y.eta = rs.eta + noise_eta_;
+    y.zeta_B = rs.zeta_B;
+    y.eta_dot = euler_rate_matrix_inverse(rs.eta) * rs.zeta_B;
+
+    const ControllerOutput out = c_.compute(y, ref, cs);
+    const ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
+    const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w);
+
+    const Vec3 thrust_I = thrust_axis_I(rs.eta) * act.applied.F;
+    const double Pm = thrust_I.dot(rs.v_I) + act.applied.tau_B.dot(rs.zeta_B);
+    const Vec4 currents = motor_currents(truth_, act.w, act.w_sq);
+    const double Pe = electrical_power(truth_, currents);
+
+    SimState dx;
+    dx.segment<3>(ix::r) = d.r_dot;
+    dx.segment<3>(ix::v) = d.v_dot;
+    dx.segment<3>(ix::eta) = d.eta_dot;
+    dx.segment<3>(ix::zeta) = d.zeta_dot;
+    dx.segment<3>(ix::xi) = out.xi_dot;
+    dx.segment<3>(ix::xi_eta) = out.xi_eta_dot;
+    dx.segment<2>(ix::att_d) = cs.att_d_dot;
+    dx.segment<2>(ix::att_d_dot) = out.att_d_ddot;
+    dx[ix::cost_tracking] = t * (ref.pos - rs.r_I).norm();
+    dx[ix::cost_pm_sq] = Pm * Pm;
+    dx[ix::cost_pe] = Pe;
+
+    if (info) {
+      info->y = y;
+      info->ref = ref;
+      info->out = out;
+      info->act = act;
+      info->currents = currents;
+      info->Pm = Pm;
+      info->Pe = Pe;
+    }
+    return dx;
+  }
+
+  /// The filter starts at the first command (SPEC §4 [assumption]); the outer loop does not
+  /// read the filter state, so one evaluation with a zero filter gives that command.
+  void initialise_filter(SimState& x) const {
+    StageInfo info;
+    derivative(0.0, x, &info);
+    x.segment<2>(ix::att_d) = info.out.att_cmd;
+    x.segment<2>(ix::att_d_dot).setZero();
+  }
+
+ private:
+  const Scenario& s_;
+  const Controller& c_;
+  QuadParams truth_;
+  Plant plant_;
+  TaskReference task_;
+  bool feedforward_;
+  Vec3 noise_r_ = Vec3::Zero();
+  Vec3 noise_eta_ = Vec3::Zero();
+};
+
+std::string sentence_for(RunStatus s, double t) {
+  char buf[160];
+  switch (s) {
+    case RunStatus::Completed:
+      std::snprintf(buf, sizeof buf, "completed the task (%.3f s)", t);
+      break;
+    case RunStatus::DivergedNonFinite:
+      std::snprintf(buf, sizeof buf, "diverged at t = %.3f s: a state became NaN or infinite", t);
+      break;
+    case RunStatus::DivergedTilt:
+      std::snprintf(buf, sizeof buf, "diverged at t = %.3f s: roll or pitch exceeded the tilt limit", t);
+      break;
+    case RunStatus::DivergedPosition:
+      std::snprintf(buf, sizeof buf, "diverged at t = %.3f s: position error exceeded the limit", t);
+      break;
+    case RunStatus::SolverFailed:
+      std::snprintf(buf, sizeof buf, "stopped at t = %.3f s: the adaptive solver could not meet its tolerance", t);
+      break;
+  }
+  return buf;
+}
+
+template <class Controller>
+RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  ClosedLoop<Controller> loop(s, controller);
+  const double Ts = loop.duration();
+  const double h = s.step;
+  const long N = std::lround(Ts / h);
+  const double pe_hover = hover_electrical_power(s.vehicle);
+  const bool noisy = s.perturbed() && s.noise.enabled && s.noise.variance > 0.0;
+  const double noise_sd = std::sqrt(s.noise.variance);
+  Rng rng(derive_seed(s.seed, {kNoiseStream}));
+
+  RunSummary sum;
+  sum.Ts = Ts;
+  sum.pe_hover = pe_hover;
+  if (sink) sink->begin(N + 1);
+
+  SimState x = SimState::Zero();
+  long sensor_index = -1;
+  auto update_noise = [&](long k) {
+    if (!noisy) return;
+    // A new sample each sensor period, held in between; drawn in a fixed channel order.
+    const long j = static_cast<long>(std::floor(k * h / s.noise.sensor_period + 1e-9));
+    if (j == sensor_index) return;
+    sensor_index = j;
+    Vec3 nr, ne;
+    for (int i = 0; i < 3; ++i) nr[i] = noise_sd * rng.normal();
+    for (int i = 0; i < 3; ++i) ne[i] = noise_sd * rng.normal();
+    loop.set_noise(nr, ne);
+  };
+
+  update_noise(0);
+  loop.initialise_filter(x);
+
+  auto f = [&loop](double t, const SimState& xs) { return loop.derivative(t, xs, nullptr); };
+
+  Vec3 sq_pos = Vec3::Zero(), sq_att = Vec3::Zero();
+  double sum_L_sq = 0.0, sum_i_sq = 0.0;
+  double dp45_h = h;
+  long dp45_evals = 0;
+  RunStatus status = RunStatus::Completed;
+  double t_end = Ts;
+  StageInfo info;
+
+  for (long k = 0; k <= N; ++k) {
+    const double t = static_cast<double>(k) * h;
+    update_noise(k);
+
+    // Divergence is judged on the grid, before the step.
+    const Vec3 eta = x.segment<3>(ix::eta);
+    if (!x.allFinite()) {
+      status = RunStatus::DivergedNonFinite;
+    } else if (std::abs(eta[0]) > s.divergence.max_tilt || std::abs(eta[1]) > s.divergence.max_tilt) {
+      status = RunStatus::DivergedTilt;
+    } else if ((loop.reference(t).pos - x.segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
+      status = RunStatus::DivergedPosition;
+    }
+    if (status != RunStatus::Completed) {
+      t_end = t;
+      break;
+    }
+
+    const SimState k1 = loop.derivative(t, x, &info);
+
+    // Score the sample at t_k.
+    const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
+    const CostTerms Lt = cost_terms(s.cost, I, t, Ts, pe_hover);
+    const Vec3 eta_d(x[ix::att_d], x[ix::att_d + 1], info.ref.psi);
+    const Vec3 e_pos = info.ref.pos - x.segment<3>(ix::r);
+    const Vec3 e_att = eta_d - eta;
+    sq_pos += e_pos.cwiseAbs2();
+    sq_att += e_att.cwiseAbs2();
+    sum_L_sq += Lt.L * Lt.L;
+    sum_i_sq += info.currents.squaredNorm();
+    sum.peak_current = std::max(sum.peak_current, info.currents.maxCoeff());
+    if (info.act.out_of_range) {
+      ++sum.infeasible_samples;
+      if (s.actuator == ActuatorMode::Clipped) ++sum.clipped_samples;
+    }
+    if (info.out.thrust_floor_active) ++sum.thrust_floor_samples;
+    if (info.out.tilt_limit_active) ++sum.tilt_limit_samples;
+    ++sum.samples;
+
+    if (sink) {
+      Sample smp;
+      smp.t = t;
+      smp.x.r_I = x.segment<3>(ix::r);
+      smp.x.v_I = x.segment<3>(ix::v);
+      smp.x.eta = eta;
+      smp.x.zeta_B = x.segment<3>(ix::zeta);
+      smp.y = info.y;
+      smp.ref = info.ref;
+      smp.eta_d = eta_d;
+      smp.e_pos = e_pos;
+      smp.e_att = e_att;
+      smp.command = info.out.command;
+      smp.applied = info.act.applied;
+      smp.w = info.act.w;
+      smp.currents = info.currents;
+      smp.Pm = info.Pm;
+      smp.Pe = info.Pe;
+      smp.L = Lt;
+      smp.out_of_range = info.act.out_of_range;
+      smp.thrust_floor = info.out.thrust_floor_active;
+      smp.tilt_limit = info.out.tilt_limit_active;
+      sink->record(smp);
+    }
+
+    if (k == N) break;
+
+    switch (s.method) {
+      case IntegratorMethod::BS3:
+        x = bs3_step(f, t, h, x, k1);
+        break;
+      case IntegratorMethod::RK4:
+        x = rk4_step(f, t, h, x, k1);
+        break;
+      case IntegratorMethod::DP45: {
+        Dp45Options o;
+        o.rtol = s.dp45_rtol;
+        o.atol = s.dp45_atol;
+        o.h_max = h;
+        Dp45Stats st;
+        const bool ok = dp45_advance(f, t, t + h, x, dp45_h, o, st);
+        dp45_evals += st.evaluations;
+        if (!ok) status = RunStatus::SolverFailed;
+        break;
+      }
+    }
+    ++sum.steps;
+    if (status != RunStatus::Completed) {
+      t_end = t + h;
+      break;
+    }
+  }
+
+  const double n = static_cast<double>(std::max(sum.samples, 1L));
+  sum.status = status;
+  sum.diverged = status != RunStatus::Completed;
+  sum.t_end = t_end;
+  sum.sentence = sentence_for(status, t_end);
+  sum.rms_pos = (sq_pos / n).cwiseSqrt();
+  sum.rms_att = (sq_att / n).cwiseSqrt();
+  sum.rms_current = std::sqrt(sum_i_sq / (4.0 * n));
+  sum.energy_J = x[ix::cost_pe];
+  const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
+  sum.terms = cost_terms(s.cost, I, t_end, Ts, pe_hover);
+  sum.L_rms = std::sqrt(sum_L_sq / n);
+  if (sum.diverged) {
+    const double p = divergence_penalty(s.divergence, t_end, Ts);
+    sum.terms.L = p;
+    sum.L_rms = p;
+    sum.objective = p;
+  } else {
+    sum.objective = s.cost.objective == Objective::L ? sum.terms.L : sum.L_rms;
+  }
+  const long stage_evals = s.method == IntegratorMethod::BS3 ? 3 : 4;
+  sum.solver_evaluations =
+      s.method == IntegratorMethod::DP45 ? dp45_evals + sum.samples : stage_evals * sum.steps + 1;
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return sum;
+}
+
+}  // namespace
+
+std::string_view run_status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::Completed: return "completed";
+    case RunStatus::DivergedNonFinite: return "diverged_nonfinite";
+    case RunStatus::DivergedTilt: return "diverged_tilt";
+    case RunStatus::DivergedPosition: return "diverged_position";
+    case RunStatus::SolverFailed: return "solver_failed";
+  }
+  return "?";
+}
+
+double divergence_penalty(const DivergenceOptions& o, double t_div, double Ts) {
+  return o.penalty * (2.0 - t_div / Ts);
+}
+
+RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink) {
+  if (auto e = scenario.validate()) throw std::invalid_argument(*e);
+  const ControllerContext ctx{scenario.vehicle, scenario.controller};
+  const AnyController controller = make_controller(gains, ctx);
+  return std::visit([&](const auto& c) { return run(scenario, c, sink); }, controller);
+}
+
+}  // namespace quadtune

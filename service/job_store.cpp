@@ -1,0 +1,500 @@
+#include "service/job_store.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <system_error>
+#include <type_traits>
+#include <utility>
+
+#include <sqlite3.h>
+
+namespace quadtune {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::array<std::string_view, 5> kStatusNames = {"queued", "running", "done", "failed",
+                                                          "cancelled"};
+
+// Status is stored as its name so that `sqlite3 jobs.sqlite3 "SELECT ..."` is readable.
+constexpr std::string_view kSchema = R"sql(
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL,
+  job_toml TEXT NOT NULL,
+  status TEXT NOT NULL
+    CHECK (status IN ('queued', 'running', 'done', 'failed', 'cancelled')),
+  priority INTEGER NOT NULL DEFAULT 0,
+  created_at REAL NOT NULL,
+  started_at REAL NOT NULL DEFAULT 0,
+  finished_at REAL NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  progress_evaluations INTEGER NOT NULL DEFAULT 0,
+  best_cost REAL,
+  progress_updated_at REAL NOT NULL DEFAULT 0,
+  result_dir TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  worker_id TEXT NOT NULL DEFAULT '',
+  lease_expires_at REAL NOT NULL DEFAULT 0,
+  cancel_requested INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX jobs_queue ON jobs (status, priority DESC, created_at, id);
+)sql";
+
+constexpr std::string_view kColumns =
+    "id, name, job_toml, status, priority, created_at, started_at, finished_at, attempts, "
+    "progress_evaluations, best_cost, progress_updated_at, result_dir, error, worker_id, "
+    "lease_expires_at, cancel_requested";
+
+[[noreturn]] void throw_store_error(const sqlite::Error& e, const fs::path& file) {
+  const std::string where = file.string() + ": ";
+  if (e.is_busy()) throw JobStoreLocked(where + "the job store is locked by another process; try again");
+  switch (e.primary_code()) {
+    case SQLITE_NOTADB:
+      throw JobStoreError(where + "not a quadtune job store (file is not a database)");
+    case SQLITE_CORRUPT:
+      throw JobStoreError(where + "the job store is damaged (" + e.sqlite_message() +
+                          "); restore it from a backup (see docs/service.md)");
+    case SQLITE_CANTOPEN: {
+      // e.what() is "<path>: unable to open database file (<OS reason>)".
+      const std::string detail = std::string(e.what()).substr(where.size());
+      throw JobStoreError(where + "cannot open the job store: " + detail);
+    }
+    default: throw JobStoreError(e.what());
+  }
+}
+
+JobRecord read_record(const sqlite::Statement& row, const fs::path& file) {
+  JobRecord r;
+  r.id = row.column_int64(0);
+  r.name = row.column_text(1);
+  r.job_toml = row.column_text(2);
+  const std::string status = row.column_text(3);
+  const auto parsed = parse_job_status(status);
+  if (!parsed) {
+    throw JobStoreError(file.string() + ": job " + std::to_string(r.id) + " has unknown status '" +
+                        status + "'");
+  }
+  r.status = *parsed;
+  r.priority = row.column_int(4);
+  r.created_at = row.column_double(5);
+  r.started_at = row.column_double(6);
+  r.finished_at = row.column_double(7);
+  r.attempts = row.column_int(8);
+  r.progress_evaluations = static_cast<long>(row.column_int64(9));
+  r.best_cost = row.column_optional_double(10);
+  r.progress_updated_at = row.column_double(11);
+  r.result_dir = row.column_text(12);
+  r.error = row.column_text(13);
+  r.worker_id = row.column_text(14);
+  r.lease_expires_at = row.column_double(15);
+  r.cancel_requested = row.column_int(16) != 0;
+  return r;
+}
+
+void check_lease(const char* what, const std::string& worker_id, double lease_seconds) {
+  if (worker_id.empty()) throw std::invalid_argument(std::string(what) + ": worker_id is empty");
+  if (!(lease_seconds > 0.0) || !std::isfinite(lease_seconds)) {
+    std::ostringstream msg;
+    msg << what << ": lease_seconds = " << lease_seconds << ": must be positive and finite";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+std::string job_label(std::int64_t id) { return "job " + std::to_string(id); }
+
+}  // namespace
+
+std::string_view job_status_name(JobStatus status) {
+  return kStatusNames.at(static_cast<std::size_t>(status));
+}
+
+std::optional<JobStatus> parse_job_status(std::string_view name) {
+  for (std::size_t i = 0; i < kStatusNames.size(); ++i) {
+    if (kStatusNames[i] == name) return static_cast<JobStatus>(i);
+  }
+  return std::nullopt;
+}
+
+bool is_terminal(JobStatus status) {
+  return status == JobStatus::Done || status == JobStatus::Failed ||
+         status == JobStatus::Cancelled;
+}
+
+std::optional<std::string> JobStoreOptions::validate() const {
+  if (max_attempts < 1) {
+    return "job_store.max_attempts = " + std::to_string(max_attempts) + ": must be at least 1";
+  }
+  if (busy_timeout_ms < 0) {
+    return "job_store.busy_timeout_ms = " + std::to_string(busy_timeout_ms) +
+           ": must be at least 0";
+  }
+  return std::nullopt;
+}
+
+// --- opening -----------------------------------------------------------------------------
+
+JobStore::JobStore(fs::path file, sqlite::Db db, JobStoreOptions options)
+    : file_(std::move(file)), db_(std::move(db)), options_(std::move(options)) {}
+
+JobStore JobStore::open(const fs::path& file, bool create, JobStoreOptions options) {
+  if (auto problem = options.validate()) throw std::invalid_argument(*problem);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    if (!create) {
+      throw JobStoreError(file.string() + ": no job store here (nothing has been submitted yet)");
+    }
+    const fs::path dir = file.parent_path();
+    if (!dir.empty()) {
+      fs::create_directories(dir, ec);
+      if (ec) {
+        throw JobStoreError(file.string() + ": cannot create the directory " + dir.string() +
+                            ": " + ec.message());
+      }
+    }
+  }
+  try {
+    auto db = sqlite::Db::open(file, create ? sqlite::OpenMode::ReadWriteCreate
+                                            : sqlite::OpenMode::ReadWrite);
+    db.set_busy_timeout(std::chrono::milliseconds(options.busy_timeout_ms));
+    JobStore store(file, std::move(db), std::move(options));
+    store.initialize_schema();
+    return store;
+  } catch (const sqlite::Error& e) {
+    throw_store_error(e, file);
+  }
+}
+
+void JobStore::initialize_schema() {
+  const std::string where = file_.string() + ": ";
+  if (db_.is_read_only()) {
+    throw JobStoreError(where + "the job store is read-only (no write permission on the file?)");
+  }
+  // The first statement reads the header: a file that is not a database fails here.
+  {
+    auto mode = db_.prepare("PRAGMA journal_mode = WAL");
+    const std::string journal = mode.step() ? mode.column_text(0) : std::string();
+    if (journal != "wal") {
+      throw JobStoreError(where + "cannot put the job store in WAL mode (journal_mode is '" +
+                          journal + "')");
+    }
+  }
+  // WAL with synchronous = NORMAL may lose the last commits on power loss; a submitted job
+  // must survive that.
+  db_.exec("PRAGMA synchronous = FULL");
+
+  struct Header {
+    std::int64_t application_id, user_version, objects;
+  };
+  auto read_header = [this] {
+    Header h{};
+    auto q = db_.prepare(
+        "SELECT (SELECT application_id FROM pragma_application_id), "
+        "(SELECT user_version FROM pragma_user_version), (SELECT count(*) FROM sqlite_schema)");
+    q.step();
+    h.application_id = q.column_int64(0);
+    h.user_version = q.column_int64(1);
+    h.objects = q.column_int64(2);
+    return h;
+  };
+
+  Header h = read_header();
+  if (h.application_id == 0 && h.user_version == 0 && h.objects == 0) {
+    // Two processes may both find an empty file; the write lock decides who creates it.
+    sqlite::Transaction tx(db_);
+    h = read_header();
+    if (h.application_id == 0 && h.user_version == 0 && h.objects == 0) {
+      db_.exec(kSchema);
+      db_.exec("PRAGMA application_id = " + std::to_string(kApplicationId));
+      db_.exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+      tx.commit();
+      h = read_header();
+    }
+  }
+  if (h.application_id != kApplicationId) {
+    throw JobStoreError(where + "not a quadtune job store (an SQLite database of another kind)");
+  }
+  if (h.user_version > kSchemaVersion) {
+    throw JobStoreError(where + "the job store has schema version " +
+                        std::to_string(h.user_version) +
+                        ", newer than this quadtune understands (" +
+                        std::to_string(kSchemaVersion) + "); use a newer quadtune");
+  }
+  if (h.user_version < 1) {
+    throw JobStoreError(where + "not a quadtune job store (schema version " +
+                        std::to_string(h.user_version) + ")");
+  }
+}
+
+// --- helpers -----------------------------------------------------------------------------
+
+double JobStore::now() const {
+  if (options_.clock) return options_.clock();
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+template <class F>
+auto JobStore::guarded(F&& f) const -> decltype(f()) {
+  try {
+    return f();
+  } catch (const sqlite::Error& e) {
+    throw_store_error(e, file_);
+  }
+}
+
+template <class F>
+auto JobStore::write(F&& f) -> decltype(f()) {
+  return guarded([&]() -> decltype(f()) {
+    sqlite::Transaction tx(db_);
+    if constexpr (std::is_void_v<decltype(f())>) {
+      f();
+      tx.commit();
+    } else {
+      auto result = f();
+      tx.commit();
+      return result;
+    }
+  });
+}
+
+std::optional<JobRecord> JobStore::get_locked(std::int64_t id) {
+  auto q = db_.prepare("SELECT " + std::string(kColumns) + " FROM jobs WHERE id = ?1");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_record(q, file_);
+}
+
+// --- queries -----------------------------------------------------------------------------
+
+std::int64_t JobStore::submit(std::string_view name, std::string_view job_toml, int priority) {
+  return write([&] {
+    auto ins = db_.prepare(
+        "INSERT INTO jobs (name, job_toml, status, priority, created_at) "
+        "VALUES (?1, ?2, 'queued', ?3, ?4)");
+    ins.bind(1, name).bind(2, job_toml).bind(3, priority).bind(4, now());
+    ins.run();
+    return db_.last_insert_rowid();
+  });
+}
+
+std::optional<JobRecord> JobStore::get(std::int64_t id) {
+  return guarded([&] { return get_locked(id); });
+}
+
+std::vector<JobRecord> JobStore::list() {
+  return guarded([&] {
+    std::vector<JobRecord> jobs;
+    auto q = db_.prepare("SELECT " + std::string(kColumns) + " FROM jobs ORDER BY id");
+    while (q.step()) jobs.push_back(read_record(q, file_));
+    return jobs;
+  });
+}
+
+// --- the worker's side -------------------------------------------------------------------
+
+int JobStore::requeue_expired_leases() {
+  return write([&] { return requeue_expired_locked(now()); });
+}
+
+int JobStore::requeue_expired_locked(double t) {
+  struct Expired {
+    std::int64_t id;
+    int attempts;
+    std::string worker;
+    bool cancel_requested;
+  };
+  std::vector<Expired> expired;
+  {
+    auto q = db_.prepare(
+        "SELECT id, attempts, worker_id, cancel_requested FROM jobs "
+        "WHERE status = 'running' AND lease_expires_at < ?1 ORDER BY id");
+    q.bind(1, t);
+    while (q.step()) {
+      expired.push_back({q.column_int64(0), q.column_int(1), q.column_text(2),
+                         q.column_int(3) != 0});
+    }
+  }
+  for (const Expired& e : expired) {
+    std::string status;
+    std::string error;
+    if (e.cancel_requested) {
+      // The user wanted it stopped and nobody is running it any more: that is a cancel.
+      status = "cancelled";
+      error = "cancelled; worker " + e.worker + " stopped renewing its lease before confirming";
+    } else if (e.attempts >= options_.max_attempts) {
+      status = "failed";
+      error = "lease expired " + std::to_string(e.attempts) +
+              " times (worker died?); last worker: " + e.worker;
+    } else {
+      status = "queued";
+      error = "lease of worker " + e.worker + " expired (attempt " + std::to_string(e.attempts) +
+              " of " + std::to_string(options_.max_attempts) + "); re-queued";
+    }
+    auto u = db_.prepare(
+        "UPDATE jobs SET status = ?2, error = ?3, lease_expires_at = 0, "
+        "  finished_at = CASE WHEN ?2 = 'queued' THEN 0 ELSE ?4 END, "
+        "  started_at = CASE WHEN ?2 = 'queued' THEN 0 ELSE started_at END, "
+        "  worker_id = CASE WHEN ?2 = 'queued' THEN '' ELSE worker_id END "
+        "WHERE id = ?1");
+    u.bind(1, e.id).bind(2, status).bind(3, error).bind(4, t);
+    u.run();
+  }
+  return static_cast<int>(expired.size());
+}
+
+std::optional<JobRecord> JobStore::claim_next(const std::string& worker_id,
+                                              double lease_seconds) {
+  check_lease("claim_next", worker_id, lease_seconds);
+  return write([&]() -> std::optional<JobRecord> {
+    const double t = now();
+    requeue_expired_locked(t);
+    std::int64_t id = 0;
+    {
+      auto pick = db_.prepare(
+          "SELECT id FROM jobs WHERE status = 'queued' "
+          "ORDER BY priority DESC, created_at, id LIMIT 1");
+      if (!pick.step()) return std::nullopt;
+      id = pick.column_int64(0);
+    }
+    auto u = db_.prepare(
+        "UPDATE jobs SET status = 'running', attempts = attempts + 1, worker_id = ?2, "
+        "  started_at = ?3, lease_expires_at = ?4, finished_at = 0, cancel_requested = 0, "
+        "  progress_evaluations = 0, best_cost = NULL, progress_updated_at = 0 "
+        "WHERE id = ?1");
+    u.bind(1, id).bind(2, worker_id).bind(3, t).bind(4, t + lease_seconds);
+    u.run();
+    return get_locked(id);
+  });
+}
+
+bool JobStore::renew_lease(std::int64_t id, const std::string& worker_id, double lease_seconds) {
+  check_lease("renew_lease", worker_id, lease_seconds);
+  return write([&] {
+    auto u = db_.prepare(
+        "UPDATE jobs SET lease_expires_at = ?3 "
+        "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
+    u.bind(1, id).bind(2, worker_id).bind(3, now() + lease_seconds);
+    u.run();
+    return db_.changes() == 1;
+  });
+}
+
+bool JobStore::update_progress(std::int64_t id, const std::string& worker_id, long evaluations,
+                               std::optional<double> best_cost) {
+  return write([&] {
+    auto u = db_.prepare(
+        "UPDATE jobs SET progress_evaluations = ?3, best_cost = ?4, progress_updated_at = ?5 "
+        "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
+    u.bind(1, id).bind(2, worker_id).bind(3, static_cast<std::int64_t>(evaluations));
+    u.bind(4, best_cost).bind(5, now());
+    u.run();
+    return db_.changes() == 1;
+  });
+}
+
+bool JobStore::finish(std::int64_t id, const std::string& worker_id, JobStatus status,
+                      const std::string& result_dir, const std::string& error) {
+  if (!is_terminal(status)) {
+    throw std::invalid_argument("finish: status '" + std::string(job_status_name(status)) +
+                                "' is not done, failed or cancelled");
+  }
+  return write([&] {
+    auto u = db_.prepare(
+        "UPDATE jobs SET status = ?3, finished_at = ?4, error = ?5, lease_expires_at = 0, "
+        "  result_dir = CASE WHEN ?6 = '' THEN result_dir ELSE ?6 END "
+        "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
+    u.bind(1, id).bind(2, worker_id).bind(3, job_status_name(status)).bind(4, now());
+    u.bind(5, error).bind(6, result_dir);
+    u.run();
+    return db_.changes() == 1;
+  });
+}
+
+bool JobStore::requeue(std::int64_t id, const std::string& worker_id) {
+  return write([&] {
+    auto u = db_.prepare(
+        "UPDATE jobs SET "
+        "  status = CASE WHEN cancel_requested THEN 'cancelled' ELSE 'queued' END, "
+        "  finished_at = CASE WHEN cancel_requested THEN ?3 ELSE 0 END, "
+        "  started_at = CASE WHEN cancel_requested THEN started_at ELSE 0 END, "
+        "  worker_id = CASE WHEN cancel_requested THEN worker_id ELSE '' END, "
+        "  attempts = CASE WHEN cancel_requested THEN attempts ELSE max(attempts - 1, 0) END, "
+        "  progress_evaluations = CASE WHEN cancel_requested THEN progress_evaluations ELSE 0 END, "
+        "  best_cost = CASE WHEN cancel_requested THEN best_cost ELSE NULL END, "
+        "  lease_expires_at = 0 "
+        "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
+    u.bind(1, id).bind(2, worker_id).bind(3, now());
+    u.run();
+    return db_.changes() == 1;
+  });
+}
+
+// --- the user's side ---------------------------------------------------------------------
+
+CancelResult JobStore::request_cancel(std::int64_t id) {
+  return write([&] {
+    CancelResult r;
+    const auto job = get_locked(id);
+    if (!job) {
+      r.message = "no " + job_label(id);
+      return r;
+    }
+    r.status = job->status;
+    switch (job->status) {
+      case JobStatus::Queued: {
+        auto u = db_.prepare(
+            "UPDATE jobs SET status = 'cancelled', finished_at = ?2, cancel_requested = 1 "
+            "WHERE id = ?1");
+        u.bind(1, id).bind(2, now());
+        u.run();
+        r.outcome = CancelOutcome::Cancelled;
+        r.status = JobStatus::Cancelled;
+        r.message = job_label(id) + " cancelled (it was queued)";
+        break;
+      }
+      case JobStatus::Running: {
+        auto u = db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?1");
+        u.bind(1, id);
+        u.run();
+        r.outcome = CancelOutcome::StopRequested;
+        r.message = job_label(id) + " is running on worker " + job->worker_id +
+                    (job->cancel_requested ? "; cancellation was already requested"
+                                           : "; it will stop after its current batch");
+        break;
+      }
+      case JobStatus::Done:
+      case JobStatus::Failed:
+      case JobStatus::Cancelled:
+        r.outcome = CancelOutcome::AlreadyFinished;
+        r.message = job_label(id) + " has already finished (" +
+                    std::string(job_status_name(job->status)) + ")";
+        break;
+    }
+    return r;
+  });
+}
+
+bool JobStore::is_cancel_requested(std::int64_t id) {
+  return guarded([&] {
+    auto q = db_.prepare("SELECT cancel_requested, status FROM jobs WHERE id = ?1");
+    q.bind(1, id);
+    if (!q.step()) throw JobStoreError(file_.string() + ": no " + job_label(id));
+    return q.column_int(0) != 0 || q.column_text(1) == "cancelled";
+  });
+}
+
+void JobStore::set_result_dir(std::int64_t id, const std::string& dir) {
+  write([&] {
+    auto u = db_.prepare("UPDATE jobs SET result_dir = ?2 WHERE id = ?1");
+    u.bind(1, id).bind(2, dir);
+    u.run();
+    if (db_.changes() != 1) throw JobStoreError(file_.string() + ": no " + job_label(id));
+  });
+}
+
+}  // namespace quadtune

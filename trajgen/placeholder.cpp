@@ -1,1 +1,0 @@
-// Temporary: deleted once the folder has a real source file.

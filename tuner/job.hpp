@@ -1,0 +1,67 @@
+#pragma once
+// A tuning job as a job file (TOML) describes it: vehicle, controller and which gains are
+// free, task, scenarios, cost, optimizer, budget, seed, output. docs/jobs.md documents every
+// key; parse_job_file() checks all of them before anything runs, and its errors name the file,
+// the line, the key and what was expected.
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/controllers/controller_kind.hpp"
+#include "core/gain_set.hpp"
+#include "core/scenario.hpp"
+#include "tuner/cuckoo_search.hpp"
+#include "tuner/nlopt_optimizer.hpp"
+#include "tuner/search_space.hpp"
+#include "tuner/stop_criteria.hpp"
+
+namespace quadtune {
+
+/// A bad job file: "<file>:<line>:<column>: <key>: <problem>".
+struct JobError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// One scenario of the objective; the objective is the weighted mean of their costs.
+struct JobScenario {
+  std::string label;   ///< e.g. "perturbed seed 3"
+  Scenario scenario;
+  double weight = 1.0;
+};
+
+struct JobSpec {
+  std::filesystem::path file;     ///< where it was read from (for messages)
+  std::string name;
+  std::uint64_t seed = 1;         ///< optimizer seed
+  std::filesystem::path output;   ///< output directory
+
+  ControllerKind controller = ControllerKind::PC;
+  GainSet base_gains;             ///< every gain; the free ones start here
+  std::string base_gains_source;  ///< "paper" or the file it came from
+  SearchSpace space;              ///< the free gains and their bounds
+
+  std::vector<JobScenario> scenarios;
+
+  std::string algorithm = "csa";
+  CuckooOptions cuckoo;
+  NloptOptions nlopt;
+  StopCriteria budget;
+  long checkpoint_every = 1;      ///< batches between checkpoints (a stop always checkpoints)
+
+  /// The full gain vector for a point of the search space (free gains replaced).
+  GainSet gains_at(const Eigen::VectorXd& free_params) const;
+};
+
+/// Reads and checks a job file; relative paths inside it are relative to its folder.
+JobSpec parse_job_file(const std::filesystem::path& file);
+
+/// The same from text already read (the service stores the job's text at submit);
+/// `origin` names it in messages, `base_dir` resolves relative paths.
+JobSpec parse_job_text(const std::string& text, const std::string& origin,
+                       const std::filesystem::path& base_dir);
+
+}  // namespace quadtune
