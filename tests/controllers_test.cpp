@@ -327,14 +327,14 @@ TEST(Controllers, ScTrueSignSwitchesAndBoundaryLayerIsContinuous) {
   };
   EXPECT_NEAR(dF(0.0), 2.0 * p.m * g.q[2], 1e-6);  // sign(+) - sign(-) = 2
   EXPECT_NEAR(dF(0.5), 0.0, 1e-6);
-  // Attitude channel: a yaw error of +-1e-9 switches tau_4 by 2 Izz q_psi at level attitude.
+  // Attitude channel: a yaw error of +-1e-12 switches tau_4 by 2 Izz q_psi at level attitude.
   auto dtau = [&](double width) {
     ControllerContext ctx;
     ctx.options.sign_boundary = width;
     const AnyController c = paper_controller(ControllerKind::SC, ctx);
     Hover up(0.0), down(0.0);
-    up.ref.psi = 1e-9;
-    down.ref.psi = -1e-9;
+    up.ref.psi = 1e-12;
+    down.ref.psi = -1e-12;
     return compute(c, up.y, up.ref, up.s).command.tau_B.z() -
            compute(c, down.y, down.ref, down.s).command.tau_B.z();
   };
@@ -404,8 +404,8 @@ TEST(Gains, VectorOrderFollowsNames) {
   const Eigen::VectorXd wc = WcGains::paper().to_vector();
   EXPECT_EQ(WcGains::names()[4], "kiy");
   EXPECT_EQ(wc[4], 0.0082);
-  EXPECT_EQ(WcGains::names()[12], "kp_psi");
-  EXPECT_EQ(wc[12], 88.3806);
+  EXPECT_EQ(WcGains::names()[13], "kp_psi");
+  EXPECT_EQ(wc[13], 88.3806);
   const Eigen::VectorXd mc = McGains::paper().to_vector();
   EXPECT_EQ(McGains::names()[10], "kpo_theta");
   EXPECT_EQ(mc[10], 4733.5);

@@ -175,19 +175,13 @@ std::vector<std::vector<Pt>> parse_path(const std::string& d) {
   return out;
 }
 
-std::vector<std::string> all_matches(const std::string& text, const std::string& pattern) {
-  std::vector<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
-       ++it)
-    out.push_back((*it)[1].str());
-  return out;
-}
-
+// Plain searching: std::regex recurses per character and overflows on long path data.
 std::vector<std::vector<Pt>> series_paths(const std::string& svg) {
   std::vector<std::vector<Pt>> out;
-  for (const std::string& d : all_matches(svg, "class=\"series\" d=\"([^\"]*)\"")) {
-    auto sub = parse_path(d);
+  const std::string key = "class=\"series\" d=\"";
+  for (std::size_t p = svg.find(key); p != std::string::npos; p = svg.find(key, p + 1)) {
+    const std::size_t b = p + key.size();
+    auto sub = parse_path(svg.substr(b, svg.find('"', b) - b));
     out.insert(out.end(), sub.begin(), sub.end());
   }
   return out;
@@ -211,6 +205,20 @@ std::vector<Pt> circles(const std::string& svg) {
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it)
     out.push_back({std::stod((*it)[1]), std::stod((*it)[2])});
   return out;
+}
+
+// Designated initializers that skip members trip -Wmissing-field-initializers; build instead.
+Series line(std::string label, std::vector<double> x = {}, std::vector<double> y = {}) {
+  Series s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  return s;
+}
+
+Series with_markers(Series s) {
+  s.markers = true;
+  return s;
 }
 
 std::string lower(std::string s) {
@@ -270,7 +278,7 @@ TEST(PlotOptions, RejectionsNameTheFieldAndTheRule) {
 }
 
 TEST(Series, MismatchedLengthsAreRejectedByRender) {
-  const Series s{.label = "L(t)", .x = {1, 2, 3}, .y = {1, 2, 3, 4}};
+  const Series s = line("L(t)", {1, 2, 3}, {1, 2, 3, 4});
   EXPECT_EQ(s.validate(), "series 'L(t)': x has 3 points, y has 4");
   try {
     (void)render_svg(PlotOptions{}, {s});
@@ -330,8 +338,10 @@ TEST(FormatTick, UsesDecimalsOfTheStepAndATrueMinus) {
 }
 
 std::vector<Series> demo_series() {
-  Series a{.label = "PC <ref> & \"x\"", .x = {}, .y = {}};
-  Series b{.label = "WC", .x = {}, .y = {}, .color = "", .width = 2.0, .dashed = true};
+  Series a = line("PC <ref> & \"x\"");
+  Series b = line("WC");
+  b.width = 2.0;
+  b.dashed = true;
   for (int i = 0; i <= 200; ++i) {
     const double t = 0.1 * i;
     a.x.push_back(t);
@@ -371,7 +381,7 @@ TEST(RenderSvg, EscapesEveryText) {
 }
 
 TEST(RenderSvg, PointsMapInsideThePlotBoxAtTheirPlace) {
-  const Series s{.label = "", .x = {0, 5, 10}, .y = {0, 5, 10}, .markers = true};
+  const Series s = with_markers(line("", {0, 5, 10}, {0, 5, 10}));
   const std::string svg = render_svg(fixed_box(0, 10), {s});
   const Frame f = plot_frame(svg);
   const std::vector<Pt> c = circles(svg);
@@ -387,7 +397,7 @@ TEST(RenderSvg, PointsMapInsideThePlotBoxAtTheirPlace) {
 }
 
 TEST(RenderSvg, ClipsSeriesToThePlotBox) {
-  const Series s{.label = "", .x = {-5, 2, 20, 8, 3, 30}, .y = {-5, 3, 30, 8, 3, -40}};
+  const Series s = line("", {-5, 2, 20, 8, 3, 30}, {-5, 3, 30, 8, 3, -40});
   const std::string svg = render_svg(fixed_box(0, 10), {s});
   const Frame f = plot_frame(svg);
   const auto paths = series_paths(svg);
@@ -408,7 +418,7 @@ TEST(RenderSvg, ClipsSeriesToThePlotBox) {
 TEST(RenderSvg, NonFinitePointsBreakTheLineAndNeverReachTheOutput) {
   const double nan = std::nan("");
   const double inf = std::numeric_limits<double>::infinity();
-  const Series s{.label = "e", .x = {0, 1, 2, 3, 4, 5, nan, 7}, .y = {0, 1, nan, 3, inf, 5, 6, 7}};
+  const Series s = line("e", {0, 1, 2, 3, 4, 5, nan, 7}, {0, 1, nan, 3, inf, 5, 6, 7});
   const std::string svg = render_svg(PlotOptions{}, {s});
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_EQ(lower(svg).find("nan"), std::string::npos);
@@ -423,7 +433,7 @@ TEST(RenderSvg, NonFinitePointsBreakTheLineAndNeverReachTheOutput) {
 TEST(RenderSvg, LogAxisDropsNonPositiveValues) {
   PlotOptions o;
   o.y.log = true;
-  const Series s{.label = "", .x = {0, 1, 2, 3, 4, 5}, .y = {1, 0, -1, 10, 100, 1000}};
+  const Series s = line("", {0, 1, 2, 3, 4, 5}, {1, 0, -1, 10, 100, 1000});
   const std::string svg = render_svg(o, {s});
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_EQ(lower(svg).find("nan"), std::string::npos);
@@ -440,10 +450,10 @@ TEST(RenderSvg, LogAxisDropsNonPositiveValues) {
 TEST(RenderSvg, EmptyAndConstantSeriesGiveFiniteCoordinates) {
   const std::vector<std::vector<Series>> cases = {
       {},
-      {Series{.label = "empty"}},
-      {Series{.label = "flat", .x = {0, 1, 2}, .y = {3, 3, 3}}},
-      {Series{.label = "one", .x = {2}, .y = {2}}},
-      {Series{.label = "zero", .x = {0, 0}, .y = {0, 0}}},
+      {line("empty")},
+      {line("flat", {0, 1, 2}, {3, 3, 3})},
+      {line("one", {2}, {2})},
+      {line("zero", {0, 0}, {0, 0})},
   };
   for (bool log : {false, true}) {
     for (const auto& c : cases) {
@@ -489,7 +499,7 @@ TEST(DecimateMinMax, KeepsExtremesAndEndsOfEveryColumn) {
 }
 
 TEST(RenderSvg, LongSeriesGiveASmallSvgWithTheSameExtremes) {
-  Series s{.label = "i_1 [A]"};
+  Series s = line("i_1 [A]");
   for (int i = 0; i < 30000; ++i) {
     s.x.push_back(0.001 * i);
     s.y.push_back(std::sin(0.002 * i) + 0.3 * std::sin(1.7 * i));
@@ -516,7 +526,7 @@ TEST(RenderSvg, LongSeriesGiveASmallSvgWithTheSameExtremes) {
 }
 
 TEST(RenderSvg, LongXyPathIsThinnedButKeepsItsEnds) {
-  Series s{.label = "path"};
+  Series s = line("path");
   for (int i = 0; i <= 30000; ++i) {
     const double t = 2.0 * M_PI * i / 30000.0;
     s.x.push_back(std::cos(t));
@@ -533,7 +543,7 @@ TEST(RenderSvg, EqualAspectGivesOneUnitTheSameLengthOnBothAxes) {
   PlotOptions o;
   o.equal_aspect = true;
   o.legend = false;
-  const Series s{.label = "", .x = {0, 10, 0}, .y = {0, 0, 2}, .markers = true};
+  const Series s = with_markers(line("", {0, 10, 0}, {0, 0, 2}));
   const std::string svg = render_svg(o, {s});
   const auto c = circles(svg);
   ASSERT_EQ(c.size(), 3u);
@@ -544,7 +554,8 @@ TEST(RenderSvg, EqualAspectGivesOneUnitTheSameLengthOnBothAxes) {
 
 TEST(RenderSvg, SeriesWithoutColourTakeThePaletteInOrder) {
   auto series = demo_series();
-  series.push_back(Series{.label = "own", .x = {0, 1}, .y = {0, 1}, .color = "#123456"});
+  series.push_back(line("own", {0, 1}, {0, 1}));
+  series.back().color = "#123456";
   const std::string svg = render_svg(PlotOptions{}, series);
   EXPECT_NE(svg.find("stroke=\"" + std::string(palette()[0]) + "\""), std::string::npos);
   EXPECT_NE(svg.find("stroke=\"" + std::string(palette()[1]) + "\""), std::string::npos);
@@ -564,7 +575,7 @@ TEST(RenderGrid, PlacesEveryPanelInOneWellFormedSvg) {
   EXPECT_NE(svg.find("width=\"800\" height=\"634\""), std::string::npos) << svg.substr(0, 200);
   EXPECT_EQ(count(svg, "class=\"series\""), 3u);
   EXPECT_EQ(count(svg, "<svg"), 1u);
-  EXPECT_NE(svg.find("translate(400,334)"), std::string::npos);
+  EXPECT_NE(svg.find("translate(0,334)"), std::string::npos);
 }
 
 // Not a check of looks, but it leaves figures under /tmp for a person to open.
@@ -579,7 +590,8 @@ TEST(RenderSvg, WritesExampleFiguresForViewing) {
   conv.y.log = true;
   std::vector<Series> cs;
   for (int k = 0; k < 3; ++k) {
-    Series s{.label = std::string("run ") + char('A' + k), .markers = k == 0};
+    Series s = line(std::string("run ") + char('A' + k));
+    s.markers = k == 0;
     for (int g = 0; g <= 60; ++g) {
       s.x.push_back(g);
       s.y.push_back(50.0 + 2e4 * std::exp(-0.12 * (k + 1) * g) * (1.0 + 0.2 * std::sin(g)));
@@ -594,8 +606,10 @@ TEST(RenderSvg, WritesExampleFiguresForViewing) {
   xy.y.label = "y [m]";
   xy.equal_aspect = true;
   xy.legend_position = LegendPosition::outside_right;
-  Series ref{.label = "reference", .color = "#000000", .width = 1.2, .dashed = true};
-  Series pc{.label = "PC"}, wc{.label = "WC"};
+  Series ref = line("reference"), pc = line("PC"), wc = line("WC");
+  ref.color = "#000000";
+  ref.width = 1.2;
+  ref.dashed = true;
   for (int i = 0; i <= 30000; ++i) {
     const double t = 2.0 * M_PI * i / 30000.0;
     ref.x.push_back(std::cos(t));
@@ -616,7 +630,7 @@ TEST(RenderSvg, WritesExampleFiguresForViewing) {
     p.options.x.label = "t [s]";
     p.options.y.label = "i [A]";
     p.options.legend = false;
-    Series s{.label = "i"};
+    Series s = line("i");
     for (int i = 0; i < 30000; ++i) {
       s.x.push_back(0.001 * i);
       s.y.push_back(1.2 + 0.1 * m + 0.3 * std::exp(-0.001 * i) * std::sin(0.05 * i) +

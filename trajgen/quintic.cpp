@@ -46,6 +46,7 @@ QuinticSegment::QuinticSegment(double T, const AxisState& start, const AxisState
       throw std::invalid_argument(os.str());
     }
   }
+  inv_T_ = 1.0 / T;
   b_ = normalised_coefficients(T, start, end);
   // The same polynomial expanded about the end, in u = 1 - tau: the move run backwards.
   e_ = normalised_coefficients(T, AxisState{end.q, -end.v, end.a},
@@ -55,8 +56,8 @@ QuinticSegment::QuinticSegment(double T, const AxisState& start, const AxisState
 AxisSample QuinticSegment::eval(double t) const noexcept {
   if (t < 0.0) return {b_[0], 0.0, 0.0, 0.0};
   if (t > T_) return {e_[0], 0.0, 0.0, 0.0};
-  const double s = t / T_;
-  const double inv = 1.0 / T_;
+  const double inv = inv_T_;
+  const double s = t * inv;
   // Expand about the nearer end: the end conditions then come out exactly, and the
   // cancellation among the b_k (large when T is short) never reaches the ends.
   AxisSample out;

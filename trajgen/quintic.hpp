@@ -63,6 +63,7 @@ class QuinticSegment {
 
  private:
   double T_ = 1.0;                    // segment length [s]
+  double inv_T_ = 1.0;                // 1 / T: no division per evaluation
   std::array<double, 6> b_{};         // coefficients in tau = t / T
   std::array<double, 6> e_{};         // coefficients in u = 1 - tau (used for tau > 1/2)
 };

@@ -1,0 +1,64 @@
+#include "app/progress.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace quadtune::app {
+
+std::string format_duration(double s) {
+  if (!(s >= 0) || !std::isfinite(s)) return "?";
+  char buf[32];
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+
+ProgressPrinter::ProgressPrinter(std::string label, double plain_interval_s)
+    : label_(std::move(label)), tty_(::isatty(2) != 0), interval_(plain_interval_s),
+      last_(std::chrono::steady_clock::now()) {}
+
+void ProgressPrinter::operator()(const TuneProgress& p) {
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  const bool done = p.planned_evaluations > 0 && p.evaluations >= p.planned_evaluations;
+  if (tty_) {
+    if (since < 0.1 && !done) return;
+  } else if (printed_ && since < interval_ && !done) {
+    return;
+  }
+  last_ = now;
+  printed_ = true;
+  char evals[64];
+  if (p.planned_evaluations > 0)
+    std::snprintf(evals, sizeof evals, "%ld/%ld evals", p.evaluations, p.planned_evaluations);
+  else
+    std::snprintf(evals, sizeof evals, "%ld evals", p.evaluations);
+  char line[256];
+  std::snprintf(line, sizeof line, "%s gen %ld | %s | best %.6g | %.1f evals/s | ETA %s%s",
+                label_.c_str(), p.generation, evals, p.best, p.evals_per_s,
+                format_duration(p.eta_s).c_str(), p.replaying ? " | replaying checkpoint" : "");
+  if (tty_) {
+    std::string bar;
+    if (p.planned_evaluations > 0) {
+      const int width = 20;
+      const int filled = static_cast<int>(width * std::min(1.0, double(p.evaluations) / p.planned_evaluations));
+      bar = "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] ";
+    }
+    std::fprintf(stderr, "\r\033[K%s%s", bar.c_str(), line);
+    open_line_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line);
+  }
+  std::fflush(stderr);
+}
+
+void ProgressPrinter::finish() {
+  if (open_line_) std::fprintf(stderr, "\n");
+  open_line_ = false;
+}
+
+}  // namespace quadtune::app

@@ -1,0 +1,28 @@
+#pragma once
+// Progress of a tuning run on stderr: a one-line bar on a terminal, plain lines (at most one
+// every few seconds) otherwise, so logs of overnight runs stay readable.
+#include <chrono>
+#include <string>
+
+#include "tuner/tune_run.hpp"
+
+namespace quadtune::app {
+
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(std::string label, double plain_interval_s = 5.0);
+  void operator()(const TuneProgress& p);
+  void finish();
+
+ private:
+  std::string label_;
+  bool tty_;
+  double interval_;
+  std::chrono::steady_clock::time_point last_;
+  bool printed_ = false;
+  bool open_line_ = false;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace quadtune::app

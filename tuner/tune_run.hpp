@@ -1,0 +1,68 @@
+#pragma once
+// Runs a tuning job to the end, overnight-safe: parallel evaluation, a checkpoint after every
+// batch (configurable) and at every stop, resume by replay (checkpoint.hpp), and the outputs a
+// user collects in the morning:
+//   best.json     the tuned gain set (the schema `simulate --gains` reads) + job, seed, cost
+//                 terms per scenario, stop reason, evaluations, software version
+//   history.csv   per batch: batch, generation, evaluations, best so far, batch median, elapsed
+//   summary.json  the whole run: job, optimizer, stop reason and sentence, timings, counts
+//   job.toml      the job as it was submitted (a resume checks it did not change)
+//   tune.log      a log (spdlog)
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/gain_set.hpp"
+#include "core/simulation.hpp"
+#include "tuner/job.hpp"
+#include "tuner/optimizer.hpp"
+
+namespace quadtune {
+
+/// A run that cannot start (output directory exists, nothing to resume, job changed).
+struct TuneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct TuneProgress {
+  long batch = 0;
+  long generation = 0;
+  long evaluations = 0;
+  long planned_evaluations = 0;  ///< 0 when the budget is not in evaluations
+  double best = 0.0;
+  double elapsed_s = 0.0;
+  double evals_per_s = 0.0;      ///< live evaluations only
+  double eta_s = -1.0;           ///< < 0 when unknown
+  bool replaying = false;
+};
+
+struct TuneOptions {
+  int threads = 0;                       ///< 0 = all cores
+  bool resume = false;
+  std::filesystem::path out;             ///< empty: the job's output
+  std::function<bool()> should_stop;     ///< polled between batches (SIGINT/SIGTERM)
+  std::function<void(const TuneProgress&)> on_progress;
+  bool log_to_file = true;
+};
+
+struct TuneResult {
+  OptimizerResult optimizer;
+  std::filesystem::path out;
+  GainSet best_gains;
+  Eigen::VectorXd best_params;
+  std::vector<RunSummary> best_runs;     ///< per job scenario, for the best gains
+  double base_cost = 0.0;                ///< the objective at the base gains
+  bool interrupted = false;
+  bool finished = false;                 ///< best.json written
+  long replayed_batches = 0;
+};
+
+/// `job_text` is the job file's contents (copied to job.toml and compared on resume).
+TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const TuneOptions& o);
+
+/// The best.json document for a finished run.
+nlohmann::json best_json(const JobSpec& job, const TuneResult& r);
+
+}  // namespace quadtune
