@@ -46,7 +46,11 @@ void ProgressPrinter::operator()(const TuneProgress& p) {
     if (p.planned_evaluations > 0) {
       const int width = 20;
       const int filled = static_cast<int>(width * std::min(1.0, double(p.evaluations) / p.planned_evaluations));
-      bar = "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] ";
+      bar.reserve(width + 3);
+      bar.push_back('[');
+      bar.append(static_cast<size_t>(filled), '#');
+      bar.append(static_cast<size_t>(width - filled), '.');
+      bar.append("] ");
     }
     std::fprintf(stderr, "\r\033[K%s%s", bar.c_str(), line);
     open_line_ = true;

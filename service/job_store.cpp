@@ -52,7 +52,9 @@ constexpr std::string_view kColumns =
 
 [[noreturn]] void throw_store_error(const sqlite::Error& e, const fs::path& file) {
   const std::string where = file.string() + ": ";
-  if (e.is_busy()) throw JobStoreLocked(where + "the job store is locked by another process; try again");
+  if (e.is_busy()) {
+    throw JobStoreLocked(where + "the job store is locked by another process; try again");
+  }
   switch (e.primary_code()) {
     case SQLITE_NOTADB:
       throw JobStoreError(where + "not a quadtune job store (file is not a database)");
@@ -426,6 +428,7 @@ bool JobStore::requeue(std::int64_t id, const std::string& worker_id) {
         "  attempts = CASE WHEN cancel_requested THEN attempts ELSE max(attempts - 1, 0) END, "
         "  progress_evaluations = CASE WHEN cancel_requested THEN progress_evaluations ELSE 0 END, "
         "  best_cost = CASE WHEN cancel_requested THEN best_cost ELSE NULL END, "
+        "  progress_updated_at = CASE WHEN cancel_requested THEN progress_updated_at ELSE 0 END, "
         "  lease_expires_at = 0 "
         "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
     u.bind(1, id).bind(2, worker_id).bind(3, now());

@@ -202,8 +202,9 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   s.noise.variance = r.number("noise_variance", s.noise.variance);
   s.noise.sensor_period = r.number("sensor_period", s.noise.sensor_period);
   if (const toml::array* w = r.array("wind")) {
-    if (w->size() != 3 || !w->is_homogeneous<double>() && !w->is_homogeneous<std::int64_t>())
-      r.fail(r.get("wind"), "wind", "expected an array of three numbers [m/s]");
+    bool ok = w->size() == 3;
+    for (size_t i = 0; ok && i < w->size(); ++i) ok = (*w)[i].is_number();
+    if (!ok) r.fail(r.get("wind"), "wind", "expected an array of three numbers [m/s]");
     for (int i = 0; i < 3; ++i) s.wind_I[i] = (*w)[static_cast<size_t>(i)].value<double>().value();
   }
   const double weight = r.number("weight", 1.0);

@@ -1,0 +1,48 @@
+// quadtune export: a gain set (best.json or any gain-set file) as JSON, CSV, YAML or C++.
+#include <fstream>
+#include <iostream>
+
+#include "app/command_registry.hpp"
+#include "tuner/checkpoint.hpp"
+#include "tuner/gain_export.hpp"
+
+namespace quadtune::app {
+namespace {
+
+struct ExportFlags {
+  std::string file;
+  std::string format = "json";
+  std::string out;
+};
+
+int run_export(const ExportFlags& f) {
+  const auto fmt = parse_export_format(f.format);
+  if (!fmt) throw UsageError("--format = " + f.format + ": expected json, csv, yaml or cpp");
+  GainSet g;
+  try {
+    g = read_gain_set(f.file);
+  } catch (const GainSetError& e) {
+    throw UsageError(e.what());
+  }
+  const std::string text = export_gain_set(g, *fmt);
+  if (f.out.empty()) {
+    std::cout << text;
+  } else {
+    write_file_atomically(f.out, text);
+    std::cerr << "quadtune export: wrote " << f.out << "\n";
+  }
+  return 0;
+}
+
+CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+  auto f = std::make_shared<ExportFlags>();
+  CLI::App* cmd = root.add_subcommand(
+      "export", "Export a gain set (e.g. a run's best.json) as json, csv, yaml or a C++ header");
+  cmd->add_option("file", f->file, "gain-set file: best.json or data/gains/...")->required();
+  cmd->add_option("--format", f->format, "json | csv | yaml | cpp")->capture_default_str();
+  cmd->add_option("--out", f->out, "write to this file instead of stdout");
+  cmd->callback([f, &exit_code] { exit_code = run_export(*f); });
+});
+
+}  // namespace
+}  // namespace quadtune::app

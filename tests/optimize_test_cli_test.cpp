@@ -1,0 +1,81 @@
+// Runs the built quadtune binary's optimize-test subcommand.
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string out;
+};
+
+Run run(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd =
+      std::string(QUADTUNE_BINARY) + " optimize-test " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  Run r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(OptimizeTestCli, PrintsOneJsonObjectWithTheResult) {
+  const Run r = run("--function sphere --dim 3 --algorithm csa --evals 600 --seed 4 --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.at("algorithm"), "csa");
+  EXPECT_EQ(j.at("function"), "sphere");
+  EXPECT_EQ(j.at("dim"), 3);
+  EXPECT_EQ(j.at("seed"), 4);
+  EXPECT_EQ(j.at("evals"), 585);  // 15 + 30 G <= 600
+  EXPECT_EQ(j.at("stop_reason"), "max_evaluations");
+  EXPECT_EQ(j.at("best_x").size(), 3u);
+  EXPECT_LT(j.at("best_f").get<double>(), 1.0);
+  EXPECT_GE(j.at("wall_s").get<double>(), 0.0);
+}
+
+TEST(OptimizeTestCli, SameSeedSameResultAcrossThreadCounts) {
+  const auto a = nlohmann::json::parse(run("--function ackley --dim 2 --evals 300 --seed 8 --threads 1").out);
+  const auto b = nlohmann::json::parse(run("--function ackley --dim 2 --evals 300 --seed 8 --threads 2").out);
+  EXPECT_EQ(a.at("best_f"), b.at("best_f"));
+  EXPECT_EQ(a.at("best_x"), b.at("best_x"));
+}
+
+TEST(OptimizeTestCli, RunsAnNloptAlgorithm) {
+  const Run r = run("--function rosenbrock --dim 2 --algorithm ln_sbplx --evals 200 --shift 0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("algorithm"), "LN_SBPLX");
+  EXPECT_LE(j.at("evals").get<long>(), 200);
+}
+
+TEST(OptimizeTestCli, UnknownAlgorithmIsAUsageErrorWithExitCodeTwo) {
+  const Run r = run("--function sphere --algorithm simplex", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("quadtune: error: --algorithm = simplex: expected one of csa, cuckoo, GN_DIRECT"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(OptimizeTestCli, UnknownFunctionAndBadOptionsAreUsageErrors) {
+  Run r = run("--function foo", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--function = foo: expected one of sphere, rosenbrock, ackley, rastrigin, griewank"),
+            std::string::npos)
+      << r.out;
+  r = run("--nests 3", true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("cuckoo.nests = 3: must be at least 5"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,17 @@
+#pragma once
+// A tuned gain set in the forms users paste elsewhere: JSON (the gain-set schema), CSV,
+// YAML, or a C++ header with a constexpr struct for flight code.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/gain_set.hpp"
+
+namespace quadtune {
+
+enum class ExportFormat { Json, Csv, Yaml, Cpp };
+
+std::optional<ExportFormat> parse_export_format(std::string_view s);
+std::string export_gain_set(const GainSet& g, ExportFormat f);
+
+}  // namespace quadtune
