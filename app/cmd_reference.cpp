@@ -72,7 +72,8 @@ const CommandRegistrar reg(10, [](CLI::App& root, int& exit_code) {
   auto* sub = root.add_subcommand(
       "reference",
       "Print a reference trajectory (the paper's p2p or helix task) as CSV on stdout");
-  sub->add_option("--task", args->task, "task: p2p (eq. 52, Ts = 25 s) or helix (eq. 53, Ts = 30 s)")
+  sub->add_option("--task", args->task,
+                  "task: p2p (eq. 52, Ts = 25 s) or helix (eq. 53, Ts = 30 s)")
       ->required()
       ->type_name("p2p|helix");
   sub->add_option("--traj", args->traj,

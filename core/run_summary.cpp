@@ -6,7 +6,7 @@ namespace quadtune {
 
 nlohmann::json scenario_to_json(const Scenario& s) {
   nlohmann::json j;
-  j["task"] = task_kind_name(s.task.kind);
+  j["task"] = s.waypoints ? std::string_view("waypoints") : task_kind_name(s.task.kind);
   j["traj"] = traj_mode_name(s.task.traj);
   j["scenario"] = plant_case_name(s.plant);
   j["yaw"] = yaw_mode_name(s.task.yaw);

@@ -15,6 +15,11 @@ std::string bad(const char* field, double v, const char* want) {
 
 std::optional<std::string> Scenario::validate() const {
   if (auto e = task.validate()) return e;
+  if (waypoints) {
+    if (auto e = waypoints->validate()) return "scenario.waypoints: " + *e;
+    if (waypoints->waypoints.front().t != 0.0)
+      return bad("waypoints[0].t", waypoints->waypoints.front().t, "the plan must start at t = 0");
+  }
   if (auto e = vehicle.validate()) return e;
   if (auto e = controller.validate()) return e;
   if (auto e = cost.validate()) return e;
@@ -40,6 +45,10 @@ std::optional<std::string> Scenario::validate() const {
 
 QuadParams Scenario::true_vehicle() const {
   return perturbed() ? vehicle.scaled_mass_inertia(perturbation_factor) : vehicle;
+}
+
+TaskReference Scenario::reference() const {
+  return waypoints ? TaskReference(Plan(*waypoints)) : TaskReference(task);
 }
 
 void apply_profile(Scenario& s, Profile p) {

@@ -13,6 +13,7 @@
 #include "core/integrators/integrator.hpp"
 #include "core/params.hpp"
 #include "core/rotor_mixer.hpp"
+#include "trajgen/plan.hpp"
 #include "trajgen/task.hpp"
 
 namespace quadtune {
@@ -47,6 +48,9 @@ struct DivergenceOptions {
 
 struct Scenario {
   TaskOptions task;                       ///< kind, NT/T, yaw shaping
+  /// When set, the reference is this multi-segment plan (from a job file's waypoints) instead
+  /// of the paper's task; it must start at t = 0, and its end time is Ts.
+  std::optional<PlanSpec> waypoints;
   FeedForward feedforward = FeedForward::Full;
   PlantCase plant = PlantCase::Nominal;
   double perturbation_factor = 1.2;       ///< true m, Ixx, Iyy, Izz = factor x nominal
@@ -71,6 +75,9 @@ struct Scenario {
   /// The true vehicle: nominal, or scaled in mass and inertia when perturbed.
   QuadParams true_vehicle() const;
   bool perturbed() const { return plant == PlantCase::Perturbed; }
+
+  /// The reference generator this scenario describes.
+  TaskReference reference() const;
 };
 
 /// Sets yaw and feed-forward from a profile for the scenario's task kind.

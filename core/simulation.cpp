@@ -44,7 +44,7 @@ class ClosedLoop {
         truth_(s.true_vehicle()),
         plant_(truth_, PlantOptions{s.perturbed(), s.perturbed(), s.perturbed() ? s.wind_I
                                                                                   : Vec3::Zero()}),
-        task_(s.task),
+        task_(s.reference()),
         feedforward_(s.feedforward == FeedForward::Full) {}
 
   double duration() const { return task_.duration(); }

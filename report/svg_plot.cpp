@@ -81,6 +81,9 @@ TickLabel linear_label(double v, double step) {
   return {xml_escape(s), text_width(s, kTickFont)};
 }
 
+// The decimals a 1-2-5 label of a log axis needs: those of its own leading digit.
+double plain_step(double v) { return std::pow(10.0, std::floor(std::log10(v) + 1e-9)); }
+
 TickLabel log_label(double v) {
   if (is_decade(v)) {
     const int k = static_cast<int>(std::lround(std::log10(v)));
@@ -88,8 +91,7 @@ TickLabel log_label(double v) {
     return {"10<tspan dy=\"-0.45em\" font-size=\"0.75em\">" + exponent + "</tspan>",
             text_width("10", kTickFont) + 0.75 * text_width(exponent, kTickFont)};
   }
-  const double mag = std::pow(10.0, std::floor(std::log10(v) + 1e-9));
-  return linear_label(v, mag);
+  return linear_label(v, plain_step(v));
 }
 
 struct Range {
@@ -129,17 +131,10 @@ struct AxisLayout {
 std::vector<TickLabel> labels_for(const Ticks& t, bool log) {
   std::vector<TickLabel> out;
   out.reserve(t.major.size());
-  for (double v : t.major) out.push_back(log ? log_label(v) : linear_label(v, t.step));
+  // A log axis under two decades labels 1, 2 and 5 (step 0): plain numbers read better there.
+  for (double v : t.major)
+    out.push_back(log && t.step > 0.0 ? log_label(v) : linear_label(v, log ? plain_step(v) : t.step));
   return out;
-}
-
-// The next 1-2-5 step above `step`.
-double next_nice(double step) {
-  const double mag = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
-  const double f = step / mag;
-  if (f < 1.5) return 2.0 * mag;
-  if (f < 3.5) return 5.0 * mag;
-  return 10.0 * mag;
 }
 
 AxisLayout layout_linear(const Axis& a, const Range& data, int max_ticks) {
@@ -157,41 +152,43 @@ AxisLayout layout_linear(const Axis& a, const Range& data, int max_ticks) {
       lo -= pad;
       hi += pad;
     }
-  }
-  // Widen the free ends to whole steps, taking a coarser step while that makes too many ticks.
-  double step = nice_step(hi - lo, max_ticks);
-  double wlo = lo, whi = hi;
-  for (int guard = 0; guard < 8; ++guard) {
-    wlo = a.min ? lo : std::floor(lo / step + 1e-9) * step;
-    whi = a.max ? hi : std::ceil(hi / step - 1e-9) * step;
-    const double count = std::floor(whi / step + 1e-9) - std::ceil(wlo / step - 1e-9) + 1.0;
-    if (count <= max_ticks) break;
-    step = next_nice(step);
+  } else {
+    // The margin keeps extreme samples (a step settling at 1, a cost floor) off the frame.
+    const double span = hi - lo;
+    if (!a.min) lo -= a.margin * span;
+    if (!a.max) hi += a.margin * span;
   }
   AxisLayout out;
-  out.lo = wlo;
-  out.hi = whi;
-  out.ticks = linear_ticks(wlo, whi, max_ticks);
+  out.lo = lo;
+  out.hi = hi;
+  out.ticks = linear_ticks(lo, hi, max_ticks);
   out.labels = labels_for(out.ticks, false);
   return out;
 }
 
 AxisLayout layout_log(const Axis& a, const Range& data) {
-  double lo = a.min.value_or(data.any ? data.lo : (a.max ? *a.max / 10.0 : 1.0));
-  double hi = a.max.value_or(data.any ? data.hi : (a.min ? *a.min * 10.0 : 10.0));
-  if (!a.min) lo = std::pow(10.0, std::floor(std::log10(lo) + 1e-9));
-  if (!a.max) hi = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9));
-  if (!(hi > lo * (1.0 + 1e-9))) {
-    if (!a.min) {
-      lo = hi / 10.0;
+  double llo = std::log10(a.min.value_or(data.any ? data.lo : (a.max ? *a.max / 10.0 : 1.0)));
+  double lhi = std::log10(a.max.value_or(data.any ? data.hi : (a.min ? *a.min * 10.0 : 10.0)));
+  if (!(lhi - llo > 1e-9)) {
+    if (a.min) {
+      lhi = llo + 1.0;
+    } else if (a.max) {
+      llo = lhi - 1.0;
     } else {
-      hi = lo * 10.0;
+      llo -= 0.5;
+      lhi += 0.5;
     }
+  } else {
+    const double span = lhi - llo;
+    if (!a.min) llo -= a.margin * span;
+    if (!a.max) lhi += a.margin * span;
   }
   AxisLayout out;
-  out.lo = lo;
-  out.hi = hi;
-  out.ticks = log_ticks(lo, hi);
+  out.lo = std::pow(10.0, llo);
+  out.hi = std::pow(10.0, lhi);
+  if (a.min) out.lo = *a.min;  // exactly as given, not through a round trip of log10
+  if (a.max) out.hi = *a.max;
+  out.ticks = log_ticks(out.lo, out.hi);
   out.labels = labels_for(out.ticks, true);
   return out;
 }
@@ -606,6 +603,8 @@ std::string axis_check(const char* name, const Axis& a) {
     os << p << ".min = " << *a.min << ": must be > 0 on a log axis";
   } else if (a.log && a.max && !(*a.max > 0.0)) {
     os << p << ".max = " << *a.max << ": must be > 0 on a log axis";
+  } else if (!(a.margin >= 0.0 && a.margin <= 1.0)) {
+    os << p << ".margin = " << a.margin << ": must be between 0 and 1";
   }
   return os.str();
 }

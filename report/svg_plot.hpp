@@ -6,8 +6,9 @@
 //   linear:  px = left + W (x - lo) / (hi - lo)
 //   log:     px = left + W (log10 x - log10 lo) / (log10 hi - log10 lo)
 // and y the same way, flipped (py = top + H - ...). Ticks on a linear axis are k * step with
-// step = {1, 2, 5} x 10^n, the smallest giving at most `max_ticks` ticks; a log axis is
-// widened to whole decades, with majors at 10^k and minors at {2..9} x 10^k.
+// step = {1, 2, 5} x 10^n, the smallest giving at most `max_ticks` ticks. A log axis has
+// majors at 10^k and minors at {2..9} x 10^k (under two decades: majors at 1, 2 and 5 x 10^k).
+// A free axis end lies `margin` of the data span beyond the data.
 //
 // Points that are not finite, or not positive on a log axis, are skipped and break the line.
 // A run of more than `decimate_above` points is reduced to first/min/max/last per pixel
@@ -40,6 +41,9 @@ struct Axis {
   std::string label;
   bool log = false;                ///< base-10 logarithmic
   std::optional<double> min, max;  ///< fixed limits; unset ones follow the data
+  /// Fraction of the data span (of its log10 on a log axis) added beyond each free end, so
+  /// that extreme samples stay off the frame; 0 fits the data exactly (e.g. a time axis).
+  double margin = 0.04;
 };
 
 enum class LegendPosition { top_right, top_left, bottom_right, bottom_left, outside_right };

@@ -48,7 +48,18 @@ CREATE INDEX jobs_queue ON jobs (status, priority DESC, created_at, id);
 constexpr std::string_view kColumns =
     "id, name, job_toml, status, priority, created_at, started_at, finished_at, attempts, "
     "progress_evaluations, best_cost, progress_updated_at, result_dir, error, worker_id, "
-    "lease_expires_at, cancel_requested";
+    "lease_expires_at, cancel_requested, job_file, base_dir, planned_evaluations, eta_s";
+
+// Added after version 1 shipped; open() adds whichever are missing (ALTER TABLE ADD COLUMN).
+struct AddedColumn {
+  std::string_view name, definition;
+};
+constexpr std::array<AddedColumn, 4> kAddedColumns = {{
+    {"job_file", "TEXT NOT NULL DEFAULT ''"},
+    {"base_dir", "TEXT NOT NULL DEFAULT ''"},
+    {"planned_evaluations", "INTEGER NOT NULL DEFAULT 0"},
+    {"eta_s", "REAL"},
+}};
 
 [[noreturn]] void throw_store_error(const sqlite::Error& e, const fs::path& file) {
   const std::string where = file.string() + ": ";
@@ -95,6 +106,10 @@ JobRecord read_record(const sqlite::Statement& row, const fs::path& file) {
   r.worker_id = row.column_text(14);
   r.lease_expires_at = row.column_double(15);
   r.cancel_requested = row.column_int(16) != 0;
+  r.job_file = row.column_text(17);
+  r.base_dir = row.column_text(18);
+  r.planned_evaluations = static_cast<long>(row.column_int64(19));
+  r.eta_s = row.column_optional_double(20);
   return r;
 }
 
@@ -230,6 +245,28 @@ void JobStore::initialize_schema() {
     throw JobStoreError(where + "not a quadtune job store (schema version " +
                         std::to_string(h.user_version) + ")");
   }
+  add_missing_columns();
+}
+
+void JobStore::add_missing_columns() {
+  auto missing = [this] {
+    std::vector<AddedColumn> out;
+    for (const AddedColumn& c : kAddedColumns) {
+      auto q = db_.prepare("SELECT count(*) FROM pragma_table_info('jobs') WHERE name = ?1");
+      q.bind(1, c.name);
+      q.step();
+      if (q.column_int(0) == 0) out.push_back(c);
+    }
+    return out;
+  };
+  if (missing().empty()) return;  // the usual case: no write lock needed
+  // Another process may be adding them too; the write lock decides, and we look again.
+  sqlite::Transaction tx(db_);
+  for (const AddedColumn& c : missing()) {
+    db_.exec("ALTER TABLE jobs ADD COLUMN " + std::string(c.name) + " " +
+             std::string(c.definition));
+  }
+  tx.commit();
 }
 
 // --- helpers -----------------------------------------------------------------------------
@@ -274,11 +311,17 @@ std::optional<JobRecord> JobStore::get_locked(std::int64_t id) {
 // --- queries -----------------------------------------------------------------------------
 
 std::int64_t JobStore::submit(std::string_view name, std::string_view job_toml, int priority) {
+  return submit(name, job_toml, priority, JobSource{});
+}
+
+std::int64_t JobStore::submit(std::string_view name, std::string_view job_toml, int priority,
+                              const JobSource& source) {
   return write([&] {
     auto ins = db_.prepare(
-        "INSERT INTO jobs (name, job_toml, status, priority, created_at) "
-        "VALUES (?1, ?2, 'queued', ?3, ?4)");
+        "INSERT INTO jobs (name, job_toml, status, priority, created_at, job_file, base_dir) "
+        "VALUES (?1, ?2, 'queued', ?3, ?4, ?5, ?6)");
     ins.bind(1, name).bind(2, job_toml).bind(3, priority).bind(4, now());
+    ins.bind(5, std::string_view(source.file)).bind(6, std::string_view(source.base_dir));
     ins.run();
     return db_.last_insert_rowid();
   });
@@ -366,7 +409,8 @@ std::optional<JobRecord> JobStore::claim_next(const std::string& worker_id,
     auto u = db_.prepare(
         "UPDATE jobs SET status = 'running', attempts = attempts + 1, worker_id = ?2, "
         "  started_at = ?3, lease_expires_at = ?4, finished_at = 0, cancel_requested = 0, "
-        "  progress_evaluations = 0, best_cost = NULL, progress_updated_at = 0 "
+        "  progress_evaluations = 0, best_cost = NULL, progress_updated_at = 0, "
+        "  planned_evaluations = 0, eta_s = NULL "
         "WHERE id = ?1");
     u.bind(1, id).bind(2, worker_id).bind(3, t).bind(4, t + lease_seconds);
     u.run();
@@ -388,12 +432,19 @@ bool JobStore::renew_lease(std::int64_t id, const std::string& worker_id, double
 
 bool JobStore::update_progress(std::int64_t id, const std::string& worker_id, long evaluations,
                                std::optional<double> best_cost) {
+  return update_progress(id, worker_id, JobProgressReport{evaluations, best_cost, 0, {}});
+}
+
+bool JobStore::update_progress(std::int64_t id, const std::string& worker_id,
+                               const JobProgressReport& report) {
   return write([&] {
     auto u = db_.prepare(
-        "UPDATE jobs SET progress_evaluations = ?3, best_cost = ?4, progress_updated_at = ?5 "
+        "UPDATE jobs SET progress_evaluations = ?3, best_cost = ?4, progress_updated_at = ?5, "
+        "  planned_evaluations = ?6, eta_s = ?7 "
         "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
-    u.bind(1, id).bind(2, worker_id).bind(3, static_cast<std::int64_t>(evaluations));
-    u.bind(4, best_cost).bind(5, now());
+    u.bind(1, id).bind(2, worker_id).bind(3, static_cast<std::int64_t>(report.evaluations));
+    u.bind(4, report.best_cost).bind(5, now());
+    u.bind(6, static_cast<std::int64_t>(report.planned_evaluations)).bind(7, report.eta_s);
     u.run();
     return db_.changes() == 1;
   });
@@ -429,6 +480,8 @@ bool JobStore::requeue(std::int64_t id, const std::string& worker_id) {
         "  progress_evaluations = CASE WHEN cancel_requested THEN progress_evaluations ELSE 0 END, "
         "  best_cost = CASE WHEN cancel_requested THEN best_cost ELSE NULL END, "
         "  progress_updated_at = CASE WHEN cancel_requested THEN progress_updated_at ELSE 0 END, "
+        "  planned_evaluations = CASE WHEN cancel_requested THEN planned_evaluations ELSE 0 END, "
+        "  eta_s = CASE WHEN cancel_requested THEN eta_s ELSE NULL END, "
         "  lease_expires_at = 0 "
         "WHERE id = ?1 AND status = 'running' AND worker_id = ?2");
     u.bind(1, id).bind(2, worker_id).bind(3, now());

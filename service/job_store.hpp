@@ -67,6 +67,25 @@ struct JobRecord {
   std::string worker_id;  ///< the current (running) or last worker
   double lease_expires_at = 0.0;  ///< unix time [s]; 0 when not running
   bool cancel_requested = false;
+  std::string job_file;  ///< absolute path of the submitted file ("" if not given); for messages
+  std::string base_dir;  ///< folder that relative paths in job_toml are resolved against
+  long planned_evaluations = 0;  ///< as reported by the current run; 0 = unknown
+  std::optional<double> eta_s;   ///< remaining time at progress_updated_at [s]; nullopt = unknown
+};
+
+/// Where a submitted job's text came from: the worker parses the stored text as if it were
+/// still that file (relative paths such as base_gains resolve against base_dir).
+struct JobSource {
+  std::string file;      ///< absolute path of the job file
+  std::string base_dir;  ///< absolute folder of the job file
+};
+
+/// One progress report of a running job (update_progress).
+struct JobProgressReport {
+  long evaluations = 0;
+  std::optional<double> best_cost;
+  long planned_evaluations = 0;  ///< 0 = unknown
+  std::optional<double> eta_s;   ///< [s]; nullopt = unknown
 };
 
 struct JobStoreOptions {
@@ -95,6 +114,9 @@ struct CancelResult {
 class JobStore {
  public:
   /// The schema this build writes (PRAGMA user_version). A newer file is refused.
+  /// Columns added since (job_file, base_dir, planned_evaluations, eta_s) have defaults and
+  /// are added by open() when missing, so such an addition needs no new version: older
+  /// builds name their columns and ignore the new ones.
   static constexpr int kSchemaVersion = 1;
   /// PRAGMA application_id of a job store: "QTJS".
   static constexpr int kApplicationId = 0x51544A53;
@@ -109,6 +131,9 @@ class JobStore {
 
   /// Adds a queued job and returns its id (ids start at 1 and are never reused).
   std::int64_t submit(std::string_view name, std::string_view job_toml, int priority = 0);
+  /// The same, remembering where the job file was (JobRecord::job_file, base_dir).
+  std::int64_t submit(std::string_view name, std::string_view job_toml, int priority,
+                      const JobSource& source);
 
   [[nodiscard]] std::optional<JobRecord> get(std::int64_t id);
   /// Every job, by id.
@@ -129,6 +154,9 @@ class JobStore {
   /// false (and nothing written) if the job is no longer this worker's.
   [[nodiscard]] bool update_progress(std::int64_t id, const std::string& worker_id,
                                      long evaluations, std::optional<double> best_cost);
+  /// The same with the run's plan and ETA (shown by `quadtune status`).
+  [[nodiscard]] bool update_progress(std::int64_t id, const std::string& worker_id,
+                                     const JobProgressReport& report);
 
   /// Ends the worker's run: status (Done, Failed or Cancelled; anything else throws
   /// std::invalid_argument), finished_at = now, error, and result_dir unless it is empty
@@ -167,6 +195,7 @@ class JobStore {
 
   double now() const;
   void initialize_schema();
+  void add_missing_columns();
   int requeue_expired_locked(double now);
   std::optional<JobRecord> get_locked(std::int64_t id);
   // Runs f inside BEGIN IMMEDIATE ... COMMIT, turning sqlite errors into JobStoreError.

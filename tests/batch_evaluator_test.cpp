@@ -17,7 +17,7 @@ namespace {
 
 std::vector<Eigen::VectorXd> random_points(int n, int d, std::uint64_t seed) {
   Rng rng(seed);
-  std::vector<Eigen::VectorXd> p(static_cast<std::size_t>(n), Eigen::VectorXd(d));
+  std::vector<Eigen::VectorXd> p(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(d));
   for (auto& x : p)
     for (int j = 0; j < d; ++j) x[j] = rng.uniform();
   return p;

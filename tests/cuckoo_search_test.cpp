@@ -224,14 +224,14 @@ TEST(CuckooSearch, FirstGenerationFollowsTheDocumentedFormulasAndDrawOrder) {
 
   const auto n = static_cast<std::size_t>(o.nests);
   Rng rng(seed);
-  Batch nests(n, Eigen::VectorXd(d));
+  Batch nests(n, Eigen::VectorXd::Zero(d));
   for (auto& x : nests)
     for (int j = 0; j < d; ++j) x[j] = rng.uniform();
   std::vector<double> cost(n);
   for (std::size_t i = 0; i < n; ++i) cost[i] = shifted_sphere(nests[i]);
   const Eigen::VectorXd xbest = nests[first_argmin(cost)];
   const double sigma = mantegna_sigma_u(o.beta);
-  Batch levy(n, Eigen::VectorXd(d));
+  Batch levy(n, Eigen::VectorXd::Zero(d));
   for (std::size_t i = 0; i < n; ++i)
     for (int j = 0; j < d; ++j) {
       const double step = levy_step(rng, o.beta, sigma);

@@ -160,7 +160,9 @@ TEST(NloptOptimizer, OurStoppingRulesForceAStopFromTheCallback) {
 }
 
 TEST(NloptOptimizer, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
-  for (const char* name : {"GN_ESCH", "GN_CRS2_LM", "GN_MLSL_LDS"}) {
+  // GN_MLSL_LDS samples a Sobol sequence and its local method is deterministic: it uses no
+  // random numbers at all, so only equality is checked for it.
+  for (const std::string name : {"GN_ESCH", "GN_CRS2_LM", "GN_ISRES", "GN_MLSL_LDS"}) {
     CountingSphere a, b, c;
     const OptimizerResult ra = NloptOptimizer(name, {}, 5).minimize(a.objective(), 3, std::nullopt, evals(200), {});
     const OptimizerResult rb = NloptOptimizer(name, {}, 5).minimize(b.objective(), 3, std::nullopt, evals(200), {});
@@ -171,7 +173,9 @@ TEST(NloptOptimizer, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
       EXPECT_EQ(ra.history[i].best, rb.history[i].best) << name;
       EXPECT_EQ(ra.history[i].median, rb.history[i].median) << name;
     }
-    EXPECT_NE(ra.best_unit, rc.best_unit) << name;
+    if (name != "GN_MLSL_LDS") {
+      EXPECT_NE(ra.best_unit, rc.best_unit) << name;
+    }
   }
 }
 

@@ -9,15 +9,15 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int exit_code = -1;
   std::string out;
 };
 
-Run run(const std::string& args, bool merge_stderr = false) {
+CliRun run_cli(const std::string& args, bool merge_stderr = false) {
   const std::string cmd =
       std::string(QUADTUNE_BINARY) + " optimize-test " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  Run r;
+  CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buf{};
@@ -29,7 +29,7 @@ Run run(const std::string& args, bool merge_stderr = false) {
 }
 
 TEST(OptimizeTestCli, PrintsOneJsonObjectWithTheResult) {
-  const Run r = run("--function sphere --dim 3 --algorithm csa --evals 600 --seed 4 --threads 2");
+  const CliRun r = run_cli("--function sphere --dim 3 --algorithm csa --evals 600 --seed 4 --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.is_object());
@@ -37,7 +37,7 @@ TEST(OptimizeTestCli, PrintsOneJsonObjectWithTheResult) {
   EXPECT_EQ(j.at("function"), "sphere");
   EXPECT_EQ(j.at("dim"), 3);
   EXPECT_EQ(j.at("seed"), 4);
-  EXPECT_EQ(j.at("evals"), 585);  // 15 + 30 G <= 600
+  EXPECT_EQ(j.at("evals"), 600);  // 15 + 30 * 19 + 15 (the Lévy half of generation 20)
   EXPECT_EQ(j.at("stop_reason"), "max_evaluations");
   EXPECT_EQ(j.at("best_x").size(), 3u);
   EXPECT_LT(j.at("best_f").get<double>(), 1.0);
@@ -45,14 +45,14 @@ TEST(OptimizeTestCli, PrintsOneJsonObjectWithTheResult) {
 }
 
 TEST(OptimizeTestCli, SameSeedSameResultAcrossThreadCounts) {
-  const auto a = nlohmann::json::parse(run("--function ackley --dim 2 --evals 300 --seed 8 --threads 1").out);
-  const auto b = nlohmann::json::parse(run("--function ackley --dim 2 --evals 300 --seed 8 --threads 2").out);
+  const auto a = nlohmann::json::parse(run_cli("--function ackley --dim 2 --evals 300 --seed 8 --threads 1").out);
+  const auto b = nlohmann::json::parse(run_cli("--function ackley --dim 2 --evals 300 --seed 8 --threads 2").out);
   EXPECT_EQ(a.at("best_f"), b.at("best_f"));
   EXPECT_EQ(a.at("best_x"), b.at("best_x"));
 }
 
 TEST(OptimizeTestCli, RunsAnNloptAlgorithm) {
-  const Run r = run("--function rosenbrock --dim 2 --algorithm ln_sbplx --evals 200 --shift 0.1");
+  const CliRun r = run_cli("--function rosenbrock --dim 2 --algorithm ln_sbplx --evals 200 --shift 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("algorithm"), "LN_SBPLX");
@@ -60,7 +60,7 @@ TEST(OptimizeTestCli, RunsAnNloptAlgorithm) {
 }
 
 TEST(OptimizeTestCli, UnknownAlgorithmIsAUsageErrorWithExitCodeTwo) {
-  const Run r = run("--function sphere --algorithm simplex", true);
+  const CliRun r = run_cli("--function sphere --algorithm simplex", true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("quadtune: error: --algorithm = simplex: expected one of csa, cuckoo, GN_DIRECT"),
             std::string::npos)
@@ -68,12 +68,12 @@ TEST(OptimizeTestCli, UnknownAlgorithmIsAUsageErrorWithExitCodeTwo) {
 }
 
 TEST(OptimizeTestCli, UnknownFunctionAndBadOptionsAreUsageErrors) {
-  Run r = run("--function foo", true);
+  CliRun r = run_cli("--function foo", true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("--function = foo: expected one of sphere, rosenbrock, ackley, rastrigin, griewank"),
             std::string::npos)
       << r.out;
-  r = run("--nests 3", true);
+  r = run_cli("--nests 3", true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("cuckoo.nests = 3: must be at least 5"), std::string::npos) << r.out;
 }

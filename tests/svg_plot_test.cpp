@@ -433,6 +433,7 @@ TEST(RenderSvg, NonFinitePointsBreakTheLineAndNeverReachTheOutput) {
 TEST(RenderSvg, LogAxisDropsNonPositiveValues) {
   PlotOptions o;
   o.y.log = true;
+  o.y.margin = 0.0;
   const Series s = line("", {0, 1, 2, 3, 4, 5}, {1, 0, -1, 10, 100, 1000});
   const std::string svg = render_svg(o, {s});
   EXPECT_EQ(xml_problem(svg), "");
@@ -474,6 +475,32 @@ TEST(RenderSvg, EmptyAndConstantSeriesGiveFiniteCoordinates) {
   ASSERT_EQ(paths.size(), 1u);
   EXPECT_GT(paths[0][0].y, f.y + 1.0);
   EXPECT_LT(paths[0][0].y, f.y + f.h - 1.0);
+}
+
+TEST(RenderSvg, MarginKeepsExtremesOffTheFrameUnlessZero) {
+  const Series s = line("", {0, 1, 2, 3}, {0, 0.5, 1, 1});
+  for (bool log : {false, true}) {
+    PlotOptions o;
+    o.y.log = log;
+    const Series data = log ? line("", {0, 1, 2, 3}, {1, 10, 100, 100}) : s;
+    const std::string svg = render_svg(o, {data});
+    const Frame f = plot_frame(svg);
+    const auto paths = series_paths(svg);
+    ASSERT_EQ(paths.size(), 1u);
+    EXPECT_NEAR(paths[0].front().y, f.y + f.h - f.h * 0.04 / 1.08, 0.1) << "log " << log;
+    EXPECT_NEAR(paths[0].back().y, f.y + f.h * 0.04 / 1.08, 0.1) << "log " << log;
+    o.y.margin = 0.0;
+    o.x.margin = 0.0;
+    const std::string tight = render_svg(o, {data});
+    const Frame g = plot_frame(tight);
+    const auto p = series_paths(tight);
+    EXPECT_NEAR(p[0].front().x, g.x, 0.06);
+    EXPECT_NEAR(p[0].front().y, g.y + g.h, 0.06);
+    EXPECT_NEAR(p[0].back().y, g.y, 0.06);
+  }
+  PlotOptions bad;
+  bad.x.margin = -0.5;
+  EXPECT_EQ(bad.validate(), "plot.x.margin = -0.5: must be between 0 and 1");
 }
 
 TEST(DecimateMinMax, KeepsExtremesAndEndsOfEveryColumn) {

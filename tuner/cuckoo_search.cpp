@@ -80,14 +80,14 @@ OptimizerResult CuckooSearch::minimize(const BatchObjective& objective, int dim,
   OptimizerResult result;
   result.best_cost = inf;
 
-  Population nests(n, Eigen::VectorXd(dim));
+  Population nests(n, Eigen::VectorXd::Zero(dim));
   for (auto& x : nests)
     for (int j = 0; j < dim; ++j) x[j] = rng.uniform();
   if (x0_unit) nests[0] = *x0_unit;
   std::vector<double> fitness(n, inf);
   std::size_t best = 0;
 
-  Population trial(n, Eigen::VectorXd(dim));
+  Population trial(n, Eigen::VectorXd::Zero(dim));
   std::vector<double> trial_cost(n);
   const char* stage = "the objective";
 

@@ -63,7 +63,7 @@ class NloptRun {
   NloptRun(const BatchObjective& objective, int dim, const StopCriteria& stop,
            const RunHooks& hooks, int record_every, nlopt::opt& opt)
       : objective_(objective), dim_(dim), stop_(stop), record_every_(record_every), opt_(opt),
-        monitor_(stop, hooks), points_(1, Eigen::VectorXd(dim)) {
+        monitor_(stop, hooks), points_(1, Eigen::VectorXd::Zero(dim)) {
     result_.best_cost = std::numeric_limits<double>::infinity();
   }
 
