@@ -1,9 +1,38 @@
 #pragma once
 // Attitude kinematics of SPEC §1: "xyz" Euler angles eta = (phi, theta, psi) composing as
 // R_IB = Rz(psi) Rx(phi) Ry(theta), and zeta_B = W(eta) deta/dt.
+#include <cmath>
+
 #include "core/types.hpp"
 
 namespace quadtune {
+
+/// sin and cos of the three Euler angles, taken once per right-hand-side evaluation and shared
+/// by the measurement (W^-1 zeta), the plant and the power (thrust axis): sin/cos are the
+/// largest single cost of a simulation step.
+struct EulerTrig {
+  double sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
+
+  explicit EulerTrig(const Vec3& eta)
+      : sf(std::sin(eta[0])), cf(std::cos(eta[0])), st(std::sin(eta[1])), ct(std::cos(eta[1])),
+        ss(std::sin(eta[2])), cs(std::cos(eta[2])) {}
+};
+
+/// thrust_axis_I(eta) from trigonometry already taken (bit-identical).
+inline Vec3 thrust_axis_I(const EulerTrig& tr) {
+  return Vec3(tr.cs * tr.st + tr.ct * tr.sf * tr.ss, tr.ss * tr.st - tr.ct * tr.sf * tr.cs,
+              tr.cf * tr.ct);
+}
+
+/// euler_rate_matrix_inverse(eta) * zeta_B from trigonometry already taken: the rows of W^-1
+/// written out with the products in the same order (the zero entries dropped), so the result
+/// is the same to the bit for finite zeta.
+inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
+  const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
+  return Vec3(tr.ct * z0 + tr.st * z2,
+              tr.sf * tr.st / tr.cf * z0 + z1 + -tr.sf * tr.ct / tr.cf * z2,
+              -tr.st / tr.cf * z0 + tr.ct / tr.cf * z2);
+}
 
 /// Rotation from body to inertial frame, R_IB(eta) = Rz(psi) Rx(phi) Ry(theta).
 Mat3 rotation_IB(const Vec3& eta);

@@ -10,10 +10,15 @@ namespace quadtune {
 
 RigidStateDerivative Plant::derivative(const RigidState& x, const Wrench& u,
                                        const Vec4& w) const {
+  return derivative(x, u, w, EulerTrig(x.eta));
+}
+
+RigidStateDerivative Plant::derivative(const RigidState& x, const Wrench& u, const Vec4& w,
+                                       const EulerTrig& trig) const {
   // One sin/cos per angle for both the thrust axis (third column of R_IB) and W^-1.
-  const double sf = std::sin(x.eta[0]), cf = std::cos(x.eta[0]);
-  const double st = std::sin(x.eta[1]), ct = std::cos(x.eta[1]);
-  const double ss = std::sin(x.eta[2]), cs = std::cos(x.eta[2]);
+  const double sf = trig.sf, cf = trig.cf;
+  const double st = trig.st, ct = trig.ct;
+  const double ss = trig.ss, cs = trig.cs;
 
   RigidStateDerivative dx;
   dx.r_dot = x.v_I;

@@ -4,6 +4,7 @@
 //   I dzeta/dt = tau - zeta x (I zeta) + tau_gyro + tau_aero,   deta/dt = W(eta)^-1 zeta
 // The plant holds only parameters; derivative() is const and reads only its arguments, so a
 // perturbed scenario is simply a plant with other parameters.
+#include "core/kinematics.hpp"
 #include "core/params.hpp"
 #include "core/types.hpp"
 
@@ -29,6 +30,10 @@ class Plant {
   /// State derivative under the applied wrench `u`, rotor speeds `w` [rad/s] (for the
   /// gyroscopic torque).
   RigidStateDerivative derivative(const RigidState& x, const Wrench& u, const Vec4& w) const;
+
+  /// The same with the sin/cos of x.eta already taken (the simulation shares them).
+  RigidStateDerivative derivative(const RigidState& x, const Wrench& u, const Vec4& w,
+                                  const EulerTrig& trig) const;
 
   const QuadParams& params() const { return p_; }
   const PlantOptions& options() const { return o_; }

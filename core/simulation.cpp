@@ -67,6 +67,12 @@ class ClosedLoop {
   }
 
   SimState derivative(double t, const SimState& x, StageInfo* info) const {
+    return derivative(t, reference(t), x, info);
+  }
+
+  /// The same with the reference at t already sampled (the grid stage shares it with the
+  /// divergence check).
+  SimState derivative(double t, const Reference& ref, const SimState& x, StageInfo* info) const {
     RigidState rs;
     rs.r_I = x.segment<3>(ix::r);
     rs.v_I = x.segment<3>(ix::v);
@@ -79,19 +85,20 @@ class ClosedLoop {
     cs.att_d = x.segment<2>(ix::att_d);
     cs.att_d_dot = x.segment<2>(ix::att_d_dot);
 
-    const Reference ref = reference(t);
+    // sin/cos of the true attitude once, for W^-1 zeta, the plant and the thrust axis.
+    const EulerTrig trig(rs.eta);
     Measurement y;
     y.r_I = rs.r_I + noise_r_;
     y.v_I = rs.v_I;
     y.eta = rs.eta + noise_eta_;
     y.zeta_B = rs.zeta_B;
-    y.eta_dot = euler_rate_matrix_inverse(rs.eta) * rs.zeta_B;
+    y.eta_dot = euler_rates(trig, rs.zeta_B);
 
     const ControllerOutput out = c_.compute(y, ref, cs);
     const ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
-    const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w);
+    const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w, trig);
 
-    const Vec3 thrust_I = thrust_axis_I(rs.eta) * act.applied.F;
+    const Vec3 thrust_I = thrust_axis_I(trig) * act.applied.F;
     const double Pm = thrust_I.dot(rs.v_I) + act.applied.tau_B.dot(rs.zeta_B);
     const Vec4 currents = motor_currents(truth_, act.w, act.w_sq);
     const double Pe = electrical_power(truth_, currents);
@@ -212,12 +219,13 @@ RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink
     update_noise(k);
 
     // Divergence is judged on the grid, before the step.
+    const Reference ref_k = loop.reference(t);
     const Vec3 eta = x.segment<3>(ix::eta);
     if (!x.allFinite()) {
       status = RunStatus::DivergedNonFinite;
     } else if (std::abs(eta[0]) > s.divergence.max_tilt || std::abs(eta[1]) > s.divergence.max_tilt) {
       status = RunStatus::DivergedTilt;
-    } else if ((loop.reference(t).pos - x.segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
+    } else if ((ref_k.pos - x.segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
       status = RunStatus::DivergedPosition;
     }
     if (status != RunStatus::Completed) {
@@ -225,7 +233,7 @@ RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink
       break;
     }
 
-    const SimState k1 = loop.derivative(t, x, &info);
+    const SimState k1 = loop.derivative(t, ref_k, x, &info);
 
     // Score the sample at t_k.
     const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};

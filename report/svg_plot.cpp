@@ -27,17 +27,17 @@ constexpr std::array<std::string_view, 8> kPalette = {
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"};
 
 // Fixed notation without trailing zeros; locale-independent, unlike printf.
-std::string fixed(double v, int decimals) {
+std::string fixed(double v, int decimals, bool strip_zeros = true) {
   std::array<char, 64> buf{};
   auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v,
                                  std::chars_format::fixed, decimals);
   if (ec != std::errc{}) return "0";
   std::string s(buf.data(), end);
-  if (s.find('.') != std::string::npos) {
+  if (strip_zeros && s.find('.') != std::string::npos) {
     while (s.back() == '0') s.pop_back();
     if (s.back() == '.') s.pop_back();
   }
-  if (s == "-0") s = "0";
+  if (s.find_first_not_of("-0.") == std::string::npos && s.front() == '-') s.erase(0, 1);
   return s;
 }
 
@@ -524,11 +524,15 @@ std::string render_body(const PlotOptions& o, const std::vector<Series>& series)
       std::string m = "<g fill=\"" + xml_escape(colors[k]) + "\">";
       const std::string r = fixed(std::max(2.0, 1.6 * ser.width), 1);
       bool any = false;
-      for (const Polyline& line : lines)
-        for (const Pt& p : line) {
-          m += "<circle cx=\"" + coord(p.x) + "\" cy=\"" + coord(p.y) + "\" r=\"" + r + "\"/>";
-          any = true;
-        }
+      // At the samples themselves (not where clipping cut the line), every n-th of a long series.
+      const std::size_t every = ser.x.size() / o.decimate_above + 1;
+      for (std::size_t i = 0; i < ser.x.size(); i += every) {
+        if (!usable(ser.x[i], sx.log) || !usable(ser.y[i], sy.log)) continue;
+        const Pt p{sx(ser.x[i]), sy(ser.y[i])};
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !box.contains(p)) continue;
+        m += "<circle cx=\"" + coord(p.x) + "\" cy=\"" + coord(p.y) + "\" r=\"" + r + "\"/>";
+        any = true;
+      }
       m += "</g>";
       if (any) s += m;
     }
@@ -659,7 +663,7 @@ std::string xml_escape(std::string_view text) {
     const auto c = static_cast<unsigned char>(ch);
     switch (ch) {
       case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
+
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&#39;"; break;
@@ -688,7 +692,15 @@ double nice_step(double span, int max_ticks) {
 Ticks linear_ticks(double lo, double hi, int max_ticks) {
   Ticks t;
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return t;
+  auto ticks_with = [&](double step) {
+    return std::floor(hi / step + 1e-9) - std::ceil(lo / step - 1e-9) + 1.0;
+  };
   t.step = nice_step(hi - lo, max_ticks);
+  // nice_step assumes ticks at both ends; when they fall inside, the next finer step may fit.
+  const double mag = std::pow(10.0, std::floor(std::log10(t.step) + 1e-9));
+  const double f = t.step / mag;
+  const double finer = f < 1.5 ? 0.5 * mag : (f < 3.5 ? 1.0 * mag : 2.0 * mag);
+  if (ticks_with(finer) <= max_ticks) t.step = finer;
   const double k0 = std::ceil(lo / t.step - 1e-9), k1 = std::floor(hi / t.step + 1e-9);
   for (double k = k0; k <= k1; k += 1.0) {
     double v = k * t.step;
@@ -727,14 +739,24 @@ Ticks log_ticks(double lo, double hi) {
     }
     return t;
   }
-  // Less than two decades in view: label 1, 2 and 5 of each decade, the rest are minors.
+  // Less than two decades in view: label 1, 2 and 5 of each decade, or more leading digits
+  // while that gives fewer than three labels; the other digits are minors.
   t.step = 0.0;
-  for (int k = static_cast<int>(std::floor(llo)) - 1; k <= static_cast<int>(std::ceil(lhi)); ++k)
-    for (int m = 1; m <= 9; ++m) {
-      const double v = m * std::pow(10.0, k);
-      if (v < lo * (1.0 - 1e-9) || v > hi * (1.0 + 1e-9)) continue;
-      (m == 1 || m == 2 || m == 5 ? t.major : t.minor).push_back(v);
-    }
+  const std::array<std::vector<int>, 3> label_sets = {
+      std::vector<int>{1, 2, 5}, std::vector<int>{1, 2, 3, 5, 7},
+      std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9}};
+  for (const auto& labelled : label_sets) {
+    t.major.clear();
+    t.minor.clear();
+    for (int k = static_cast<int>(std::floor(llo)) - 1; k <= static_cast<int>(std::ceil(lhi)); ++k)
+      for (int m = 1; m <= 9; ++m) {
+        const double v = m * std::pow(10.0, k);
+        if (v < lo * (1.0 - 1e-9) || v > hi * (1.0 + 1e-9)) continue;
+        const bool major = std::find(labelled.begin(), labelled.end(), m) != labelled.end();
+        (major ? t.major : t.minor).push_back(v);
+      }
+    if (t.major.size() >= 3) break;
+  }
   return t;
 }
 
@@ -747,15 +769,16 @@ std::string format_tick(double value, double step) {
     int e = static_cast<int>(std::floor(std::log10(std::abs(value)) + 1e-12));
     double mantissa = value / std::pow(10.0, e);
     const int decimals = std::clamp(e - step_exp, 0, 6);
-    std::string m = fixed(mantissa, decimals);
-    if (m == "10" || m == "-10") {  // rounding carried into the next power
+    std::string m = fixed(mantissa, decimals, false);
+    const double unit = std::pow(10.0, decimals);
+    if (std::abs(std::round(mantissa * unit) / unit) >= 10.0) {  // rounding carried a digit
       ++e;
       mantissa /= 10.0;
-      m = fixed(mantissa, decimals);
+      m = fixed(mantissa, decimals, false);
     }
     return minus_sign(m + "e" + std::to_string(e));
   }
-  return minus_sign(fixed(value, std::max(0, -step_exp)));
+  return minus_sign(fixed(value, std::max(0, -step_exp), false));
 }
 
 std::vector<std::size_t> decimate_min_max(std::span<const double> x, std::span<const double> y,

@@ -77,7 +77,7 @@ auto retry_locked(F&& f, const std::function<void(const std::string&)>& say) -> 
   }
 }
 
-// flock on <runs>/<id>-<name>.lock: one process per output directory. The kernel drops it
+// flock on <state>/locks/<id>.lock: one process per output directory. The kernel drops it
 // when its holder dies, so a killed worker never leaves it behind.
 class DirLock {
  public:
@@ -175,7 +175,9 @@ class JobRunner {
 
     std::optional<DirLock> dir_lock;
     try {
-      dir_lock.emplace(fs::path(dir.string() + ".lock"));
+      const fs::path locks = o_.state_dir / "locks";
+      fs::create_directories(locks);
+      dir_lock.emplace(locks / (std::to_string(job.id) + ".lock"));
     } catch (const std::exception& e) {
       return fail(job, dir, e.what());
     }
@@ -272,10 +274,12 @@ class JobRunner {
       }
       if (now - last_progress_log >= std::chrono::duration<double>(o_.progress_log_interval_s)) {
         last_progress_log = now;
-        say_(job_label(job) + ": " + std::to_string(p.evaluations) +
-             (p.planned_evaluations > 0 ? "/" + std::to_string(p.planned_evaluations) : "") +
-             " evaluations, best L " + format_cost(p.best) +
-             (p.replaying ? " (replaying the checkpoint)" : ""));
+        std::ostringstream line;
+        line << job_label(job) << ": " << p.evaluations;
+        if (p.planned_evaluations > 0) line << "/" << p.planned_evaluations;
+        line << " evaluations, best L " << format_cost(p.best)
+             << (p.replaying ? " (replaying the checkpoint)" : "");
+        say_(line.str());
       }
     };
 

@@ -5,7 +5,7 @@
 //
 // For one claimed job:
 //   1. the output directory is <state>/runs/<id>-<name> (job_run_dir), recorded with
-//      set_result_dir; an flock on <dir>/.lock keeps two processes out of one directory even
+//      set_result_dir; an flock on <state>/locks/<id>.lock keeps two processes out of one directory even
 //      when a slow worker has not yet noticed it lost its lease;
 //   2. a heartbeat thread (its own store connection) renews the lease every lease/3; a refused
 //      renewal means the job is no longer ours, and the run stops after its batch in flight;

@@ -112,7 +112,7 @@ int wait_exit(pid_t pid, double timeout_s) {
   }
 }
 
-struct Run {
+struct CliResult {
   int code = kTimedOut;
   std::string out, err;
 };
@@ -139,10 +139,10 @@ class ServiceTest : public ::testing::Test {
     return p;
   }
 
-  Run run(std::vector<std::string> args, double timeout_s = 50.0) {
+  CliResult run(std::vector<std::string> args, double timeout_s = 50.0) {
     const std::string tag = std::to_string(runs_++);
     const Child c = spawn(args, dir_ / ("run" + tag + ".out"), dir_ / ("run" + tag + ".err"));
-    Run r;
+    CliResult r;
     r.code = wait_exit(c.pid, timeout_s);
     r.out = read_text(c.out);
     r.err = read_text(c.err);
@@ -150,7 +150,7 @@ class ServiceTest : public ::testing::Test {
   }
 
   // quadtune CMD ... --state <state>
-  Run cli(std::vector<std::string> args, double timeout_s = 50.0) {
+  CliResult cli(std::vector<std::string> args, double timeout_s = 50.0) {
     args.push_back("--state");
     args.push_back(state_.string());
     return run(std::move(args), timeout_s);
@@ -173,7 +173,7 @@ class ServiceTest : public ::testing::Test {
   std::int64_t submit(const fs::path& job, std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"submit", job.string()};
     args.insert(args.end(), extra.begin(), extra.end());
-    const Run r = cli(args);
+    const CliResult r = cli(args);
     EXPECT_EQ(r.code, 0) << r.err;
     return std::atoll(r.out.c_str());
   }
@@ -208,12 +208,12 @@ nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_
 // --- help --------------------------------------------------------------------------------
 
 TEST_F(ServiceTest, HelpNamesEveryServiceCommand) {
-  const Run r = run({"--help"});
+  const CliResult r = run({"--help"});
   EXPECT_EQ(r.code, 0);
   for (const char* c : {"submit", "status", "cancel", "worker", "results"}) {
     EXPECT_THAT(r.out, HasSubstr(c));
   }
-  const Run w = run({"worker", "--help"});
+  const CliResult w = run({"worker", "--help"});
   EXPECT_EQ(w.code, 0);
   for (const char* flag : {"--threads", "--once", "--watch", "--state", "--lease", "--poll"}) {
     EXPECT_THAT(w.out, HasSubstr(flag));
@@ -254,21 +254,21 @@ TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
   }
   EXPECT_EQ(dirs.size(), 5u);
 
-  const Run table = cli({"status"});
+  const CliResult table = cli({"status"});
   EXPECT_EQ(table.code, 0);
   EXPECT_THAT(table.out, HasSubstr("evaluations"));
   EXPECT_THAT(table.out, HasSubstr("j5"));
   EXPECT_THAT(table.out, HasSubstr("done"));
 
-  const Run res = cli({"results", "2"});
+  const CliResult res = cli({"results", "2"});
   EXPECT_EQ(res.code, 0) << res.err;
   EXPECT_THAT(res.out, HasSubstr("job 2 'j2': done"));
   EXPECT_THAT(res.out, HasSubstr("best L"));
   EXPECT_THAT(res.out, HasSubstr((state_ / "runs" / "2-j2" / "best.json").string()));
-  const Run csv = cli({"results", "2", "--export", "csv"});
+  const CliResult csv = cli({"results", "2", "--export", "csv"});
   EXPECT_EQ(csv.code, 0) << csv.err;
   EXPECT_FALSE(csv.out.empty());
-  const Run bad = cli({"results", "2", "--export", "xml"});
+  const CliResult bad = cli({"results", "2", "--export", "xml"});
   EXPECT_EQ(bad.code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml or cpp"));
 }
@@ -290,7 +290,7 @@ TEST_F(ServiceTest, KilledWorkersJobIsResumedFromItsCheckpointAndEqualsAnUninter
   EXPECT_FALSE(fs::exists(out / "best.json"));
 
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the lease runs out
-  const Run next = cli({"worker", "--once", "--threads", "1", "--lease", "2"});
+  const CliResult next = cli({"worker", "--once", "--threads", "1", "--lease", "2"});
   ASSERT_EQ(next.code, 0) << next.err;
   EXPECT_THAT(next.err, HasSubstr("resuming from the checkpoint in " + out.string()));
 
@@ -300,7 +300,7 @@ TEST_F(ServiceTest, KilledWorkersJobIsResumedFromItsCheckpointAndEqualsAnUninter
   EXPECT_GT(read_json(out / "summary.json").at("replayed_batches").get<long>(), 0);
 
   const fs::path ref = dir_ / "uninterrupted";
-  const Run tune = run({"tune", file.string(), "--out", ref.string(), "--threads", "1", "--quiet"});
+  const CliResult tune = run({"tune", file.string(), "--out", ref.string(), "--threads", "1", "--quiet"});
   ASSERT_EQ(tune.code, 0) << tune.err;
   const auto resumed = read_json(out / "best.json");
   const auto straight = read_json(ref / "best.json");
@@ -334,8 +334,8 @@ TEST_F(ServiceTest, InvalidJobFailsAtSubmitWithTunesMessageAndQueuesNothing) {
   text.replace(text.find("nests = 5"), 9, "nests = 3");
   write_text(bad, text);
 
-  const Run tune = run({"tune", bad.string(), "--out", (dir_ / "never").string()});
-  const Run sub = cli({"submit", bad.string()});
+  const CliResult tune = run({"tune", bad.string(), "--out", (dir_ / "never").string()});
+  const CliResult sub = cli({"submit", bad.string()});
   EXPECT_EQ(tune.code, 2);
   EXPECT_EQ(sub.code, 2);
   EXPECT_EQ(sub.err, tune.err);
@@ -343,7 +343,7 @@ TEST_F(ServiceTest, InvalidJobFailsAtSubmitWithTunesMessageAndQueuesNothing) {
   EXPECT_THAT(sub.err, HasSubstr("cuckoo.nests = 3: must be at least 5"));
   EXPECT_EQ(sub.out, "");
 
-  const Run missing = cli({"submit", (dir_ / "absent.toml").string()});
+  const CliResult missing = cli({"submit", (dir_ / "absent.toml").string()});
   EXPECT_EQ(missing.code, 2);
   EXPECT_THAT(missing.err, HasSubstr("cannot read the job file (missing or unreadable)"));
 
@@ -364,7 +364,7 @@ TEST_F(ServiceTest, GarbageStoreFileIsAClearErrorAndIsLeftAlone) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"status"}, {"status", "1"}, {"submit", write_job("j", 1).string()}, {"worker"},
            {"cancel", "1"}, {"results", "1"}}) {
-    const Run r = cli(args);
+    const CliResult r = cli(args);
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.err;
     EXPECT_EQ(r.err, expected) << args[0];
   }
@@ -383,7 +383,7 @@ TEST_F(ServiceTest, DamagedStoreIsAClearErrorNotACrash) {
     const std::string junk(4096, '\xff');
     f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
   }
-  const Run r = cli({"status"});
+  const CliResult r = cli({"status"});
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("quadtune: error: " + file.string() + ": the job store is damaged"));
   EXPECT_THAT(r.err, HasSubstr("restore it from a backup"));
@@ -416,13 +416,13 @@ TEST_F(ServiceTest, LockedStoreIsAClearErrorAndNoJobIsLost) {
   char c = 0;
   ASSERT_EQ(read(ready[0], &c, 1), 1);
 
-  const Run sub = cli({"submit", write_job("c", 1).string()});
+  const CliResult sub = cli({"submit", write_job("c", 1).string()});
   EXPECT_EQ(sub.code, 75);
   EXPECT_EQ(sub.err, "quadtune: error: " + file.string() +
                          ": the job store is locked by another process; try again\n");
-  const Run cancel = cli({"cancel", "1"});
+  const CliResult cancel = cli({"cancel", "1"});
   EXPECT_EQ(cancel.code, 75);
-  const Run listed = cli({"status", "--json"});  // readers are not blocked (WAL)
+  const CliResult listed = cli({"status", "--json"});  // readers are not blocked (WAL)
   EXPECT_EQ(listed.code, 0) << listed.err;
   EXPECT_EQ(nlohmann::json::parse(listed.out).size(), 2u);
 
@@ -444,11 +444,11 @@ TEST_F(ServiceTest, LockedStoreIsAClearErrorAndNoJobIsLost) {
 
 TEST_F(ServiceTest, CancelledQueuedJobNeverRuns) {
   const std::int64_t id = submit(write_job("queued", 1));
-  const Run r = cli({"cancel", std::to_string(id)});
+  const CliResult r = cli({"cancel", std::to_string(id)});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "quadtune cancel: job 1 cancelled (it was queued)\n");
 
-  const Run w = cli({"worker", "--threads", "1"});
+  const CliResult w = cli({"worker", "--threads", "1"});
   EXPECT_EQ(w.code, 0) << w.err;
   EXPECT_THAT(w.err, ::testing::Not(HasSubstr("claimed")));
   const JobRecord j = job(id);
@@ -456,10 +456,10 @@ TEST_F(ServiceTest, CancelledQueuedJobNeverRuns) {
   EXPECT_EQ(j.attempts, 0);
   EXPECT_EQ(j.result_dir, "");
 
-  const Run again = cli({"cancel", std::to_string(id)});
+  const CliResult again = cli({"cancel", std::to_string(id)});
   EXPECT_EQ(again.code, 1);
   EXPECT_EQ(again.err, "quadtune cancel: job 1 has already finished (cancelled); nothing to cancel\n");
-  const Run none = cli({"cancel", "9"});
+  const CliResult none = cli({"cancel", "9"});
   EXPECT_EQ(none.code, 1);
   EXPECT_EQ(none.err, "quadtune: error: " + quadtune::job_store_path(state_).string() +
                           ": no job 9\n");
@@ -469,7 +469,7 @@ TEST_F(ServiceTest, CancelledRunningJobStopsAfterItsBatchWithACheckpoint) {
   const std::int64_t id = submit(write_job("running", 20));
   const Child w = start_worker("cancel");
   ASSERT_TRUE(wait_for_progress(id)) << read_text(w.err);
-  const Run r = cli({"cancel", std::to_string(id)});
+  const CliResult r = cli({"cancel", std::to_string(id)});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("it will stop after its current batch"));
   EXPECT_EQ(finish_worker(w, 30), 0) << read_text(w.err);
@@ -482,11 +482,11 @@ TEST_F(ServiceTest, CancelledRunningJobStopsAfterItsBatchWithACheckpoint) {
   EXPECT_FALSE(fs::exists(out / "best.json"));
   EXPECT_LT(read_json(out / "summary.json").at("evaluations").get<long>(), 5 + 10 * 20);
 
-  const Run detail = cli({"status", std::to_string(id)});
+  const CliResult detail = cli({"status", std::to_string(id)});
   EXPECT_EQ(detail.code, 0);
   EXPECT_THAT(detail.out, HasSubstr("status       cancelled"));
   EXPECT_THAT(detail.out, HasSubstr("result dir   " + out.string()));
-  const Run exported = cli({"results", std::to_string(id), "--export", "json"});
+  const CliResult exported = cli({"results", std::to_string(id), "--export", "json"});
   EXPECT_EQ(exported.code, 1);
   EXPECT_THAT(exported.err, HasSubstr("job 1 'running' is cancelled: no tuned gains to export"));
 }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -330,9 +332,12 @@ TEST(LogTicks, ManyDecadesLabelEveryFewOnly) {
 
 TEST(FormatTick, UsesDecimalsOfTheStepAndATrueMinus) {
   EXPECT_EQ(format_tick(0.5, 0.1), "0.5");
-  EXPECT_EQ(format_tick(2.0, 0.5), "2");
+  EXPECT_EQ(format_tick(2.0, 0.5), "2.0");  // as many decimals as its neighbours
+  EXPECT_EQ(format_tick(10.0, 2.0), "10");
+  EXPECT_EQ(format_tick(9.96e6, 1e4), "9.96e6");
+  EXPECT_EQ(format_tick(-0.0, 0.25), "0.0");
   EXPECT_EQ(format_tick(-2.0, 1.0), "\u22122");
-  EXPECT_EQ(format_tick(-1e-17, 0.2), "0");
+  EXPECT_EQ(format_tick(-1e-17, 0.2), "0.0");
   EXPECT_EQ(format_tick(2.5e6, 5e5), "2.5e6");
   EXPECT_EQ(format_tick(3e-5, 1e-5), "3e-5");
 }
@@ -413,6 +418,16 @@ TEST(RenderSvg, ClipsSeriesToThePlotBox) {
     }
   EXPECT_GE(points, 6u);     // the visible parts are there, cut at the edges
   EXPECT_EQ(paths.size(), 2u);  // leaving the box at (20, 30) breaks the line
+}
+
+TEST(RenderSvg, MarkersSitOnVisibleSamplesOnly) {
+  const Series s = with_markers(line("", {2, 20, 8}, {2, 20, 8}));
+  const std::string svg = render_svg(fixed_box(0, 10), {s});
+  const Frame f = plot_frame(svg);
+  const auto c = circles(svg);
+  ASSERT_EQ(c.size(), 2u);  // (20, 20) lies outside; the line's exit point is no sample
+  EXPECT_NEAR(c[0].x, f.x + 0.2 * f.w, 0.06);
+  EXPECT_NEAR(c[1].x, f.x + 0.8 * f.w, 0.06);
 }
 
 TEST(RenderSvg, NonFinitePointsBreakTheLineAndNeverReachTheOutput) {
@@ -555,7 +570,7 @@ TEST(RenderSvg, LongSeriesGiveASmallSvgWithTheSameExtremes) {
 TEST(RenderSvg, LongXyPathIsThinnedButKeepsItsEnds) {
   Series s = line("path");
   for (int i = 0; i <= 30000; ++i) {
-    const double t = 2.0 * M_PI * i / 30000.0;
+    const double t = 2.0 * std::numbers::pi * i / 30000.0;
     s.x.push_back(std::cos(t));
     s.y.push_back(std::sin(2.0 * t));
   }
@@ -638,7 +653,7 @@ TEST(RenderSvg, WritesExampleFiguresForViewing) {
   ref.width = 1.2;
   ref.dashed = true;
   for (int i = 0; i <= 30000; ++i) {
-    const double t = 2.0 * M_PI * i / 30000.0;
+    const double t = 2.0 * std::numbers::pi * i / 30000.0;
     ref.x.push_back(std::cos(t));
     ref.y.push_back(0.5 * std::sin(2 * t));
     pc.x.push_back(1.03 * std::cos(t) + 0.01 * std::sin(40 * t));

@@ -185,6 +185,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   oo.cuckoo = job.cuckoo;
   oo.nlopt = job.nlopt;
   std::unique_ptr<Optimizer> opt = make_optimizer(job.algorithm, oo);
+  // The base gains start the search (cuckoo search: nest 0; local methods: the start point),
+  // clipped into the box when the job's bounds exclude them.
   const Eigen::VectorXd x0 = job.space.to_unit(
       [&] {
         Eigen::VectorXd v(job.space.dim());
@@ -194,7 +196,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
           v[i] = job.base_gains.values[static_cast<Eigen::Index>(it - names.begin())];
         }
         return v;
-      }());
+      }()).cwiseMax(0.0).cwiseMin(1.0);
   res.optimizer = opt->minimize(batch_objective, job.space.dim(), x0, job.budget, hooks);
   std::fclose(hist);
   res.replayed_batches = static_cast<long>(replay_next);

@@ -15,27 +15,58 @@ constexpr std::array<std::string_view, PcGains::size> kNames = {
     "kp_x", "kp_y", "kp_z", "kd_x", "kd_y", "kd_z", "ki_x", "ki_y", "ki_z",
     "lambda_phi", "lambda_theta", "lambda_psi", "k_phi", "k_theta", "k_psi"};
 
-/// M_o = W^T I W and C_kj = sum_i 1/2 (dM_kj/deta_i + dM_ki/deta_j - dM_ij/deta_k) eta_dot_i,
-/// as core/euler_lagrange.cpp, but from trigonometry already taken.
-void euler_lagrange(const Mat3& I, const AttitudeTrig& tr, const Vec3& eta_dot, Mat3& M,
-                    Mat3& C) {
-  const Mat3 W = tr.W();
-  const Mat3 IW = I * W;
-  M = W.transpose() * IW;
-  Mat3 dM[3];
-  for (int i = 0; i < 2; ++i) {
-    const Mat3 A = tr.W_partial(i).transpose() * IW;
-    dM[i] = A + A.transpose();
+/// The inner loop's model terms M^_o a + C^_o b as matrix-vector products on the sparse W
+/// (SPEC §1) and a diagonal I, never forming M_o or C_o:
+///   M_o a       = W^T I W a
+///   dM_i x      = dW_i^T I W x + W^T I dW_i x          (dM_o/deta_i; zero for i = psi)
+///   (C_o b)_k   = 1/2 [ sum_i e_i (dM_i b)_k + sum_j b_j (dM_j e)_k - e . (dM_k b) ]
+/// with e = eta_dot: the Christoffel sum C_kj = sum_i 1/2 (dM_kj/deta_i + dM_ki/deta_j -
+/// dM_ij/deta_k) e_i of core/euler_lagrange.hpp applied to b, in another summation order
+/// (equal to rounding), at about a fifth of the flops.
+class InnerModel {
+ public:
+  InnerModel(const Vec3& I, const AttitudeTrig& tr)
+      : I_(I), tr_(tr), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct), sfst_(tr.sf * tr.st),
+        sfct_(tr.sf * tr.ct) {}
+
+  Vec3 M_times(const Vec3& a) const { return Wt(I_.cwiseProduct(W(a))); }
+
+  Vec3 C_times(const Vec3& e, const Vec3& b) const {
+    const Vec3 dM0b = dM0(b), dM1b = dM1(b), dM0e = dM0(e), dM1e = dM1(e);
+    Vec3 c = e[0] * dM0b + e[1] * dM1b + b[0] * dM0e + b[1] * dM1e;
+    c[0] -= e.dot(dM0b);
+    c[1] -= e.dot(dM1b);
+    return 0.5 * c;
   }
-  dM[2].setZero();
-  for (int k = 0; k < 3; ++k)
-    for (int j = 0; j < 3; ++j) {
-      double c = 0.0;
-      for (int i = 0; i < 3; ++i)
-        c += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * eta_dot[i];
-      C(k, j) = c;
-    }
-}
+
+ private:
+  // W = [ct 0 -cf st; 0 1 sf; st 0 cf ct], dW/dphi = [0 0 sf st; 0 0 cf; 0 0 -sf ct],
+  // dW/dtheta = [-st 0 -cf ct; 0 0 0; ct 0 -cf st].
+  Vec3 W(const Vec3& x) const {
+    return Vec3(tr_.ct * x[0] - cfst_ * x[2], x[1] + tr_.sf * x[2], tr_.st * x[0] + cfct_ * x[2]);
+  }
+  Vec3 Wt(const Vec3& y) const {
+    return Vec3(tr_.ct * y[0] + tr_.st * y[2], y[1], -cfst_ * y[0] + tr_.sf * y[1] + cfct_ * y[2]);
+  }
+  Vec3 dW0(const Vec3& x) const { return x[2] * Vec3(sfst_, tr_.cf, -sfct_); }
+  Vec3 dW0t(const Vec3& y) const { return Vec3(0.0, 0.0, sfst_ * y[0] + tr_.cf * y[1] - sfct_ * y[2]); }
+  Vec3 dW1(const Vec3& x) const {
+    return Vec3(-tr_.st * x[0] - cfct_ * x[2], 0.0, tr_.ct * x[0] - cfst_ * x[2]);
+  }
+  Vec3 dW1t(const Vec3& y) const {
+    return Vec3(-tr_.st * y[0] + tr_.ct * y[2], 0.0, -cfct_ * y[0] - cfst_ * y[2]);
+  }
+  Vec3 dM0(const Vec3& x) const {
+    return dW0t(I_.cwiseProduct(W(x))) + Wt(I_.cwiseProduct(dW0(x)));
+  }
+  Vec3 dM1(const Vec3& x) const {
+    return dW1t(I_.cwiseProduct(W(x))) + Wt(I_.cwiseProduct(dW1(x)));
+  }
+
+  const Vec3 I_;
+  const AttitudeTrig& tr_;
+  const double cfst_, cfct_, sfst_, sfct_;
+};
 
 }  // namespace
 
@@ -104,11 +135,15 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   const Vec3 e_eta = d.eta - y.eta;
   const Vec3 e_eta_dot = d.eta_dot - y.eta_dot;
   const Vec3 surface = e_eta_dot + g_.lambda.cwiseProduct(e_eta);
-  Mat3 M, C;
-  euler_lagrange(I_hat_, tr, y.eta_dot, M, C);
-  const Vec3 tau_o = M * (d.eta_ddot + g_.lambda.cwiseProduct(e_eta_dot)) +
-                     C * (d.eta_dot + g_.lambda.cwiseProduct(e_eta)) + g_.k.cwiseProduct(surface);
-  out.command.tau_B = tr.W_inverse().transpose() * tau_o;
+  const InnerModel model(I_hat_.diagonal(), tr);
+  const Vec3 tau_o = model.M_times(d.eta_ddot + g_.lambda.cwiseProduct(e_eta_dot)) +
+                     model.C_times(y.eta_dot, d.eta_dot + g_.lambda.cwiseProduct(e_eta)) +
+                     g_.k.cwiseProduct(surface);
+  // tau_bar = W^-T tau_o, the columns of W^-1 (attitude_trig.hpp) written out.
+  const double inv_cf = 1.0 / tr.cf;
+  out.command.tau_B = Vec3(tr.ct * tau_o[0] + (tr.sf * tr.st * tau_o[1] - tr.st * tau_o[2]) * inv_cf,
+                           tau_o[1],
+                           tr.st * tau_o[0] + (tr.ct * tau_o[2] - tr.sf * tr.ct * tau_o[1]) * inv_cf);
   // PC has no attitude integrator; its state stays at zero.
   out.xi_eta_dot.setZero();
   return out;

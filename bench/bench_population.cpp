@@ -1,0 +1,77 @@
+// Population evaluation: 30 candidates of the PC p2p-T job (one nominal scenario, paper
+// profile, log bounds x/÷10 around the paper gains) through TuningObjective on 1 and 2
+// threads. Candidates lie near the centre of the cube (factors within about ±12 % of the
+// paper gains), so every run completes its 25 s and the load is even; parallel efficiency
+// = time(1 thread) / (2 x time(2 threads)), reported in bench/results/README.md.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/rng.hpp"
+#include "tuner/job.hpp"
+#include "tuner/tuning_objective.hpp"
+
+namespace quadtune::bench {
+namespace {
+
+constexpr const char* kJob = R"(
+name = "bench-population"
+seed = 1
+output = "runs/bench-population"
+
+[controller]
+kind = "pc"
+base_gains = "paper"
+
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+
+[[scenarios]]
+plant = "nominal"
+
+[optimizer]
+algorithm = "csa"
+
+[budget]
+max_evaluations = 30
+)";
+
+constexpr int kCandidates = 30;
+
+std::vector<Eigen::VectorXd> candidates(int dim) {
+  Rng rng(derive_seed(7, {kCandidates}));
+  std::vector<Eigen::VectorXd> points;
+  for (int i = 0; i < kCandidates; ++i) {
+    Eigen::VectorXd u(dim);
+    for (int j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
+    points.push_back(u);
+  }
+  return points;
+}
+
+void BM_Population30(benchmark::State& state) {
+  static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
+  const int threads = static_cast<int>(state.range(0));
+  TuningObjective objective(job, threads);
+  const std::vector<Eigen::VectorXd> points = candidates(job.space.dim());
+  std::vector<double> costs;
+  for (auto _ : state) {
+    objective.evaluate(points, costs);
+    benchmark::DoNotOptimize(costs.data());
+  }
+  if (objective.diverged() > 0) state.SkipWithError("a benchmark candidate diverged");
+  state.counters["sims_per_s"] =
+      benchmark::Counter(kCandidates, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Wall time, not the main thread's CPU time: the work runs on TBB's workers.
+BENCHMARK(BM_Population30)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace quadtune::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,246 @@
+// quadtune tune: tuning jobs end to end, determinism across thread counts, overnight safety
+// (SIGINT and SIGKILL, then --resume) and the job-file errors.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "core/gain_set.hpp"
+#include "test_support.hpp"
+
+namespace quadtune {
+namespace {
+
+using testing::read_file;
+using testing::run_quadtune;
+using testing::source_path;
+using testing::TempDir;
+using testing::write_file;
+
+// A job slower than the quick one (210 evaluations), so that a signal can land mid-run.
+const char* kKillableJob = R"(name = "killable"
+seed = 7
+[controller]
+kind = "pc"
+base_gains = "paper"
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+[optimizer]
+algorithm = "csa"
+nests = 10
+[budget]
+max_generations = 10
+)";
+
+nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+/// history.csv without its elapsed-time column, the one field that may differ.
+std::string history_without_time(const std::filesystem::path& dir) {
+  std::istringstream in(read_file(dir / "history.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+pid_t spawn_tune(const std::string& job, const std::filesystem::path& out, int threads) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    const std::string t = std::to_string(threads);
+    execl(QUADTUNE_BINARY, QUADTUNE_BINARY, "tune", job.c_str(), "--out", out.c_str(), "--threads",
+          t.c_str(), "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+long checkpoint_batches(const std::filesystem::path& out) {
+  try {
+    return read_json(out / "checkpoint.json").at("batches").get<long>();
+  } catch (...) {
+    return 0;
+  }
+}
+
+/// Starts a run, waits until `batches` batches are checkpointed, sends `sig`, returns the
+/// exit status.
+int interrupt_run(const std::string& job, const std::filesystem::path& out, int sig, long batches) {
+  const pid_t pid = spawn_tune(job, out, 2);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (checkpoint_batches(out) < batches && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+class TuneJob : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("tune");
+    write_file(*dir_ / "killable.toml", kKillableJob);
+    const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                                (*dir_ / "quick2").string() + " --threads 2 --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto k = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " +
+                                (*dir_ / "killable-ref").string() + " --threads 2 --quiet");
+    ASSERT_EQ(k.exit_code, 0) << k.err;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static TempDir* dir_;
+};
+TempDir* TuneJob::dir_ = nullptr;
+
+TEST_F(TuneJob, AQuickPcJobEndsBelowTheCostOfTheUntunedGains) {
+  const auto best = read_json(*dir_ / "quick2" / "best.json");
+  EXPECT_LT(best["cost"].get<double>(), best["base_cost"].get<double>());
+  EXPECT_EQ(best["evaluations"], 110);
+  EXPECT_EQ(best["stop_reason"], "max_generations");
+  for (const char* f : {"history.csv", "summary.json", "tune.log", "job.toml", "checkpoint.json"})
+    EXPECT_TRUE(std::filesystem::exists(*dir_ / "quick2" / f)) << f;
+}
+
+TEST_F(TuneJob, BestJsonIsAGainSetThatSimulateReproduces) {
+  const auto best = read_json(*dir_ / "quick2" / "best.json");
+  const GainSet g = read_gain_set(*dir_ / "quick2" / "best.json");
+  EXPECT_EQ(g.controller, ControllerKind::PC);
+  const auto r = run_quadtune("simulate --controller pc --task p2p --traj T --profile paper --json --gains " +
+                              (*dir_ / "quick2" / "best.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["L"].get<double>(), best["cost"].get<double>());
+}
+
+TEST_F(TuneJob, OneAndTwoThreadsGiveIdenticalGainsAndHistory) {
+  const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                              (*dir_ / "quick1").string() + " --threads 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(*dir_ / "quick1" / "best.json")["gains"], read_json(*dir_ / "quick2" / "best.json")["gains"]);
+  EXPECT_EQ(history_without_time(*dir_ / "quick1"), history_without_time(*dir_ / "quick2"));
+}
+
+TEST_F(TuneJob, ARunStoppedBySigintResumesToTheUninterruptedResult) {
+  const auto out = *dir_ / "sigint";
+  const int status = interrupt_run((*dir_ / "killable.toml").string(), out, SIGINT, 3);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(std::filesystem::exists(out / "best.json"));
+  EXPECT_EQ(read_json(out / "checkpoint.json")["state"]["status"], "interrupted");
+  const auto r = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " + out.string() +
+                              " --resume --threads 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = read_json(out / "best.json"), b = read_json(*dir_ / "killable-ref" / "best.json");
+  EXPECT_EQ(a["gains"], b["gains"]);
+  EXPECT_EQ(a["cost"], b["cost"]);
+  EXPECT_EQ(a["evaluations"], b["evaluations"]);
+  EXPECT_EQ(history_without_time(out), history_without_time(*dir_ / "killable-ref"));
+  EXPECT_GT(read_json(out / "summary.json")["replayed_batches"].get<long>(), 0);
+}
+
+TEST_F(TuneJob, ARunKilledBySigkillResumesToTheUninterruptedResult) {
+  const auto out = *dir_ / "sigkill";
+  const int status = interrupt_run((*dir_ / "killable.toml").string(), out, SIGKILL, 5);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto r = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " + out.string() +
+                              " --resume --threads 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = read_json(out / "best.json"), b = read_json(*dir_ / "killable-ref" / "best.json");
+  EXPECT_EQ(a["gains"], b["gains"]);
+  EXPECT_EQ(a["cost"], b["cost"]);
+  EXPECT_EQ(history_without_time(out), history_without_time(*dir_ / "killable-ref"));
+}
+
+TEST_F(TuneJob, AnExistingOutputDirectoryIsNeverOverwritten) {
+  const auto before = read_file(*dir_ / "quick2" / "best.json");
+  const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                              (*dir_ / "quick2").string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("already exists; continue it with --resume or choose another with --out"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(*dir_ / "quick2" / "best.json"), before);
+  const auto again = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                                  (*dir_ / "quick2").string() + " --resume --quiet");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("already finished"), std::string::npos) << again.err;
+}
+
+TEST_F(TuneJob, ResumeRefusesAMissingCheckpointAndAChangedJob) {
+  const auto none = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " +
+                                 (*dir_ / "nothing-here").string() + " --resume --quiet");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("no checkpoint to resume from"), std::string::npos) << none.err;
+
+  const auto out = *dir_ / "changed";
+  interrupt_run((*dir_ / "killable.toml").string(), out, SIGINT, 1);
+  write_file(*dir_ / "changed.toml", std::string(kKillableJob) + "\n# edited\n");
+  const auto r = run_quadtune("tune " + (*dir_ / "changed.toml").string() + " --out " + out.string() + " --resume --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the job file differs"), std::string::npos) << r.err;
+}
+
+TEST_F(TuneJob, ExportWritesEveryFormat) {
+  const std::string best = (*dir_ / "quick2" / "best.json").string();
+  const auto json = run_quadtune("export " + best + " --format json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out)["gains"], read_json(best)["gains"]);
+  const auto csv = run_quadtune("export " + best + " --format csv");
+  EXPECT_EQ(csv.out.rfind("controller,gain,value\npc,kp_x,", 0), 0u) << csv.out;
+  const auto yaml = run_quadtune("export " + best + " --format yaml");
+  EXPECT_NE(yaml.out.find("controller: pc\n"), std::string::npos);
+  EXPECT_NE(yaml.out.find("\n  k_psi: "), std::string::npos);
+  const auto cpp = run_quadtune("export " + best + " --format cpp");
+  EXPECT_NE(cpp.out.find("struct PCGains {"), std::string::npos);
+  EXPECT_NE(cpp.out.find("inline constexpr PCGains kPCTuned{};"), std::string::npos);
+  const auto bad = run_quadtune("export " + best + " --format xml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--format = xml: expected json, csv, yaml or cpp"), std::string::npos);
+}
+
+TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
+  TempDir d("badjobs");
+  const std::string ok_tail = "\n[budget]\nmax_generations = 1\n";
+  struct Case { std::string name, text, needle; };
+  const Case cases[] = {
+      {"syntax", "name = \"x\"\n[controller\nkind = \"pc\"\n", "syntax.toml:2:"},
+      {"unknown_key", "[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\ncolour = 3\n" + ok_tail,
+       "unknown_key.toml:4:10: controller.colour: unknown key; expected one of kind, base_gains"},
+      {"wrong_type", "[controller]\nkind = \"pc\"\nbounds_factor = \"ten\"\n" + ok_tail,
+       "wrong_type.toml:3:17: controller.bounds_factor: expected a number, got a string"},
+      {"bounds", "[controller]\nkind = \"pc\"\n[controller.bounds]\nkp_x = [5.0, 1.0]\n" + ok_tail,
+       "bounds.toml:4:8: controller.bounds.kp_x: lower bound 5 is not below upper bound 1"},
+      {"controller", "[controller]\nkind = \"xy\"\n" + ok_tail,
+       "controller.toml:2:8: controller.kind: \"xy\" is not valid; expected \"pc\", \"wc\", \"mc\" or \"sc\""},
+      {"algorithm", "[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"GN_MAGIC\"\n" + ok_tail,
+       "algorithm.toml:4:13: optimizer.algorithm: \"GN_MAGIC\" is not offered; expected one of csa, GN_DIRECT"},
+      {"gains_file", "[controller]\nkind = \"pc\"\nbase_gains = \"nowhere.json\"\n" + ok_tail,
+       "gains_file.toml:3:14: controller.base_gains: "},
+      {"no_budget", "[controller]\nkind = \"pc\"\n", "no_budget.toml: budget: missing table [budget]"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto file = d / (c.name + ".toml");
+    write_file(file, c.text);
+    const auto out = d / ("out-" + c.name);
+    const auto r = run_quadtune("tune " + file.string() + " --out " + out.string() + " --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  const auto missing = run_quadtune("tune " + (d / "absent.toml").string() + " --quiet");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("absent.toml: cannot read the job file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quadtune
