@@ -224,7 +224,10 @@ TEST_F(ServiceTest, HelpNamesEveryServiceCommand) {
 
 TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
   std::vector<std::int64_t> ids;
-  for (int i = 1; i <= 5; ++i) ids.push_back(submit(write_job("j" + std::to_string(i), 1, i)));
+  for (int i = 1; i <= 5; ++i) {
+    const std::string name = std::string(1, 'j').append(std::to_string(i));
+    ids.push_back(submit(write_job(name, 1, i)));
+  }
   EXPECT_THAT(ids, ::testing::ElementsAre(1, 2, 3, 4, 5));
 
   const Child a = start_worker("wa");

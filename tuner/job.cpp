@@ -163,7 +163,40 @@ void read_task(TableReader r, Scenario& s) {
   if (auto f = parse_enum(r, "feedforward", parse_feedforward, "\"full\" or \"none\""))
     s.feedforward = *f;
   if (auto b = r.boolean("velocity_continuous_join")) s.task.velocity_continuous_join = *b;
-  r.reject_unknown("kind, traj, profile, yaw, feedforward, velocity_continuous_join");
+  if (const toml::array* wps = r.array("waypoints")) {
+    PlanSpec plan;
+    for (size_t i = 0; i < wps->size(); ++i) {
+      const toml::node& n = (*wps)[i];
+      const std::string key = "waypoints[" + std::to_string(i) + "]";
+      if (!n.is_table()) r.fail(&n, key, "expected a table { t = ..., pos = [x, y, z, psi] }");
+      TableReader w(*n.as_table(), r.key(key), r.origin());
+      Waypoint wp;
+      const auto t = w.number("t");
+      if (!t) w.fail(&n, "t", "missing; expected the time of the waypoint [s]");
+      wp.t = *t;
+      auto vec4 = [&](const char* k, Eigen::Vector4d& out, bool required) {
+        const toml::array* a = w.array(k);
+        if (!a) {
+          if (required) w.fail(&n, k, "missing; expected [x, y, z, psi]");
+          return;
+        }
+        bool ok = a->size() == 4;
+        for (size_t j = 0; ok && j < 4; ++j) ok = (*a)[j].is_number();
+        if (!ok) w.fail(w.get(k), k, "expected four numbers [x, y, z, psi]");
+        for (int j = 0; j < 4; ++j) out[j] = (*a)[static_cast<size_t>(j)].value<double>().value();
+      };
+      vec4("pos", wp.pos, true);
+      vec4("vel", wp.vel, false);
+      vec4("acc", wp.acc, false);
+      w.reject_unknown("t, pos, vel, acc");
+      plan.waypoints.push_back(wp);
+    }
+    if (auto e = plan.validate()) r.fail(r.get("waypoints"), "waypoints", *e);
+    if (plan.waypoints.front().t != 0.0)
+      r.fail(r.get("waypoints"), "waypoints", "the first waypoint must be at t = 0");
+    s.waypoints = plan;
+  }
+  r.reject_unknown("kind, traj, profile, yaw, feedforward, velocity_continuous_join, waypoints");
 }
 
 void read_cost(TableReader r, CostOptions& c) {
