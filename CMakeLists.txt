@@ -62,9 +62,17 @@ add_library(quadtune_service STATIC ${QUADTUNE_SERVICE_SOURCES})
 target_include_directories(quadtune_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
 
+# study/: the paper's study reproduced (quadtune reproduce): tuning runs, cases, report.
+file(GLOB QUADTUNE_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
+add_library(quadtune_study STATIC ${QUADTUNE_STUDY_SOURCES})
+target_include_directories(quadtune_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
+
 file(GLOB QUADTUNE_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
-target_link_libraries(quadtune PRIVATE quadtune_service quadtune_report quadtune_tuner CLI11::CLI11)
+target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
+# Where `reproduce` finds the shipped gain sets by default (--data overrides).
+target_compile_definitions(quadtune PRIVATE QUADTUNE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 if(QUADTUNE_BUILD_TESTS)
   enable_testing()
@@ -75,7 +83,7 @@ if(QUADTUNE_BUILD_TESTS)
   foreach(test_src ${QUADTUNE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
-    target_link_libraries(${test_name} PRIVATE quadtune_service quadtune_report quadtune_tuner
+    target_link_libraries(${test_name} PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner
       GTest::gtest_main GTest::gmock)
     target_compile_definitions(${test_name} PRIVATE
       QUADTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
