@@ -40,6 +40,8 @@ Panel make_panel(std::string title, std::string x_label, std::string y_label, in
 Panel time_panel(std::string title, std::string y_label, int width, int height) {
   Panel p = make_panel(std::move(title), "t [s]", std::move(y_label), width, height);
   p.options.x.margin = 0.0;
+  // Min/max per pixel column keeps every peak; a few hundred columns need no more points.
+  p.options.decimate_above = 1000;
   return p;
 }
 

@@ -44,7 +44,7 @@ TEST_F(StoreColumnsTest, SubmitRemembersTheJobFileAndItsFolder) {
   EXPECT_EQ(store.get(store.submit("k", ""))->base_dir, "");
 }
 
-TEST_F(StoreColumnsTest, ProgressReportKeepsPlanAndEtaUntilTheNextClaim) {
+TEST_F(StoreColumnsTest, ProgressReportKeepsPlanAndEtaUntilRequeued) {
   auto store = JobStore::open(file_);
   const auto id = store.submit("j", "");
   ASSERT_TRUE(store.claim_next("w", 30).has_value());
