@@ -435,8 +435,8 @@ WorkerSummary run_worker(const WorkerOptions& options) {
   }
   char lease[32];
   std::snprintf(lease, sizeof lease, "%g", o.lease_s);
-  say("started on " + file.string() + " (" + mode_name(o.mode) + ", " +
-      (o.threads > 0 ? std::to_string(o.threads) : std::string("all")) + " threads, lease " +
+  say("started on " + file.string() + " (" + mode_name(o.mode) + ", threads " +
+      (o.threads > 0 ? std::to_string(o.threads) : std::string("all cores")) + ", lease " +
       lease + " s)");
 
   JobRunner runner(o, *store, so, id, say);

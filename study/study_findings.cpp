@@ -25,6 +25,7 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
                                   const std::string& profile, TaskKind task,
                                   double (*value)(const RunSummary&), const char* unit) {
   ClaimVerdict v{claim, profile, task, true, {}};
+  bool missing = false, contradicted = false;
   auto line = [&](const std::string& c, bool counts) {
     const CaseRecord* mine = ix.find(profile, who, task, c);
     std::vector<const CaseRecord*> others;
@@ -33,7 +34,7 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
         if (const CaseRecord* o = ix.find(profile, k, task, c)) others.push_back(o);
     if (!mine || others.empty()) {
       if (counts) {
-        v.holds = std::nullopt;
+        missing = true;
         v.evidence.push_back(c + ": not evaluated (" + (mine ? "no other controller" : label(who) + " missing") + ")");
       }
       return;
@@ -49,11 +50,16 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
     const bool lowest = best == mine;
     s += lowest ? " (" + label(who) + " lowest)" : " (lowest: " + label(best->controller) + ")";
     if (!counts) s += " [paper's gains; not part of the verdict]";
-    if (counts && !lowest && v.holds) v.holds = false;
+    if (counts && !lowest) contradicted = true;
     v.evidence.push_back(std::move(s));
   };
   for (const auto& c : paper_table_cases()) line(c, true);
   for (const char* c : {"PG", "PG-P"}) line(c, false);
+  // One counter-example decides; otherwise every case must be there.
+  if (contradicted)
+    v.holds = false;
+  else if (missing)
+    v.holds = std::nullopt;
   return v;
 }
 

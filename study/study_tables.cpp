@@ -46,10 +46,7 @@ report::Table StudyTable::formatted(int significant) const {
     std::vector<std::string> cells;
     cells.reserve(row.size());
     for (const auto& cell : row) {
-      if (const auto* v = std::get_if<double>(&cell))
-        cells.push_back(report::format_number(*v, significant));
-      else
-        cells.push_back(std::get<std::string>(cell));
+      cells.push_back(cell.number ? report::format_number(*cell.number, significant) : cell.text);
     }
     out.rows.push_back(std::move(cells));
   }

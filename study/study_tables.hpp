@@ -17,7 +17,7 @@
 //
 // A cell the study has no record for reads "n/a"; every other numeric cell is a number.
 #include <string>
-#include <variant>
+#include <optional>
 #include <vector>
 
 #include "report/markdown_table.hpp"
@@ -25,8 +25,15 @@
 
 namespace quadtune {
 
-/// Text, or a number formatted when the table is written.
-using StudyCell = std::variant<std::string, double>;
+/// Text, or a number formatted when the table is written. (A plain struct, not std::variant:
+/// GCC 12 warns falsely about variant<string, double> moves under -O2.)
+struct StudyCell {
+  StudyCell(double v) : number(v) {}  // NOLINT: implicit, so rows read as brace lists
+  StudyCell(std::string t) : text(std::move(t)) {}  // NOLINT
+  StudyCell(const char* t) : text(t) {}  // NOLINT
+  std::optional<double> number;
+  std::string text;
+};
 
 struct StudyTable {
   std::string stem;     ///< file name without extension, under tables/

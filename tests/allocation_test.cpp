@@ -2,8 +2,10 @@
 // global operator new/delete with counting versions, so every allocation of the process is
 // seen. Set-up may allocate (the task's segment table, the summary's sentence); the loop may
 // not. Two proofs, for all four controllers, nominal and perturbed:
-//  - without a SampleSink (a tuning run): a 25,000-step run allocates exactly as often as a
-//    2,500-step run of the same scenario (only the step differs, so the set-up is the same);
+//  - without a SampleSink (a tuning run): the 25 s task in 100,000 steps (h = 0.25 ms)
+//    allocates exactly as often as in 25,000 steps (h = 1 ms): only the step differs, so the
+//    set-up is the same, and one allocation per step would show as 75,000 more. (A longer
+//    step cannot serve: WC at paper gains diverges from h = 2 ms.)
 //  - with a sink that reads the counter at every sample: the count does not move from the
 //    first sample to the last.
 #include <atomic>
@@ -116,14 +118,14 @@ class CounterProbe final : public SampleSink {
 
 class StepLoop : public testing::TestWithParam<Case> {};
 
-TEST_P(StepLoop, A25000StepRunAllocatesExactlyAsOftenAsA2500StepRun) {
+TEST_P(StepLoop, A100000StepRunAllocatesExactlyAsOftenAsA25000StepRun) {
   const GainSet gains = paper_gains(GetParam().controller);
-  const Counted long_run = counted_run(scenario_of(GetParam(), 1e-3), gains);
-  const Counted short_run = counted_run(scenario_of(GetParam(), 1e-2), gains);
+  const Counted long_run = counted_run(scenario_of(GetParam(), 2.5e-4), gains);
+  const Counted short_run = counted_run(scenario_of(GetParam(), 1e-3), gains);
   ASSERT_FALSE(long_run.summary.diverged) << long_run.summary.sentence;
   ASSERT_FALSE(short_run.summary.diverged) << short_run.summary.sentence;
-  EXPECT_EQ(long_run.summary.steps, 25000);
-  EXPECT_EQ(short_run.summary.steps, 2500);
+  EXPECT_EQ(long_run.summary.steps, 100000);
+  EXPECT_EQ(short_run.summary.steps, 25000);
   // The counter sees the set-up's allocations, so an equal count is not a counter that
   // never moves.
   EXPECT_GT(long_run.allocations, 0);

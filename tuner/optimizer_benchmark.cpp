@@ -1,0 +1,303 @@
+#include "tuner/optimizer_benchmark.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <Eigen/Core>
+
+#include "tuner/job.hpp"
+#include "tuner/optimizer_factory.hpp"
+#include "tuner/test_functions.hpp"
+#include "tuner/tuning_objective.hpp"
+
+namespace quadtune {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool is_test_function(const std::string& name) {
+  const auto& names = test_function_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// The problem one run minimises: a fresh batch objective per run (TuningObjective keeps
+/// scratch space, so runs on different workers must not share one).
+class Problem {
+ public:
+  explicit Problem(const OptimizerBenchmarkOptions& o) {
+    if (o.problem == "pc-p2p") {
+      job_ = std::make_unique<JobSpec>(parse_job_text(job_text(o.base_gains), "bench-optimizers pc-p2p", "."));
+      dim_ = job_->space.dim();
+      // Log bounds [g0/10, 10 g0]: the centre of the cube is g0.
+      x0_ = Eigen::VectorXd::Constant(dim_, 0.5);
+      description_ = "PC on p2p-T, nominal plant, paper profile (yaw steps, no feed-forward); " +
+                     std::to_string(dim_) + " gains in log bounds [g0/10, 10 g0] around g0 = " +
+                     job_->base_gains_source + "; cost L; start point g0";
+    } else {
+      f_ = make_test_function(o.problem, o.dim);
+      f_.shift = Eigen::VectorXd::Constant(o.dim, o.shift * 0.5 * (f_.upper - f_.lower));
+      dim_ = o.dim;
+      std::ostringstream d;
+      d << o.problem << " in " << o.dim << " dimensions on [" << f_.lower << ", " << f_.upper
+        << "]^D, minimiser shifted by " << o.shift << " of the half-width (f* = 0); no start point";
+      description_ = d.str();
+    }
+  }
+
+  int dim() const { return dim_; }
+  bool relative_targets() const { return job_ != nullptr; }
+  const std::optional<Eigen::VectorXd>& x0() const { return x0_; }
+  const std::string& description() const { return description_; }
+
+  /// Calls `body` with a batch objective valid for the duration of the call.
+  template <class Body>
+  void with_objective(Body&& body) const {
+    if (job_) {
+      TuningObjective objective(*job_, 1);
+      body(BatchObjective([&objective](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
+        objective.evaluate(pts, costs);
+      }));
+    } else {
+      const TestFunction& f = f_;
+      body(BatchObjective([&f](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
+        for (std::size_t i = 0; i < pts.size(); ++i) costs[i] = f(pts[i]);
+      }));
+    }
+  }
+
+ private:
+  static std::string job_text(const std::string& base_gains) {
+    // A TOML literal string: the path is taken as written (no escapes).
+    return "name = \"bench-optimizers-pc-p2p\"\n"
+           "seed = 1\n"
+           "output = \"bench-optimizers\"\n"
+           "[controller]\nkind = \"pc\"\nbase_gains = '" + base_gains + "'\n"
+           "bounds_factor = 10\nscale = \"log\"\n"
+           "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
+           "[[scenarios]]\nplant = \"nominal\"\n"
+           "[budget]\nmax_evaluations = 1\n";
+  }
+
+  std::unique_ptr<JobSpec> job_;
+  TestFunction f_;
+  int dim_ = 0;
+  std::optional<Eigen::VectorXd> x0_;
+  std::string description_;
+};
+
+BenchmarkRun run_one(const Problem& problem, const std::string& algorithm, std::uint64_t seed,
+                     long budget) {
+  BenchmarkRun run;
+  run.algorithm = algorithm;
+  run.seed = seed;
+  run.best = kInf;
+  OptimizerOptions oo;
+  oo.seed = seed;
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(algorithm, oo);
+  StopCriteria stop;
+  stop.max_evaluations = budget;
+  problem.with_objective([&](const BatchObjective& inner) {
+    long n = 0;
+    double best = kInf;
+    // Traces every evaluation in batch order (NaN counts as +inf, as for the optimizers).
+    const BatchObjective traced = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
+      inner(pts, costs);
+      for (double c : costs) {
+        ++n;
+        const double v = std::isnan(c) ? kInf : c;
+        if (v < best) {
+          best = v;
+          run.trace.push_back({n, v});
+        }
+      }
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const OptimizerResult r = optimizer->minimize(traced, problem.dim(), problem.x0(), stop, {});
+    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run.best = best;
+    run.evaluations = n;
+    run.stop_reason = stop_reason_name(r.reason);
+    run.message = r.message;
+  });
+  return run;
+}
+
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+}  // namespace
+
+std::optional<std::string> OptimizerBenchmarkOptions::validate() const {
+  if (problem != "pc-p2p" && !is_test_function(problem))
+    return "problem = " + problem + ": expected pc-p2p or one of " + join(test_function_names());
+  if (is_test_function(problem)) {
+    if (dim < 1) return "dim = " + std::to_string(dim) + ": must be at least 1";
+    if (problem == "rosenbrock" && dim < 2)
+      return "dim = " + std::to_string(dim) + ": rosenbrock needs at least 2";
+    if (!(std::abs(shift) <= 1.0)) return "shift = " + std::to_string(shift) + ": must be in [-1, 1]";
+  }
+  if (budget < 1) return "budget = " + std::to_string(budget) + ": must be at least 1";
+  if (seeds < 1) return "seeds = " + std::to_string(seeds) + ": must be at least 1";
+  if (threads < 0) return "threads = " + std::to_string(threads) + ": must be >= 0 (0 = all cores)";
+  const auto known = optimizer_names();
+  for (const std::string& a : algorithms) {
+    std::string lower = a;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    const bool found = std::any_of(known.begin(), known.end(), [&](const std::string& k) {
+      std::string kl = k;
+      std::transform(kl.begin(), kl.end(), kl.begin(), [](unsigned char c) { return std::tolower(c); });
+      return kl == lower;
+    });
+    if (!found) return "algorithms: " + a + ": expected one of " + join(known);
+    const int nests = CuckooOptions{}.nests;
+    if ((lower == "csa" || lower == "cuckoo") && budget < nests)
+      return "budget = " + std::to_string(budget) + ": cuckoo search needs at least one population (" +
+             std::to_string(nests) + " nests)";
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> default_benchmark_algorithms() {
+  std::vector<std::string> names{"csa"};
+  const auto& nl = nlopt_algorithm_names();
+  names.insert(names.end(), nl.begin(), nl.end());
+  return names;
+}
+
+std::optional<long> evaluations_to_reach(const BenchmarkRun& run, double target) {
+  for (const TracePoint& p : run.trace)
+    if (p.best <= target) return p.evaluations;
+  return std::nullopt;
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  const double frac = pos - static_cast<double>(lo);
+  if (frac == 0.0 || !std::isfinite(values[hi])) return values[lo];
+  return values[lo] + frac * (values[hi] - values[lo]);
+}
+
+std::vector<EcdfPoint> OptimizerBenchmarkResult::ecdf(const std::string& algorithm) const {
+  std::vector<long> hits;
+  long pairs = 0;
+  for (const BenchmarkRun& r : runs) {
+    if (r.algorithm != algorithm) continue;
+    for (double t : targets) {
+      ++pairs;
+      if (auto e = evaluations_to_reach(r, t)) hits.push_back(*e);
+    }
+  }
+  std::sort(hits.begin(), hits.end());
+  std::vector<EcdfPoint> out;
+  if (pairs == 0) return out;
+  const double scale = 1.0 / static_cast<double>(pairs);
+  std::size_t i = 0;
+  auto count_upto = [&](long e) {
+    while (i < hits.size() && hits[i] <= e) ++i;
+    return static_cast<double>(i) * scale;
+  };
+  out.push_back({1, count_upto(1)});
+  while (i < hits.size()) {
+    const long e = hits[i];
+    out.push_back({e, count_upto(e)});
+  }
+  if (out.back().evaluations < options.budget) out.push_back({options.budget, out.back().fraction});
+  return out;
+}
+
+OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions& options) {
+  if (auto err = options.validate()) throw std::invalid_argument(*err);
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimizerBenchmarkResult res;
+  res.options = options;
+  if (res.options.algorithms.empty()) res.options.algorithms = default_benchmark_algorithms();
+  const OptimizerBenchmarkOptions& o = res.options;
+  // Canonical names ("cuckoo" -> "csa", "ln_sbplx" -> "LN_SBPLX"), checked before any run.
+  for (std::string& a : res.options.algorithms) a = make_optimizer(a, OptimizerOptions{})->name();
+
+  const Problem problem(o);
+  res.problem_description = problem.description();
+  res.dim = problem.dim();
+  res.relative_targets = problem.relative_targets();
+  res.tolerances = res.relative_targets ? std::vector<double>{1e-1, 1e-2, 1e-3, 1e-4}
+                                        : std::vector<double>{1e1, 1e0, 1e-1, 1e-2, 1e-3, 1e-4};
+
+  // Runs, algorithm-major, spread over the workers; each result lands at its own index.
+  const std::size_t A = o.algorithms.size(), K = static_cast<std::size_t>(o.seeds);
+  res.runs.resize(A * K);
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers =
+      std::min<std::size_t>(o.threads > 0 ? static_cast<std::size_t>(o.threads) : hw, A * K);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t k = next++; k < A * K; k = next++) {
+      try {
+        res.runs[k] = run_one(problem, o.algorithms[k / K], static_cast<std::uint64_t>(k % K + 1), o.budget);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }
+  if (failure) std::rethrow_exception(failure);
+
+  res.f_best = kInf;
+  for (const BenchmarkRun& r : res.runs) res.f_best = std::min(res.f_best, r.best);
+  for (double tol : res.tolerances)
+    res.targets.push_back(res.relative_targets ? res.f_best + tol * std::abs(res.f_best) : tol);
+
+  for (std::size_t a = 0; a < A; ++a) {
+    AlgorithmSummary s;
+    s.algorithm = o.algorithms[a];
+    std::vector<double> bests, walls;
+    for (std::size_t k = 0; k < K; ++k) {
+      const BenchmarkRun& r = res.runs[a * K + k];
+      bests.push_back(r.best);
+      walls.push_back(r.wall_s);
+      if (r.stop_reason == stop_reason_name(StopReason::Failed)) ++s.failed;
+    }
+    s.median_best = median(bests);
+    s.q25_best = quantile(bests, 0.25);
+    s.q75_best = quantile(bests, 0.75);
+    s.median_wall_s = median(walls);
+    for (double t : res.targets) {
+      std::vector<double> evals;
+      for (std::size_t k = 0; k < K; ++k)
+        if (auto e = evaluations_to_reach(res.runs[a * K + k], t)) evals.push_back(static_cast<double>(*e));
+      s.reached.push_back(static_cast<int>(evals.size()));
+      s.median_evaluations.push_back(evals.empty() ? std::nullopt : std::optional<double>(median(evals)));
+    }
+    res.summaries.push_back(std::move(s));
+  }
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace quadtune

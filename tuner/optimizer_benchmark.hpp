@@ -1,0 +1,106 @@
+#pragma once
+// Optimizers compared at equal evaluation budget (issue 7, `quadtune bench-optimizers`): each
+// algorithm runs K times (seeds 1..K) for at most `budget` evaluations on one problem, and
+// every evaluation's cost is traced, so the number of evaluations a run needed to reach a
+// target is exact (not rounded to a history record).
+//
+// Problems: "pc-p2p" (the PC controller on p2p-T, nominal plant, under the paper profile of
+// SPEC §3 — under the default profile L is nearly flat in the gains and every algorithm
+// ties — 15 gains in log bounds [g0 / 10, 10 g0] around a base set g0, every algorithm
+// started from g0 where it takes a start point), or a test function of
+// tuner/test_functions.hpp in `dim` dimensions with its minimiser shifted off the centre.
+//
+// Targets: for pc-p2p, relative to f_best, the best value any run found:
+//   target_j = f_best + tol_j |f_best|,   tol = 1e-1, 1e-2, 1e-3, 1e-4
+// (L > 0 always); for a test function (minimum 0) absolute: target_j = 10^1 ... 10^-4.
+// ECDF (Hansen et al., COCO): the fraction of (run, target) pairs of an algorithm reached
+// within e evaluations, as a step function of e.
+//
+// Determinism: each run is a function of (problem, algorithm, seed, budget); runs are spread
+// over `threads` workers, each run evaluating serially on its worker, and results are stored
+// by run index, so the thread count changes only the wall times.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace quadtune {
+
+struct OptimizerBenchmarkOptions {
+  std::string problem = "pc-p2p";   ///< "pc-p2p" or a test_function_names() entry
+  int dim = 10;                     ///< test functions only
+  double shift = 0.3;               ///< test functions: minimiser moved by this fraction of the half-width
+  std::string base_gains = "paper"; ///< pc-p2p: "paper" or a PC gain-set file
+  long budget = 500;                ///< evaluations per run (the same for every algorithm)
+  int seeds = 5;                    ///< K runs per algorithm, seeds 1..K
+  std::vector<std::string> algorithms;  ///< empty: default_benchmark_algorithms()
+  int threads = 0;                  ///< workers running runs side by side; 0 = all cores
+
+  /// e.g. "budget = 10: cuckoo search needs at least one population (15 nests)".
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// csa, then every NLopt algorithm of nlopt_algorithm_names().
+[[nodiscard]] std::vector<std::string> default_benchmark_algorithms();
+
+/// One point of a best-so-far trace: after `evaluations` evaluations the best cost was `best`.
+struct TracePoint {
+  long evaluations = 0;
+  double best = 0.0;
+};
+
+struct BenchmarkRun {
+  std::string algorithm;
+  std::uint64_t seed = 0;
+  double best = 0.0;                ///< best cost found (+inf when nothing was evaluated)
+  long evaluations = 0;
+  std::string stop_reason;          ///< stop_reason_name()
+  std::string message;              ///< the optimizer's message (the error when it failed)
+  double wall_s = 0.0;              ///< [s], the one non-reproducible field
+  std::vector<TracePoint> trace;    ///< one point per improvement, evaluations increasing
+};
+
+/// Evaluations the run needed to reach `target` (best <= target), nullopt if it never did.
+[[nodiscard]] std::optional<long> evaluations_to_reach(const BenchmarkRun& run, double target);
+
+struct AlgorithmSummary {
+  std::string algorithm;
+  double median_best = 0.0;
+  double q25_best = 0.0, q75_best = 0.0;  ///< quartiles of the best values (linear interpolation)
+  std::vector<int> reached;               ///< per target: runs that reached it
+  std::vector<std::optional<double>> median_evaluations;  ///< per target, over the runs that reached it
+  double median_wall_s = 0.0;
+  int failed = 0;                         ///< runs that ended with StopReason::Failed
+};
+
+struct EcdfPoint {
+  long evaluations = 0;
+  double fraction = 0.0;  ///< of (run, target) pairs reached within `evaluations`
+};
+
+struct OptimizerBenchmarkResult {
+  OptimizerBenchmarkOptions options;     ///< as run (algorithms filled in)
+  std::string problem_description;       ///< one line for the report
+  int dim = 0;
+  bool relative_targets = true;          ///< pc-p2p: relative to f_best; test functions: absolute
+  std::vector<double> tolerances;        ///< relative tolerances or the absolute targets
+  double f_best = 0.0;                   ///< best value of any run
+  std::vector<double> targets;           ///< the target values
+  std::vector<BenchmarkRun> runs;        ///< algorithm-major, then seed
+  std::vector<AlgorithmSummary> summaries;  ///< in the order of options.algorithms
+  double wall_s = 0.0;                   ///< the whole benchmark [s]
+
+  /// The ECDF of one algorithm over its runs and all targets, from (1, fraction at 1) to
+  /// (budget, final fraction), one point per change.
+  [[nodiscard]] std::vector<EcdfPoint> ecdf(const std::string& algorithm) const;
+};
+
+/// Runs the benchmark. Throws std::invalid_argument with the validate() text (or an unknown
+/// algorithm's message), and whatever reading the base gains throws.
+[[nodiscard]] OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions& options);
+
+/// Quantile q in [0, 1] of the values by linear interpolation between order statistics
+/// (type 7, the default of R and numpy); NaN for no values.
+[[nodiscard]] double quantile(std::vector<double> values, double q);
+
+}  // namespace quadtune
