@@ -22,6 +22,8 @@ void ScenarioFlags::add_to(CLI::App* cmd) {
   cmd->add_option("--step", step, "integration step and recording grid [s]")->capture_default_str();
   cmd->add_option("--electrical", electrical, "absolute | above_hover (cost's electrical term)")
       ->capture_default_str();
+  cmd->add_option("--noise", noise, "on | off: measurement noise in the perturbed scenario")
+      ->capture_default_str();
   cmd->add_option("--seed", seed, "measurement-noise seed (perturbed scenario)")
       ->capture_default_str();
 }
@@ -65,6 +67,8 @@ Scenario ScenarioFlags::resolve() const {
   const auto el = parse_electrical_term(electrical);
   if (!el) fail("--electrical", electrical, "absolute or above_hover");
   s.cost.electrical = *el;
+  if (noise != "on" && noise != "off") fail("--noise", noise, "on or off");
+  s.noise.enabled = noise == "on";
   s.step = step;
   s.seed = seed;
   if (auto e = s.validate()) throw UsageError(*e);

@@ -19,6 +19,7 @@ struct ScenarioFlags {
   std::string actuator = "ideal";
   std::string integrator = "bs3";
   std::string electrical = "absolute";
+  std::string noise = "on";  ///< measurement noise in the perturbed case
   double step = 1e-3;
   std::uint64_t seed = 1;
 

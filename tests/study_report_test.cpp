@@ -274,9 +274,10 @@ void expect_numeric_cells_finite(const ParsedTable& t, const std::string& what) 
   EXPECT_FALSE(t.rows.empty()) << what;
   for (std::size_t r = 0; r < t.rows.size(); ++r)
     for (std::size_t c = 0; c < t.rows[r].size() && c < t.header.size(); ++c)
-      if (!kTextColumns.contains(t.header[c]))
+      if (!kTextColumns.contains(t.header[c])) {
         EXPECT_TRUE(finite_number(t.rows[r][c]))
             << what << " row " << r + 1 << " column '" << t.header[c] << "': '" << t.rows[r][c] << "'";
+      }
 }
 
 std::string cell(const ParsedTable& t, const std::vector<std::pair<std::string, std::string>>& key,
@@ -452,7 +453,7 @@ TEST(StudyFindings, EachClaimHoldsWhereTheNumbersSupportIt) {
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->holds, std::optional<bool>(true));
   ASSERT_FALSE(d->evidence.empty());
-  EXPECT_EQ(d->evidence[0], "PC in TG-P: peak current 10 A, limit i(w_max) = 20.16 A (w_max = 340 "
+  EXPECT_EQ(d->evidence[0], "PC in TG-P: peak current 10 A, limit i(w_max) = 20.1629 A (w_max = 340 "
                             "rad/s); 0 infeasible samples of 25001");
   const ClaimVerdict* a = f.find(StudyClaim::PcLowestIndex, "paper", TaskKind::P2P);
   ASSERT_GE(a->evidence.size(), 4u);

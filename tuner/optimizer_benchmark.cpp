@@ -92,7 +92,7 @@ class Problem {
            "bounds_factor = 10\nscale = \"log\"\n"
            "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
            "[[scenarios]]\nplant = \"nominal\"\n"
-           "[budget]\nmax_evaluations = 1\n";
+           "[budget]\nmax_evaluations = 1000\n";  // unused: the benchmark sets its own budget
   }
 
   std::unique_ptr<JobSpec> job_;
