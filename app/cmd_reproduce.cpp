@@ -70,7 +70,7 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
       "Reproduce the paper's study: tune PC, WC, MC, SC on p2p and helix, evaluate NTNG, TG, "
       "NTNG-P, TG-P (and the paper's gains), under the paper and default profiles; write tables, "
       "findings and report.html");
-  cmd->add_flag("--quick", f->quick, "small budgets (3 generations per tuning): minutes, not a night");
+  cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning): minutes, not a night");
   cmd->add_option("--out", f->out, "output directory")->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores)");
   cmd->add_option("--seed", f->seed, "seed of the optimizers and of the perturbed cases' noise")->capture_default_str();

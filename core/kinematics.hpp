@@ -1,32 +1,31 @@
 #pragma once
 // Attitude kinematics of SPEC §1: "xyz" Euler angles eta = (phi, theta, psi) composing as
 // R_IB = Rz(psi) Rx(phi) Ry(theta), and zeta_B = W(eta) deta/dt.
-#include <cmath>
-
+#include "core/sin_cos.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
 
 /// sin and cos of the three Euler angles, taken once per right-hand-side evaluation and shared
 /// by the measurement (W^-1 zeta), the plant and the power (thrust axis): sin/cos are the
-/// largest single cost of a simulation step.
+/// largest single cost of a simulation step. From sin_cos() (within 1 ulp of std::sin/cos).
 struct EulerTrig {
   double sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
 
-  explicit EulerTrig(const Vec3& eta)
-      : sf(std::sin(eta[0])), cf(std::cos(eta[0])), st(std::sin(eta[1])), ct(std::cos(eta[1])),
-        ss(std::sin(eta[2])), cs(std::cos(eta[2])) {}
+  explicit EulerTrig(const Vec3& eta) {
+    const SinCos f = sin_cos(eta[0]), t = sin_cos(eta[1]), p = sin_cos(eta[2]);
+    sf = f.s, cf = f.c, st = t.s, ct = t.c, ss = p.s, cs = p.c;
+  }
 };
 
-/// thrust_axis_I(eta) from trigonometry already taken (bit-identical).
+/// thrust_axis_I(eta) from trigonometry already taken.
 inline Vec3 thrust_axis_I(const EulerTrig& tr) {
   return Vec3(tr.cs * tr.st + tr.ct * tr.sf * tr.ss, tr.ss * tr.st - tr.ct * tr.sf * tr.cs,
               tr.cf * tr.ct);
 }
 
 /// euler_rate_matrix_inverse(eta) * zeta_B from trigonometry already taken: the rows of W^-1
-/// written out with the products in the same order (the zero entries dropped), so the result
-/// is the same to the bit for finite zeta.
+/// written out with the products in the same order (the zero entries dropped).
 inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
   const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
   return Vec3(tr.ct * z0 + tr.st * z2,

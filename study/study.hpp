@@ -23,7 +23,7 @@ namespace quadtune {
 
 struct StudyOptions {
   bool quick = false;                  ///< small budgets: minutes instead of a night
-  long generations = 200;              ///< per tuning (full study); quick uses 3
+  long generations = 200;              ///< per tuning (full study); quick uses 6
   int nests = 15;                      ///< the paper's
   double pa = 0.5;                     ///< the paper's
   std::uint64_t seed = 1;              ///< optimizer seeds derive from it; also the noise seed
@@ -36,7 +36,7 @@ struct StudyOptions {
   std::function<void(const TuneProgress&)> on_progress;  ///< inside each tuning run
 
   [[nodiscard]] std::optional<std::string> validate() const;
-  long effective_generations() const { return quick ? 3 : generations; }
+  long effective_generations() const { return quick ? 6 : generations; }
 };
 
 /// A time series thinned for plots (every `stride`-th grid sample).

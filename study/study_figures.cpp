@@ -69,6 +69,11 @@ std::string controller_color(ControllerKind c) {
   return std::string(pal[i % pal.size()]);
 }
 
+std::string controller_colour_key() {
+  // Okabe & Ito's names for the first four palette colours.
+  return "PC blue, WC vermillion, MC bluish green, SC reddish purple";
+}
+
 StudyFigure reference_figure(const StudyIndex& ix) {
   StudyFigure f{"references", {}, {}};
   std::vector<Panel> panels;
@@ -180,6 +185,8 @@ StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, T
                                          controller_color(k)));
       panel.series.back().width = 1.0;
     }
+    // One legend is enough (the colours are those of every figure); more would hide data.
+    panel.options.legend = panels.empty();
     if (!panel.series.empty()) panels.push_back(std::move(panel));
   }
   f.svg = grid(panels, 3, "Tracking errors in TG-P, " + profile + " profile, " + task_name(task));
@@ -187,7 +194,7 @@ StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, T
               " of the paper: position errors [m] and attitude errors [rad] in TG-P (tuned "
               "gains, designed trajectory, perturbed vehicle with noise), true state against "
               "the reference the controller received; " + profile + " profile, task " +
-              task_name(task) + ".";
+              task_name(task) + ". Colours: " + controller_colour_key() + ".";
   return f;
 }
 
@@ -202,11 +209,12 @@ StudyFigure pc_current_figure(const StudyIndex& ix) {
         continue;
       Panel panel = time_panel(p + ", " + task_name(task), "current [A]", 500, 300);
       panel.options.legend_position = report::LegendPosition::outside_right;
+      const char* const motor[] = {"i1", "i2", "i3", "i4"};
       for (int m = 0; m < 4; ++m) {
         std::vector<double> y;
         y.reserve(rec->series.currents.size());
         for (const auto& c : rec->series.currents) y.push_back(c[m]);
-        panel.series.push_back(make_series("i" + std::to_string(m + 1), rec->series.t,
+        panel.series.push_back(make_series(motor[m], rec->series.t,
                                            std::move(y), std::string(report::palette()[m])));
         panel.series.back().width = 1.0;
       }

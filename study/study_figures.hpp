@@ -30,4 +30,7 @@ StudyFigure pc_current_figure(const StudyIndex& ix);
 /// The colour of a controller in every figure.
 std::string controller_color(ControllerKind c);
 
+/// "PC blue, WC vermillion, ...": the colours in words, for captions.
+std::string controller_colour_key();
+
 }  // namespace quadtune

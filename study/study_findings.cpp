@@ -11,7 +11,7 @@
 namespace quadtune {
 namespace {
 
-std::string num(double v) { return report::format_number(v, 6); }
+std::string num(double v, int digits = 6) { return report::format_number(v, digits); }
 std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
 
 // "8.65 % lower" / "3.1 % higher" for a change from `before` to `after`.
@@ -23,7 +23,8 @@ std::string change(double before, double after) {
 // Claims (a) and (c): `who` has the smallest `value` among the controllers in every case.
 ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, ControllerKind who,
                                   const std::string& profile, TaskKind task,
-                                  double (*value)(const RunSummary&), const char* unit) {
+                                  double (*value)(const RunSummary&), const char* unit,
+                                  int digits) {
   ClaimVerdict v{claim, profile, task, true, {}};
   bool missing = false, contradicted = false;
   auto line = [&](const std::string& c, bool counts) {
@@ -40,11 +41,11 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
       return;
     }
     const double x = value(mine->summary);
-    std::string s = c + ": " + label(who) + " " + num(x) + unit + " vs";
+    std::string s = c + ": " + label(who) + " " + num(x, digits) + unit + " vs";
     const CaseRecord* best = mine;
     for (std::size_t i = 0; i < others.size(); ++i) {
       const double y = value(others[i]->summary);
-      s += (i ? ", " : " ") + label(others[i]->controller) + " " + num(y) + unit;
+      s += (i ? ", " : " ") + label(others[i]->controller) + " " + num(y, digits) + unit;
       if (y < value(best->summary)) best = others[i];
     }
     const bool lowest = best == mine;
@@ -86,7 +87,7 @@ ClaimVerdict design_and_tuning_lower(const StudyIndex& ix, const std::string& pr
       const bool ok = ib < ia && eb < ea;
       if (!ok) v.holds = false;
       s += std::string(from) + " → " + to + " index " + num(ia) + " → " + num(ib) + " (" +
-           change(ia, ib) + "), e_pos " + num(ea) + " → " + num(eb) + " m (" + change(ea, eb) +
+           change(ia, ib) + "), e_pos " + num(ea, 4) + " → " + num(eb, 4) + " m (" + change(ea, eb) +
            ")" + (ok ? "" : " ✗");
     }
     v.evidence.push_back(std::move(s));
@@ -218,14 +219,14 @@ StudyFindings evaluate_findings(const StudyIndex& ix) {
         switch (c) {
           case StudyClaim::PcLowestIndex:
             f.verdicts.push_back(lowest_in_every_case(
-                ix, c, ControllerKind::PC, p, task, [](const RunSummary& s) { return s.L_rms; }, ""));
+                ix, c, ControllerKind::PC, p, task, [](const RunSummary& s) { return s.L_rms; }, "", 6));
             break;
           case StudyClaim::DesignAndTuningLower:
             f.verdicts.push_back(design_and_tuning_lower(ix, p, task));
             break;
           case StudyClaim::ScSmallestAttitude:
             f.verdicts.push_back(lowest_in_every_case(ix, c, ControllerKind::SC, p, task,
-                                                      &attitude_error_norm, " rad"));
+                                                      &attitude_error_norm, " rad", 4));
             break;
           case StudyClaim::PcCurrentsFeasible:
             f.verdicts.push_back(pc_currents_feasible(ix, p, task));

@@ -31,12 +31,10 @@ std::vector<StudyFigure> all_figures(const StudyIndex& ix) {
   return out;
 }
 
-bool starts_with(const std::string& s, std::string_view prefix) { return s.starts_with(prefix); }
-
 void add_figures(report::HtmlReport& html, const std::vector<StudyFigure>& figures,
                  std::string_view prefix) {
   for (const auto& f : figures)
-    if (starts_with(f.stem, prefix)) html.add_svg(f.svg, f.caption);
+    if (f.stem.starts_with(prefix)) html.add_svg(f.svg, f.caption);
 }
 
 const StudyTable* table(const std::vector<StudyTable>& tables, std::string_view stem) {

@@ -1,9 +1,13 @@
 #pragma once
 // Helpers shared by the tests that drive the quadtune executable.
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <fcntl.h>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -66,6 +70,31 @@ inline CommandResult run_quadtune(const std::string& args) {
 
 inline std::string source_path(const std::string& rel) {
   return (std::filesystem::path(QUADTUNE_SOURCE_DIR) / rel).string();
+}
+
+/// The output of an expensive run shared by every test process of one build: CTest runs each
+/// test in a process of its own, so a suite's expensive set-up would otherwise repeat per
+/// test. The first process to take the lock runs `make(dir)`; the others wait and reuse it.
+/// Keyed by the executable's modification time, so a rebuild runs it again.
+inline std::filesystem::path shared_run(const std::string& key,
+                                        const std::function<void(const std::filesystem::path&)>& make) {
+  namespace fs = std::filesystem;
+  struct stat st {};
+  ::stat(QUADTUNE_BINARY, &st);
+  const fs::path cache = fs::path(QUADTUNE_BINARY).parent_path() / "test-cache";
+  fs::create_directories(cache);
+  const fs::path dir = cache / (key + "-" + std::to_string(st.st_mtime));
+  const int fd = ::open((dir.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(fd, LOCK_EX);
+  if (!fs::exists(dir / ".complete")) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    make(dir);
+    write_file(dir / ".complete", "");
+  }
+  ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return dir;
 }
 
 }  // namespace quadtune::testing

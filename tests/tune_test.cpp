@@ -89,12 +89,18 @@ class TuneJob : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir("tune");
     write_file(*dir_ / "killable.toml", kKillableJob);
-    const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
-                                (*dir_ / "quick2").string() + " --threads 2 --quiet");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto k = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " +
-                                (*dir_ / "killable-ref").string() + " --threads 2 --quiet");
-    ASSERT_EQ(k.exit_code, 0) << k.err;
+    // The two reference runs are made once per build and shared by the test processes.
+    const auto shared = testing::shared_run("tune-reference", [](const std::filesystem::path& d) {
+      write_file(d / "killable.toml", kKillableJob);
+      const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                                  (d / "quick2").string() + " --threads 2 --quiet");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const auto k = run_quadtune("tune " + (d / "killable.toml").string() + " --out " +
+                                  (d / "killable-ref").string() + " --threads 2 --quiet");
+      ASSERT_EQ(k.exit_code, 0) << k.err;
+    });
+    std::filesystem::copy(shared / "quick2", *dir_ / "quick2", std::filesystem::copy_options::recursive);
+    std::filesystem::copy(shared / "killable-ref", *dir_ / "killable-ref", std::filesystem::copy_options::recursive);
   }
   static void TearDownTestSuite() {
     delete dir_;

@@ -45,27 +45,35 @@ AxisPiece AxisPiece::from_quintic(const QuinticSegment& q) {
   return p;
 }
 
-AxisSample AxisPiece::eval(double t) const noexcept {
-  switch (kind) {
+namespace {
+
+// Shared by AxisPiece::eval and PiecewiseReference::at, so the per-stage reference inlines it.
+inline AxisSample eval_piece(const AxisPiece& p, double t) noexcept {
+  using Kind = AxisPiece::Kind;
+  switch (p.kind) {
     case Kind::Constant:
-      return {c0, 0.0, 0.0, 0.0};
+      return {p.c0, 0.0, 0.0, 0.0};
     case Kind::Linear:
-      return {c0 + c1 * t, c1, 0.0, 0.0};
+      return {p.c0 + p.c1 * t, p.c1, 0.0, 0.0};
     case Kind::Cosine: {
-      const double c = std::cos(omega * t), s = std::sin(omega * t);
-      const double w = omega, A = amplitude;
+      const double c = std::cos(p.omega * t), s = std::sin(p.omega * t);
+      const double w = p.omega, A = p.amplitude;
       return {A * c, -A * w * s, -A * w * w * c, A * w * w * w * s};
     }
     case Kind::Sine: {
-      const double c = std::cos(omega * t), s = std::sin(omega * t);
-      const double w = omega, A = amplitude;
+      const double c = std::cos(p.omega * t), s = std::sin(p.omega * t);
+      const double w = p.omega, A = p.amplitude;
       return {A * s, A * w * c, -A * w * w * s, -A * w * w * w * c};
     }
     case Kind::Quintic:
-      return quintic.eval(t);
+      return p.quintic.eval(t);
   }
   return {};
 }
+
+}  // namespace
+
+AxisSample AxisPiece::eval(double t) const noexcept { return eval_piece(*this, t); }
 
 PiecewiseReference::PiecewiseReference(std::vector<ReferenceSegment> segments)
     : segments_(std::move(segments)) {
@@ -104,30 +112,34 @@ std::size_t PiecewiseReference::segment_index(double t) const noexcept {
 }
 
 Reference PiecewiseReference::at(double t) const noexcept {
-  Reference ref;
-  if (segments_.empty()) return ref;
+  if (segments_.empty()) return Reference{};
   // Outside the defined span: hold the end value, at rest (also catches NaN times).
   bool hold = false;
-  if (!(t >= start_time())) {
-    t = start_time();
+  if (!(t >= segments_.front().t_start)) {
+    t = segments_.front().t_start;
     hold = true;
-  } else if (t > end_time()) {
-    t = end_time();
+  } else if (t > segments_.back().t_end) {
+    t = segments_.back().t_end;
     hold = true;
   }
-  const ReferenceSegment& seg = segments_[segment_index(t)];
-  const double local = t - seg.t_start;
-  AxisSample s[4];
-  for (int i = 0; i < 4; ++i) s[i] = seg.axes[static_cast<std::size_t>(i)].eval(local);
-  ref.pos = Eigen::Vector3d(s[0].q, s[1].q, s[2].q);
-  ref.psi = s[3].q;
+  // First segment whose t_end >= t (right-closed), by a forward scan: tasks have a handful
+  // of segments, and this runs at every solver stage.
+  const ReferenceSegment* seg = segments_.data();
+  const ReferenceSegment* last = seg + (segments_.size() - 1);
+  while (seg != last && seg->t_end < t) ++seg;
+  const double local = t - seg->t_start;
+  const AxisSample x = eval_piece(seg->axes[0], local), y = eval_piece(seg->axes[1], local),
+                   z = eval_piece(seg->axes[2], local), psi = eval_piece(seg->axes[3], local);
+  Reference ref;
+  ref.pos = Eigen::Vector3d(x.q, y.q, z.q);
+  ref.psi = psi.q;
   if (!hold) {
-    ref.vel = Eigen::Vector3d(s[0].v, s[1].v, s[2].v);
-    ref.acc = Eigen::Vector3d(s[0].a, s[1].a, s[2].a);
-    ref.jerk = Eigen::Vector3d(s[0].j, s[1].j, s[2].j);
-    ref.psi_dot = s[3].v;
-    ref.psi_ddot = s[3].a;
-    ref.psi_dddot = s[3].j;
+    ref.vel = Eigen::Vector3d(x.v, y.v, z.v);
+    ref.acc = Eigen::Vector3d(x.a, y.a, z.a);
+    ref.jerk = Eigen::Vector3d(x.j, y.j, z.j);
+    ref.psi_dot = psi.v;
+    ref.psi_ddot = psi.a;
+    ref.psi_dddot = psi.j;
   }
   return ref;
 }

@@ -4,8 +4,7 @@
 //   W     = [ c_th 0 -c_phi s_th ; 0 1 s_phi ; s_th 0 c_phi c_th ],   zeta = W eta_dot
 //   W^-1  = [ c_th 0 s_th ; s_phi s_th / c_phi  1  -s_phi c_th / c_phi ; -s_th / c_phi  0  c_th / c_phi ]
 // Same formulas as core/kinematics.cpp, which takes sin/cos anew on every call.
-#include <cmath>
-
+#include "core/sin_cos.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
@@ -13,8 +12,10 @@ namespace quadtune {
 struct AttitudeTrig {
   double sf, cf, st, ct;  ///< sin/cos of phi and theta
 
-  explicit AttitudeTrig(const Vec3& eta)
-      : sf(std::sin(eta[0])), cf(std::cos(eta[0])), st(std::sin(eta[1])), ct(std::cos(eta[1])) {}
+  explicit AttitudeTrig(const Vec3& eta) {
+    const SinCos f = sin_cos(eta[0]), t = sin_cos(eta[1]);
+    sf = f.s, cf = f.c, st = t.s, ct = t.c;
+  }
 
   Mat3 W() const {
     Mat3 W;

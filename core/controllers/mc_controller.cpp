@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
+#include "core/sin_cos.hpp"
 #include "core/controllers/gain_vector.hpp"
 
 namespace quadtune {
@@ -55,7 +56,8 @@ ControllerOutput McController::compute(const Measurement& y, const Reference& re
   const Vec3 e_v = ref.vel - y.v_I;
   const Vec3 a_c = ref.acc + g_.kd.cwiseProduct(e_v) + g_.kp.cwiseProduct(e_r) +
                    g_.ki.cwiseProduct(s.xi);
-  const double spd = std::sin(ref.psi), cpd = std::cos(ref.psi);
+  const SinCos psi_d = sin_cos(ref.psi);
+  const double spd = psi_d.s, cpd = psi_d.c;
   const Vec2 att_raw((a_c.x() * spd - a_c.y() * cpd) / p.g, (a_c.x() * cpd + a_c.y() * spd) / p.g);
   const TiltLimited tilt = limit_tilt(att_raw, o);
   out.att_cmd = tilt.att_cmd;

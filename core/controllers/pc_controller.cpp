@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
+#include "core/sin_cos.hpp"
 #include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
 
@@ -32,7 +33,9 @@ class InnerModel {
   Vec3 M_times(const Vec3& a) const { return Wt(I_.cwiseProduct(W(a))); }
 
   Vec3 C_times(const Vec3& e, const Vec3& b) const {
-    const Vec3 dM0b = dM0(b), dM1b = dM1(b), dM0e = dM0(e), dM1e = dM1(e);
+    Vec3 dM0b, dM1b, dM0e, dM1e;
+    dM(b, dM0b, dM1b);
+    dM(e, dM0e, dM1e);
     Vec3 c = e[0] * dM0b + e[1] * dM1b + b[0] * dM0e + b[1] * dM1e;
     c[0] -= e.dot(dM0b);
     c[1] -= e.dot(dM1b);
@@ -56,11 +59,11 @@ class InnerModel {
   Vec3 dW1t(const Vec3& y) const {
     return Vec3(-tr_.st * y[0] + tr_.ct * y[2], 0.0, -cfct_ * y[0] - cfst_ * y[2]);
   }
-  Vec3 dM0(const Vec3& x) const {
-    return dW0t(I_.cwiseProduct(W(x))) + Wt(I_.cwiseProduct(dW0(x)));
-  }
-  Vec3 dM1(const Vec3& x) const {
-    return dW1t(I_.cwiseProduct(W(x))) + Wt(I_.cwiseProduct(dW1(x)));
+  /// dM_phi x and dM_theta x, sharing I W x.
+  void dM(const Vec3& x, Vec3& dM0x, Vec3& dM1x) const {
+    const Vec3 IWx = I_.cwiseProduct(W(x));
+    dM0x = dW0t(IWx) + Wt(I_.cwiseProduct(dW0(x)));
+    dM1x = dW1t(IWx) + Wt(I_.cwiseProduct(dW1(x)));
   }
 
   const Vec3 I_;
@@ -117,7 +120,8 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
     f_p.z() = f_min;
     out.thrust_floor_active = true;
   }
-  const double spd = std::sin(ref.psi), cpd = std::cos(ref.psi);
+  const SinCos psi_d = sin_cos(ref.psi);
+  const double spd = psi_d.s, cpd = psi_d.c;
   const double a = spd * f_p.x() - cpd * f_p.y();
   const Vec2 att_raw(std::atan(a / f_p.z()),
                      std::atan((cpd * f_p.x() + spd * f_p.y()) / std::sqrt(a * a + f_p.z() * f_p.z())));

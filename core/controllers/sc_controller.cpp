@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "core/command_filter.hpp"
+#include "core/sin_cos.hpp"
 #include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
 
@@ -76,7 +77,8 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
     out.thrust_floor_active = true;
   }
   out.command.F = p.m * std::sqrt(v_r.x() * v_r.x() + v_r.y() * v_r.y() + w * w);
-  const double sp = std::sin(y.eta[2]), cp = std::cos(y.eta[2]);
+  const SinCos yaw = sin_cos(y.eta[2]);
+  const double sp = yaw.s, cp = yaw.c;
   const double a = v_r.x() * sp - v_r.y() * cp;
   const Vec2 att_raw(std::atan(a / w),
                      std::atan((v_r.x() * cp + v_r.y() * sp) / std::sqrt(a * a + w * w)));

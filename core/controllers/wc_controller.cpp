@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
+#include "core/sin_cos.hpp"
 #include "core/controllers/gain_vector.hpp"
 
 namespace quadtune {
@@ -55,7 +56,8 @@ ControllerOutput WcController::compute(const Measurement& y, const Reference& re
   const Vec3 e_r = ref.pos - y.r_I;
   const Vec3 e_v = ref.vel - y.v_I;
   const Vec3 u = g_.kp.cwiseProduct(e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e_v);
-  const double spd = std::sin(ref.psi), cpd = std::cos(ref.psi);
+  const SinCos psi_d = sin_cos(ref.psi);
+  const double spd = psi_d.s, cpd = psi_d.c;
   const Vec2 att_raw(u.x() * spd - u.y() * cpd, u.x() * cpd + u.y() * spd);
   const TiltLimited tilt = limit_tilt(att_raw, o);
   out.att_cmd = tilt.att_cmd;
@@ -63,7 +65,7 @@ ControllerOutput WcController::compute(const Measurement& y, const Reference& re
   out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
   out.xi_dot = e_r;
 
-  const double cf = std::cos(y.eta[0]), ct = std::cos(y.eta[1]);
+  const double cf = sin_cos(y.eta[0]).c, ct = sin_cos(y.eta[1]).c;
   double F = p.m * p.g / (cf * ct) + u.z();
   const double f_min = o.thrust_floor_factor * p.m * p.g;
   if (o.thrust_floor && F < f_min) {
