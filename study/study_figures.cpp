@@ -105,6 +105,8 @@ StudyFigure convergence_figure(const StudyIndex& ix) {
       Panel panel = make_panel(p + ", " + task_name(task), "evaluations", "best L / untuned L",
                                500, 300);
       panel.options.x.margin = 0.0;
+      // Lines start at the top left and fall towards the bottom right: no corner is free.
+      panel.options.legend_position = report::LegendPosition::outside_right;
       for (ControllerKind k : ix.controllers()) {
         const TuningRecord* t = ix.tuning(p, k, task);
         if (!t || t->history.empty() || !(t->base_cost > 0.0) || !std::isfinite(t->base_cost))
@@ -201,6 +203,7 @@ StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, T
 StudyFigure pc_current_figure(const StudyIndex& ix) {
   StudyFigure f{"currents", {}, {}};
   std::vector<Panel> panels;
+  double spacing = 0.0;  // of the plotted samples [s]
   for (const auto& p : ix.profiles())
     for (TaskKind task : ix.tasks()) {
       const CaseRecord* rec = ix.find(p, ControllerKind::PC, task, "TG-P");
@@ -218,6 +221,7 @@ StudyFigure pc_current_figure(const StudyIndex& ix) {
                                            std::move(y), std::string(report::palette()[m])));
         panel.series.back().width = 1.0;
       }
+      spacing = rec->series.t[1] - rec->series.t[0];
       const double limit = max_feasible_current(rec->scenario.vehicle);
       Series lim = make_series("i(w_max)", {rec->series.t.front(), rec->series.t.back()},
                                {limit, limit}, "#000000");
@@ -228,7 +232,12 @@ StudyFigure pc_current_figure(const StudyIndex& ix) {
   f.svg = grid(panels, 2, "PC's motor currents in TG-P");
   f.caption = "Fig. 10 of the paper: the four motor currents i_k = (d w_k^2 + c_v w_k) / k_m of "
               "PC in TG-P, per profile and task; the dashed line is the current at the rotor "
-              "speed limit, i(w_max), above which a command is infeasible.";
+              "speed limit, i(w_max), above which a command is infeasible." +
+              (spacing > 0.0 ? " The lines show one sample every " +
+                                   report::format_number(spacing * 1e3, 3) +
+                                   " ms; the peak currents of the tables and findings are taken "
+                                   "over every sample of the run, so they can be higher."
+                             : std::string());
   return f;
 }
 

@@ -14,6 +14,11 @@ namespace {
 std::string num(double v, int digits = 6) { return report::format_number(v, digits); }
 std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
 
+// " (diverged at t = 12.3 s)" for a run that diverged, else nothing: its index is the penalty.
+std::string diverged(const RunSummary& s) {
+  return s.diverged ? " (diverged at t = " + report::format_number(s.t_end, 4) + " s)" : "";
+}
+
 // "8.65 % lower" / "3.1 % higher" for a change from `before` to `after`.
 std::string change(double before, double after) {
   const double p = reduction_percent(before, after);
@@ -41,11 +46,12 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
       return;
     }
     const double x = value(mine->summary);
-    std::string s = c + ": " + label(who) + " " + num(x, digits) + unit + " vs";
+    std::string s = c + ": " + label(who) + " " + num(x, digits) + unit + diverged(mine->summary) + " vs";
     const CaseRecord* best = mine;
     for (std::size_t i = 0; i < others.size(); ++i) {
       const double y = value(others[i]->summary);
-      s += (i ? ", " : " ") + label(others[i]->controller) + " " + num(y, digits) + unit;
+      s += (i ? ", " : " ") + label(others[i]->controller) + " " + num(y, digits) + unit +
+           diverged(others[i]->summary);
       if (y < value(best->summary)) best = others[i];
     }
     const bool lowest = best == mine;
@@ -86,9 +92,12 @@ ClaimVerdict design_and_tuning_lower(const StudyIndex& ix, const std::string& pr
       const double ea = position_error_norm(a->summary), eb = position_error_norm(b->summary);
       const bool ok = ib < ia && eb < ea;
       if (!ok) v.holds = false;
-      s += std::string(from) + " → " + to + " index " + num(ia) + " → " + num(ib) + " (" +
-           change(ia, ib) + "), e_pos " + num(ea, 4) + " → " + num(eb, 4) + " m (" + change(ea, eb) +
-           ")" + (ok ? "" : " ✗");
+      // A penalty is no index: a percent change against it would mean nothing.
+      const bool penalty = a->summary.diverged || b->summary.diverged;
+      s += std::string(from) + " → " + to + " index " + num(ia) + diverged(a->summary) + " → " +
+           num(ib) + diverged(b->summary) + (penalty ? "" : " (" + change(ia, ib) + ")") +
+           ", e_pos " + num(ea, 4) + " → " + num(eb, 4) + " m (" + change(ea, eb) + ")" +
+           (ok ? "" : " ✗");
     }
     v.evidence.push_back(std::move(s));
   }
@@ -112,7 +121,13 @@ ClaimVerdict pc_currents_feasible(const StudyIndex& ix, const std::string& profi
   v.evidence.push_back("PC in TG-P: peak current " + num(s.peak_current) + " A, limit i(w_max) = " +
                        num(limit) + " A (w_max = " + num(q.w_max) + " rad/s); " +
                        std::to_string(s.infeasible_samples) + " infeasible samples of " +
-                       std::to_string(s.samples));
+                       std::to_string(s.samples) +
+                       (s.infeasible_samples > 0 && s.samples > 0
+                            ? " (" + report::format_number(100.0 * static_cast<double>(s.infeasible_samples) /
+                                                                static_cast<double>(s.samples), 3) +
+                                  " %)"
+                            : std::string()) +
+                       diverged(s));
   std::string others;
   for (ControllerKind k : ix.controllers())
     if (k != ControllerKind::PC)
@@ -194,7 +209,9 @@ std::string_view claim_test(StudyClaim c) {
              "every other controller in each of NTNG, TG, NTNG-P and TG-P.";
     case StudyClaim::PcCurrentsFeasible:
       return "in TG-P, PC's peak motor current is at most i(w_max) = (d w_max^2 + c_v w_max) / "
-             "k_m and no sample asks for a rotor speed outside [0, w_max].";
+             "k_m and no sample asks for a rotor speed outside [0, w_max]. (The power model "
+             "clips w_k^2 to [0, w_max^2], so the peak cannot exceed i(w_max) and the count of "
+             "infeasible samples decides.)";
   }
   return "?";
 }

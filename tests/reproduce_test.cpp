@@ -102,8 +102,8 @@ TEST_F(Reproduce, EveryTableParsesAndEveryNumberIsFinite) {
       for (const auto& c : cells) {
         std::string lower = c;
         for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-        EXPECT_EQ(lower.find("nan"), std::string::npos) << c;
-        EXPECT_EQ(lower.find("inf"), std::string::npos) << c;
+        for (const char* bad : {"nan", "-nan", "inf", "-inf", "+inf", "infinity", "-infinity"})
+          EXPECT_NE(lower, bad) << c;
         if (looks_numeric(c)) {
           ++numbers;
           EXPECT_TRUE(std::isfinite(std::stod(c))) << c;

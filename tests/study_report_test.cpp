@@ -45,7 +45,8 @@ double case_offset(const std::string& c) {
 // (d) on the helix (infeasible samples with a peak under the limit); under "default" every
 // claim is contradicted:
 //   (a) WC has a lower index than PC in TG; (b) MC's TG position error exceeds NTNG's;
-//   (c) MC has the smallest attitude error in NTNG-P; (d) PC's peak current is 25 A > 20.16 A.
+//   (c) MC has the smallest attitude error in NTNG-P; (d) PC's peak current is 25 A > 20.16 A;
+// and SC diverges in TG-P.
 RunSummary synthetic_summary(const std::string& profile, ControllerKind k, TaskKind task,
                              const std::string& c) {
   const int i = index_of(k);
@@ -75,6 +76,13 @@ RunSummary synthetic_summary(const std::string& profile, ControllerKind k, TaskK
     } else if (task == TaskKind::Helix) {
       s.infeasible_samples = 3;
     }
+  }
+  if (contra && k == ControllerKind::SC && c == "TG-P") {  // a diverged run: penalty cost
+    s.status = RunStatus::DivergedTilt;
+    s.diverged = true;
+    s.t_end = 12.5;
+    s.L_rms = 1.5e6;
+    s.terms.L = 1.5e6;
   }
   s.rms_current = 0.6 * s.peak_current;
   s.energy_J = s.terms.electrical * s.Ts;
@@ -329,6 +337,15 @@ TEST(StudyOutputs, WritesEveryTableAsMarkdownAndCsvWithFiniteNumericCells) {
   }
   const ParsedTable details = parse_csv(read_file(dir.path() / "tables/details.csv"), "details");
   EXPECT_EQ(details.rows.size(), 2u * 2u * 4u * 6u);
+  EXPECT_EQ(cell(details, {{"profile", "default"}, {"task", "p2p"}, {"controller", "SC"}, {"case", "TG-P"}},
+                 "status"),
+            run_status_name(RunStatus::DivergedTilt));
+  EXPECT_EQ(cell(details, {{"profile", "default"}, {"task", "p2p"}, {"controller", "SC"}, {"case", "TG-P"}},
+                 "L_rms"),
+            "1.5e+6");
+  EXPECT_EQ(cell(details, {{"profile", "paper"}, {"task", "p2p"}, {"controller", "SC"}, {"case", "TG-P"}},
+                 "status"),
+            run_status_name(RunStatus::Completed));
   const ParsedTable errors = parse_csv(read_file(dir.path() / "tables/errors_p2p.csv"), "errors");
   EXPECT_EQ(errors.rows.size(), 4u * 6u * 2u);
   EXPECT_EQ(errors.header, (std::vector<std::string>{"controller", "case", "profile", "ex", "ey", "ez",
@@ -455,6 +472,9 @@ TEST(StudyFindings, EachClaimHoldsWhereTheNumbersSupportIt) {
   ASSERT_FALSE(d->evidence.empty());
   EXPECT_EQ(d->evidence[0], "PC in TG-P: peak current 10 A, limit i(w_max) = 20.1629 A (w_max = 340 "
                             "rad/s); 0 infeasible samples of 25001");
+  const ClaimVerdict* dh = f.find(StudyClaim::PcCurrentsFeasible, "paper", TaskKind::Helix);
+  EXPECT_EQ(dh->evidence[0], "PC in TG-P: peak current 10 A, limit i(w_max) = 20.1629 A (w_max = 340 "
+                             "rad/s); 3 infeasible samples of 30001 (0.01 %)");
   const ClaimVerdict* a = f.find(StudyClaim::PcLowestIndex, "paper", TaskKind::P2P);
   ASSERT_GE(a->evidence.size(), 4u);
   EXPECT_EQ(a->evidence[1], "TG: PC 41 vs WC 41.5, MC 42, SC 42.5 (PC lowest)");
@@ -475,6 +495,7 @@ TEST(StudyFindings, EachClaimDoesNotHoldWhereTheNumbersContradictIt) {
             std::optional<bool>(false));
   const ClaimVerdict* a = f.find(StudyClaim::PcLowestIndex, "default", TaskKind::P2P);
   EXPECT_EQ(a->evidence[1], "TG: PC 41 vs WC 40.5, MC 42, SC 42.5 (lowest: WC)");
+  EXPECT_EQ(a->evidence[3], "TG-P: PC 41.5 vs WC 42, MC 42.5, SC 1.5e+6 (diverged at t = 12.5 s) (PC lowest)");
   const ClaimVerdict* c = f.find(StudyClaim::ScSmallestAttitude, "default", TaskKind::P2P);
   EXPECT_NE(c->evidence[2].find("(lowest: MC)"), std::string::npos) << c->evidence[2];
   const ClaimVerdict* b = f.find(StudyClaim::DesignAndTuningLower, "default", TaskKind::P2P);
