@@ -28,6 +28,11 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives inside std::string assignment at -O2/-O3
+# (GCC bug 105329, fixed in GCC 13); they point into libstdc++, not at this code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Each library takes every source of its folder, so adding a concept is adding a file.
 file(GLOB QUADTUNE_TRAJGEN_SOURCES CONFIGURE_DEPENDS trajgen/*.cpp)
