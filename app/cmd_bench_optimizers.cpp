@@ -216,7 +216,8 @@ const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
   sub->add_option("--budget", o.budget, "evaluations per run")->capture_default_str();
   sub->add_option("--seeds", o.seeds, "runs per algorithm (seeds 1..K)")->capture_default_str();
   sub->add_option("--algorithms", args->algorithms,
-                  "comma-separated (default: csa and every NLopt algorithm)");
+                  "comma-separated (default: csa and every NLopt algorithm but LN_NEWUOA_BOUND, "
+                  "which can hang in NLopt)");
   sub->add_option("--gains", args->gains,
                   "pc-p2p base gain set g0 (default: data/gains/untuned/pc.json, else paper)");
   sub->add_option("--threads", o.threads, "runs side by side (0 = all cores)")->capture_default_str();

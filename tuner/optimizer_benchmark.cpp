@@ -175,8 +175,8 @@ std::optional<std::string> OptimizerBenchmarkOptions::validate() const {
 
 std::vector<std::string> default_benchmark_algorithms() {
   std::vector<std::string> names{"csa"};
-  const auto& nl = nlopt_algorithm_names();
-  names.insert(names.end(), nl.begin(), nl.end());
+  for (const std::string& a : nlopt_algorithm_names())
+    if (a != "LN_NEWUOA_BOUND") names.push_back(a);
   return names;
 }
 

@@ -40,7 +40,10 @@ struct OptimizerBenchmarkOptions {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
-/// csa, then every NLopt algorithm of nlopt_algorithm_names().
+/// csa, then every NLopt algorithm of nlopt_algorithm_names() but LN_NEWUOA_BOUND: its
+/// bound-constrained subproblem (MMA) can loop without evaluating the objective, so no
+/// evaluation budget ends it (NLopt issue #117; seen here on rastrigin in 5-D). It can still
+/// be named in `algorithms`.
 [[nodiscard]] std::vector<std::string> default_benchmark_algorithms();
 
 /// One point of a best-so-far trace: after `evaluations` evaluations the best cost was `best`.
