@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/job_loading.hpp"
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "service/job_store.hpp"
@@ -138,22 +139,15 @@ struct SubmitFlags {
 
 int run_submit(const SubmitFlags& f) {
   // Exactly the validation `tune` does, so that a job that is queued can run.
-  JobSpec job;
-  try {
-    job = parse_job_file(f.job_file);
-  } catch (const JobError& e) {
-    throw UsageError(e.what());
-  }
-  std::ifstream in(f.job_file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  const JobSpec& job = jf.spec;
   const std::string name = f.name.empty() ? job.name : f.name;
   const fs::path file = fs::absolute(f.job_file).lexically_normal();
   return with_store_errors([&] {
     const fs::path state = resolve_state_dir(f.state);
     auto store = JobStore::open(job_store_path(state));
     const auto id =
-        store.submit(name, text.str(), f.priority, {file.string(), file.parent_path().string()});
+        store.submit(name, jf.text, f.priority, {file.string(), file.parent_path().string()});
     std::cout << id << "\n";
     std::cerr << "quadtune submit: job " << id << " '" << name << "' queued (priority "
               << f.priority << ") in " << store.path().string() << "\n";

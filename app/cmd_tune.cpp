@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "app/command_registry.hpp"
+#include "app/job_loading.hpp"
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "tuner/job.hpp"
@@ -22,15 +23,8 @@ struct TuneFlags {
 };
 
 int run_tune(const TuneFlags& f) {
-  JobSpec job;
-  try {
-    job = parse_job_file(f.job_file);
-  } catch (const JobError& e) {
-    throw UsageError(e.what());
-  }
-  std::ifstream in(f.job_file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  const JobSpec& job = jf.spec;
 
   install_stop_handlers();
   TuneOptions o;
@@ -43,7 +37,7 @@ int run_tune(const TuneFlags& f) {
 
   TuneResult r;
   try {
-    r = run_tuning_job(job, text.str(), o);
+    r = run_tuning_job(job, jf.text, o);
   } catch (const TuneError& e) {
     progress.finish();
     throw UsageError(e.what());

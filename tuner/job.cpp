@@ -496,12 +496,17 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   return job;
 }
 
-JobSpec parse_job_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
+JobFile load_job_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw JobError(file.string() + ": cannot read the job file (missing or unreadable)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_job_text(ss.str(), file.string(), file.parent_path());
+  JobFile jf;
+  jf.text = ss.str();
+  jf.spec = parse_job_text(jf.text, file.string(), file.parent_path());
+  return jf;
 }
+
+JobSpec parse_job_file(const std::filesystem::path& file) { return load_job_file(file).spec; }
 
 }  // namespace quadtune

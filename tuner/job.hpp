@@ -56,7 +56,15 @@ struct JobSpec {
   GainSet gains_at(const Eigen::VectorXd& free_params) const;
 };
 
+/// A job file as read once from disk: its checked contents and its exact text (which a run
+/// copies to job.toml and the service stores at submit).
+struct JobFile {
+  JobSpec spec;
+  std::string text;
+};
+
 /// Reads and checks a job file; relative paths inside it are relative to its folder.
+JobFile load_job_file(const std::filesystem::path& file);
 JobSpec parse_job_file(const std::filesystem::path& file);
 
 /// The same from text already read (the service stores the job's text at submit);
