@@ -19,57 +19,8 @@
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
 #include "core/simulation.hpp"
+#include "counting_allocator.hpp"
 
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-void* counted_alloc(std::size_t n, std::size_t align = 0) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (n == 0) n = 1;
-  void* p = nullptr;
-  if (align > alignof(std::max_align_t)) {
-    // aligned_alloc wants a size that is a multiple of the alignment.
-    p = std::aligned_alloc(align, (n + align - 1) / align * align);
-  } else {
-    p = std::malloc(n);
-  }
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  return counted_alloc(n, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return counted_alloc(n, static_cast<std::size_t>(a));
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace quadtune {
 namespace {
@@ -79,7 +30,7 @@ struct Case {
   PlantCase plant;
 };
 
-std::string case_name(const testing::TestParamInfo<Case>& info) {
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(controller_kind_label(info.param.controller)) + "_" +
          std::string(plant_case_name(info.param.plant));
 }
@@ -116,7 +67,7 @@ class CounterProbe final : public SampleSink {
   long first_ = 0, last_ = 0, samples_ = 0;
 };
 
-class StepLoop : public testing::TestWithParam<Case> {};
+class StepLoop : public ::testing::TestWithParam<Case> {};
 
 TEST_P(StepLoop, A100000StepRunAllocatesExactlyAsOftenAsA25000StepRun) {
   const GainSet gains = paper_gains(GetParam().controller);
@@ -143,7 +94,7 @@ TEST_P(StepLoop, AllocationCountDoesNotMoveFromFirstSampleToLast) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllControllers, StepLoop,
-    testing::Values(Case{ControllerKind::PC, PlantCase::Nominal},
+    ::testing::Values(Case{ControllerKind::PC, PlantCase::Nominal},
                     Case{ControllerKind::PC, PlantCase::Perturbed},
                     Case{ControllerKind::WC, PlantCase::Nominal},
                     Case{ControllerKind::WC, PlantCase::Perturbed},

@@ -14,17 +14,8 @@
 #include "core/integrators/rk4.hpp"
 #include "core/kinematics.hpp"
 
-// Counts heap allocations so a test can show derivative() makes none.
-namespace {
-long g_allocations = 0;
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* ptr = std::malloc(n == 0 ? 1 : n)) return ptr;
-  throw std::bad_alloc();
-}
-void operator delete(void* ptr) noexcept { std::free(ptr); }
-void operator delete(void* ptr, std::size_t) noexcept { std::free(ptr); }
+// Heap allocations are counted (counting_allocator.hpp) to show the hot paths make none.
+#include "counting_allocator.hpp"
 
 namespace quadtune {
 namespace {

@@ -14,19 +14,8 @@
 
 #include <gtest/gtest.h>
 
-// Counting global allocator: lets a test prove that TaskReference::at() never allocates.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// Not inlined: GCC 12 otherwise sees free() meet a new-expression and warns
-// (-Wmismatched-new-delete), although replacing both operators this way is correct.
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations are counted (counting_allocator.hpp) to show the hot paths make none.
+#include "counting_allocator.hpp"
 
 namespace quadtune {
 namespace {
