@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "core/controller.hpp"
+
 namespace quadtune {
 
 /// Shortest decimal text that parses back to `v` ("-1", "0.0926", "nan", "inf").
@@ -50,6 +52,15 @@ namespace quadtune {
 /// Throws std::invalid_argument with the message of a failed validate().
 inline void throw_if_invalid(const std::optional<std::string>& error) {
   if (error) throw std::invalid_argument(*error);
+}
+
+/// What every controller's constructor checks: its gains, then the shared options and the
+/// nominal model it believes in.
+inline void check_controller_inputs(const std::optional<std::string>& gains_error,
+                                    const ControllerContext& context) {
+  throw_if_invalid(gains_error);
+  throw_if_invalid(context.options.validate());
+  throw_if_invalid(context.nominal.validate());
 }
 
 }  // namespace quadtune

@@ -41,9 +41,7 @@ std::optional<std::string> McGains::validate() const {
 
 McController::McController(const McGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-  throw_if_invalid(g_.validate());
-  throw_if_invalid(ctx_.options.validate());
-  throw_if_invalid(ctx_.nominal.validate());
+  check_controller_inputs(g_.validate(), ctx_);
 }
 
 ControllerOutput McController::compute(const Measurement& y, const Reference& ref,

@@ -44,9 +44,7 @@ std::optional<std::string> ScGains::validate() const {
 
 ScController::ScController(const ScGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-  throw_if_invalid(g_.validate());
-  throw_if_invalid(ctx_.options.validate());
-  throw_if_invalid(ctx_.nominal.validate());
+  check_controller_inputs(g_.validate(), ctx_);
 }
 
 double ScController::sgn(double s) const {

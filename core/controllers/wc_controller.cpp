@@ -42,9 +42,7 @@ std::optional<std::string> WcGains::validate() const {
 
 WcController::WcController(const WcGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context) {
-  throw_if_invalid(g_.validate());
-  throw_if_invalid(ctx_.options.validate());
-  throw_if_invalid(ctx_.nominal.validate());
+  check_controller_inputs(g_.validate(), ctx_);
 }
 
 ControllerOutput WcController::compute(const Measurement& y, const Reference& ref,
