@@ -11,6 +11,10 @@
 //      eta_d_dot    = (att_d_dot,  psi_d_dot)
 //      eta_d_ddot   = (att_d_ddot, psi_d_ddot)
 //    roll and pitch from the filter, yaw and its rates from the reference.
+//
+// All three run at every solver stage of every controller, so they are inline here.
+#include <algorithm>
+
 #include "core/controller.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -23,11 +27,23 @@ struct TiltLimited {
 };
 
 /// Saturates each angle at +-tilt_max when options.tilt_limit is on.
-TiltLimited limit_tilt(const Vec2& att_raw, const ControllerOptions& options);
+inline TiltLimited limit_tilt(const Vec2& att_raw, const ControllerOptions& options) {
+  TiltLimited out;
+  out.att_cmd = att_raw;
+  if (!options.tilt_limit) return out;
+  for (int i = 0; i < 2; ++i) {
+    const double a = std::clamp(att_raw[i], -options.tilt_max, options.tilt_max);
+    if (a != att_raw[i]) out.active = true;
+    out.att_cmd[i] = a;
+  }
+  return out;
+}
 
 /// att_d_ddot = wn^2 (att_cmd - att_d) - 2 wn att_d_dot.
-Vec2 command_filter_acceleration(const Vec2& att_cmd, const Vec2& att_d, const Vec2& att_d_dot,
-                                 double wn);
+inline Vec2 command_filter_acceleration(const Vec2& att_cmd, const Vec2& att_d,
+                                        const Vec2& att_d_dot, double wn) {
+  return wn * wn * (att_cmd - att_d) - 2.0 * wn * att_d_dot;
+}
 
 struct DesiredAttitude {
   Vec3 eta = Vec3::Zero();       ///< eta_d [rad]
@@ -37,7 +53,13 @@ struct DesiredAttitude {
 
 /// eta_d and its derivatives from the filter state, the filter acceleration and the yaw
 /// reference (step 3 above).
-DesiredAttitude desired_attitude(const ControllerState& s, const Vec2& att_d_ddot,
-                                 const Reference& ref);
+inline DesiredAttitude desired_attitude(const ControllerState& s, const Vec2& att_d_ddot,
+                                        const Reference& ref) {
+  DesiredAttitude d;
+  d.eta << s.att_d[0], s.att_d[1], ref.psi;
+  d.eta_dot << s.att_d_dot[0], s.att_d_dot[1], ref.psi_dot;
+  d.eta_ddot << att_d_ddot[0], att_d_ddot[1], ref.psi_ddot;
+  return d;
+}
 
 }  // namespace quadtune

@@ -64,6 +64,7 @@ class ClosedLoop {
   void set_noise(const Vec3& r, const Vec3& eta) {
     noise_r_ = r;
     noise_eta_ = eta;
+    noisy_attitude_ = !eta.isZero(0.0);
   }
 
   SimState derivative(double t, const SimState& x, StageInfo* info) const {
@@ -94,7 +95,9 @@ class ClosedLoop {
     y.zeta_B = rs.zeta_B;
     y.eta_dot = euler_rates(trig, rs.zeta_B);
 
-    const ControllerOutput out = c_.compute(y, ref, cs);
+    // Without noise the controller's sin/cos of y.eta are the truth's, already taken.
+    const ControllerOutput out =
+        noisy_attitude_ ? c_.compute(y, ref, cs) : c_.compute(y, ref, cs, trig);
     const ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
     const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w, trig);
 
@@ -146,6 +149,7 @@ class ClosedLoop {
   bool feedforward_;
   Vec3 noise_r_ = Vec3::Zero();
   Vec3 noise_eta_ = Vec3::Zero();
+  bool noisy_attitude_ = false;
 };
 
 std::string sentence_for(RunStatus s, double t) {

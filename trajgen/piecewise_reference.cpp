@@ -92,6 +92,14 @@ PiecewiseReference::PiecewiseReference(std::vector<ReferenceSegment> segments)
       throw std::invalid_argument(os.str());
     }
   }
+  blocks_.reserve(segments_.size());
+  for (const ReferenceSegment& s : segments_) {
+    bool all_quintic = true;
+    for (const AxisPiece& p : s.axes) all_quintic = all_quintic && p.kind == AxisPiece::Kind::Quintic;
+    blocks_.push_back(all_quintic ? QuinticBlock::from({&s.axes[0].quintic, &s.axes[1].quintic,
+                                                        &s.axes[2].quintic, &s.axes[3].quintic})
+                                  : std::nullopt);
+  }
 }
 
 double PiecewiseReference::start_time() const noexcept {
@@ -128,9 +136,24 @@ Reference PiecewiseReference::at(double t) const noexcept {
   const ReferenceSegment* last = seg + (segments_.size() - 1);
   while (seg != last && seg->t_end < t) ++seg;
   const double local = t - seg->t_start;
+  Reference ref;
+  const std::optional<QuinticBlock>& block = blocks_[static_cast<std::size_t>(seg - segments_.data())];
+  AxisSamples4 b;
+  if (block && block->eval(local, b)) {
+    ref.pos = Eigen::Vector3d(b.q[0], b.q[1], b.q[2]);
+    ref.psi = b.q[3];
+    if (!hold) {
+      ref.vel = Eigen::Vector3d(b.v[0], b.v[1], b.v[2]);
+      ref.acc = Eigen::Vector3d(b.a[0], b.a[1], b.a[2]);
+      ref.jerk = Eigen::Vector3d(b.j[0], b.j[1], b.j[2]);
+      ref.psi_dot = b.v[3];
+      ref.psi_ddot = b.a[3];
+      ref.psi_dddot = b.j[3];
+    }
+    return ref;
+  }
   const AxisSample x = eval_piece(seg->axes[0], local), y = eval_piece(seg->axes[1], local),
                    z = eval_piece(seg->axes[2], local), psi = eval_piece(seg->axes[3], local);
-  Reference ref;
   ref.pos = Eigen::Vector3d(x.q, y.q, z.q);
   ref.psi = psi.q;
   if (!hold) {

@@ -9,9 +9,11 @@
 // Outside [t_start_0, t_end_last] the reference holds its value at the nearer end with zero
 // derivatives.
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "trajgen/quintic.hpp"
+#include "trajgen/quintic_block.hpp"
 #include "trajgen/reference.hpp"
 
 namespace quadtune {
@@ -69,6 +71,9 @@ class PiecewiseReference {
 
  private:
   std::vector<ReferenceSegment> segments_;
+  // Per segment: its four axes as one block when all are quintics of one duration (the
+  // fast path of at(), bit-identical to the axis-by-axis evaluation).
+  std::vector<std::optional<QuinticBlock>> blocks_;
 };
 
 }  // namespace quadtune

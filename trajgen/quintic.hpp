@@ -61,6 +61,12 @@ class QuinticSegment {
   /// Coefficients c0..c5 of q(t) = sum c_k t^k in local (unnormalised) time.
   [[nodiscard]] std::array<double, 6> coefficients() const noexcept;
 
+  /// What eval() works from: the coefficients in tau = t / T and in u = 1 - tau, and 1 / T.
+  /// For evaluators that take several axes at once (trajgen/quintic_block.hpp).
+  [[nodiscard]] const std::array<double, 6>& tau_coefficients() const noexcept { return b_; }
+  [[nodiscard]] const std::array<double, 6>& u_coefficients() const noexcept { return e_; }
+  [[nodiscard]] double inv_duration() const noexcept { return inv_T_; }
+
  private:
   double T_ = 1.0;                    // segment length [s]
   double inv_T_ = 1.0;                // 1 / T: no division per evaluation

@@ -4,6 +4,7 @@
 //   W     = [ c_th 0 -c_phi s_th ; 0 1 s_phi ; s_th 0 c_phi c_th ],   zeta = W eta_dot
 //   W^-1  = [ c_th 0 s_th ; s_phi s_th / c_phi  1  -s_phi c_th / c_phi ; -s_th / c_phi  0  c_th / c_phi ]
 // Same formulas as core/kinematics.cpp, which takes sin/cos anew on every call.
+#include "core/kinematics.hpp"
 #include "core/sin_cos.hpp"
 #include "core/types.hpp"
 
@@ -16,6 +17,9 @@ struct AttitudeTrig {
     const SinCos f = sin_cos(eta[0]), t = sin_cos(eta[1]);
     sf = f.s, cf = f.c, st = t.s, ct = t.c;
   }
+
+  /// From trigonometry already taken (the simulation's, of the measured attitude).
+  explicit AttitudeTrig(const EulerTrig& t) : sf(t.sf), cf(t.cf), st(t.st), ct(t.ct) {}
 
   Mat3 W() const {
     Mat3 W;

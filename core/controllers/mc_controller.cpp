@@ -45,7 +45,7 @@ McController::McController(const McGains& gains, const ControllerContext& contex
 }
 
 ControllerOutput McController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s) const {
+                                       const ControllerState& s, const EulerTrig& /*trig_y*/) const {
   const QuadParams& p = ctx_.nominal;
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;

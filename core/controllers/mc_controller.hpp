@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -50,7 +51,12 @@ class McController {
   McController(const McGains& gains, const ControllerContext& context);
 
   ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s) const;
+                           const ControllerState& s) const {
+    return compute(y, ref, s, EulerTrig(y.eta));
+  }
+  /// The same with sin/cos of y.eta already taken (core/controller.hpp).
+  ControllerOutput compute(const Measurement& y, const Reference& ref,
+                           const ControllerState& s, const EulerTrig& trig_y) const;
 
   const McGains& gains() const { return g_; }
   const ControllerContext& context() const { return ctx_; }

@@ -102,7 +102,7 @@ PcController::PcController(const PcGains& gains, const ControllerContext& contex
 }
 
 ControllerOutput PcController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s) const {
+                                       const ControllerState& s, const EulerTrig& trig_y) const {
   const QuadParams& p = ctx_.nominal;
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;
@@ -129,7 +129,7 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
   out.xi_dot = e_r;
 
-  const AttitudeTrig tr(y.eta);
+  const AttitudeTrig tr(trig_y);
   out.command.F = f_p.z() / (tr.cf * tr.ct);
 
   // Inner loop.

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -58,7 +59,12 @@ class PcController {
 
   /// Allocation-free; one sin/cos per angle.
   ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s) const;
+                           const ControllerState& s) const {
+    return compute(y, ref, s, EulerTrig(y.eta));
+  }
+  /// The same with sin/cos of y.eta already taken (core/controller.hpp).
+  ControllerOutput compute(const Measurement& y, const Reference& ref,
+                           const ControllerState& s, const EulerTrig& trig_y) const;
 
   const PcGains& gains() const { return g_; }
   const ControllerContext& context() const { return ctx_; }

@@ -54,7 +54,7 @@ double ScController::sgn(double s) const {
 }
 
 ControllerOutput ScController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s) const {
+                                       const ControllerState& s, const EulerTrig& trig_y) const {
   const QuadParams& p = ctx_.nominal;
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;
@@ -75,7 +75,7 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
     out.thrust_floor_active = true;
   }
   out.command.F = p.m * std::sqrt(v_r.x() * v_r.x() + v_r.y() * v_r.y() + w * w);
-  const SinCos yaw = sin_cos(y.eta[2]);
+  const SinCos yaw{trig_y.ss, trig_y.cs};
   const double sp = yaw.s, cp = yaw.c;
   const double a = v_r.x() * sp - v_r.y() * cp;
   const Vec2 att_raw(std::atan(a / w),
@@ -97,7 +97,7 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
     v_o[j] = d.eta_ddot[j] + g_.lbar[c] * e_o_dot[j] + g_.abar[c] * e_o[j] + g_.k3[c] * sj +
              g_.q[c] * sgn(sj);
   }
-  const AttitudeTrig tr(y.eta);
+  const AttitudeTrig tr(trig_y);
   const Vec3 Iz = I_hat_ * y.zeta_B;
   out.command.tau_B =
       I_hat_ * (tr.W() * v_o + tr.W_dot(y.eta_dot) * y.eta_dot) + y.zeta_B.cross(Iz);

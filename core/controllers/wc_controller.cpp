@@ -46,7 +46,7 @@ WcController::WcController(const WcGains& gains, const ControllerContext& contex
 }
 
 ControllerOutput WcController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s) const {
+                                       const ControllerState& s, const EulerTrig& trig_y) const {
   const QuadParams& p = ctx_.nominal;
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;
@@ -63,7 +63,7 @@ ControllerOutput WcController::compute(const Measurement& y, const Reference& re
   out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
   out.xi_dot = e_r;
 
-  const double cf = sin_cos(y.eta[0]).c, ct = sin_cos(y.eta[1]).c;
+  const double cf = trig_y.cf, ct = trig_y.ct;
   double F = p.m * p.g / (cf * ct) + u.z();
   const double f_min = o.thrust_floor_factor * p.m * p.g;
   if (o.thrust_floor && F < f_min) {
