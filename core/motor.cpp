@@ -4,14 +4,6 @@
 
 namespace quadtune {
 
-Vec4 motor_currents(const QuadParams& p, const Vec4& w, const Vec4& w_sq) {
-  return (p.d * w_sq + p.c_v * w) / p.k_m;
-}
-
-double electrical_power(const QuadParams& p, const Vec4& currents) {
-  return p.R_a * currents.squaredNorm();
-}
-
 double hover_electrical_power(const QuadParams& p) {
   const double w_sq = p.m * p.g / (4.0 * p.b);
   const Vec4 w_sq4 = Vec4::Constant(w_sq);

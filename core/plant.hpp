@@ -4,6 +4,9 @@
 //   I dzeta/dt = tau - zeta x (I zeta) + tau_gyro + tau_aero,   deta/dt = W(eta)^-1 zeta
 // The plant holds only parameters; derivative() is const and reads only its arguments, so a
 // perturbed scenario is simply a plant with other parameters.
+#include <Eigen/Geometry>
+
+#include "core/disturbance.hpp"
 #include "core/kinematics.hpp"
 #include "core/params.hpp"
 #include "core/types.hpp"
@@ -42,5 +45,36 @@ class Plant {
   QuadParams p_;
   PlantOptions o_;
 };
+
+// Inline: the simulation calls it at every solver stage with trigonometry it already has.
+inline RigidStateDerivative Plant::derivative(const RigidState& x, const Wrench& u,
+                                              const Vec4& w, const EulerTrig& trig) const {
+  // One sin/cos per angle for both the thrust axis (third column of R_IB) and W^-1.
+  const double sf = trig.sf, cf = trig.cf;
+  const double st = trig.st, ct = trig.ct;
+  const double ss = trig.ss, cs = trig.cs;
+
+  RigidStateDerivative dx;
+  dx.r_dot = x.v_I;
+
+  const Vec3 b3_I(cs * st + ct * sf * ss, ss * st - ct * sf * cs, cf * ct);
+  Vec3 force_I = u.F * b3_I;
+  force_I[2] -= p_.m * p_.g;
+  if (o_.aero_drag) force_I += aero_force_I(p_, x.v_I, o_.wind_I);
+  dx.v_dot = force_I / p_.m;
+
+  // eta_dot = W^-1 zeta, rows of W^-1 written out: psi_dot = (c_th r - s_th p) / c_phi and
+  // theta_dot = q - s_phi psi_dot follow from zeta = W eta_dot.
+  const Vec3& z = x.zeta_B;
+  const double psi_dot = (ct * z[2] - st * z[0]) / cf;
+  dx.eta_dot = Vec3(ct * z[0] + st * z[2], z[1] - sf * psi_dot, psi_dot);
+
+  const Vec3 I_diag(p_.Ixx, p_.Iyy, p_.Izz);
+  Vec3 torque_B = u.tau_B - z.cross(I_diag.cwiseProduct(z));
+  if (o_.gyroscopic) torque_B += gyro_torque_B(p_, z, w);
+  if (o_.aero_drag) torque_B += aero_torque_B(p_, z);
+  dx.zeta_dot = torque_B.cwiseQuotient(I_diag);
+  return dx;
+}
 
 }  // namespace quadtune
