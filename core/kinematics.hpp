@@ -13,7 +13,9 @@ struct EulerTrig {
   double sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
 
   explicit EulerTrig(const Vec3& eta) {
-    const SinCos f = sin_cos(eta[0]), t = sin_cos(eta[1]), p = sin_cos(eta[2]);
+    SinCos f, t;
+    sin_cos2(eta[0], eta[1], f, t);
+    const SinCos p = sin_cos(eta[2]);
     sf = f.s, cf = f.c, st = t.s, ct = t.c, ss = p.s, cs = p.c;
   }
 };

@@ -225,7 +225,9 @@ RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink
     // Divergence is judged on the grid, before the step.
     const Reference ref_k = loop.reference(t);
     const Vec3 eta = x.segment<3>(ix::eta);
-    if (!x.allFinite()) {
+    // A sum is finite only if every term is: one reduction instead of a check per element,
+    // with the full check only when the sum is not finite (it may have overflowed).
+    if (!std::isfinite(x.sum()) && !x.allFinite()) {
       status = RunStatus::DivergedNonFinite;
     } else if (std::abs(eta[0]) > s.divergence.max_tilt || std::abs(eta[1]) > s.divergence.max_tilt) {
       status = RunStatus::DivergedTilt;

@@ -23,23 +23,54 @@ struct SinCos {
   double c;  ///< cos x
 };
 
-inline SinCos sin_cos(double x) {
-  constexpr double kQuarterPi = 0.78539816339744830962;
-  const double ax = std::abs(x);
-  if (!(ax <= kQuarterPi)) return {std::sin(x), std::cos(x)};
-  if (ax < 0x1p-27) return {x, 1.0};  // correctly rounded there; keeps sin(-0) = -0
+namespace detail {
+
+// The kernel on |x| in (2^-27, pi/4]; T is double or a two-lane vector of doubles, so the
+// two forms run the same operations in the same order (bit-identical lane by lane).
+template <class T>
+inline void sin_cos_kernel(T x, T& s, T& c) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const double z = x * x, w = z * z;
+  const T z = x * x, w = z * z;
   // Split Horner chains: shorter dependency chains, the same polynomials.
-  const double rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  const double rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-  const double hz = 0.5 * z, one_minus_hz = 1.0 - hz;
-  return {x + z * x * (S1 + z * rs), one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * rc)};
+  const T rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  const T rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const T hz = 0.5 * z, one_minus_hz = 1.0 - hz;
+  s = x + z * x * (S1 + z * rs);
+  c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * rc);
+}
+
+constexpr double kQuarterPi = 0.78539816339744830962;
+inline bool in_kernel_range(double ax) { return ax <= kQuarterPi && ax >= 0x1p-27; }
+
+}  // namespace detail
+
+inline SinCos sin_cos(double x) {
+  const double ax = std::abs(x);
+  if (!(ax <= detail::kQuarterPi)) return {std::sin(x), std::cos(x)};
+  if (ax < 0x1p-27) return {x, 1.0};  // correctly rounded there; keeps sin(-0) = -0
+  SinCos r;
+  detail::sin_cos_kernel(x, r.s, r.c);
+  return r;
+}
+
+/// sin_cos of two angles at once, in the two lanes of one SSE register: equal bit for bit to
+/// two sin_cos calls, for about the cost of one (roll and pitch are always taken together).
+inline void sin_cos2(double x0, double x1, SinCos& r0, SinCos& r1) {
+  if (!(detail::in_kernel_range(std::abs(x0)) && detail::in_kernel_range(std::abs(x1)))) {
+    r0 = sin_cos(x0);
+    r1 = sin_cos(x1);
+    return;
+  }
+  using V2 = double __attribute__((vector_size(16)));
+  V2 s, c;
+  detail::sin_cos_kernel(V2{x0, x1}, s, c);
+  r0 = {s[0], c[0]};
+  r1 = {s[1], c[1]};
 }
 
 }  // namespace quadtune

@@ -50,5 +50,26 @@ TEST(SinCos, KeepsSignedZeroAndPropagatesNaN) {
   EXPECT_TRUE(std::isnan(sin_cos(std::numeric_limits<double>::infinity()).c));
 }
 
+TEST(SinCos2, EqualsTwoSinCosCallsBitForBit) {
+  Rng rng(derive_seed(3, {0x52}));
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  long mismatches = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Mostly inside the kernel's range, sometimes outside or tiny, so both paths are taken.
+    const double x0 = (2.0 * rng.uniform() - 1.0) * (i % 7 == 0 ? 3.0 : 0.79) *
+                      std::pow(10.0, -10.0 * rng.uniform() * (i % 5 == 0));
+    const double x1 = (2.0 * rng.uniform() - 1.0) * (i % 11 == 0 ? 3.0 : 0.79);
+    SinCos a, b;
+    sin_cos2(x0, x1, a, b);
+    const SinCos a1 = sin_cos(x0), b1 = sin_cos(x1);
+    mismatches += !same(a.s, a1.s) + !same(a.c, a1.c) + !same(b.s, b1.s) + !same(b.c, b1.c);
+  }
+  EXPECT_EQ(mismatches, 0);
+  SinCos a, b;
+  sin_cos2(-0.0, std::numeric_limits<double>::quiet_NaN(), a, b);
+  EXPECT_TRUE(std::signbit(a.s));
+  EXPECT_TRUE(std::isnan(b.s));
+}
+
 }  // namespace
 }  // namespace quadtune

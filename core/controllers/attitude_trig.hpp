@@ -14,7 +14,8 @@ struct AttitudeTrig {
   double sf, cf, st, ct;  ///< sin/cos of phi and theta
 
   explicit AttitudeTrig(const Vec3& eta) {
-    const SinCos f = sin_cos(eta[0]), t = sin_cos(eta[1]);
+    SinCos f, t;
+    sin_cos2(eta[0], eta[1], f, t);
     sf = f.s, cf = f.c, st = t.s, ct = t.c;
   }
 

@@ -33,12 +33,10 @@ class InnerModel {
   Vec3 M_times(const Vec3& a) const { return Wt(I_.cwiseProduct(W(a))); }
 
   Vec3 C_times(const Vec3& e, const Vec3& b) const {
-    Vec3 dM0b, dM1b, dM0e, dM1e;
-    dM(b, dM0b, dM1b);
-    dM(e, dM0e, dM1e);
-    Vec3 c = e[0] * dM0b + e[1] * dM1b + b[0] * dM0e + b[1] * dM1e;
-    c[0] -= e.dot(dM0b);
-    c[1] -= e.dot(dM1b);
+    const Partials db = dM(b), de = dM(e);
+    Vec3 c = e[0] * db.phi + e[1] * db.theta + b[0] * de.phi + b[1] * de.theta;
+    c[0] -= e.dot(db.phi);
+    c[1] -= e.dot(db.theta);
     return 0.5 * c;
   }
 
@@ -59,15 +57,19 @@ class InnerModel {
   Vec3 dW1t(const Vec3& y) const {
     return Vec3(-tr_.st * y[0] + tr_.ct * y[2], 0.0, -cfct_ * y[0] - cfst_ * y[2]);
   }
+  struct Partials {
+    Vec3 phi, theta;  ///< dM_phi x, dM_theta x
+  };
   /// dM_phi x and dM_theta x, sharing I W x.
-  void dM(const Vec3& x, Vec3& dM0x, Vec3& dM1x) const {
+  Partials dM(const Vec3& x) const {
     const Vec3 IWx = I_.cwiseProduct(W(x));
-    dM0x = dW0t(IWx) + Wt(I_.cwiseProduct(dW0(x)));
-    dM1x = dW1t(IWx) + Wt(I_.cwiseProduct(dW1(x)));
+    return {dW0t(IWx) + Wt(I_.cwiseProduct(dW0(x))), dW1t(IWx) + Wt(I_.cwiseProduct(dW1(x)))};
   }
 
+  // Copies, not references: the compiler may then keep them in registers across the
+  // stores of the products instead of reloading them after each one.
   const Vec3 I_;
-  const AttitudeTrig& tr_;
+  const AttitudeTrig tr_;
   const double cfst_, cfct_, sfst_, sfct_;
 };
 
