@@ -16,61 +16,65 @@ constexpr std::array<std::string_view, PcGains::size> kNames = {
     "kp_x", "kp_y", "kp_z", "kd_x", "kd_y", "kd_z", "ki_x", "ki_y", "ki_z",
     "lambda_phi", "lambda_theta", "lambda_psi", "k_phi", "k_theta", "k_psi"};
 
-/// The inner loop's model terms M^_o a + C^_o b as matrix-vector products on the sparse W
-/// (SPEC §1) and a diagonal I, never forming M_o or C_o:
+/// The inner loop's model terms M^_o a + C^_o b as products on the sparse W (SPEC §1) and
+/// a diagonal I, never forming M_o or C_o as dense matrices:
 ///   M_o a       = W^T I W a
-///   dM_i x      = dW_i^T I W x + W^T I dW_i x          (dM_o/deta_i; zero for i = psi)
+///   dM_i        = A_i + A_i^T,  A_i = W^T I dW_i                 (dM_o/deta_i; zero for psi)
 ///   (C_o b)_k   = 1/2 [ sum_i e_i (dM_i b)_k + sum_j b_j (dM_j e)_k - e . (dM_k b) ]
 /// with e = eta_dot: the Christoffel sum C_kj = sum_i 1/2 (dM_kj/deta_i + dM_ki/deta_j -
 /// dM_ij/deta_k) e_i of core/euler_lagrange.hpp applied to b, in another summation order
-/// (equal to rounding), at about a fifth of the flops.
+/// (equal to rounding; tests/controllers_test.cpp checks PC's torque against the dense form).
+/// dW_phi has only its third column, u = (s_phi s_th, c_phi, -s_phi c_th), so A_phi has only
+/// its third column a = W^T I u and
+///   dM_phi = [0 0 a0; 0 0 a1; a0 a1 2 a2].
+/// dW_theta has columns p = (-s_th, 0, c_th) and q = -c_phi (c_th, 0, s_th) (first and third);
+/// the middle rows of W^T I p and W^T I q vanish (W's middle row is e_y), so with
+/// P = W^T I p and Q = W^T I q
+///   dM_theta = [2 P0 0 r; 0 0 0; r 0 2 Q2],  r = Q0 + P2.
 class InnerModel {
  public:
   InnerModel(const Vec3& I, const AttitudeTrig& tr)
-      : I_(I), tr_(tr), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct), sfst_(tr.sf * tr.st),
-        sfct_(tr.sf * tr.ct) {}
+      : I_(I), tr_(tr), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct) {
+    const double sfst = tr.sf * tr.st, sfct = tr.sf * tr.ct;
+    a_ = Wt(Vec3(I[0] * sfst, I[1] * tr.cf, -I[2] * sfct));
+    const Vec3 P = Wt(Vec3(-I[0] * tr.st, 0.0, I[2] * tr.ct));
+    const Vec3 Q = Wt(Vec3(-I[0] * cfct_, 0.0, -I[2] * cfst_));
+    p0_ = 2.0 * P[0];
+    q2_ = 2.0 * Q[2];
+    r_ = Q[0] + P[2];
+  }
 
   Vec3 M_times(const Vec3& a) const { return Wt(I_.cwiseProduct(W(a))); }
 
   Vec3 C_times(const Vec3& e, const Vec3& b) const {
-    const Partials db = dM(b), de = dM(e);
-    Vec3 c = e[0] * db.phi + e[1] * db.theta + b[0] * de.phi + b[1] * de.theta;
-    c[0] -= e.dot(db.phi);
-    c[1] -= e.dot(db.theta);
+    const Vec3 d0b = dM_phi(b), d1b = dM_theta(b), d0e = dM_phi(e), d1e = dM_theta(e);
+    Vec3 c = e[0] * d0b + e[1] * d1b + b[0] * d0e + b[1] * d1e;
+    c[0] -= e.dot(d0b);
+    c[1] -= e[0] * d1b[0] + e[2] * d1b[2];  // e . dM_theta b; its middle entry is zero
     return 0.5 * c;
   }
 
  private:
-  // W = [ct 0 -cf st; 0 1 sf; st 0 cf ct], dW/dphi = [0 0 sf st; 0 0 cf; 0 0 -sf ct],
-  // dW/dtheta = [-st 0 -cf ct; 0 0 0; ct 0 -cf st].
+  // W = [ct 0 -cf st; 0 1 sf; st 0 cf ct].
   Vec3 W(const Vec3& x) const {
     return Vec3(tr_.ct * x[0] - cfst_ * x[2], x[1] + tr_.sf * x[2], tr_.st * x[0] + cfct_ * x[2]);
   }
   Vec3 Wt(const Vec3& y) const {
     return Vec3(tr_.ct * y[0] + tr_.st * y[2], y[1], -cfst_ * y[0] + tr_.sf * y[1] + cfct_ * y[2]);
   }
-  Vec3 dW0(const Vec3& x) const { return x[2] * Vec3(sfst_, tr_.cf, -sfct_); }
-  Vec3 dW0t(const Vec3& y) const { return Vec3(0.0, 0.0, sfst_ * y[0] + tr_.cf * y[1] - sfct_ * y[2]); }
-  Vec3 dW1(const Vec3& x) const {
-    return Vec3(-tr_.st * x[0] - cfct_ * x[2], 0.0, tr_.ct * x[0] - cfst_ * x[2]);
+  Vec3 dM_phi(const Vec3& x) const {
+    return Vec3(a_[0] * x[2], a_[1] * x[2], a_[0] * x[0] + a_[1] * x[1] + 2.0 * a_[2] * x[2]);
   }
-  Vec3 dW1t(const Vec3& y) const {
-    return Vec3(-tr_.st * y[0] + tr_.ct * y[2], 0.0, -cfct_ * y[0] - cfst_ * y[2]);
-  }
-  struct Partials {
-    Vec3 phi, theta;  ///< dM_phi x, dM_theta x
-  };
-  /// dM_phi x and dM_theta x, sharing I W x.
-  Partials dM(const Vec3& x) const {
-    const Vec3 IWx = I_.cwiseProduct(W(x));
-    return {dW0t(IWx) + Wt(I_.cwiseProduct(dW0(x))), dW1t(IWx) + Wt(I_.cwiseProduct(dW1(x)))};
+  Vec3 dM_theta(const Vec3& x) const {
+    return Vec3(p0_ * x[0] + r_ * x[2], 0.0, r_ * x[0] + q2_ * x[2]);
   }
 
-  // Copies, not references: the compiler may then keep them in registers across the
-  // stores of the products instead of reloading them after each one.
+  // Copies, not references: the compiler may keep them in registers.
   const Vec3 I_;
   const AttitudeTrig tr_;
-  const double cfst_, cfct_, sfst_, sfct_;
+  const double cfst_, cfct_;
+  Vec3 a_;                 // third column of A_phi
+  double p0_, q2_, r_;     // dM_theta's entries
 };
 
 }  // namespace
