@@ -73,7 +73,8 @@ ControllerOutput McController::compute(const Measurement& y, const Reference& re
 
   const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
   const Vec3 e_o = d.eta - y.eta;
-  out.command.tau_B = I_hat_ * (d.eta_ddot + g_.kpo.cwiseProduct(e_o) +
+  // The nominal inertia is diagonal (QuadParams::inertia()): a product per axis.
+  out.command.tau_B = I_hat_.diagonal().cwiseProduct(d.eta_ddot + g_.kpo.cwiseProduct(e_o) +
                                 g_.kio.cwiseProduct(s.xi_eta) +
                                 g_.kdo.cwiseProduct(d.eta_dot - y.eta_dot));
   out.xi_eta_dot = e_o;
