@@ -1,14 +1,14 @@
 #pragma once
 // What every controller shares: the measurement it reads, the states it owns inside the
 // simulation's ODE state, the options of the command filter and of the two guards of
-// SPEC §4, and the output it returns. A controller is a plain type with
+// SPEC §4, and the output it returns. A controller is a plain type, built from its Gains
+// struct and a ControllerContext (nominal model + options), with
 //   ControllerOutput compute(const Measurement&, const Reference&, const ControllerState&) const;
 //   ControllerOutput compute(const Measurement&, const Reference&, const ControllerState&,
 //                            const EulerTrig& trig_of_y_eta) const;
 // the second for a caller that already has sin/cos of the measured attitude (the simulation
 // has them from the true attitude whenever there is no measurement noise); both give the
 // same output.
-// built from its Gains struct and a ControllerContext (nominal model + options).
 #include <optional>
 #include <string>
 

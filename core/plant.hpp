@@ -52,13 +52,11 @@ inline RigidStateDerivative Plant::derivative(const RigidState& x, const Wrench&
   // One sin/cos per angle for both the thrust axis (third column of R_IB) and W^-1.
   const double sf = trig.sf, cf = trig.cf;
   const double st = trig.st, ct = trig.ct;
-  const double ss = trig.ss, cs = trig.cs;
 
   RigidStateDerivative dx;
   dx.r_dot = x.v_I;
 
-  const Vec3 b3_I(cs * st + ct * sf * ss, ss * st - ct * sf * cs, cf * ct);
-  Vec3 force_I = u.F * b3_I;
+  Vec3 force_I = u.F * thrust_axis_I(trig);
   force_I[2] -= p_.m * p_.g;
   if (o_.aero_drag) force_I += aero_force_I(p_, x.v_I, o_.wind_I);
   dx.v_dot = force_I / p_.m;

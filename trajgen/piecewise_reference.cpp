@@ -136,33 +136,28 @@ Reference PiecewiseReference::at(double t) const noexcept {
   const ReferenceSegment* last = seg + (segments_.size() - 1);
   while (seg != last && seg->t_end < t) ++seg;
   const double local = t - seg->t_start;
-  Reference ref;
+  // The four axes together when the segment is a quintic block, else one by one.
   const std::optional<QuinticBlock>& block = blocks_[static_cast<std::size_t>(seg - segments_.data())];
   AxisSamples4 b;
-  if (block && block->eval(local, b)) {
-    ref.pos = Eigen::Vector3d(b.q[0], b.q[1], b.q[2]);
-    ref.psi = b.q[3];
-    if (!hold) {
-      ref.vel = Eigen::Vector3d(b.v[0], b.v[1], b.v[2]);
-      ref.acc = Eigen::Vector3d(b.a[0], b.a[1], b.a[2]);
-      ref.jerk = Eigen::Vector3d(b.j[0], b.j[1], b.j[2]);
-      ref.psi_dot = b.v[3];
-      ref.psi_ddot = b.a[3];
-      ref.psi_dddot = b.j[3];
+  if (!(block && block->eval(local, b))) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      const AxisSample a = eval_piece(seg->axes[i], local);
+      b.q[i] = a.q;
+      b.v[i] = a.v;
+      b.a[i] = a.a;
+      b.j[i] = a.j;
     }
-    return ref;
   }
-  const AxisSample x = eval_piece(seg->axes[0], local), y = eval_piece(seg->axes[1], local),
-                   z = eval_piece(seg->axes[2], local), psi = eval_piece(seg->axes[3], local);
-  ref.pos = Eigen::Vector3d(x.q, y.q, z.q);
-  ref.psi = psi.q;
+  Reference ref;
+  ref.pos = Eigen::Vector3d(b.q[0], b.q[1], b.q[2]);
+  ref.psi = b.q[3];
   if (!hold) {
-    ref.vel = Eigen::Vector3d(x.v, y.v, z.v);
-    ref.acc = Eigen::Vector3d(x.a, y.a, z.a);
-    ref.jerk = Eigen::Vector3d(x.j, y.j, z.j);
-    ref.psi_dot = psi.v;
-    ref.psi_ddot = psi.a;
-    ref.psi_dddot = psi.j;
+    ref.vel = Eigen::Vector3d(b.v[0], b.v[1], b.v[2]);
+    ref.acc = Eigen::Vector3d(b.a[0], b.a[1], b.a[2]);
+    ref.jerk = Eigen::Vector3d(b.j[0], b.j[1], b.j[2]);
+    ref.psi_dot = b.v[3];
+    ref.psi_ddot = b.a[3];
+    ref.psi_dddot = b.j[3];
   }
   return ref;
 }

@@ -13,14 +13,12 @@ QuinticBlock::Coefficients QuinticBlock::arrange(
     k.q3[i] = b[3];
     k.q4[i] = b[4];
     k.q5[i] = b[5];
-    k.v1[i] = 2.0 * b[2];
-    k.v2[i] = 3.0 * b[3];
-    k.v3[i] = 4.0 * b[4];
-    k.a0[i] = 2.0 * b[2];
-    k.a1[i] = 6.0 * b[3];
-    k.a2[i] = 12.0 * b[4];
-    k.j0[i] = 6.0 * b[3];
-    k.j1[i] = 24.0 * b[4];
+    k.c2x2[i] = 2.0 * b[2];
+    k.c3x3[i] = 3.0 * b[3];
+    k.c3x6[i] = 6.0 * b[3];
+    k.c4x4[i] = 4.0 * b[4];
+    k.c4x12[i] = 12.0 * b[4];
+    k.c4x24[i] = 24.0 * b[4];
   }
   return k;
 }

@@ -42,22 +42,20 @@ class QuinticBlock {
     const double x5 = x * 5.0, x20 = x * 20.0, x60 = x * 60.0;
     for (int i = 0; i < 4; ++i) {
       out.q[i] = c.q0[i] + x * (c.q1[i] + x * (c.q2[i] + x * (c.q3[i] + x * (c.q4[i] + x * c.q5[i]))));
-      out.v[i] = (c.q1[i] + x * (c.v1[i] + x * (c.v2[i] + x * (c.v3[i] + x5 * c.q5[i])))) * sv;
-      out.a[i] = (c.a0[i] + x * (c.a1[i] + x * (c.a2[i] + x20 * c.q5[i]))) * sa;
-      out.j[i] = (c.j0[i] + x * (c.j1[i] + x60 * c.q5[i])) * sj;
+      out.v[i] = (c.q1[i] + x * (c.c2x2[i] + x * (c.c3x3[i] + x * (c.c4x4[i] + x5 * c.q5[i])))) * sv;
+      out.a[i] = (c.c2x2[i] + x * (c.c3x6[i] + x * (c.c4x12[i] + x20 * c.q5[i]))) * sa;
+      out.j[i] = (c.c3x6[i] + x * (c.c4x24[i] + x60 * c.q5[i])) * sj;
     }
     return true;
   }
 
  private:
-  // One expansion, axes side by side: q0..q5 the polynomial's coefficients, the others the
-  // derivative coefficients eval() forms: v = 2 c2, 3 c3, 4 c4; a = 2 c2, 6 c3, 12 c4;
-  // j = 6 c3, 24 c4 (the c5 terms are formed as (x k) c5, as eval() does).
+  // One expansion, axes side by side: q0..q5 the polynomial's coefficients c0..c5, and the
+  // multiples of them that eval() forms for the derivatives (v: 2 c2, 3 c3, 4 c4; a: 2 c2,
+  // 6 c3, 12 c4; j: 6 c3, 24 c4; the c5 terms are formed as (x k) c5, as eval() does).
   struct Coefficients {
     std::array<double, 4> q0{}, q1{}, q2{}, q3{}, q4{}, q5{};
-    std::array<double, 4> v1{}, v2{}, v3{};
-    std::array<double, 4> a0{}, a1{}, a2{};
-    std::array<double, 4> j0{}, j1{};
+    std::array<double, 4> c2x2{}, c3x3{}, c3x6{}, c4x4{}, c4x12{}, c4x24{};
   };
   static Coefficients arrange(const std::array<const std::array<double, 6>*, 4>& c);
 
