@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "core/join.hpp"
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/optimizer_factory.hpp"
 #include "tuner/test_functions.hpp"
@@ -33,12 +34,6 @@ struct OptimizeTestArgs {
   double target = 0.0;
   bool has_target = false;
 };
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
 
 double json_number(double v) { return std::isfinite(v) ? v : (v > 0 ? 1e308 : -1e308); }
 

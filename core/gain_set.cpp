@@ -11,6 +11,7 @@
 #include "core/controllers/pc_controller.hpp"
 #include "core/controllers/sc_controller.hpp"
 #include "core/controllers/wc_controller.hpp"
+#include "core/join.hpp"
 
 namespace quadtune {
 
@@ -29,12 +30,6 @@ Eigen::VectorXd paper_vector(ControllerKind kind) {
     case ControllerKind::SC: return ScGains::paper().to_vector();
   }
   throw std::invalid_argument("paper_gains: unknown controller kind");
-}
-
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
 }
 
 const char* kControllerChoices = "expected one of \"pc\", \"wc\", \"mc\", \"sc\"";

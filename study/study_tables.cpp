@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "core/cost.hpp"
+#include "core/join.hpp"
 
 namespace quadtune {
 namespace {
@@ -31,11 +32,7 @@ StudyTable case_columns_table(const StudyIndex& ix, double (*value)(const RunSum
   return t;
 }
 
-std::string cases_sentence(const StudyIndex& ix) {
-  std::string s;
-  for (const auto& c : ix.cases()) s += (s.empty() ? "" : ", ") + c;
-  return s;
-}
+std::string cases_sentence(const StudyIndex& ix) { return join(ix.cases()); }
 
 }  // namespace
 

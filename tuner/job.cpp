@@ -7,6 +7,8 @@
 
 #include <toml++/toml.h>
 
+#include "core/join.hpp"
+
 namespace quadtune {
 
 namespace {
@@ -305,10 +307,8 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
       if (!n.is_string()) r.fail(&n, "free", "expected an array of gain names");
       const std::string name = n.value<std::string>().value();
       if (std::find(all.begin(), all.end(), name) == all.end()) {
-        std::string list;
-        for (const auto& g : all) list += (list.empty() ? "" : ", ") + g;
         r.fail(&n, "free", "\"" + name + "\" is not a gain of " +
-                               std::string(controller_kind_name(job.controller)) + "; expected one of " + list);
+                               std::string(controller_kind_name(job.controller)) + "; expected one of " + join(all));
       }
       if (std::find(free.begin(), free.end(), name) != free.end())
         r.fail(&n, "free", "\"" + name + "\" is listed twice");

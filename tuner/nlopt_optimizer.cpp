@@ -11,6 +11,8 @@
 
 #include <nlopt.hpp>
 
+#include "core/join.hpp"
+
 namespace quadtune {
 
 namespace {
@@ -49,12 +51,6 @@ const AlgorithmEntry* find_algorithm(const std::string& name) {
 }
 
 bool is_local(const std::string& canonical) { return canonical.rfind("LN_", 0) == 0; }
-
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 /// One minimize() call: the state the NLopt callback needs. NLopt sees it only as the
 /// `void*` of the trampoline below.

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "core/join.hpp"
 #include "tuner/job.hpp"
 #include "tuner/optimizer_factory.hpp"
 #include "tuner/test_functions.hpp"
@@ -29,12 +30,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 bool is_test_function(const std::string& name) {
   const auto& names = test_function_names();
   return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
 }
 
 /// The problem one run minimises: a fresh batch objective per run (TuningObjective keeps

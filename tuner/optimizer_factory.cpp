@@ -4,6 +4,8 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "core/join.hpp"
+
 namespace quadtune {
 
 std::optional<std::string> OptimizerOptions::validate() const {
@@ -28,9 +30,8 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& algorithm,
   const auto& nl = nlopt_algorithm_names();
   if (std::find(nl.begin(), nl.end(), upper) != nl.end())
     return std::make_unique<NloptOptimizer>(upper, options.nlopt, options.seed);
-  std::string list;
-  for (const auto& n : optimizer_names()) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("algorithm = " + algorithm + ": expected one of " + list);
+  throw std::invalid_argument("algorithm = " + algorithm + ": expected one of " +
+                              join(optimizer_names()));
 }
 
 }  // namespace quadtune

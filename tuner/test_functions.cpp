@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/join.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
@@ -80,9 +81,8 @@ TestFunction make_test_function(const std::string& name, int dim,
   for (const auto& d : kDomains)
     if (name == d.name) dom = &d;
   if (dom == nullptr) {
-    std::string list;
-    for (const auto& n : test_function_names()) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("test function = " + name + ": expected one of " + list);
+    throw std::invalid_argument("test function = " + name + ": expected one of " +
+                                join(test_function_names()));
   }
   if (dim < dom->min_dim) {
     throw std::invalid_argument("test function " + name + ": dim = " + std::to_string(dim) +
