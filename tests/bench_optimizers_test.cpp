@@ -1,47 +1,24 @@
 // The optimizer benchmark: the library's statistics on hand-made runs, determinism per seed,
 // and `quadtune bench-optimizers` end to end on a test function and, tiny, on pc-p2p.
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "test_support.hpp"
 #include "tuner/optimizer_benchmark.hpp"
 
 namespace quadtune {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::read_file;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(QUADTUNE_BINARY) + " bench-optimizers " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+/// `quadtune bench-optimizers ARGS`, stdout and stderr apart.
+testing::CommandResult run_cli(const std::string& args) {
+  return testing::run_quadtune("bench-optimizers " + args);
 }
 
 fs::path fresh_dir(const std::string& name) {
@@ -155,22 +132,22 @@ TEST(OptimizerBenchmark, NoRunExceedsTheBudget) {
 
 TEST(BenchOptimizersCli, WritesATableAnEcdfPlotAndJsonThatParse) {
   const fs::path dir = fresh_dir("sphere");
-  const CliRun r = run_cli("--problem sphere --dim 3 --budget 60 --seeds 2 --threads 2 "
+  const testing::CommandResult r = run_cli("--problem sphere --dim 3 --budget 60 --seeds 2 --threads 2 "
                            "--algorithms csa,gn_direct_l,LN_SBPLX --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
 
-  const std::string md = read_text(dir / "optimizers.md");
+  const std::string md = read_file(dir / "optimizers.md");
   EXPECT_NE(md.find("# Optimizer benchmark: sphere"), std::string::npos);
   EXPECT_NE(md.find("| algorithm "), std::string::npos);
   for (const char* a : {"| csa ", "| GN_DIRECT_L ", "| LN_SBPLX "})
     EXPECT_NE(md.find(a), std::string::npos) << a;
 
-  const std::string svg = read_text(dir / "ecdf.svg");
+  const std::string svg = read_file(dir / "ecdf.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   EXPECT_NE(svg.find("evaluations"), std::string::npos);
 
-  const auto j = nlohmann::json::parse(read_text(dir / "optimizers.json"));
+  const auto j = nlohmann::json::parse(read_file(dir / "optimizers.json"));
   EXPECT_EQ(j.at("problem"), "sphere");
   EXPECT_EQ(j.at("budget"), 60);
   EXPECT_EQ(j.at("summaries").size(), 3u);
@@ -185,10 +162,10 @@ TEST(BenchOptimizersCli, WritesATableAnEcdfPlotAndJsonThatParse) {
 
 TEST(BenchOptimizersCli, RunsThePcP2pProblemWithTargetsRelativeToTheBestRun) {
   const fs::path dir = fresh_dir("pc");
-  const CliRun r = run_cli("--problem pc-p2p --budget 16 --seeds 1 --algorithms csa,LN_BOBYQA --out " +
+  const testing::CommandResult r = run_cli("--problem pc-p2p --budget 16 --seeds 1 --algorithms csa,LN_BOBYQA --out " +
                            dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.out;
-  const auto j = nlohmann::json::parse(read_text(dir / "optimizers.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "optimizers.json"));
   EXPECT_EQ(j.at("dim"), 15);
   EXPECT_TRUE(j.at("relative_targets").get<bool>());
   const double f_best = j.at("f_best").get<double>();
@@ -200,9 +177,9 @@ TEST(BenchOptimizersCli, RunsThePcP2pProblemWithTargetsRelativeToTheBestRun) {
 }
 
 TEST(BenchOptimizersCli, ABadBudgetIsAUsageErrorWithExitCode2) {
-  const CliRun r = run_cli("--problem sphere --budget 0 --out " + fresh_dir("bad").string());
+  const testing::CommandResult r = run_cli("--problem sphere --budget 0 --out " + fresh_dir("bad").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("quadtune: error: --budget = 0: must be at least 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("quadtune: error: --budget = 0: must be at least 1"), std::string::npos) << r.err;
 }
 
 }  // namespace

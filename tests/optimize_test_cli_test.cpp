@@ -1,36 +1,23 @@
 // Runs the built quadtune binary's optimize-test subcommand.
-#include <array>
-#include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "test_support.hpp"
+
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
+using quadtune::testing::CommandResult;
 
-CliRun run_cli(const std::string& args, bool merge_stderr = false) {
-  const std::string cmd =
-      std::string(QUADTUNE_BINARY) + " optimize-test " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+/// `quadtune optimize-test ARGS`, stdout and stderr apart.
+CommandResult run_cli(const std::string& args) {
+  return quadtune::testing::run_quadtune("optimize-test " + args);
 }
 
 TEST(OptimizeTestCli, PrintsOneJsonObjectWithTheResult) {
-  const CliRun r = run_cli("--function sphere --dim 3 --algorithm csa --evals 600 --seed 4 --threads 2");
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const CommandResult r = run_cli("--function sphere --dim 3 --algorithm csa --evals 600 --seed 4 --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.is_object());
   EXPECT_EQ(j.at("algorithm"), "csa");
@@ -52,30 +39,30 @@ TEST(OptimizeTestCli, SameSeedSameResultAcrossThreadCounts) {
 }
 
 TEST(OptimizeTestCli, RunsAnNloptAlgorithm) {
-  const CliRun r = run_cli("--function rosenbrock --dim 2 --algorithm ln_sbplx --evals 200 --shift 0.1");
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const CommandResult r = run_cli("--function rosenbrock --dim 2 --algorithm ln_sbplx --evals 200 --shift 0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("algorithm"), "LN_SBPLX");
   EXPECT_LE(j.at("evals").get<long>(), 200);
 }
 
 TEST(OptimizeTestCli, UnknownAlgorithmIsAUsageErrorWithExitCodeTwo) {
-  const CliRun r = run_cli("--function sphere --algorithm simplex", true);
+  const CommandResult r = run_cli("--function sphere --algorithm simplex");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("quadtune: error: --algorithm = simplex: expected one of csa, cuckoo, GN_DIRECT"),
+  EXPECT_NE(r.err.find("quadtune: error: --algorithm = simplex: expected one of csa, cuckoo, GN_DIRECT"),
             std::string::npos)
-      << r.out;
+      << r.err;
 }
 
 TEST(OptimizeTestCli, UnknownFunctionAndBadOptionsAreUsageErrors) {
-  CliRun r = run_cli("--function foo", true);
+  CommandResult r = run_cli("--function foo");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("--function = foo: expected one of sphere, rosenbrock, ackley, rastrigin, griewank"),
+  EXPECT_NE(r.err.find("--function = foo: expected one of sphere, rosenbrock, ackley, rastrigin, griewank"),
             std::string::npos)
-      << r.out;
-  r = run_cli("--nests 3", true);
+      << r.err;
+  r = run_cli("--nests 3");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("cuckoo.nests = 3: must be at least 5"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("cuckoo.nests = 3: must be at least 5"), std::string::npos) << r.err;
 }
 
 }  // namespace
