@@ -19,6 +19,7 @@
 
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using quadtune::CancelOutcome;
@@ -32,16 +33,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-fs::path make_temp_dir(const char* stem) {
-  std::string tmpl = (fs::temp_directory_path() / (std::string(stem) + "_XXXXXX")).string();
-  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using quadtune::testing::read_file;
 
 // Expects `f` to throw E and returns its message ("" and a failure if it does not).
 template <class E, class F>
@@ -57,14 +49,10 @@ std::string message_of(F&& f) {
 
 class JobStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = make_temp_dir("quadtune_job_store_test");
-    file_ = dir_ / "state" / "jobs.sqlite3";
-  }
+  void SetUp() override { file_ = dir_ / "state" / "jobs.sqlite3"; }
   void TearDown() override {
     std::error_code ec;
-    fs::permissions(file_, fs::perms::owner_all, ec);
-    fs::remove_all(dir_, ec);
+    fs::permissions(file_, fs::perms::owner_all, ec);  // so that tmp_ can remove it
   }
 
   // The store with a clock the test moves by hand.
@@ -75,7 +63,8 @@ class JobStoreTest : public ::testing::Test {
     return JobStore::open(file_, true, o);
   }
 
-  fs::path dir_;
+  quadtune::testing::TempDir tmp_{"job-store-test"};  // removed after TearDown
+  const fs::path dir_ = tmp_.path();
   fs::path file_;
   double now_ = 1.7e9;
 };
@@ -526,10 +515,10 @@ TEST_F(JobStoreTest, GarbageFileIsNotAJobStoreAndIsLeftAlone) {
     std::ofstream out(file_, std::ios::binary);
     for (int i = 0; i < 100; ++i) out << "these are someone's notes, not a database\n";
   }
-  const std::string before = read_text(file_);
+  const std::string before = read_file(file_);
   EXPECT_EQ(message_of<JobStoreError>([&] { (void)JobStore::open(file_); }),
             file_.string() + ": not a quadtune job store (file is not a database)");
-  EXPECT_EQ(read_text(file_), before);
+  EXPECT_EQ(read_file(file_), before);
 }
 
 TEST_F(JobStoreTest, OtherSqliteDatabaseIsNotAJobStore) {
@@ -683,7 +672,7 @@ TEST_F(JobStoreTest, ForkedWorkersClaimEveryJobExactlyOnce) {
     int status = 0;
     ASSERT_EQ(waitpid(children[w], &status, 0), children[w]);
     ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << read_text(dir_ / ("error-" + std::to_string(w)));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << read_file(dir_ / ("error-" + std::to_string(w)));
   }
   std::multiset<std::int64_t> claimed;
   for (int w = 0; w < kWorkers; ++w) {

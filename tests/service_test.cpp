@@ -24,6 +24,7 @@
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using quadtune::JobRecord;
@@ -35,16 +36,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-fs::path make_temp_dir(const char* stem) {
-  std::string tmpl = (fs::temp_directory_path() / (std::string(stem) + "_XXXXXX")).string();
-  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using quadtune::testing::read_file;
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
@@ -119,18 +111,13 @@ struct CliResult {
 
 class ServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = make_temp_dir("quadtune_service_test");
-    state_ = dir_ / "state";
-  }
+  void SetUp() override { state_ = dir_ / "state"; }
   void TearDown() override {
     for (pid_t p : children_) {
       kill(p, SIGKILL);
       int s = 0;
       waitpid(p, &s, 0);
     }
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   fs::path write_job(const std::string& name, int generations, int seed = 3) {
@@ -144,8 +131,8 @@ class ServiceTest : public ::testing::Test {
     const Child c = spawn(args, dir_ / ("run" + tag + ".out"), dir_ / ("run" + tag + ".err"));
     CliResult r;
     r.code = wait_exit(c.pid, timeout_s);
-    r.out = read_text(c.out);
-    r.err = read_text(c.err);
+    r.out = read_file(c.out);
+    r.err = read_file(c.err);
     return r;
   }
 
@@ -198,12 +185,14 @@ class ServiceTest : public ::testing::Test {
     return false;
   }
 
-  fs::path dir_, state_;
+  quadtune::testing::TempDir tmp_{"service-test"};  // removed after TearDown
+  const fs::path dir_ = tmp_.path();
+  fs::path state_;
   std::vector<pid_t> children_;
   int runs_ = 0;
 };
 
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_text(p)); }
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 
 // --- help --------------------------------------------------------------------------------
 
@@ -232,11 +221,11 @@ TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
 
   const Child a = start_worker("wa");
   const Child b = start_worker("wb");
-  EXPECT_EQ(finish_worker(a), 0) << read_text(a.err);
-  EXPECT_EQ(finish_worker(b), 0) << read_text(b.err);
+  EXPECT_EQ(finish_worker(a), 0) << read_file(a.err);
+  EXPECT_EQ(finish_worker(b), 0) << read_file(b.err);
 
   // Each job claimed once over both workers' logs, and each ran to done on its first attempt.
-  const std::string logs = read_text(a.err) + read_text(b.err);
+  const std::string logs = read_file(a.err) + read_file(b.err);
   std::map<std::int64_t, int> claims;
   const std::regex claimed("claimed job ([0-9]+) ");
   for (auto it = std::sregex_iterator(logs.begin(), logs.end(), claimed);
@@ -282,7 +271,7 @@ TEST_F(ServiceTest, KilledWorkersJobIsResumedFromItsCheckpointAndEqualsAnUninter
   const fs::path file = write_job("long", 6);
   const std::int64_t id = submit(file);
   const Child w = start_worker("killed", {"--lease", "2"});
-  ASSERT_TRUE(wait_for_progress(id)) << read_text(w.err);
+  ASSERT_TRUE(wait_for_progress(id)) << read_file(w.err);
   kill(w.pid, SIGKILL);
   ASSERT_EQ(finish_worker(w), -SIGKILL);
 
@@ -317,15 +306,15 @@ TEST_F(ServiceTest, KilledWorkersJobIsResumedFromItsCheckpointAndEqualsAnUninter
 TEST_F(ServiceTest, SigtermCheckpointsAndRequeuesTheRunningJobWithoutUsingAnAttempt) {
   const std::int64_t id = submit(write_job("stopped", 6));
   const Child w = start_worker("term");
-  ASSERT_TRUE(wait_for_progress(id)) << read_text(w.err);
+  ASSERT_TRUE(wait_for_progress(id)) << read_file(w.err);
   kill(w.pid, SIGTERM);
-  EXPECT_EQ(finish_worker(w), 128 + SIGTERM) << read_text(w.err);
+  EXPECT_EQ(finish_worker(w), 128 + SIGTERM) << read_file(w.err);
 
   const JobRecord j = job(id);
   EXPECT_EQ(j.status, JobStatus::Queued);
   EXPECT_EQ(j.attempts, 0);
   EXPECT_TRUE(fs::exists(fs::path(j.result_dir) / "checkpoint.json")) << j.result_dir;
-  EXPECT_THAT(read_text(dir_ / "term.err"), HasSubstr("job 1 'stopped': re-queued"));
+  EXPECT_THAT(read_file(dir_ / "term.err"), HasSubstr("job 1 'stopped': re-queued"));
 }
 
 // --- 3: invalid job ----------------------------------------------------------------------
@@ -371,7 +360,7 @@ TEST_F(ServiceTest, GarbageStoreFileIsAClearErrorAndIsLeftAlone) {
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.err;
     EXPECT_EQ(r.err, expected) << args[0];
   }
-  EXPECT_EQ(read_text(file), garbage);
+  EXPECT_EQ(read_file(file), garbage);
 }
 
 TEST_F(ServiceTest, DamagedStoreIsAClearErrorNotACrash) {
@@ -471,11 +460,11 @@ TEST_F(ServiceTest, CancelledQueuedJobNeverRuns) {
 TEST_F(ServiceTest, CancelledRunningJobStopsAfterItsBatchWithACheckpoint) {
   const std::int64_t id = submit(write_job("running", 20));
   const Child w = start_worker("cancel");
-  ASSERT_TRUE(wait_for_progress(id)) << read_text(w.err);
+  ASSERT_TRUE(wait_for_progress(id)) << read_file(w.err);
   const CliResult r = cli({"cancel", std::to_string(id)});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("it will stop after its current batch"));
-  EXPECT_EQ(finish_worker(w, 30), 0) << read_text(w.err);
+  EXPECT_EQ(finish_worker(w, 30), 0) << read_file(w.err);
 
   const JobRecord j = job(id);
   EXPECT_EQ(j.status, JobStatus::Cancelled);

@@ -19,6 +19,7 @@
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
+#include "test_support.hpp"
 #include "tuner/job.hpp"
 #include "tuner/tune_run.hpp"
 
@@ -33,12 +34,6 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 namespace {
-
-fs::path make_temp_dir(const char* stem) {
-  std::string tmpl = (fs::temp_directory_path() / (std::string(stem) + "_XXXXXX")).string();
-  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
 
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -57,11 +52,6 @@ std::string job_text(const std::string& name, int generations) {
 
 class WorkerTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = make_temp_dir("quadtune_worker_test"); }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
 
   fs::path state() const { return dir_ / "state"; }
   JobStore store() { return JobStore::open(quadtune::job_store_path(state())); }
@@ -83,7 +73,8 @@ class WorkerTest : public ::testing::Test {
     return log_;
   }
 
-  fs::path dir_;
+  quadtune::testing::TempDir tmp_{"worker-test"};
+  const fs::path dir_ = tmp_.path();
   std::mutex log_mutex_;
   std::string log_;
 };
