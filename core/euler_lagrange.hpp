@@ -1,5 +1,7 @@
 #pragma once
-// The paper's Euler–Lagrange attitude model, used by the model-based controllers:
+// The paper's Euler–Lagrange attitude model as dense matrices: the reference the tests hold
+// PC's inner loop to (PC applies M_o and C_o on the sparse W without forming them,
+// core/controllers/pc_controller.cpp), so it is written for clarity, not speed:
 //   M_o(eta) eta_ddot + C_o(eta, eta_dot) eta_dot = tau_o,   tau_o = W^T tau_B,
 //   M_o = W^T I W,
 //   C_kj = sum_i 1/2 (dM_kj/deta_i + dM_ki/deta_j - dM_ij/deta_k) eta_dot_i  (Christoffel).

@@ -1,50 +1,31 @@
 #include "core/kinematics.hpp"
 
-#include <cmath>
-
 namespace quadtune {
 
 Mat3 rotation_IB(const Vec3& eta) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
-  const double ss = std::sin(eta[2]), cs = std::cos(eta[2]);
+  const EulerTrig t(eta);
+  const double sf = t.sf, cf = t.cf, st = t.st, ct = t.ct, ss = t.ss, cs = t.cs;
   Mat3 R;
-  R << cs * ct - sf * ss * st, -cf * ss, cs * st + ct * sf * ss,
-       ct * ss + cs * sf * st,  cf * cs, ss * st - ct * sf * cs,
-       -cf * st,                sf,      cf * ct;
+  R.col(0) << cs * ct - sf * ss * st, ct * ss + cs * sf * st, -cf * st;
+  R.col(1) << -cf * ss, cf * cs, sf;
+  R.col(2) = thrust_axis_I(t);
   return R;
 }
 
-Vec3 thrust_axis_I(const Vec3& eta) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
-  const double ss = std::sin(eta[2]), cs = std::cos(eta[2]);
-  return Vec3(cs * st + ct * sf * ss, ss * st - ct * sf * cs, cf * ct);
-}
-
-Mat3 euler_rate_matrix(const Vec3& eta) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
-  Mat3 W;
-  W << ct, 0.0, -cf * st,
-       0.0, 1.0, sf,
-       st, 0.0, cf * ct;
-  return W;
-}
-
 Mat3 euler_rate_matrix_inverse(const Vec3& eta) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
+  const EulerTrig t(eta);
+  // Column by column: the columns of W^-1 are what euler_rates() multiplies zeta_B's
+  // entries by.
   Mat3 Wi;
-  Wi << ct, 0.0, st,
-        sf * st / cf, 1.0, -sf * ct / cf,
-        -st / cf, 0.0, ct / cf;
+  Wi.col(0) = euler_rates(t, Vec3::UnitX());
+  Wi.col(1) = euler_rates(t, Vec3::UnitY());
+  Wi.col(2) = euler_rates(t, Vec3::UnitZ());
   return Wi;
 }
 
 Mat3 euler_rate_matrix_partial(const Vec3& eta, int i) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
+  const EulerTrig t(eta);
+  const double sf = t.sf, cf = t.cf, st = t.st, ct = t.ct;
   Mat3 D = Mat3::Zero();
   if (i == 0) {
     D(0, 2) = sf * st;
@@ -57,17 +38,6 @@ Mat3 euler_rate_matrix_partial(const Vec3& eta, int i) {
     D(2, 2) = -cf * st;
   }
   return D;
-}
-
-Mat3 euler_rate_matrix_dot(const Vec3& eta, const Vec3& eta_dot) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
-  const double fd = eta_dot[0], td = eta_dot[1];
-  Mat3 Wd;
-  Wd << -st * td, 0.0, sf * st * fd - cf * ct * td,
-        0.0, 0.0, cf * fd,
-        ct * td, 0.0, -sf * ct * fd - cf * st * td;
-  return Wd;
 }
 
 }  // namespace quadtune

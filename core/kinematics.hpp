@@ -1,14 +1,23 @@
 #pragma once
-// Attitude kinematics of SPEC §1: "xyz" Euler angles eta = (phi, theta, psi) composing as
-// R_IB = Rz(psi) Rx(phi) Ry(theta), and zeta_B = W(eta) deta/dt.
+// Attitude kinematics (docs/model.md#1-frames-and-kinematics): "xyz" Euler angles
+// eta = (phi, theta, psi) composing as R_IB = Rz(psi) Rx(phi) Ry(theta), and
+// zeta_B = W(eta) deta/dt with
+//   W    = [ c_th 0 -c_phi s_th ; 0 1 s_phi ; s_th 0 c_phi c_th ]
+//   W^-1 = [ c_th 0 s_th ; s_phi s_th / c_phi  1  -s_phi c_th / c_phi ;
+//            -s_th / c_phi  0  c_th / c_phi ]
+// Every formula of these matrices is written once, on EulerTrig, so the simulation, the
+// controllers and the reference forms below cannot drift apart. The plant's own W^-1 zeta
+// (core/plant.hpp) is a different summation of the same rows and gives other bits; it stays
+// there because the results are pinned to it.
 #include "core/sin_cos.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
 
 /// sin and cos of the three Euler angles, taken once per right-hand-side evaluation and shared
-/// by the measurement (W^-1 zeta), the plant and the power (thrust axis): sin/cos are the
-/// largest single cost of a simulation step. From sin_cos() (within 1 ulp of std::sin/cos).
+/// by the measurement (W^-1 zeta), the plant, the power (thrust axis) and the controllers:
+/// sin/cos are the largest single cost of a simulation step. From sin_cos() (within 1 ulp of
+/// std::sin/cos).
 struct EulerTrig {
   double sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
 
@@ -18,16 +27,36 @@ struct EulerTrig {
     const SinCos p = sin_cos(eta[2]);
     sf = f.s, cf = f.c, st = t.s, ct = t.c, ss = p.s, cs = p.c;
   }
+
+  /// W(eta); it does not depend on psi, and det W = c_phi.
+  Mat3 W() const {
+    Mat3 m;
+    m << ct, 0.0, -cf * st,
+         0.0, 1.0, sf,
+         st, 0.0, cf * ct;
+    return m;
+  }
+
+  /// dW/dt along eta_dot.
+  Mat3 W_dot(const Vec3& eta_dot) const {
+    const double fd = eta_dot[0], td = eta_dot[1];
+    Mat3 m;
+    m << -st * td, 0.0, sf * st * fd - cf * ct * td,
+         0.0, 0.0, cf * fd,
+         ct * td, 0.0, -sf * ct * fd - cf * st * td;
+    return m;
+  }
 };
 
-/// thrust_axis_I(eta) from trigonometry already taken.
+/// Third column of R_IB: the thrust direction b3 in {I}.
 inline Vec3 thrust_axis_I(const EulerTrig& tr) {
   return Vec3(tr.cs * tr.st + tr.ct * tr.sf * tr.ss, tr.ss * tr.st - tr.ct * tr.sf * tr.cs,
               tr.cf * tr.ct);
 }
 
-/// euler_rate_matrix_inverse(eta) * zeta_B from trigonometry already taken: the rows of W^-1
-/// written out with the products in the same order (the zero entries dropped).
+/// W^-1 zeta_B: the rows of W^-1 above written out with the products in the same order (the
+/// zero entries dropped). Singular at |phi| = pi/2, which the tilt limit and the divergence
+/// check keep away.
 inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
   const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
   return Vec3(tr.ct * z0 + tr.st * z2,
@@ -35,20 +64,25 @@ inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
               -tr.st / tr.cf * z0 + tr.ct / tr.cf * z2);
 }
 
-/// Rotation from body to inertial frame, R_IB(eta) = Rz(psi) Rx(phi) Ry(theta).
+inline Vec3 thrust_axis_I(const Vec3& eta) { return thrust_axis_I(EulerTrig(eta)); }
+
+// Reference forms: full 3x3 matrices from the angles, for the tests and the dense
+// Euler–Lagrange model (core/euler_lagrange.hpp) that check the hot path's written-out forms
+// against them. Nothing in a simulation calls them.
+
+/// R_IB(eta) = Rz(psi) Rx(phi) Ry(theta), body to inertial frame.
 Mat3 rotation_IB(const Vec3& eta);
 
-/// Third column of R_IB: the thrust direction b3 in {I}. Cheaper than the full matrix.
-Vec3 thrust_axis_I(const Vec3& eta);
+/// W(eta): zeta_B = W(eta) eta_dot.
+inline Mat3 euler_rate_matrix(const Vec3& eta) { return EulerTrig(eta).W(); }
 
-/// zeta_B = W(eta) eta_dot. W depends on phi and theta only; det W = cos(phi).
-Mat3 euler_rate_matrix(const Vec3& eta);
-
-/// W(eta)^-1, singular at |phi| = pi/2.
+/// W(eta)^-1 as a matrix, singular at |phi| = pi/2.
 Mat3 euler_rate_matrix_inverse(const Vec3& eta);
 
 /// dW/dt along eta_dot.
-Mat3 euler_rate_matrix_dot(const Vec3& eta, const Vec3& eta_dot);
+inline Mat3 euler_rate_matrix_dot(const Vec3& eta, const Vec3& eta_dot) {
+  return EulerTrig(eta).W_dot(eta_dot);
+}
 
 /// dW/d(eta_i) for i = 0 (phi), 1 (theta), 2 (psi, always zero).
 Mat3 euler_rate_matrix_partial(const Vec3& eta, int i);

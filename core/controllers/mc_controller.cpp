@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 

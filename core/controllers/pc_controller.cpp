@@ -4,9 +4,8 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
-#include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -33,8 +32,8 @@ constexpr std::array<std::string_view, PcGains::size> kNames = {
 ///   dM_theta = [2 P0 0 r; 0 0 0; r 0 2 Q2],  r = Q0 + P2.
 class InnerModel {
  public:
-  InnerModel(const Vec3& I, const AttitudeTrig& tr)
-      : I_(I), tr_(tr), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct) {
+  InnerModel(const Vec3& I, const EulerTrig& tr)
+      : I_(I), sf_(tr.sf), st_(tr.st), ct_(tr.ct), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct) {
     const double sfst = tr.sf * tr.st, sfct = tr.sf * tr.ct;
     a_ = Wt(Vec3(I[0] * sfst, I[1] * tr.cf, -I[2] * sfct));
     const Vec3 P = Wt(Vec3(-I[0] * tr.st, 0.0, I[2] * tr.ct));
@@ -57,10 +56,10 @@ class InnerModel {
  private:
   // W = [ct 0 -cf st; 0 1 sf; st 0 cf ct].
   Vec3 W(const Vec3& x) const {
-    return Vec3(tr_.ct * x[0] - cfst_ * x[2], x[1] + tr_.sf * x[2], tr_.st * x[0] + cfct_ * x[2]);
+    return Vec3(ct_ * x[0] - cfst_ * x[2], x[1] + sf_ * x[2], st_ * x[0] + cfct_ * x[2]);
   }
   Vec3 Wt(const Vec3& y) const {
-    return Vec3(tr_.ct * y[0] + tr_.st * y[2], y[1], -cfst_ * y[0] + tr_.sf * y[1] + cfct_ * y[2]);
+    return Vec3(ct_ * y[0] + st_ * y[2], y[1], -cfst_ * y[0] + sf_ * y[1] + cfct_ * y[2]);
   }
   Vec3 dM_phi(const Vec3& x) const {
     return Vec3(a_[0] * x[2], a_[1] * x[2], a_[0] * x[0] + a_[1] * x[1] + 2.0 * a_[2] * x[2]);
@@ -71,8 +70,7 @@ class InnerModel {
 
   // Copies, not references: the compiler may keep them in registers.
   const Vec3 I_;
-  const AttitudeTrig tr_;
-  const double cfst_, cfct_;
+  const double sf_, st_, ct_, cfst_, cfct_;
   Vec3 a_;                 // third column of A_phi
   double p0_, q2_, r_;     // dM_theta's entries
 };
@@ -135,7 +133,7 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
   out.xi_dot = e_r;
 
-  const AttitudeTrig tr(trig_y);
+  const EulerTrig& tr = trig_y;
   out.command.F = f_p.z() / (tr.cf * tr.ct);
 
   // Inner loop.
@@ -147,7 +145,7 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   const Vec3 tau_o = model.M_times(d.eta_ddot + g_.lambda.cwiseProduct(e_eta_dot)) +
                      model.C_times(y.eta_dot, d.eta_dot + g_.lambda.cwiseProduct(e_eta)) +
                      g_.k.cwiseProduct(surface);
-  // tau_bar = W^-T tau_o, the columns of W^-1 (attitude_trig.hpp) written out.
+  // tau_bar = W^-T tau_o, the columns of W^-1 (core/kinematics.hpp) written out.
   const double inv_cf = 1.0 / tr.cf;
   out.command.tau_B = Vec3(tr.ct * tau_o[0] + (tr.sf * tr.st * tau_o[1] - tr.st * tau_o[2]) * inv_cf,
                            tau_o[1],

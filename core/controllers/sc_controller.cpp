@@ -6,9 +6,8 @@
 #include <Eigen/Geometry>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
-#include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -97,10 +96,9 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
     v_o[j] = d.eta_ddot[j] + g_.lbar[c] * e_o_dot[j] + g_.abar[c] * e_o[j] + g_.k3[c] * sj +
              g_.q[c] * sgn(sj);
   }
-  const AttitudeTrig tr(trig_y);
   const Vec3 Iz = I_hat_ * y.zeta_B;
   out.command.tau_B =
-      I_hat_ * (tr.W() * v_o + tr.W_dot(y.eta_dot) * y.eta_dot) + y.zeta_B.cross(Iz);
+      I_hat_ * (trig_y.W() * v_o + trig_y.W_dot(y.eta_dot) * y.eta_dot) + y.zeta_B.cross(Iz);
   out.xi_eta_dot = e_o;
   return out;
 }
