@@ -5,6 +5,7 @@
 
 #include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
 #include "core/sin_cos.hpp"
 
 namespace quadtune {
@@ -112,26 +113,12 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   ControllerOutput out;
 
   // Outer loop.
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
-  Vec3 f_p = p.m * ref.acc + g_.kp.cwiseProduct(e_r) + g_.kd.cwiseProduct(e_v) +
+  const PositionErrors e = position_errors(y, ref);
+  Vec3 f_p = p.m * ref.acc + g_.kp.cwiseProduct(e.e_r) + g_.kd.cwiseProduct(e.e_v) +
              g_.ki.cwiseProduct(s.xi);
   f_p.z() += p.m * p.g;
-  const double f_min = o.thrust_floor_factor * p.m * p.g;
-  if (o.thrust_floor && f_p.z() < f_min) {
-    f_p.z() = f_min;
-    out.thrust_floor_active = true;
-  }
-  const SinCos psi_d = sin_cos(ref.psi);
-  const double spd = psi_d.s, cpd = psi_d.c;
-  const double a = spd * f_p.x() - cpd * f_p.y();
-  const Vec2 att_raw(std::atan(a / f_p.z()),
-                     std::atan((cpd * f_p.x() + spd * f_p.y()) / std::sqrt(a * a + f_p.z() * f_p.z())));
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  f_p.z() = apply_thrust_floor(f_p.z(), thrust_floor_force(ctx_), o, out);
+  finish_outer_loop(attitude_from_force(f_p, sin_cos(ref.psi)), e.e_r, s, o, out);
 
   const EulerTrig& tr = trig_y;
   out.command.F = f_p.z() / (tr.cf * tr.ct);

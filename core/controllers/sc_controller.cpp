@@ -7,6 +7,7 @@
 
 #include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
 #include "core/sin_cos.hpp"
 
 namespace quadtune {
@@ -59,31 +60,18 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
   ControllerOutput out;
 
   // Position channels j = 0..2: they set the attitude command, so they come first.
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
+  const PositionErrors e = position_errors(y, ref);
   Vec3 v_r;
   for (int j = 0; j < 3; ++j) {
-    const double sj = e_v[j] + g_.lbar[j] * e_r[j] + g_.abar[j] * s.xi[j];
-    v_r[j] = ref.acc[j] + g_.lbar[j] * e_v[j] + g_.abar[j] * e_r[j] + g_.k3[j] * sj +
+    const double sj = e.e_v[j] + g_.lbar[j] * e.e_r[j] + g_.abar[j] * s.xi[j];
+    v_r[j] = ref.acc[j] + g_.lbar[j] * e.e_v[j] + g_.abar[j] * e.e_r[j] + g_.k3[j] * sj +
              g_.q[j] * sgn(sj);
   }
-  double w = v_r.z() + p.g;
-  const double w_min = o.thrust_floor_factor * p.g;
-  if (o.thrust_floor && w < w_min) {
-    w = w_min;
-    out.thrust_floor_active = true;
-  }
+  const double w = apply_thrust_floor(v_r.z() + p.g, thrust_floor_acceleration(ctx_), o, out);
   out.command.F = p.m * std::sqrt(v_r.x() * v_r.x() + v_r.y() * v_r.y() + w * w);
+  // SC uses the measured yaw where the others use psi_d (docs/controllers.md).
   const SinCos yaw{trig_y.ss, trig_y.cs};
-  const double sp = yaw.s, cp = yaw.c;
-  const double a = v_r.x() * sp - v_r.y() * cp;
-  const Vec2 att_raw(std::atan(a / w),
-                     std::atan((v_r.x() * cp + v_r.y() * sp) / std::sqrt(a * a + w * w)));
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  finish_outer_loop(attitude_from_force(Vec3(v_r.x(), v_r.y(), w), yaw), e.e_r, s, o, out);
 
   // Attitude channels j = 3..5.
   const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);

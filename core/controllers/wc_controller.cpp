@@ -4,6 +4,7 @@
 
 #include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
 #include "core/sin_cos.hpp"
 
 namespace quadtune {
@@ -51,26 +52,13 @@ ControllerOutput WcController::compute(const Measurement& y, const Reference& re
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;
 
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
-  const Vec3 u = g_.kp.cwiseProduct(e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e_v);
-  const SinCos psi_d = sin_cos(ref.psi);
-  const double spd = psi_d.s, cpd = psi_d.c;
-  const Vec2 att_raw(u.x() * spd - u.y() * cpd, u.x() * cpd + u.y() * spd);
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  const PositionErrors e = position_errors(y, ref);
+  const Vec3 u = g_.kp.cwiseProduct(e.e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e.e_v);
+  finish_outer_loop(yaw_frame(u.x(), u.y(), sin_cos(ref.psi)), e.e_r, s, o, out);
 
   const double cf = trig_y.cf, ct = trig_y.ct;
-  double F = p.m * p.g / (cf * ct) + u.z();
-  const double f_min = o.thrust_floor_factor * p.m * p.g;
-  if (o.thrust_floor && F < f_min) {
-    F = f_min;
-    out.thrust_floor_active = true;
-  }
-  out.command.F = F;
+  out.command.F =
+      apply_thrust_floor(p.m * p.g / (cf * ct) + u.z(), thrust_floor_force(ctx_), o, out);
 
   const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
   out.command.tau_B = g_.kp_att.cwiseProduct(d.eta - y.eta) - g_.kd_att.cwiseProduct(y.eta_dot);
