@@ -10,35 +10,42 @@
 namespace quadtune {
 
 namespace {
-constexpr std::array<std::string_view, McGains::size> kNames = {
-    "kp_x", "kp_y", "kp_z", "ki_x", "ki_y", "ki_z", "kd_x", "kd_y", "kd_z",
-    "kpo_phi", "kpo_theta", "kpo_psi", "kio_phi", "kio_theta", "kio_psi",
-    "kdo_phi", "kdo_theta", "kdo_psi"};
+
+constexpr std::string_view kP = "position P [1/s^2]", kI = "position I [1/s^3]",
+                           kD = "position D [1/s]", kPo = "attitude P [1/s^2]",
+                           kIo = "attitude I [1/s^3]", kDo = "attitude D [1/s]";
+constexpr GainTable<McGains, Vec3, McGains::size> kTable{
+    "mc",
+    {{{"kp_x", &McGains::kp, 0, kP},
+      {"kp_y", &McGains::kp, 1, kP},
+      {"kp_z", &McGains::kp, 2, kP},
+      {"ki_x", &McGains::ki, 0, kI},
+      {"ki_y", &McGains::ki, 1, kI},
+      {"ki_z", &McGains::ki, 2, kI},
+      {"kd_x", &McGains::kd, 0, kD},
+      {"kd_y", &McGains::kd, 1, kD},
+      {"kd_z", &McGains::kd, 2, kD},
+      {"kpo_phi", &McGains::kpo, 0, kPo},
+      {"kpo_theta", &McGains::kpo, 1, kPo},
+      {"kpo_psi", &McGains::kpo, 2, kPo},
+      {"kio_phi", &McGains::kio, 0, kIo},
+      {"kio_theta", &McGains::kio, 1, kIo},
+      {"kio_psi", &McGains::kio, 2, kIo},
+      {"kdo_phi", &McGains::kdo, 0, kDo},
+      {"kdo_theta", &McGains::kdo, 1, kDo},
+      {"kdo_psi", &McGains::kdo, 2, kDo}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(McGains) == sizeof(double) * McGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
+
 }  // namespace
 
 const std::array<std::string_view, McGains::size>& McGains::names() { return kNames; }
-
-Eigen::VectorXd McGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << kp, ki, kd, kpo, kio, kdo;
-  return v;
-}
-
-McGains McGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("mc", size, v);
-  McGains g;
-  g.kp = v.segment<3>(0);
-  g.ki = v.segment<3>(3);
-  g.kd = v.segment<3>(6);
-  g.kpo = v.segment<3>(9);
-  g.kio = v.segment<3>(12);
-  g.kdo = v.segment<3>(15);
-  return g;
-}
-
-std::optional<std::string> McGains::validate() const {
-  return check_gain_vector("mc", kNames, to_vector());
-}
+const std::array<std::string_view, McGains::size>& McGains::docs() { return kDocs; }
+Eigen::VectorXd McGains::to_vector() const { return kTable.to_vector(*this); }
+McGains McGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> McGains::validate() const { return kTable.validate(*this); }
 
 McController::McController(const McGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {

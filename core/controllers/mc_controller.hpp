@@ -36,6 +36,8 @@ struct McGains {
   /// kp_x kp_y kp_z ki_x ki_y ki_z kd_x kd_y kd_z kpo_phi kpo_theta kpo_psi
   /// kio_phi kio_theta kio_psi kdo_phi kdo_theta kdo_psi — the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static McGains paper() { return McGains{}; }
 
   Eigen::VectorXd to_vector() const;

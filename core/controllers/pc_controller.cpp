@@ -12,9 +12,30 @@ namespace quadtune {
 
 namespace {
 
-constexpr std::array<std::string_view, PcGains::size> kNames = {
-    "kp_x", "kp_y", "kp_z", "kd_x", "kd_y", "kd_z", "ki_x", "ki_y", "ki_z",
-    "lambda_phi", "lambda_theta", "lambda_psi", "k_phi", "k_theta", "k_psi"};
+constexpr std::string_view kP = "position P [N/m]", kD = "position D [N s/m]",
+                           kI = "position I [N/(m s)]", kLambda = "sliding-surface slope [1/s]",
+                           kK = "surface gain [N m s/rad]";
+constexpr GainTable<PcGains, Vec3, PcGains::size> kTable{
+    "pc",
+    {{{"kp_x", &PcGains::kp, 0, kP},
+      {"kp_y", &PcGains::kp, 1, kP},
+      {"kp_z", &PcGains::kp, 2, kP},
+      {"kd_x", &PcGains::kd, 0, kD},
+      {"kd_y", &PcGains::kd, 1, kD},
+      {"kd_z", &PcGains::kd, 2, kD},
+      {"ki_x", &PcGains::ki, 0, kI},
+      {"ki_y", &PcGains::ki, 1, kI},
+      {"ki_z", &PcGains::ki, 2, kI},
+      {"lambda_phi", &PcGains::lambda, 0, kLambda},
+      {"lambda_theta", &PcGains::lambda, 1, kLambda},
+      {"lambda_psi", &PcGains::lambda, 2, kLambda},
+      {"k_phi", &PcGains::k, 0, kK},
+      {"k_theta", &PcGains::k, 1, kK},
+      {"k_psi", &PcGains::k, 2, kK}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(PcGains) == sizeof(double) * PcGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
 
 /// The inner loop's model terms M^_o a + C^_o b as products on the sparse W (SPEC §1) and
 /// a diagonal I, never forming M_o or C_o as dense matrices:
@@ -79,27 +100,10 @@ class InnerModel {
 }  // namespace
 
 const std::array<std::string_view, PcGains::size>& PcGains::names() { return kNames; }
-
-Eigen::VectorXd PcGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << kp, kd, ki, lambda, k;
-  return v;
-}
-
-PcGains PcGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("pc", size, v);
-  PcGains g;
-  g.kp = v.segment<3>(0);
-  g.kd = v.segment<3>(3);
-  g.ki = v.segment<3>(6);
-  g.lambda = v.segment<3>(9);
-  g.k = v.segment<3>(12);
-  return g;
-}
-
-std::optional<std::string> PcGains::validate() const {
-  return check_gain_vector("pc", kNames, to_vector());
-}
+const std::array<std::string_view, PcGains::size>& PcGains::docs() { return kDocs; }
+Eigen::VectorXd PcGains::to_vector() const { return kTable.to_vector(*this); }
+PcGains PcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> PcGains::validate() const { return kTable.validate(*this); }
 
 PcController::PcController(const PcGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {

@@ -42,6 +42,8 @@ struct PcGains {
   /// kp_x kp_y kp_z kd_x kd_y kd_z ki_x ki_y ki_z lambda_phi lambda_theta lambda_psi
   /// k_phi k_theta k_psi — the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static PcGains paper() { return PcGains{}; }
 
   Eigen::VectorXd to_vector() const;

@@ -42,6 +42,8 @@ struct ScGains {
   /// k3_x k3_y k3_z k3_phi k3_theta k3_psi, then q_*, lbar_*, abar_* with the same suffixes —
   /// the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static ScGains paper() { return ScGains{}; }
 
   Eigen::VectorXd to_vector() const;

@@ -10,36 +10,42 @@
 namespace quadtune {
 
 namespace {
-constexpr std::array<std::string_view, WcGains::size> kNames = {
-    "kpx", "kix", "kdx", "kpy", "kiy", "kdy", "kpz", "kiz", "kdz",
-    "kp_phi", "kd_phi", "kp_theta", "kd_theta", "kp_psi", "kd_psi"};
+
+// x and y gains act on the tilt angle [rad], z gains on the thrust [N].
+constexpr std::string_view kP = "position P [rad/m | N/m]",
+                           kI = "position I [rad/(m s) | N/(m s)]",
+                           kD = "position D [rad s/m | N s/m]", kPatt = "attitude P [N m/rad]",
+                           kDatt = "attitude D [N m s/rad]";
+// Grouped by axis, as the paper lists them (not by member).
+constexpr GainTable<WcGains, Vec3, WcGains::size> kTable{
+    "wc",
+    {{{"kpx", &WcGains::kp, 0, kP},
+      {"kix", &WcGains::ki, 0, kI},
+      {"kdx", &WcGains::kd, 0, kD},
+      {"kpy", &WcGains::kp, 1, kP},
+      {"kiy", &WcGains::ki, 1, kI},
+      {"kdy", &WcGains::kd, 1, kD},
+      {"kpz", &WcGains::kp, 2, kP},
+      {"kiz", &WcGains::ki, 2, kI},
+      {"kdz", &WcGains::kd, 2, kD},
+      {"kp_phi", &WcGains::kp_att, 0, kPatt},
+      {"kd_phi", &WcGains::kd_att, 0, kDatt},
+      {"kp_theta", &WcGains::kp_att, 1, kPatt},
+      {"kd_theta", &WcGains::kd_att, 1, kDatt},
+      {"kp_psi", &WcGains::kp_att, 2, kPatt},
+      {"kd_psi", &WcGains::kd_att, 2, kDatt}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(WcGains) == sizeof(double) * WcGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
+
 }  // namespace
 
 const std::array<std::string_view, WcGains::size>& WcGains::names() { return kNames; }
-
-Eigen::VectorXd WcGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << kp.x(), ki.x(), kd.x(), kp.y(), ki.y(), kd.y(), kp.z(), ki.z(), kd.z(),
-       kp_att.x(), kd_att.x(), kp_att.y(), kd_att.y(), kp_att.z(), kd_att.z();
-  return v;
-}
-
-WcGains WcGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("wc", size, v);
-  WcGains g;
-  for (int a = 0; a < 3; ++a) {
-    g.kp[a] = v[3 * a];
-    g.ki[a] = v[3 * a + 1];
-    g.kd[a] = v[3 * a + 2];
-    g.kp_att[a] = v[9 + 2 * a];
-    g.kd_att[a] = v[9 + 2 * a + 1];
-  }
-  return g;
-}
-
-std::optional<std::string> WcGains::validate() const {
-  return check_gain_vector("wc", kNames, to_vector());
-}
+const std::array<std::string_view, WcGains::size>& WcGains::docs() { return kDocs; }
+Eigen::VectorXd WcGains::to_vector() const { return kTable.to_vector(*this); }
+WcGains WcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> WcGains::validate() const { return kTable.validate(*this); }
 
 WcController::WcController(const WcGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context) {

@@ -34,6 +34,8 @@ struct WcGains {
   /// kpx kix kdx kpy kiy kdy kpz kiz kdz kp_phi kd_phi kp_theta kd_theta kp_psi kd_psi —
   /// the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static WcGains paper() { return WcGains{}; }
 
   Eigen::VectorXd to_vector() const;
