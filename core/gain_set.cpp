@@ -6,31 +6,13 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"
-#include "core/controllers/mc_controller.hpp"
-#include "core/controllers/pc_controller.hpp"
-#include "core/controllers/sc_controller.hpp"
-#include "core/controllers/wc_controller.hpp"
 #include "core/join.hpp"
 
 namespace quadtune {
 
 namespace {
-
-template <std::size_t N>
-std::vector<std::string> to_strings(const std::array<std::string_view, N>& a) {
-  return std::vector<std::string>(a.begin(), a.end());
-}
-
-Eigen::VectorXd paper_vector(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::PC: return PcGains::paper().to_vector();
-    case ControllerKind::WC: return WcGains::paper().to_vector();
-    case ControllerKind::MC: return McGains::paper().to_vector();
-    case ControllerKind::SC: return ScGains::paper().to_vector();
-  }
-  throw std::invalid_argument("paper_gains: unknown controller kind");
-}
 
 const char* kControllerChoices = "expected one of \"pc\", \"wc\", \"mc\", \"sc\"";
 
@@ -48,13 +30,8 @@ std::string optional_string(const nlohmann::json& j, const char* key, const std:
 }  // namespace
 
 std::vector<std::string> gain_names(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::PC: return to_strings(PcGains::names());
-    case ControllerKind::WC: return to_strings(WcGains::names());
-    case ControllerKind::MC: return to_strings(McGains::names());
-    case ControllerKind::SC: return to_strings(ScGains::names());
-  }
-  throw std::invalid_argument("gain_names: unknown controller kind");
+  const auto names = controller_traits(kind).gain_names;
+  return std::vector<std::string>(names.begin(), names.end());
 }
 
 GainSet make_gain_set(ControllerKind kind, const Eigen::VectorXd& values, std::string name,
@@ -179,7 +156,7 @@ GainSet paper_gains(ControllerKind kind) {
       "Miranda-Colorado & Aguilar (2019), Robust PID control of quadrotors with power "
       "reduction analysis, ISA Transactions, doi:10.1016/j.isatra.2019.08.045: published "
       "tuned gains";
-  return make_gain_set(kind, paper_vector(kind), "paper", kSource);
+  return make_gain_set(kind, controller_traits(kind).paper_gains(), "paper", kSource);
 }
 
 }  // namespace quadtune

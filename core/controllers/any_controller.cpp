@@ -1,8 +1,8 @@
 #include "core/controllers/any_controller.hpp"
 
-#include <stdexcept>
-#include <string>
+#include <type_traits>
 
+#include "core/controllers/controller_traits.hpp"
 #include "core/gain_set.hpp"
 
 namespace quadtune {
@@ -14,17 +14,12 @@ AnyController make_controller(const GainSet& gains, const ControllerContext& con
 
 AnyController make_controller(ControllerKind kind, const Eigen::VectorXd& values,
                               const ControllerContext& context) {
-  switch (kind) {
-    case ControllerKind::PC: return PcController(PcGains::from_vector(values), context);
-    case ControllerKind::WC: return WcController(WcGains::from_vector(values), context);
-    case ControllerKind::MC: return McController(McGains::from_vector(values), context);
-    case ControllerKind::SC: return ScController(ScGains::from_vector(values), context);
-  }
-  throw std::invalid_argument("make_controller: unknown controller kind");
+  return controller_traits(kind).make(values, context);
 }
 
 ControllerKind kind_of(const AnyController& controller) {
-  return static_cast<ControllerKind>(controller.index());
+  // From the alternative's type, not its index: reordering the variant cannot change it.
+  return std::visit([](const auto& c) { return std::decay_t<decltype(c)>::kind; }, controller);
 }
 
 }  // namespace quadtune

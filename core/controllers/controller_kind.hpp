@@ -1,6 +1,9 @@
 #pragma once
-// The four controllers of SPEC §4 by name.
+// The four controllers (docs/controllers.md) by name. The names are rows of the traits table
+// (core/controllers/controller_traits.cpp); this header stays light for files that only
+// need the enum and its names.
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string_view>
 

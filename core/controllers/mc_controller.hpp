@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -49,6 +50,9 @@ struct McGains {
 
 class McController {
  public:
+  using Gains = McGains;
+  static constexpr ControllerKind kind = ControllerKind::MC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   McController(const McGains& gains, const ControllerContext& context);
 

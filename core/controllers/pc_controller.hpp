@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -56,6 +57,9 @@ struct PcGains {
 
 class PcController {
  public:
+  using Gains = PcGains;
+  static constexpr ControllerKind kind = ControllerKind::PC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   PcController(const PcGains& gains, const ControllerContext& context);
 

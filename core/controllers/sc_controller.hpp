@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -55,6 +56,9 @@ struct ScGains {
 
 class ScController {
  public:
+  using Gains = ScGains;
+  static constexpr ControllerKind kind = ControllerKind::SC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   ScController(const ScGains& gains, const ControllerContext& context);
 

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -47,6 +48,9 @@ struct WcGains {
 
 class WcController {
  public:
+  using Gains = WcGains;
+  static constexpr ControllerKind kind = ControllerKind::WC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   WcController(const WcGains& gains, const ControllerContext& context);
 
