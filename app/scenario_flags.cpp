@@ -5,7 +5,7 @@
 namespace quadtune::app {
 
 void ScenarioFlags::add_to(CLI::App* cmd) {
-  cmd->add_option("--task", task, "p2p | helix (SPEC §5)")->capture_default_str();
+  cmd->add_option("--task", task, "p2p | helix (docs/trajectories.md)")->capture_default_str();
   cmd->add_option("--traj", traj, "NT (raw set points) | T (quintic trajectory design)")
       ->capture_default_str();
   cmd->add_option("--scenario", scenario,
@@ -17,13 +17,18 @@ void ScenarioFlags::add_to(CLI::App* cmd) {
       ->capture_default_str();
   cmd->add_option("--yaw", yaw, "shaped | steps (overrides the profile)");
   cmd->add_option("--feedforward", feedforward, "full | none (overrides the profile)");
-  cmd->add_option("--actuator", actuator, "ideal | clipped (SPEC §2)")->capture_default_str();
+  cmd->add_option("--actuator", actuator, "ideal | clipped (docs/model.md)")->capture_default_str();
   cmd->add_option("--integrator", integrator, "bs3 | rk4 | dp45")->capture_default_str();
   cmd->add_option("--step", step, "integration step and recording grid [s]")->capture_default_str();
   cmd->add_option("--electrical", electrical, "absolute | above_hover (cost's electrical term)")
       ->capture_default_str();
-  cmd->add_option("--noise", noise, "on | off: measurement noise in the perturbed scenario")
-      ->capture_default_str();
+  cmd->add_option("--noise", noise,
+                  "on | off: measurement noise (default: on for --scenario perturbed, off for nominal)");
+  cmd->add_option("--drag", drag,
+                  "on | off: aerodynamic drag, through which wind acts (default: the scenario's)");
+  cmd->add_option("--gyro", gyro, "on | off: rotor gyroscopic torque (default: the scenario's)");
+  cmd->add_option("--wind", wind, "constant wind vx vy vz [m/s] (needs drag: --drag on or perturbed)")
+      ->expected(3);
   cmd->add_option("--seed", seed, "measurement-noise seed (perturbed scenario)")
       ->capture_default_str();
 }
@@ -67,8 +72,15 @@ Scenario ScenarioFlags::resolve() const {
   const auto el = parse_electrical_term(electrical);
   if (!el) fail("--electrical", electrical, "absolute or above_hover");
   s.cost.electrical = *el;
-  if (noise != "on" && noise != "off") fail("--noise", noise, "on or off");
-  s.noise.enabled = noise == "on";
+  auto on_off = [](const char* flag, const std::string& v) -> std::optional<bool> {
+    if (v.empty()) return std::nullopt;
+    if (v != "on" && v != "off") fail(flag, v, "on or off");
+    return v == "on";
+  };
+  s.noise.enabled = on_off("--noise", noise);
+  s.drag = on_off("--drag", drag);
+  s.gyroscopic = on_off("--gyro", gyro);
+  if (!wind.empty()) s.wind_I = Vec3(wind[0], wind[1], wind[2]);
   s.step = step;
   s.seed = seed;
   if (auto e = s.validate()) throw UsageError(*e);

@@ -2,6 +2,7 @@
 // The scenario flags every simulating command shares (simulate, tune overrides, bench...).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -19,7 +20,10 @@ struct ScenarioFlags {
   std::string actuator = "ideal";
   std::string integrator = "bs3";
   std::string electrical = "absolute";
-  std::string noise = "on";  ///< measurement noise in the perturbed case
+  std::string noise;        ///< on | off; empty: as the plant preset (--scenario) says
+  std::string drag;         ///< on | off; empty: the preset's
+  std::string gyro;         ///< on | off; empty: the preset's
+  std::vector<double> wind; ///< empty or three numbers [m/s]
   double step = 1e-3;
   std::uint64_t seed = 1;
 

@@ -9,6 +9,11 @@ nlohmann::json scenario_to_json(const Scenario& s) {
   j["task"] = s.waypoints ? std::string_view("waypoints") : task_kind_name(s.task.kind);
   j["traj"] = traj_mode_name(s.task.traj);
   j["scenario"] = plant_case_name(s.plant);
+  // Overrides of the plant preset, only where set: a preset-only scenario reads as before.
+  if (s.drag) j["drag"] = *s.drag;
+  if (s.gyroscopic) j["gyroscopic"] = *s.gyroscopic;
+  if (s.noise.enabled) j["noise"] = *s.noise.enabled;
+  if (!s.wind_I.isZero(0.0)) j["wind"] = {s.wind_I[0], s.wind_I[1], s.wind_I[2]};
   j["yaw"] = yaw_mode_name(s.task.yaw);
   j["feedforward"] = feedforward_name(s.feedforward);
   j["actuator"] = actuator_name(s.actuator);

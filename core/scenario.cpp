@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace quadtune {
 
@@ -34,6 +35,10 @@ std::optional<std::string> Scenario::validate() const {
   if (method == IntegratorMethod::DP45 && (!(dp45_rtol > 0.0) || !(dp45_atol > 0.0)))
     return bad("dp45_rtol", dp45_rtol, "DP45 tolerances must be > 0");
   if (!wind_I.allFinite()) return "scenario.wind: must be finite";
+  // Wind acts only through the drag model: wind on a plant without drag would be dropped.
+  if (!wind_I.isZero(0.0) && !terms().drag)
+    return "scenario.wind: wind acts through the drag model, which is off in this scenario; "
+           "set drag = true or plant = \"perturbed\"";
   if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
     return bad("divergence.max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
   if (!(divergence.max_position_error > 0.0))
@@ -41,6 +46,44 @@ std::optional<std::string> Scenario::validate() const {
   if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
     return bad("divergence.penalty", divergence.penalty, "must be a finite number > 0");
   return std::nullopt;
+}
+
+DisturbanceTerms Scenario::terms() const {
+  const bool p = perturbed();
+  DisturbanceTerms t;
+  t.drag = drag.value_or(p);
+  t.gyroscopic = gyroscopic.value_or(p);
+  // A zero variance is no noise: the run then takes the noise-free path exactly.
+  t.noise = noise.enabled.value_or(p) && noise.variance > 0.0;
+  return t;
+}
+
+SimSetup Scenario::setup() const {
+  if (auto e = validate()) throw std::invalid_argument(*e);
+  SimSetup s;
+  s.reference = std::make_shared<const TaskReference>(reference());
+  s.feedforward = feedforward;
+  s.actuator = actuator;
+  s.nominal = vehicle;
+  s.controller = controller;
+  s.method = method;
+  s.step = step;
+  s.dp45_rtol = dp45_rtol;
+  s.dp45_atol = dp45_atol;
+  s.cost = cost;
+  s.divergence = divergence;
+  s.terms = terms();
+  s.sensor_period = noise.sensor_period;
+  return s;
+}
+
+PlantSample Scenario::sample() const {
+  PlantSample p;
+  p.truth = true_vehicle();
+  p.wind_I = wind_I;
+  p.noise_seed = seed;
+  p.noise_variance = noise.variance;
+  return p;
 }
 
 QuadParams Scenario::true_vehicle() const {

@@ -1,8 +1,11 @@
 #pragma once
-// One value that fully describes a closed-loop run apart from the controller and its gains
-// (SPEC §3, §6, §7): the task and its reference form, the vehicle and how the true plant
-// differs from the controller's model, the sensors, the actuators, the solver and the cost.
-// A run is a pure function of (Scenario, controller, gains).
+// One value that fully describes a closed-loop run apart from the controller and its gains,
+// as a user writes it (a [[scenarios]] entry, `simulate`'s flags): the task and its reference
+// form, the vehicle and how the true plant differs from the controller's model, the sensors,
+// the actuators, the solver and the cost (docs/model.md, docs/jobs.md).
+//
+// The simulation does not take a Scenario: setup() splits it into what a batch shares
+// (SimSetup) and sample() into what one run draws (PlantSample); see docs/architecture.md.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,38 +15,30 @@
 #include "core/cost.hpp"
 #include "core/integrators/integrator.hpp"
 #include "core/params.hpp"
+#include "core/plant_sample.hpp"
 #include "core/rotor_mixer.hpp"
+#include "core/sim_setup.hpp"
 #include "trajgen/plan.hpp"
 #include "trajgen/task.hpp"
 
 namespace quadtune {
 
+/// A preset for the true plant; each term it switches can be overridden on its own.
 enum class PlantCase {
   Nominal,    ///< plant = controller model, no disturbance
   Perturbed,  ///< the "-P" cases: heavier vehicle, noise, drag and gyroscopic torque
 };
 
-enum class FeedForward {
-  Full,  ///< the controller receives the reference's velocity, acceleration and yaw rates
-  None,  ///< position and yaw only; their derivatives are zero
-};
-
-/// The two readings of SPEC §3. Explicit yaw / feed-forward settings override a profile.
+/// The two readings of the paper's task description (docs/model.md#profiles). Explicit yaw / feed-forward settings override a profile.
 enum class Profile {
   Default,  ///< yaw shaped, feed-forward full
   Paper,    ///< yaw steps; feed-forward none on p2p, full on the helix
 };
 
 struct NoiseOptions {
-  bool enabled = true;           ///< in the perturbed case only
+  std::optional<bool> enabled;   ///< unset: as the plant preset says (on when perturbed)
   double variance = 1e-6;        ///< of x, y, z [m^2] and phi, theta, psi [rad^2]
   double sensor_period = 1e-3;   ///< one sample per period, held in between [s]
-};
-
-struct DivergenceOptions {
-  double max_tilt = 1.2;              ///< |phi| or |theta| above this diverges [rad]
-  double max_position_error = 10.0;   ///< ||r_d - r|| above this diverges [m]
-  double penalty = 1e6;               ///< cost = penalty * (2 - t_div / Ts)
 };
 
 struct Scenario {
@@ -52,12 +47,14 @@ struct Scenario {
   /// of the paper's task; it must start at t = 0, and its end time is Ts.
   std::optional<PlanSpec> waypoints;
   FeedForward feedforward = FeedForward::Full;
-  PlantCase plant = PlantCase::Nominal;
-  double perturbation_factor = 1.2;       ///< true m, Ixx, Iyy, Izz = factor x nominal
+  PlantCase plant = PlantCase::Nominal;   ///< preset for the terms left unset below
+  std::optional<bool> drag;               ///< aerodynamic drag (and wind); unset: the preset's
+  std::optional<bool> gyroscopic;         ///< rotor gyroscopic torque; unset: the preset's
+  double perturbation_factor = 1.2;       ///< perturbed: true m, Ixx, Iyy, Izz = factor x nominal
   ActuatorMode actuator = ActuatorMode::Ideal;
   std::uint64_t seed = 1;                 ///< measurement noise seed
   NoiseOptions noise;
-  Vec3 wind_I = Vec3::Zero();             ///< constant wind in the perturbed case [m/s]
+  Vec3 wind_I = Vec3::Zero();             ///< constant wind [m/s]; needs drag on
 
   QuadParams vehicle;                     ///< nominal vehicle (the controllers' model)
   ControllerOptions controller;
@@ -76,8 +73,18 @@ struct Scenario {
   QuadParams true_vehicle() const;
   bool perturbed() const { return plant == PlantCase::Perturbed; }
 
+  /// The disturbance terms in force: the preset's, with the overrides applied.
+  DisturbanceTerms terms() const;
+
   /// The reference generator this scenario describes.
   TaskReference reference() const;
+
+  /// What a batch shares (builds the reference once). Throws std::invalid_argument when the
+  /// scenario is invalid.
+  SimSetup setup() const;
+
+  /// What this run draws: the true vehicle, the wind, the noise stream.
+  PlantSample sample() const;
 };
 
 /// Sets yaw and feed-forward from a profile for the scenario's task kind.

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "core/controllers/any_controller.hpp"
+#include "core/gain_set.hpp"
 #include "core/integrators/bs3.hpp"
 #include "core/integrators/dp45.hpp"
 #include "core/integrators/rk4.hpp"
@@ -38,13 +39,13 @@ struct StageInfo {
 template <class Controller>
 class ClosedLoop {
  public:
-  ClosedLoop(const Scenario& s, const Controller& c)
+  ClosedLoop(const SimSetup& s, const PlantSample& sample, const Controller& c)
       : s_(s),
         c_(c),
-        truth_(s.true_vehicle()),
-        plant_(truth_, PlantOptions{s.perturbed(), s.perturbed(), s.perturbed() ? s.wind_I
-                                                                                  : Vec3::Zero()}),
-        task_(s.reference()),
+        truth_(sample.truth),
+        plant_(truth_, PlantOptions{s.terms.drag, s.terms.gyroscopic,
+                                    s.terms.drag ? sample.wind_I : Vec3::Zero()}),
+        task_(*s.reference),
         feedforward_(s.feedforward == FeedForward::Full) {}
 
   double duration() const { return task_.duration(); }
@@ -131,7 +132,7 @@ class ClosedLoop {
     return dx;
   }
 
-  /// The filter starts at the first command (SPEC §4 [assumption]); the outer loop does not
+  /// The filter starts at the first command (docs/model.md, an assumption); the outer loop does not
   /// read the filter state, so one evaluation with a zero filter gives that command.
   void initialise_filter(SimState& x) const {
     StageInfo info;
@@ -141,11 +142,11 @@ class ClosedLoop {
   }
 
  private:
-  const Scenario& s_;
+  const SimSetup& s_;
   const Controller& c_;
   QuadParams truth_;
   Plant plant_;
-  TaskReference task_;
+  const TaskReference& task_;
   bool feedforward_;
   Vec3 noise_r_ = Vec3::Zero();
   Vec3 noise_eta_ = Vec3::Zero();
@@ -175,16 +176,17 @@ std::string sentence_for(RunStatus s, double t) {
 }
 
 template <class Controller>
-RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink) {
+RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& controller,
+               SampleSink* sink) {
   const auto wall0 = std::chrono::steady_clock::now();
-  ClosedLoop<Controller> loop(s, controller);
+  ClosedLoop<Controller> loop(s, sample, controller);
   const double Ts = loop.duration();
   const double h = s.step;
   const long N = std::lround(Ts / h);
-  const double pe_hover = hover_electrical_power(s.vehicle);
-  const bool noisy = s.perturbed() && s.noise.enabled && s.noise.variance > 0.0;
-  const double noise_sd = std::sqrt(s.noise.variance);
-  Rng rng(derive_seed(s.seed, {kNoiseStream}));
+  const double pe_hover = hover_electrical_power(s.nominal);
+  const bool noisy = s.terms.noise && sample.noise_variance > 0.0;
+  const double noise_sd = std::sqrt(sample.noise_variance);
+  Rng rng(derive_seed(sample.noise_seed, {kNoiseStream}));
 
   RunSummary sum;
   sum.Ts = Ts;
@@ -196,7 +198,7 @@ RunSummary run(const Scenario& s, const Controller& controller, SampleSink* sink
   auto update_noise = [&](long k) {
     if (!noisy) return;
     // A new sample each sensor period, held in between; drawn in a fixed channel order.
-    const long j = static_cast<long>(std::floor(k * h / s.noise.sensor_period + 1e-9));
+    const long j = static_cast<long>(std::floor(k * h / s.sensor_period + 1e-9));
     if (j == sensor_index) return;
     sensor_index = j;
     Vec3 nr, ne;
@@ -353,15 +355,16 @@ std::string_view run_status_name(RunStatus s) {
   return "?";
 }
 
-double divergence_penalty(const DivergenceOptions& o, double t_div, double Ts) {
-  return o.penalty * (2.0 - t_div / Ts);
+RunSummary simulate(const SimSetup& setup, const PlantSample& sample,
+                    const AnyController& controller, SampleSink* sink) {
+  return std::visit([&](const auto& c) { return run(setup, sample, c, sink); }, controller);
 }
 
 RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink) {
-  if (auto e = scenario.validate()) throw std::invalid_argument(*e);
-  const ControllerContext ctx{scenario.vehicle, scenario.controller};
-  const AnyController controller = make_controller(gains, ctx);
-  return std::visit([&](const auto& c) { return run(scenario, c, sink); }, controller);
+  const SimSetup setup = scenario.setup();  // validates
+  const AnyController controller =
+      make_controller(gains, ControllerContext{setup.nominal, setup.controller});
+  return simulate(setup, scenario.sample(), controller, sink);
 }
 
 }  // namespace quadtune

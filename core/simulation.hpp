@@ -1,6 +1,8 @@
 #pragma once
-// The closed-loop simulation (SPEC §6): plant, controller states, command filter and the
-// three cost integrals in one fixed-size ODE state, integrated on the grid t_k = k h.
+// The closed-loop simulation (docs/model.md#simulation): plant, controller states, command
+// filter and the three cost integrals in one fixed-size ODE state, integrated on the grid
+// t_k = k h. A run is simulate(setup, sample, controller): what a batch shares, what this
+// run draws, and a controller built (and validated) once per candidate.
 //
 // Scoring (running integrals, RMS sums, counts) always happens; recording (the full time
 // series) only when a SampleSink is given, so a tuning run stores nothing per step.
@@ -10,9 +12,11 @@
 
 #include "core/controller.hpp"
 #include "core/cost.hpp"
-#include "core/gain_set.hpp"
+#include "core/controllers/any_controller.hpp"
 #include "core/rotor_mixer.hpp"
+#include "core/plant_sample.hpp"
 #include "core/scenario.hpp"
+#include "core/sim_setup.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -90,11 +94,16 @@ struct RunSummary {
   double wall_s = 0.0;
 };
 
-/// Runs one closed-loop simulation. Throws std::invalid_argument when the scenario or the
-/// gains are invalid (validated once, before the loop).
-RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink = nullptr);
+struct GainSet;
 
-/// The penalty cost of SPEC §6 for a run that diverged at t_div.
-double divergence_penalty(const DivergenceOptions& o, double t_div, double Ts);
+/// Runs one closed-loop simulation: the hot path. Nothing is validated here: a SimSetup from
+/// Scenario::setup(), a PlantSample that passed validate() and a controller that its
+/// constructor checked are what it expects (a tuner validates each once, not per run).
+RunSummary simulate(const SimSetup& setup, const PlantSample& sample,
+                    const AnyController& controller, SampleSink* sink = nullptr);
+
+/// One run as a user describes it: validates the scenario and the gains (std::invalid_argument),
+/// then runs simulate(scenario.setup(), scenario.sample(), controller).
+RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink = nullptr);
 
 }  // namespace quadtune

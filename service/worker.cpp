@@ -22,6 +22,7 @@
 #include "service/state_dir.hpp"
 #include "tuner/checkpoint.hpp"
 #include "tuner/job.hpp"
+#include "tuner/run_directory.hpp"
 #include "tuner/tune_run.hpp"
 
 namespace quadtune {
@@ -310,8 +311,12 @@ class JobRunner {
 
   // The previous worker wrote best.json and died before recording it.
   Outcome already_finished(const JobRecord& job, const fs::path& dir) {
-    std::ifstream in(dir / "best.json");
-    nlohmann::json best = nlohmann::json::parse(in, nullptr, false);
+    nlohmann::json best;
+    try {
+      best = read_best_json(dir);
+    } catch (const std::exception&) {
+      // An unreadable best.json still marks the job done: its run finished.
+    }
     JobProgressReport report;
     if (best.is_object() && best.contains("cost") && best["cost"].is_number()) {
       report.best_cost = best["cost"].get<double>();

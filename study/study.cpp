@@ -9,6 +9,8 @@
 
 #include "tuner/checkpoint.hpp"
 #include "tuner/job.hpp"
+#include "tuner/run_directory.hpp"
+#include "tuner/run_history.hpp"
 
 namespace quadtune {
 
@@ -90,21 +92,14 @@ std::string job_text(const StudyOptions& o, const std::string& profile, Controll
 
 TuningRecord load_record(const fs::path& run_dir) {
   TuningRecord r;
-  const auto best = nlohmann::json::parse(read_text(run_dir / "best.json"));
+  const nlohmann::json best = read_best_json(run_dir);
   r.tuned = parse_gain_set(best, (run_dir / "best.json").string());
   r.best_cost = best.at("cost").get<double>();
   r.base_cost = best.at("base_cost").get<double>();
   r.evaluations = best.at("evaluations").get<long>();
   r.stop_reason = best.at("stop_reason").get<std::string>();
-  std::istringstream hist(read_text(run_dir / "history.csv"));
-  std::string line;
-  std::getline(hist, line);  // header: batch,generation,evaluations,best,median,elapsed_s
-  while (std::getline(hist, line)) {
-    std::istringstream ls(line);
-    std::string cell[6];
-    for (auto& c : cell) std::getline(ls, c, ',');
-    r.history.push_back({std::stol(cell[2]), std::stod(cell[3])});
-  }
+  for (const HistoryRow& h : read_history(run_dir / "history.csv"))
+    r.history.push_back({h.evaluations, h.best});
   r.run_dir = run_dir;
   return r;
 }

@@ -1,7 +1,8 @@
 #pragma once
-// Evaluates a population in parallel (TBB) from a thread-safe pointwise cost, writing each
-// cost by index into the preallocated output: the schedule cannot change the result, so a
-// run gives the same numbers on 1 thread or 32.
+// Evaluates a population of a pointwise cost (a test function, any black box) in parallel,
+// writing each cost by index: the schedule cannot change the result, so a run gives the same
+// numbers on 1 thread or 32. Tuning jobs go through TuningObjective and a SimulationBackend
+// instead; both use the same thread pool and the same guard (tuner/guarded.hpp).
 //
 // A pointwise cost that is not finite (NaN, +-inf) or throws becomes `penalty`, a finite
 // value the optimizers can compare, and is counted; the run goes on.
@@ -15,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "tuner/optimizer.hpp"
+#include "tuner/thread_pool.hpp"
 
 namespace quadtune {
 
@@ -53,8 +55,7 @@ class BatchEvaluator {
  private:
   PointObjective f_;
   BatchEvaluatorOptions options_;
-  struct Arena;  // the tbb::task_arena, kept out of this header
-  std::unique_ptr<Arena> arena_;
+  std::unique_ptr<ThreadPool> pool_;
   long evaluations_ = 0;
   long nan_count_ = 0;
   long exception_count_ = 0;

@@ -233,6 +233,8 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
     s.plant = *p;
   if (auto a = parse_enum(r, "actuator", parse_actuator, "\"ideal\" or \"clipped\"")) s.actuator = *a;
   s.perturbation_factor = r.number("perturbation_factor", s.perturbation_factor);
+  if (auto b = r.boolean("drag")) s.drag = *b;
+  if (auto b = r.boolean("gyroscopic")) s.gyroscopic = *b;
   if (auto b = r.boolean("noise")) s.noise.enabled = *b;
   s.noise.variance = r.number("noise_variance", s.noise.variance);
   s.noise.sensor_period = r.number("sensor_period", s.noise.sensor_period);
@@ -242,6 +244,19 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
     if (!ok) r.fail(r.get("wind"), "wind", "expected an array of three numbers [m/s]");
     for (int i = 0; i < 3; ++i) s.wind_I[i] = (*w)[static_cast<size_t>(i)].value<double>().value();
   }
+  // A key that would change nothing is refused, not dropped (docs/jobs.md#scenarios).
+  if (!s.perturbed() && r.has("perturbation_factor"))
+    r.fail(r.get("perturbation_factor"), "perturbation_factor",
+           "scales the true mass and inertia of the perturbed plant only; this scenario's plant "
+           "is \"nominal\" (set plant = \"perturbed\")");
+  if (!s.noise.enabled.value_or(s.perturbed()))
+    for (const char* k : {"noise_variance", "sensor_period"})
+      if (r.has(k))
+        r.fail(r.get(k), k, "sets the measurement noise, which is off in this scenario (set "
+                            "noise = true)");
+  if (r.has("wind") && !s.drag.value_or(s.perturbed()))
+    r.fail(r.get("wind"), "wind", "acts through the drag model, which is off in this scenario "
+                                  "(set drag = true)");
   const double weight = r.number("weight", 1.0);
   if (!(weight > 0.0)) r.fail(r.get("weight"), "weight", "expected a number > 0");
   std::string label = r.string("label").value_or(std::string(plant_case_name(s.plant)));
@@ -260,8 +275,8 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
     }
   }
   r.reject_unknown(
-      "label, plant, actuator, perturbation_factor, noise, noise_variance, sensor_period, wind, "
-      "weight, seed, seeds");
+      "label, plant, actuator, perturbation_factor, drag, gyroscopic, noise, noise_variance, "
+      "sensor_period, wind, weight, seed, seeds");
   if (seeds.empty()) seeds.push_back(s.seed);
   for (std::uint64_t seed : seeds) {
     Scenario si = s;

@@ -1,7 +1,8 @@
 #pragma once
-// Runs a tuning job to the end, overnight-safe: parallel evaluation, a checkpoint after every
-// batch (configurable) and at every stop, resume by replay (checkpoint.hpp), and the outputs a
-// user collects in the morning:
+// Runs a tuning job to the end, overnight-safe: parallel evaluation (TuningObjective on a
+// SimulationBackend), a checkpoint after every batch (configurable) and at every stop, resume
+// by replay (ReplayObjective over a LoggedObjective), and the outputs a user collects in the
+// morning, in its RunDirectory:
 //   best.json     the tuned gain set (the schema `simulate --gains` reads) + job, seed, cost
 //                 terms per scenario, stop reason, evaluations, software version
 //   history.csv   per batch: batch, generation, evaluations, best so far, batch median, elapsed
@@ -18,13 +19,10 @@
 #include "core/simulation.hpp"
 #include "tuner/job.hpp"
 #include "tuner/optimizer.hpp"
+#include "tuner/run_directory.hpp"
 
 namespace quadtune {
 
-/// A run that cannot start (output directory exists, nothing to resume, job changed).
-struct TuneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct TuneProgress {
   long batch = 0;

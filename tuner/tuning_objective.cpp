@@ -1,78 +1,86 @@
 #include "tuner/tuning_objective.hpp"
 
-#include <cmath>
-#include <thread>
+#include <algorithm>
+#include <stdexcept>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include "tuner/thread_backend.hpp"
 
 namespace quadtune {
 
-struct TuningObjective::Arena {
-  explicit Arena(int n) : arena(n) {}
-  tbb::task_arena arena;
-};
+TuningObjective::TuningObjective(const JobSpec& job, int threads)
+    : TuningObjective(job, std::make_unique<ThreadBackend>(threads)) {}
 
-TuningObjective::TuningObjective(const JobSpec& job, int threads) : job_(job) {
-  threads_ = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  arena_ = std::make_unique<Arena>(threads_);
-  for (const JobScenario& s : job_.scenarios) weight_sum_ += s.weight;
+TuningObjective::TuningObjective(const JobSpec& job, std::unique_ptr<SimulationBackend> backend)
+    : job_(job), backend_(std::move(backend)) {
+  setups_.reserve(job.scenarios.size());  // cases_ point into it: no reallocation after this
+  for (const JobScenario& s : job.scenarios) setups_.push_back(s.scenario.setup());
+  for (size_t i = 0; i < job.scenarios.size(); ++i) {
+    cases_.push_back({&setups_[i], job.scenarios[i].scenario.sample()});
+    weights_.push_back(job.scenarios[i].weight);
+    weight_sum_ += job.scenarios[i].weight;
+  }
+  base_values_ = ordered_gain_values(job.base_gains);
+  const std::vector<std::string> names = gain_names(job.controller);
+  for (const std::string& free : job.space.names) {
+    const auto it = std::find(names.begin(), names.end(), free);
+    if (it == names.end()) throw std::invalid_argument("free gain " + free + " is not a gain of the controller");
+    free_slots_.push_back(it - names.begin());
+  }
 }
 
 TuningObjective::~TuningObjective() = default;
 
-double TuningObjective::run_one(const GainSet& gains, size_t scenario, bool* diverged) const {
-  const JobScenario& js = job_.scenarios[scenario];
-  const RunSummary r = simulate(js.scenario, gains);
-  if (diverged) *diverged = r.diverged;
-  // A non-finite objective cannot come from a completed run, but an optimizer must never see
-  // a NaN: treat it as the earliest divergence.
-  return std::isfinite(r.objective) ? r.objective
-                                    : divergence_penalty(js.scenario.divergence, 0.0, r.Ts);
+Candidate TuningObjective::candidate_at(const Eigen::VectorXd& params) const {
+  Eigen::VectorXd v = base_values_;
+  for (size_t i = 0; i < free_slots_.size(); ++i) v[free_slots_[i]] = params[static_cast<Eigen::Index>(i)];
+  Candidate c;
+  try {
+    // Every case of a job shares the nominal model and the controller options.
+    const SimSetup& s = setups_.front();
+    c.controller.emplace(make_controller(job_.controller, v, ControllerContext{s.nominal, s.controller}));
+  } catch (const std::exception& e) {
+    c.error = e.what();
+  }
+  return c;
+}
+
+double TuningObjective::aggregate(std::span<const RunOutcome> outcomes) const {
+  double sum = 0.0;
+  for (size_t s = 0; s < outcomes.size(); ++s) sum += weights_[s] * outcomes[s].cost;
+  return sum / weight_sum_;
 }
 
 void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
                                std::vector<double>& costs) {
-  const size_t n = unit_points.size(), S = job_.scenarios.size();
+  const size_t n = unit_points.size(), S = cases_.size();
   costs.assign(n, 0.0);
-  scratch_.assign(n * S, 0.0);
-  diverged_scratch_.assign(n * S, 0);
-  gains_scratch_.resize(n);
-  for (size_t i = 0; i < n; ++i)
-    gains_scratch_[i] = job_.gains_at(job_.space.to_params(unit_points[i]));
-  arena_->arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n * S, 1), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t k = r.begin(); k != r.end(); ++k) {
-        bool div = false;
-        scratch_[k] = run_one(gains_scratch_[k / S], k % S, &div);
-        diverged_scratch_[k] = div ? 1 : 0;
-      }
-    });
-  });
+  candidates_.clear();
+  for (const Eigen::VectorXd& u : unit_points) candidates_.push_back(candidate_at(job_.space.to_params(u)));
+  outcomes_.assign(n * S, RunOutcome{});
+  backend_->run(candidates_, cases_, outcomes_);
   for (size_t i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (size_t s = 0; s < S; ++s) {
-      sum += job_.scenarios[s].weight * scratch_[i * S + s];
-      diverged_ += diverged_scratch_[i * S + s];
+    const std::span<const RunOutcome> row(outcomes_.data() + i * S, S);
+    costs[i] = aggregate(row);
+    for (const RunOutcome& o : row) {
+      diverged_ += o.diverged ? 1 : 0;
+      failed_ += o.failed ? 1 : 0;
     }
-    costs[i] = sum / weight_sum_;
   }
   simulations_ += static_cast<long>(n * S);
 }
 
 double TuningObjective::cost_of_params(const Eigen::VectorXd& params) const {
-  const GainSet g = job_.gains_at(params);
-  double sum = 0.0;
-  for (size_t s = 0; s < job_.scenarios.size(); ++s)
-    sum += job_.scenarios[s].weight * run_one(g, s, nullptr);
-  return sum / weight_sum_;
+  const Candidate c = candidate_at(params);
+  std::vector<RunOutcome> row;
+  for (const ScenarioCase& sc : cases_) row.push_back(run_pair(c, sc));
+  return aggregate(row);
 }
 
 std::vector<RunSummary> TuningObjective::summaries_of_params(const Eigen::VectorXd& params) const {
-  const GainSet g = job_.gains_at(params);
+  const Candidate c = candidate_at(params);
+  if (!c.controller) throw std::invalid_argument(c.error);
   std::vector<RunSummary> out;
-  for (const JobScenario& js : job_.scenarios) out.push_back(simulate(js.scenario, g));
+  for (const ScenarioCase& sc : cases_) out.push_back(simulate(*sc.setup, sc.sample, *c.controller));
   return out;
 }
 

@@ -1,0 +1,40 @@
+#include "core/sim_setup.hpp"
+
+#include <cmath>
+
+#include "core/controllers/gain_vector.hpp"
+
+namespace quadtune {
+
+namespace {
+std::string bad(const char* field, double v, const char* want) {
+  return std::string("simulation.") + field + " = " + format_number(v) + ": " + want;
+}
+}  // namespace
+
+std::optional<std::string> SimSetup::validate() const {
+  if (!reference) return "simulation: no reference";
+  if (auto e = nominal.validate()) return e;
+  if (auto e = controller.validate()) return e;
+  if (auto e = cost.validate()) return e;
+  if (!(step > 0.0) || !(step <= 0.1)) return bad("step", step, "must lie in (0, 0.1] s");
+  if (method == IntegratorMethod::DP45 && (!(dp45_rtol > 0.0) || !std::isfinite(dp45_rtol)))
+    return bad("dp45_rtol", dp45_rtol, "must be a finite number > 0");
+  if (method == IntegratorMethod::DP45 && (!(dp45_atol > 0.0) || !std::isfinite(dp45_atol)))
+    return bad("dp45_atol", dp45_atol, "must be a finite number > 0");
+  if (!(sensor_period > 0.0) || !std::isfinite(sensor_period))
+    return bad("sensor_period", sensor_period, "must be a finite number > 0 [s]");
+  if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
+    return bad("max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
+  if (!(divergence.max_position_error > 0.0))
+    return bad("max_position_error", divergence.max_position_error, "must be > 0 m");
+  if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
+    return bad("divergence_penalty", divergence.penalty, "must be a finite number > 0");
+  return std::nullopt;
+}
+
+double divergence_penalty(const DivergenceOptions& o, double t_div, double Ts) {
+  return o.penalty * (2.0 - t_div / Ts);
+}
+
+}  // namespace quadtune

@@ -1,0 +1,70 @@
+#pragma once
+// What every run of a scenario shares, whatever the candidate gains or the sampled vehicle:
+// the reference (built once and shared), how the controller sees it, the actuator, the
+// solver, the cost, the divergence rule, and which disturbance terms act on the true plant.
+//
+// A closed-loop run is simulate(SimSetup, PlantSample, controller): the setup is uniform
+// across a batch, the sample (core/plant_sample.hpp) and the gains vary per run. This split
+// is the key by which a batch groups its runs (docs/architecture.md#setup-and-sample).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/controller.hpp"
+#include "core/cost.hpp"
+#include "core/integrators/integrator.hpp"
+#include "core/params.hpp"
+#include "core/rotor_mixer.hpp"
+#include "trajgen/task.hpp"
+
+namespace quadtune {
+
+enum class FeedForward {
+  Full,  ///< the controller receives the reference's velocity, acceleration and yaw rates
+  None,  ///< position and yaw only; their derivatives are zero
+};
+
+/// Which disturbance terms the true plant has. Each is a switch of the setup, so that every
+/// run of a batch integrates the same equations; their magnitudes (wind, noise level, the
+/// true parameters) belong to the sample.
+struct DisturbanceTerms {
+  bool drag = false;        ///< aerodynamic drag force and torque, with the sample's wind
+  bool gyroscopic = false;  ///< rotor gyroscopic torque
+  bool noise = false;       ///< measurement noise on position and attitude
+};
+
+struct DivergenceOptions {
+  double max_tilt = 1.2;              ///< |phi| or |theta| above this diverges [rad]
+  double max_position_error = 10.0;   ///< ||r_d - r|| above this diverges [m]
+  double penalty = 1e6;               ///< cost = penalty * (2 - t_div / Ts)
+};
+
+struct SimSetup {
+  std::shared_ptr<const TaskReference> reference;  ///< never null in a valid setup
+  FeedForward feedforward = FeedForward::Full;
+  ActuatorMode actuator = ActuatorMode::Ideal;
+  QuadParams nominal;                  ///< the controllers' model of the vehicle
+  ControllerOptions controller;
+  IntegratorMethod method = IntegratorMethod::BS3;
+  double step = 1e-3;                  ///< fixed step, and the recording grid [s]
+  double dp45_rtol = 1e-8;             ///< DP45 only
+  double dp45_atol = 1e-10;            ///< DP45 only
+  CostOptions cost;
+  DivergenceOptions divergence;
+  DisturbanceTerms terms;
+  double sensor_period = 1e-3;         ///< noise: one sample per period, held in between [s]
+
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// The cost of a run that diverged at t_div (docs/model.md#divergence): penalty (2 - t/Ts),
+/// so an earlier divergence costs more, and every diverged run more than any completed one.
+[[nodiscard]] double divergence_penalty(const DivergenceOptions& o, double t_div, double Ts);
+
+/// The one rule for a run that produced no usable cost (a NaN objective, an exception, gains
+/// that cannot build a controller): it counts as the earliest divergence.
+[[nodiscard]] inline double failure_penalty(const DivergenceOptions& o) {
+  return divergence_penalty(o, 0.0, 1.0);
+}
+
+}  // namespace quadtune

@@ -1,0 +1,28 @@
+#include "tuner/simulation_backend.hpp"
+
+#include "tuner/guarded.hpp"
+
+namespace quadtune {
+
+SimulationBackend::~SimulationBackend() = default;
+
+RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario) {
+  RunOutcome o;
+  if (!candidate.controller) {
+    o.cost = failure_penalty(scenario.setup->divergence);
+    o.failed = true;
+    return o;
+  }
+  const Guarded g = guarded(
+      [&] {
+        const RunSummary r = simulate(*scenario.setup, scenario.sample, *candidate.controller);
+        o.diverged = r.diverged;
+        return r.objective;
+      },
+      failure_penalty(scenario.setup->divergence));
+  o.cost = g.cost;
+  o.failed = g.failure != Guarded::None;
+  return o;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,53 @@
+#pragma once
+// The evaluation seam (after pagmo's batch fitness evaluator): a batch is every pair of a
+// candidate controller and a scenario case, and a back-end runs them all, writing each
+// outcome by index: out[c * S + s] for candidate c and case s. How the pairs are spread
+// (threads today; SIMD lanes and MPI ranks later) is the back-end's business and can never
+// change a result. docs/architecture.md#the-evaluation-seam.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "core/controllers/any_controller.hpp"
+#include "core/plant_sample.hpp"
+#include "core/simulation.hpp"
+#include "core/sim_setup.hpp"
+
+namespace quadtune {
+
+/// A candidate's controller, built and validated once for all its runs; empty when its gains
+/// could not build one (then every run of it gets the failure penalty, `error` says why).
+struct Candidate {
+  std::optional<AnyController> controller;
+  std::string error;
+};
+
+/// One scenario of the objective as the simulation takes it. `setup` must outlive the batch.
+struct ScenarioCase {
+  const SimSetup* setup = nullptr;
+  PlantSample sample;
+};
+
+/// What the aggregation needs of one run.
+struct RunOutcome {
+  double cost = 0.0;        ///< the run's objective, or a penalty; always finite
+  bool diverged = false;    ///< the run diverged (its cost is the divergence penalty)
+  bool failed = false;      ///< no usable cost: exception, NaN or no controller
+};
+
+/// Runs one pair through the one guard: never throws.
+RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario);
+
+class SimulationBackend {
+ public:
+  virtual ~SimulationBackend();
+  /// out.size() == candidates.size() * scenarios.size().
+  virtual void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+                   std::span<RunOutcome> out) = 0;
+  /// Threads of this process that evaluate.
+  [[nodiscard]] virtual int threads() const = 0;
+  [[nodiscard]] virtual const char* name() const = 0;
+};
+
+}  // namespace quadtune
