@@ -78,7 +78,8 @@ DrydenParameters dryden_parameters(const DrydenOptions& o) {
 // unit-intensity white noise n:  x1' = x2,  x2' = -beta^2 x1 - 2 beta x2 + n,
 // y = K (beta^2 x1 + sqrt(3) beta x2). Its stationary covariance is diagonal,
 // P = diag(1 / (4 beta^3), 1 / (4 beta)), so var y = K^2 beta and K = sigma / sqrt(beta).
-DrydenTurbulence::Second DrydenTurbulence::make_second(double sigma, double L, double V, double dt) {
+DrydenTurbulence::Second DrydenTurbulence::make_second(double sigma, double L, double V,
+                                                       double dt) {
   Second f;
   const double beta = V / L;
   const double K = sigma / std::sqrt(beta);

@@ -1,6 +1,6 @@
 // Dryden turbulence (docs/robust.md#dryden-turbulence): parameters from the specification's
-// formulas, the sampled series against the spectrum's variance and autocorrelation, determinism from
-// the seed, and no allocation per step.
+// formulas, the sampled series against the spectrum's variance and autocorrelation,
+// determinism from the seed, and no allocation per step.
 #include "core/dryden_turbulence.hpp"
 
 #include <cmath>

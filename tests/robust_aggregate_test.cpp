@@ -113,7 +113,8 @@ TEST(RobustAggregate, BadInput) {
   const AggregateOptions ok;
   EXPECT_THROW((void)aggregate(ok, std::vector<double>{}), std::invalid_argument);
   EXPECT_THROW((void)aggregate(ok, kCosts, std::vector<double>{1, 2}), std::invalid_argument);
-  EXPECT_THROW((void)aggregate(ok, kCosts, std::vector<double>{1, -1, 1, 1}), std::invalid_argument);
+  EXPECT_THROW((void)aggregate(ok, kCosts, std::vector<double>{1, -1, 1, 1}),
+               std::invalid_argument);
   EXPECT_THROW((void)aggregate(ok, kCosts, std::vector<double>{0, 0, 0, 0}), std::invalid_argument);
 }
 
