@@ -131,6 +131,52 @@ TEST(Dryden, VarianceAndAutocorrelationMatchTheSpectrum) {
   EXPECT_LT(std::abs(uv / n) / (p.sigma_u * p.sigma_v), 0.03);
 }
 
+// The spectrum itself: Welch's estimate (Hann window, 1024-sample segments, 976 of them, so a
+// relative standard error near 1/sqrt(976) = 3 %) against the Dryden spectra in temporal form,
+// two-sided in Hz, with Omega = 2 pi f / V:
+//   S_u(f) = 2 sigma^2 (L/V) / (1 + (2 pi f L/V)^2)
+//   S_w(f) = sigma^2 (L/V) (1 + 3 (2 pi f L/V)^2) / (1 + (2 pi f L/V)^2)^2
+// At 0.5 Hz, a tenth of the 5 Hz Nyquist frequency, aliasing adds under 1 %.
+TEST(Dryden, PowerSpectrumMatchesDryden) {
+  DrydenOptions o = moderate();
+  o.dt = 0.1;
+  o.seed = 21;
+  const std::size_t M = 1024, segments = 976;
+  const Series s = run(o, M * segments);
+  const DrydenParameters p = dryden_parameters(o);
+  std::vector<double> hann(M);
+  double w2 = 0.0;
+  for (std::size_t n = 0; n < M; ++n) {
+    hann[n] = 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(n) / static_cast<double>(M));
+    w2 += hann[n] * hann[n];
+  }
+  const double sigma[3] = {p.sigma_u, p.sigma_v, p.sigma_w};
+  const double L[3] = {p.L_u, p.L_v, p.L_w};
+  for (int i = 0; i < 3; ++i) {
+    for (double f_want : {0.01, 0.1, 0.5}) {
+      const double bin = std::round(f_want * static_cast<double>(M) * o.dt);
+      const double f = bin / (static_cast<double>(M) * o.dt);
+      double estimate = 0.0;
+      for (std::size_t seg = 0; seg < segments; ++seg) {
+        double re = 0.0, im = 0.0;
+        for (std::size_t n = 0; n < M; ++n) {
+          const double phase = 2.0 * kPi * bin * static_cast<double>(n) / static_cast<double>(M);
+          const double x = hann[n] * s.c[i][seg * M + n];
+          re += x * std::cos(phase);
+          im -= x * std::sin(phase);
+        }
+        estimate += o.dt / w2 * (re * re + im * im);
+      }
+      estimate /= static_cast<double>(segments);
+      const double T = L[i] / p.airspeed, a = 2.0 * kPi * f * T;
+      const double model = i == 0 ? 2.0 * sigma[i] * sigma[i] * T / (1.0 + a * a)
+                                  : sigma[i] * sigma[i] * T * (1.0 + 3.0 * a * a) /
+                                        ((1.0 + a * a) * (1.0 + a * a));
+      EXPECT_NEAR(estimate / model, 1.0, 0.15) << "component " << i << " f " << f << " Hz";
+    }
+  }
+}
+
 // The discretisation is exact: a step longer than w's time constant (1 s) and the 1 ms step
 // of the simulation both keep the stationary variance and the one-step correlation.
 TEST(Dryden, ExactAtCoarseAndFineSteps) {
