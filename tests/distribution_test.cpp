@@ -149,7 +149,9 @@ TEST(Distribution, ValidateRejectsBadParameters) {
   u.fraction = 1.5;  // a signed parameter may cross zero
   EXPECT_FALSE(u.validate());
   u.nominal = 0.0;
-  EXPECT_TRUE(u.validate());
+  EXPECT_EQ(u.validate().value_or(""),
+            "uncertainty.mass.nominal = 0: a relative uniform distribution needs a nonzero nominal "
+            "(give lo and hi)");
 
   DistributionOptions a;
   a.key = "uncertainty.k1e";

@@ -79,18 +79,18 @@ double normal_quantile(double p) {
 std::optional<std::string> DistributionOptions::validate() const {
   const std::string kind_name = distribution_kind_name(kind);
   if (!std::isfinite(nominal)) return message(key, "nominal", nominal, "must be finite");
-  if (relative && kind != DistributionKind::Uniform && nominal == 0.0)
+  // A relative spread around zero is no spread at all: almost surely a slip in the job.
+  if (relative && nominal == 0.0)
     return message(key, "nominal", nominal,
-                   "a relative " + kind_name + " distribution needs a nonzero nominal (give it "
-                   "absolute)");
-  if (positive && relative && nominal <= 0.0)
+                   "a relative " + kind_name + " distribution needs a nonzero nominal (" +
+                       (kind == DistributionKind::Uniform ? "give lo and hi" : "make it absolute") +
+                       ")");
+  // The normal's mean is the nominal in both modes, so it too must be positive.
+  if (positive && (relative || kind == DistributionKind::Normal) && nominal <= 0.0)
     return message(key, "nominal", nominal, "must be > 0 (the parameter must stay positive)");
   switch (kind) {
     case DistributionKind::Uniform:
       if (relative) {
-        if (nominal == 0.0)
-          return message(key, "nominal", nominal,
-                         "a relative uniform distribution needs a nonzero nominal (give lo, hi)");
         if (!(std::isfinite(fraction) && fraction >= 0.0))
           return message(key, "fraction", fraction, "must be finite and >= 0");
         if (positive && !(fraction < 1.0))
