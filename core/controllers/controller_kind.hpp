@@ -3,7 +3,6 @@
 // (core/controllers/controller_traits.cpp); this header stays light for files that only
 // need the enum and its names.
 #include <array>
-#include <cstddef>
 #include <optional>
 #include <string_view>
 
