@@ -60,6 +60,7 @@ int run_tune(const TuneFlags& f) {
             << "quadtune simulate --gains)\n"
             << "              " << (r.out / "history.csv").string() << ", "
             << (r.out / "summary.json").string() << ", " << (r.out / "tune.log").string() << "\n";
+  for (const std::string& n : r.constraint_notes) std::cout << "  constraint  " << n << "\n";
   return 0;
 }
 

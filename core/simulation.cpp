@@ -254,6 +254,7 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     sum_L_sq += Lt.L * Lt.L;
     sum_i_sq += info.currents.squaredNorm();
     sum.peak_current = std::max(sum.peak_current, info.currents.maxCoeff());
+    sum.peak_tilt = std::max(sum.peak_tilt, std::max(std::abs(eta[0]), std::abs(eta[1])));
     if (info.act.out_of_range) {
       ++sum.infeasible_samples;
       if (s.actuator == ActuatorMode::Clipped) ++sum.clipped_samples;

@@ -83,6 +83,7 @@ struct RunSummary {
   double L_rms = 0.0;            ///< sqrt(mean_k L(t_k)^2) (penalty when diverged)
   double objective = 0.0;        ///< what a tuner minimises: L or L_rms, or the penalty
   double peak_current = 0.0;     ///< max over samples and motors [A]
+  double peak_tilt = 0.0;        ///< max over samples of |phi| and |theta| (true) [rad]
   double rms_current = 0.0;      ///< over samples and motors [A]
   double energy_J = 0.0;         ///< int Pe dt [J]
   double pe_hover = 0.0;         ///< nominal hover electrical power [W]

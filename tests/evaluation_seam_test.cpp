@@ -57,6 +57,7 @@ class FakeBackend final : public SimulationBackend {
       for (size_t s = 0; s < cases.size(); ++s) {
         EXPECT_TRUE(cand[c].controller.has_value());
         out[c * cases.size() + s].cost = 10.0 * static_cast<double>(c) + static_cast<double>(s);
+        out[c * cases.size() + s].simulated = true;
         ++pairs_;
       }
   }

@@ -99,7 +99,7 @@ TEST(RobustAggregate, BadInput) {
   AggregateOptions o;
   o.kind = AggregateKind::CVaR;
   o.alpha = 1.0;
-  EXPECT_EQ(o.validate().value_or(""), "objective.alpha = 1: must be in (0, 1)");
+  EXPECT_EQ(o.validate().value_or(""), "objective.cvar_level = 1: must be in (0, 1)");
   o.alpha = 0.0;
   EXPECT_TRUE(o.validate());
   o.alpha = 0.9;

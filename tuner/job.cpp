@@ -436,6 +436,134 @@ void read_budget(TableReader r, StopCriteria& b) {
   if (auto e = b.validate()) r.fail(nullptr, "", *e);
 }
 
+/// One [uncertainty] entry: `m = { dist = "uniform", rel = 0.2 }` and the like.
+UncertainParameter read_distribution(TableReader& parent, const std::string& key,
+                                     const UncertainTarget& target, double nominal) {
+  const toml::table* t = parent.table(key);
+  TableReader r(*t, parent.key(key), parent.origin());
+  DistributionOptions o;
+  o.key = parent.key(key);
+  o.nominal = nominal;
+  o.positive = target.positive;
+  const auto kind = parse_enum(r, "dist", parse_distribution_kind, "\"uniform\", \"normal\" or \"list\"");
+  if (!kind) r.fail(r.get("dist"), "dist", "missing; expected \"uniform\", \"normal\" or \"list\"");
+  o.kind = *kind;
+  const bool no_nominal = nominal == 0.0;  // wind: a relative spread of 0 is no spread
+  auto relative_or_absolute = [&](const char* rel_key, const char* abs_key) {
+    const bool rel = r.has(rel_key), abs = r.has(abs_key);
+    if (rel == abs)
+      r.fail(t, rel ? rel_key : abs_key, std::string("give exactly one of ") + rel_key + " (relative to the [vehicle] value) or " + abs_key + " (absolute)");
+    if (rel && no_nominal)
+      r.fail(r.get(rel_key), rel_key, std::string("the nominal value of ") + target.key + " is 0: give " + abs_key + " (absolute) instead");
+    return rel;
+  };
+  auto number_list = [&](const char* k) {
+    const toml::array* a = r.array(k);
+    std::vector<double> v;
+    for (const toml::node& n : *a) {
+      if (!n.is_number()) r.fail(&n, k, "expected an array of numbers");
+      v.push_back(n.value<double>().value());
+    }
+    return v;
+  };
+  switch (o.kind) {
+    case DistributionKind::Uniform:
+      o.relative = relative_or_absolute("rel", "range");
+      if (o.relative) {
+        o.fraction = *r.number("rel");
+      } else {
+        const auto v = number_list("range");
+        if (v.size() != 2) r.fail(r.get("range"), "range", "expected [lower, upper]");
+        o.lo = v[0];
+        o.hi = v[1];
+      }
+      break;
+    case DistributionKind::Normal:
+      o.relative = relative_or_absolute("rel_sd", "sd");
+      o.sd = *r.number(o.relative ? "rel_sd" : "sd");
+      o.truncation = r.number("truncation", o.truncation);
+      break;
+    case DistributionKind::List:
+      o.relative = relative_or_absolute("rel_values", "values");
+      o.values = number_list(o.relative ? "rel_values" : "values");
+      break;
+  }
+  r.reject_unknown(o.kind == DistributionKind::Uniform ? "dist, rel, range"
+                   : o.kind == DistributionKind::Normal ? "dist, rel_sd, sd, truncation"
+                                                        : "dist, rel_values, values");
+  if (auto e = o.validate()) throw JobError(r.where(t) + ": " + *e);
+  UncertainParameter p;
+  p.target = &target;
+  p.distribution = Distribution(o);
+  return p;
+}
+
+void read_uncertainty(TableReader r, const Scenario& base, UncertaintySet& u) {
+  const auto n = r.integer("samples");
+  if (!n) r.fail(nullptr, "samples", "missing; expected the number of scenarios to draw, an integer >= 1");
+  if (*n < 1) r.fail(r.get("samples"), "samples", "= " + std::to_string(*n) + ": expected an integer >= 1");
+  u.samples = static_cast<std::size_t>(*n);
+  if (auto s = r.integer("seed")) {
+    if (*s < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
+    u.seed = static_cast<std::uint64_t>(*s);
+  }
+  if (auto m = r.string("sampling"); m && *m != "lhs")
+    r.fail(r.get("sampling"), "sampling", "\"" + *m + "\" is not offered; expected \"lhs\" (Latin hypercube)");
+  std::string known = "samples, seed, sampling";
+  for (const UncertainTarget& t : uncertain_targets()) {
+    known += std::string(", ") + t.key;
+    if (!r.has(t.key)) continue;
+    double nominal = 0.0;
+    if (t.param) nominal = base.vehicle.*t.param;
+    else if (t.sample_field == 0) nominal = base.noise.variance;
+    u.parameters.push_back(read_distribution(r, t.key, t, nominal));
+  }
+  r.reject_unknown(known);
+}
+
+void read_objective(TableReader r, AggregateOptions& a) {
+  if (auto k = parse_enum(r, "aggregate", parse_aggregate_kind,
+                          "\"mean\", \"worst\", \"cvar\" or \"mean_plus_std\""))
+    a.kind = *k;
+  if (r.has("cvar_level") && a.kind != AggregateKind::CVaR)
+    r.fail(r.get("cvar_level"), "cvar_level", "applies to aggregate = \"cvar\" only");
+  if (r.has("kappa") && a.kind != AggregateKind::MeanPlusStd)
+    r.fail(r.get("kappa"), "kappa", "applies to aggregate = \"mean_plus_std\" only");
+  a.alpha = r.number("cvar_level", a.alpha);
+  a.kappa = r.number("kappa", a.kappa);
+  r.reject_unknown("aggregate, cvar_level, kappa");
+  a.key = "objective";
+  if (auto e = a.validate()) throw JobError(r.where(nullptr) + ": " + *e);
+}
+
+void read_constraints(TableReader r, ControllerKind controller, ConstraintOptions& c) {
+  if (auto b = r.boolean("theorem1")) {
+    if (*b && controller != ControllerKind::PC)
+      r.fail(r.get("theorem1"), "theorem1",
+             "Theorem 1 gives conditions for the PC controller only; this job tunes " +
+                 std::string(controller_kind_name(controller)));
+    c.theorem1 = *b;
+  }
+  c.theorem1_options.epsilon1 = r.number("epsilon1", c.theorem1_options.epsilon1);
+  c.theorem1_options.epsilon2 = r.number("epsilon2", c.theorem1_options.epsilon2);
+  c.theorem1_options.epsilon3 = r.number("epsilon3", c.theorem1_options.epsilon3);
+  if (auto v = r.number("max_infeasible_fraction")) c.max_infeasible_fraction = *v;
+  if (auto v = r.number("max_peak_current")) c.max_peak_current = *v;
+  if (auto v = r.number("max_tilt")) c.max_tilt = *v;
+  r.reject_unknown("theorem1, epsilon1, epsilon2, epsilon3, max_infeasible_fraction, max_peak_current, max_tilt");
+  if (auto e = c.validate()) throw JobError(r.where(nullptr) + ": " + *e);
+}
+
+void read_validation(TableReader r, ValidationOptions& v) {
+  if (auto n = r.integer("runs")) v.runs = *n;
+  if (auto s = r.integer("seed")) {
+    if (*s < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
+    v.seed = static_cast<std::uint64_t>(*s);
+  }
+  r.reject_unknown("runs, seed");
+  if (auto e = v.validate()) throw JobError(r.where(nullptr) + ": " + *e);
+}
+
 }  // namespace
 
 GainSet JobSpec::gains_at(const Eigen::VectorXd& free_params) const {
@@ -497,13 +625,30 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
     if (auto e = base.validate()) throw JobError(origin + ": " + *e);
     job.scenarios.push_back({"nominal", base, 1.0});
   }
+  if (const toml::table* t = r.table("uncertainty")) {
+    read_uncertainty(TableReader(*t, "uncertainty", origin), base, job.uncertainty);
+    for (const JobScenario& js : job.scenarios) {
+      const DisturbanceTerms terms = js.scenario.terms();
+      for (const UncertainParameter& p : job.uncertainty.parameters) {
+        const std::string k = p.target->key;
+        if (k.rfind("wind_", 0) == 0 && !terms.drag)
+          throw JobError(origin + ": uncertainty." + k + ": wind acts through the drag model, which is off in scenario '" + js.label + "' (set drag = true there)");
+        if (k == "noise_variance" && !terms.noise)
+          throw JobError(origin + ": uncertainty." + k + ": measurement noise is off in scenario '" + js.label + "' (set noise = true there)");
+      }
+    }
+  }
+  if (const toml::table* t = r.table("objective")) read_objective(TableReader(*t, "objective", origin), job.aggregate);
+  if (const toml::table* t = r.table("constraints"))
+    read_constraints(TableReader(*t, "constraints", origin), job.controller, job.constraints);
+  if (const toml::table* t = r.table("validation")) read_validation(TableReader(*t, "validation", origin), job.validation);
   if (const toml::table* t = r.table("optimizer")) read_optimizer(TableReader(*t, "optimizer", origin), job);
   const toml::table* bt = r.table("budget");
   if (!bt) throw JobError(origin + ": budget: missing table [budget]; expected max_evaluations, max_generations or wall_seconds");
   read_budget(TableReader(*bt, "budget", origin), job.budget);
   r.reject_unknown(
       "name, seed, output, checkpoint_every, vehicle, controller, task, cost, simulation, "
-      "scenarios, optimizer, budget");
+      "scenarios, uncertainty, objective, constraints, validation, optimizer, budget");
   if (job.algorithm == "csa" && job.budget.max_evaluations > 0 &&
       job.budget.max_evaluations < job.cuckoo.nests)
     throw JobError(origin + ": budget.max_evaluations = " + std::to_string(job.budget.max_evaluations) +

@@ -15,9 +15,12 @@
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
 #include "tuner/cuckoo_search.hpp"
+#include "tuner/constraints.hpp"
 #include "tuner/nlopt_optimizer.hpp"
+#include "tuner/robust_aggregate.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/stop_criteria.hpp"
+#include "tuner/uncertainty_set.hpp"
 
 namespace quadtune {
 
@@ -45,6 +48,10 @@ struct JobSpec {
   SearchSpace space;              ///< the free gains and their bounds
 
   std::vector<JobScenario> scenarios;
+  UncertaintySet uncertainty;     ///< [uncertainty]: crossed with the scenarios (empty: none)
+  AggregateOptions aggregate;     ///< [objective]: how a candidate's case costs become one
+  ConstraintOptions constraints;  ///< [constraints]
+  ValidationOptions validation;   ///< [validation]: the held-out check after tuning
 
   std::string algorithm = "csa";
   CuckooOptions cuckoo;

@@ -30,7 +30,7 @@ std::optional<AggregateKind> parse_aggregate_kind(std::string_view name) {
 std::optional<std::string> AggregateOptions::validate() const {
   std::ostringstream os;
   if (kind == AggregateKind::CVaR && !(alpha > 0.0 && alpha < 1.0)) {
-    os << key << ".alpha = " << alpha << ": must be in (0, 1)";
+    os << key << ".cvar_level = " << alpha << ": must be in (0, 1)";
     return os.str();
   }
   if (kind == AggregateKind::MeanPlusStd && !(std::isfinite(kappa) && kappa >= 0.0)) {

@@ -21,6 +21,9 @@ namespace quadtune {
 struct Candidate {
   std::optional<AnyController> controller;
   std::string error;
+  /// Set when the candidate is ruled out before simulation (a constraint): every run of it
+  /// costs this and is not simulated.
+  std::optional<double> fixed_cost;
 };
 
 /// One scenario of the objective as the simulation takes it. `setup` must outlive the batch.
@@ -34,6 +37,10 @@ struct RunOutcome {
   double cost = 0.0;        ///< the run's objective, or a penalty; always finite
   bool diverged = false;    ///< the run diverged (its cost is the divergence penalty)
   bool failed = false;      ///< no usable cost: exception, NaN or no controller
+  bool simulated = false;   ///< false for a candidate ruled out before simulation
+  double infeasible_fraction = 0.0;  ///< samples outside the rotor range / samples
+  double peak_current = 0.0;         ///< [A]
+  double peak_tilt = 0.0;            ///< [rad]
 };
 
 /// Runs one pair through the one guard: never throws.

@@ -27,17 +27,81 @@ long planned_evaluations(const JobSpec& job) {
   return plan;
 }
 
-nlohmann::json runs_json(const JobSpec& job, const std::vector<RunSummary>& runs) {
+/// One entry per case: the scenario it came from, its label (with the draw), its weight.
+nlohmann::json runs_json(const JobSpec& job, const TuneResult& r) {
   nlohmann::json a = nlohmann::json::array();
-  for (size_t i = 0; i < runs.size(); ++i) {
-    nlohmann::json j = scenario_to_json(job.scenarios[i].scenario);
-    j["label"] = job.scenarios[i].label;
-    j["weight"] = job.scenarios[i].weight;
-    j.update(summary_to_json(runs[i]));
+  for (size_t i = 0; i < r.best_runs.size(); ++i) {
+    const size_t s = i < r.case_scenarios.size() ? r.case_scenarios[i] : i;
+    nlohmann::json j = scenario_to_json(job.scenarios[s].scenario);
+    j["label"] = i < r.case_labels.size() ? r.case_labels[i] : job.scenarios[s].label;
+    j["weight"] = job.scenarios[s].weight;
+    j.update(summary_to_json(r.best_runs[i]));
     j.erase("wall_s");  // keep best.json a function of the job alone
     a.push_back(j);
   }
   return a;
+}
+
+/// What each constraint did: its value at the best gains against its limit, and how many
+/// candidates or runs it penalised. A constraint "binds" when the best lies within 2 % of its
+/// limit, or (Theorem 1) when it ruled candidates out.
+nlohmann::json constraints_report(const JobSpec& job, const TuningObjective& objective,
+                                  const std::vector<RunSummary>& best_runs,
+                                  const Eigen::VectorXd& best_params,
+                                  std::vector<std::string>& notes) {
+  nlohmann::json j = nlohmann::json::object();
+  const ConstraintOptions& c = job.constraints;
+  char buf[256];
+  if (c.theorem1) {
+    const Candidate cand = objective.candidate_at(best_params);
+    const double v = cand.controller
+                         ? objective.theorem1_violation_of(std::get<PcController>(*cand.controller).gains())
+                         : 1.0;
+    const bool binds = objective.theorem1_rejected() > 0;
+    j["theorem1"] = {{"met_at_best", v == 0.0},
+                     {"violation_at_best", v},
+                     {"rejected_candidates", objective.theorem1_rejected()},
+                     {"binds", binds}};
+    std::snprintf(buf, sizeof buf, "theorem1: %s at the best gains; ruled out %ld candidates%s",
+                  v == 0.0 ? "met" : "NOT met", objective.theorem1_rejected(),
+                  binds ? " (binds)" : "");
+    notes.emplace_back(buf);
+  }
+  auto limit = [&](const char* key, const std::optional<double>& lim, auto measure) {
+    if (!lim) return;
+    double worst = 0.0;
+    for (const RunSummary& r : best_runs) worst = std::max(worst, measure(r));
+    const bool binds = worst >= 0.98 * *lim;
+    j[key] = {{"limit", *lim}, {"worst_at_best", worst}, {"binds", binds},
+              {"penalised_runs", objective.limit_penalised()}};
+    std::snprintf(buf, sizeof buf, "%s: %.6g at the best gains (limit %.6g)%s", key, worst, *lim,
+                  binds ? " (binds)" : "");
+    notes.emplace_back(buf);
+  };
+  limit("max_infeasible_fraction", c.max_infeasible_fraction, [](const RunSummary& r) {
+    return r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
+  });
+  limit("max_peak_current", c.max_peak_current, [](const RunSummary& r) { return r.peak_current; });
+  limit("max_tilt", c.max_tilt, [](const RunSummary& r) { return r.peak_tilt; });
+  return j;
+}
+
+/// The robust set-up of a job, for summary.json and best.json.
+nlohmann::json robust_json(const JobSpec& job) {
+  nlohmann::json j;
+  j["aggregate"] = aggregate_kind_name(job.aggregate.kind);
+  if (job.aggregate.kind == AggregateKind::CVaR) j["cvar_level"] = job.aggregate.alpha;
+  if (job.aggregate.kind == AggregateKind::MeanPlusStd) j["kappa"] = job.aggregate.kappa;
+  if (!job.uncertainty.empty()) {
+    nlohmann::json u;
+    u["samples"] = job.uncertainty.samples;
+    u["seed"] = job.uncertainty.seed;
+    u["sampling"] = "latin hypercube";
+    for (const UncertainParameter& p : job.uncertainty.parameters)
+      u["parameters"][p.target->key] = p.distribution.describe();
+    j["uncertainty"] = u;
+  }
+  return j;
 }
 
 }  // namespace
@@ -56,7 +120,9 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   j["evaluations"] = r.optimizer.evaluations;
   j["generations"] = r.optimizer.generations;
   j["stop_reason"] = stop_reason_name(r.optimizer.reason);
-  j["scenarios"] = runs_json(job, r.best_runs);
+  j["scenarios"] = runs_json(job, r);
+  // Only robust jobs carry these, so a nominal job's best.json reads as it always has.
+  if (!job.uncertainty.empty() || job.aggregate.kind != AggregateKind::Mean) j["robust"] = robust_json(job);
   return j;
 }
 
@@ -200,10 +266,19 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   }
 
   res.best_runs = objective.summaries_of_params(res.best_params);
+  for (size_t c = 0; c < objective.case_set().size(); ++c) {
+    res.case_labels.push_back(objective.case_set().labels()[c]);
+    res.case_scenarios.push_back(objective.case_set().scenario_of(c));
+  }
   res.base_cost = objective.cost_of_params(job.space.to_params(x0));
   summary["base_cost"] = res.base_cost;
   summary["finished"] = true;
-  summary["scenarios"] = runs_json(job, res.best_runs);
+  summary["scenarios"] = runs_json(job, res);
+  summary["robust"] = robust_json(job);
+  summary["cases"] = objective.cases().size();
+  summary["constraints"] = constraints_report(job, objective, res.best_runs, res.best_params,
+                                              res.constraint_notes);
+  for (const std::string& n : res.constraint_notes) log->info("constraint {}", n);
   dir.write_summary(summary);
   dir.write_best(best_json(job, res));
   res.finished = true;

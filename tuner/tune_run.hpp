@@ -50,11 +50,16 @@ struct TuneResult {
   std::filesystem::path out;
   GainSet best_gains;
   Eigen::VectorXd best_params;
-  std::vector<RunSummary> best_runs;     ///< per job scenario, for the best gains
+  std::vector<RunSummary> best_runs;     ///< per case (scenario x draw), for the best gains
+  std::vector<std::string> case_labels;  ///< per case
+  std::vector<size_t> case_scenarios;    ///< per case: its job scenario
   double base_cost = 0.0;                ///< the objective at the base gains
   bool interrupted = false;
   bool finished = false;                 ///< best.json written
   long replayed_batches = 0;
+  /// One line per constraint of the job: whether it binds at the best gains and how often it
+  /// ruled candidates out (empty without [constraints]).
+  std::vector<std::string> constraint_notes;
 };
 
 /// `job_text` is the job file's contents (copied to job.toml and compared on resume).

@@ -11,14 +11,12 @@ TuningObjective::TuningObjective(const JobSpec& job, int threads)
     : TuningObjective(job, std::make_unique<ThreadBackend>(threads)) {}
 
 TuningObjective::TuningObjective(const JobSpec& job, std::unique_ptr<SimulationBackend> backend)
-    : job_(job), backend_(std::move(backend)) {
-  setups_.reserve(job.scenarios.size());  // cases_ point into it: no reallocation after this
-  for (const JobScenario& s : job.scenarios) setups_.push_back(s.scenario.setup());
-  for (size_t i = 0; i < job.scenarios.size(); ++i) {
-    cases_.push_back({&setups_[i], job.scenarios[i].scenario.sample()});
-    weights_.push_back(job.scenarios[i].weight);
-    weight_sum_ += job.scenarios[i].weight;
-  }
+    : job_(job), backend_(std::move(backend)), cases_(CaseSet::for_tuning(job)) {
+  for (double w : cases_.weights()) weight_sum_ += w;
+  masses_.push_back(job.scenarios.front().scenario.vehicle.m);
+  for (const ScenarioCase& c : cases_.cases())
+    if (std::find(masses_.begin(), masses_.end(), c.sample.truth.m) == masses_.end())
+      masses_.push_back(c.sample.truth.m);
   base_values_ = ordered_gain_values(job.base_gains);
   const std::vector<std::string> names = gain_names(job.controller);
   for (const std::string& free : job.space.names) {
@@ -36,18 +34,54 @@ Candidate TuningObjective::candidate_at(const Eigen::VectorXd& params) const {
   Candidate c;
   try {
     // Every case of a job shares the nominal model and the controller options.
-    const SimSetup& s = setups_.front();
+    const SimSetup& s = cases_.setup(0);
     c.controller.emplace(make_controller(job_.controller, v, ControllerContext{s.nominal, s.controller}));
   } catch (const std::exception& e) {
     c.error = e.what();
+    return c;
+  }
+  if (job_.constraints.theorem1) {
+    const double violation = theorem1_violation_of(std::get<PcController>(*c.controller).gains());
+    if (violation > 0.0) c.fixed_cost = theorem1_penalty(cases_.setup(0).divergence, violation);
   }
   return c;
 }
 
-double TuningObjective::aggregate(std::span<const RunOutcome> outcomes) const {
-  double sum = 0.0;
-  for (size_t s = 0; s < outcomes.size(); ++s) sum += weights_[s] * outcomes[s].cost;
-  return sum / weight_sum_;
+double TuningObjective::theorem1_violation_of(const PcGains& gains) const {
+  return theorem1_violation(gains, masses_, job_.constraints.theorem1_options);
+}
+
+double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
+  // A candidate with any run that diverged, failed or broke a limit costs the largest such
+  // penalty: a robust objective must not average a crash away.
+  bool ruled_out = false;
+  double worst = 0.0;
+  std::vector<double> costs(outcomes.size());
+  for (size_t s = 0; s < outcomes.size(); ++s) {
+    const RunOutcome& o = outcomes[s];
+    double c = o.cost;
+    bool bad = o.diverged || o.failed || !o.simulated;
+    if (!bad && job_.constraints.any_run_limit()) {
+      const double e = run_excess(job_.constraints, {o.infeasible_fraction, o.peak_current, o.peak_tilt});
+      if (e > 0.0) {
+        c = run_limit_penalty(cases_.cases()[s].setup->divergence, e);
+        bad = true;
+      }
+    }
+    if (bad) {
+      worst = ruled_out ? std::max(worst, c) : c;
+      ruled_out = true;
+    }
+    costs[s] = c;
+  }
+  if (ruled_out) return worst;
+  if (job_.aggregate.kind == AggregateKind::Mean) {
+    // The weighted mean summed in case order, divided once: the form every earlier result has.
+    double sum = 0.0;
+    for (size_t s = 0; s < costs.size(); ++s) sum += cases_.weights()[s] * costs[s];
+    return sum / weight_sum_;
+  }
+  return aggregate(job_.aggregate, costs, cases_.weights());
 }
 
 void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
@@ -57,13 +91,17 @@ void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
   candidates_.clear();
   for (const Eigen::VectorXd& u : unit_points) candidates_.push_back(candidate_at(job_.space.to_params(u)));
   outcomes_.assign(n * S, RunOutcome{});
-  backend_->run(candidates_, cases_, outcomes_);
+  backend_->run(candidates_, cases_.cases(), outcomes_);
   for (size_t i = 0; i < n; ++i) {
     const std::span<const RunOutcome> row(outcomes_.data() + i * S, S);
-    costs[i] = aggregate(row);
+    costs[i] = combine(row);
+    theorem1_rejected_ += candidates_[i].fixed_cost ? 1 : 0;
     for (const RunOutcome& o : row) {
       diverged_ += o.diverged ? 1 : 0;
       failed_ += o.failed ? 1 : 0;
+      if (o.simulated && !o.diverged && !o.failed && job_.constraints.any_run_limit() &&
+          run_excess(job_.constraints, {o.infeasible_fraction, o.peak_current, o.peak_tilt}) > 0.0)
+        ++limit_penalised_;
     }
   }
   simulations_ += static_cast<long>(n * S);
@@ -72,15 +110,15 @@ void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
 double TuningObjective::cost_of_params(const Eigen::VectorXd& params) const {
   const Candidate c = candidate_at(params);
   std::vector<RunOutcome> row;
-  for (const ScenarioCase& sc : cases_) row.push_back(run_pair(c, sc));
-  return aggregate(row);
+  for (const ScenarioCase& sc : cases_.cases()) row.push_back(run_pair(c, sc));
+  return combine(row);
 }
 
 std::vector<RunSummary> TuningObjective::summaries_of_params(const Eigen::VectorXd& params) const {
   const Candidate c = candidate_at(params);
   if (!c.controller) throw std::invalid_argument(c.error);
   std::vector<RunSummary> out;
-  for (const ScenarioCase& sc : cases_) out.push_back(simulate(*sc.setup, sc.sample, *c.controller));
+  for (const ScenarioCase& sc : cases_.cases()) out.push_back(simulate(*sc.setup, sc.sample, *c.controller));
   return out;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // The tuning problem of a job: the cost of a free-gain vector aggregates, over the job's
-// scenario cases, each closed-loop run's objective (L, L_rms, or the divergence penalty);
-// today the aggregate is the weighted mean.
+// scenario cases (each [[scenarios]] entry x the uncertainty set's draws), each closed-loop
+// run's objective (L or L_rms) with the job's aggregate (weighted mean, worst, CVaR, mean +
+// kappa std). A candidate that diverges (or fails, or breaks a run limit) in any case costs
+// the largest such penalty instead; one that violates Theorem 1 under `theorem1 = true` is not
+// simulated (tuner/constraints.hpp). docs/jobs.md#objective.
 //
 // Per batch: each candidate's gains are mapped to the controller's vector and validated once
 // (a Candidate); the candidates x cases pairs go to a SimulationBackend, which writes each
@@ -15,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "core/simulation.hpp"
+#include "tuner/case_set.hpp"
 #include "tuner/job.hpp"
 #include "tuner/simulation_backend.hpp"
 
@@ -40,26 +44,33 @@ class TuningObjective {
   /// Each scenario's run summary for a free-gain vector in parameter units (serial).
   [[nodiscard]] std::vector<RunSummary> summaries_of_params(const Eigen::VectorXd& params) const;
 
-  [[nodiscard]] const std::vector<ScenarioCase>& cases() const { return cases_; }
+  [[nodiscard]] const CaseSet& case_set() const { return cases_; }
+  [[nodiscard]] const std::vector<ScenarioCase>& cases() const { return cases_.cases(); }
+  /// The candidate's cost from its outcomes, one per case in case order.
+  [[nodiscard]] double combine(std::span<const RunOutcome> outcomes) const;
+  /// Summed relative violation of Theorem 1 at the nominal and every sampled mass (PC only).
+  [[nodiscard]] double theorem1_violation_of(const PcGains& gains) const;
+
   [[nodiscard]] long simulations() const { return simulations_; }
   [[nodiscard]] long diverged() const { return diverged_; }
   [[nodiscard]] long failed() const { return failed_; }
+  [[nodiscard]] long theorem1_rejected() const { return theorem1_rejected_; }
+  [[nodiscard]] long limit_penalised() const { return limit_penalised_; }
   [[nodiscard]] int threads() const { return backend_->threads(); }
 
  private:
-  double aggregate(std::span<const RunOutcome> outcomes) const;
-
   const JobSpec& job_;
   std::unique_ptr<SimulationBackend> backend_;
-  std::vector<SimSetup> setups_;      ///< one per job scenario
-  std::vector<ScenarioCase> cases_;   ///< point into setups_
-  std::vector<double> weights_;
+  CaseSet cases_;
+  std::vector<double> masses_;        ///< Theorem 1 is checked at each
   double weight_sum_ = 0.0;
   Eigen::VectorXd base_values_;       ///< every gain, in the controller's order
   std::vector<Eigen::Index> free_slots_;  ///< where each free gain sits in base_values_
   long simulations_ = 0;
   long diverged_ = 0;
   long failed_ = 0;
+  long theorem1_rejected_ = 0;
+  long limit_penalised_ = 0;
   std::vector<Candidate> candidates_;
   std::vector<RunOutcome> outcomes_;
 };
