@@ -81,21 +81,7 @@ target_compile_definitions(quadtune PRIVATE QUADTUNE_DATA_DIR="${CMAKE_CURRENT_S
 
 if(QUADTUNE_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  # One executable per test file: a broken file breaks only its own tests.
-  file(GLOB QUADTUNE_TESTS CONFIGURE_DEPENDS tests/*_test.cpp)
-  foreach(test_src ${QUADTUNE_TESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    add_executable(${test_name} ${test_src})
-    target_link_libraries(${test_name} PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner
-      GTest::gtest_main GTest::gmock)
-    target_compile_definitions(${test_name} PRIVATE
-      QUADTUNE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
-    add_dependencies(${test_name} quadtune)
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endforeach()
+  add_subdirectory(tests)
 endif()
 
 if(QUADTUNE_BUILD_BENCH)

@@ -1,0 +1,41 @@
+# Tests mirror the source tree: tests/<module>/ holds the tests of <module>/ and links only
+# that module (and what it builds on), so a change in study/ or service/ does not relink the
+# core tests and the unit tests build and run without the quadtune executable. Only tests/cli
+# drives the executable through subprocesses and waits for it.
+#
+#   ninja -C build tests-core && ctest --test-dir build -L core   # one folder
+#   ctest --test-dir build -LE cli                                # every unit test
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# quadtune_add_tests(<folder> LIBS <libraries...> [NEEDS_APP]): one executable per
+# <folder>/*_test.cpp (a broken file breaks only its own tests), linked with LIBS, its tests
+# labelled <folder>, all of them built by the target tests-<folder>.
+function(quadtune_add_tests folder)
+  cmake_parse_arguments(ARG "NEEDS_APP" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  add_custom_target(tests-${folder})
+  foreach(test_src ${sources})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src})
+    target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+    # QUADTUNE_BINARY is only a path here; the tests that run it (NEEDS_APP) wait for it.
+    target_compile_definitions(${test_name} PRIVATE
+      QUADTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
+    if(ARG_NEEDS_APP)
+      add_dependencies(${test_name} quadtune)
+    endif()
+    add_dependencies(tests-${folder} ${test_name})
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${folder})
+  endforeach()
+endfunction()
+
+quadtune_add_tests(trajgen LIBS quadtune_trajgen)
+quadtune_add_tests(core    LIBS quadtune_core)
+quadtune_add_tests(report  LIBS quadtune_report)
+quadtune_add_tests(tuner   LIBS quadtune_tuner)
+quadtune_add_tests(service LIBS quadtune_service)
+quadtune_add_tests(study   LIBS quadtune_study)
+quadtune_add_tests(cli     LIBS quadtune_service quadtune_study quadtune_report quadtune_tuner NEEDS_APP)
