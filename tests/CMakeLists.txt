@@ -39,3 +39,5 @@ quadtune_add_tests(tuner   LIBS quadtune_tuner)
 quadtune_add_tests(service LIBS quadtune_service)
 quadtune_add_tests(study   LIBS quadtune_study)
 quadtune_add_tests(cli     LIBS quadtune_service quadtune_study quadtune_report quadtune_tuner NEEDS_APP)
+# The test helpers themselves (testing::shared_run).
+quadtune_add_tests(support LIBS nlohmann_json::nlohmann_json)

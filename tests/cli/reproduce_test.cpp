@@ -50,7 +50,8 @@ class Reproduce : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("repro");
-    full_ = testing::shared_run("reproduce-quick", [](const fs::path& d) {
+    // reproduce reads the shipped gain sets under data/.
+    full_ = testing::shared_run("reproduce-quick", {{testing::source_path("data")}, ""}, [](const fs::path& d) {
       const auto r = run_quadtune("reproduce --quick --quiet --threads 2 --out " + (d / "full").string());
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }) / "full";

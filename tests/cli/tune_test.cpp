@@ -71,6 +71,11 @@ long checkpoint_batches(const std::filesystem::path& out) {
   }
 }
 
+/// A run that wrote best.json finished before the signal reached it (a loaded machine, or a
+/// faster build); the test then says so instead of failing on the exit status.
+constexpr const char* kEndedBeforeTheSignal =
+    "the run finished before the signal reached it; make kKillableJob longer";
+
 /// Starts a run, waits until `batches` batches are checkpointed, sends `sig`, returns the
 /// exit status.
 int interrupt_run(const std::string& job, const std::filesystem::path& out, int sig, long batches) {
@@ -90,7 +95,8 @@ class TuneJob : public ::testing::Test {
     dir_ = new TempDir("tune");
     write_file(*dir_ / "killable.toml", kKillableJob);
     // The two reference runs are made once per build and shared by the test processes.
-    const auto shared = testing::shared_run("tune-reference", [](const std::filesystem::path& d) {
+    const testing::RunInputs inputs{{source_path("data/jobs/quick-pc-p2p.toml")}, kKillableJob};
+    const auto shared = testing::shared_run("tune-reference", inputs, [](const std::filesystem::path& d) {
       write_file(d / "killable.toml", kKillableJob);
       const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
                                   (d / "quick2").string() + " --threads 2 --quiet");
@@ -140,9 +146,9 @@ TEST_F(TuneJob, OneAndTwoThreadsGiveIdenticalGainsAndHistory) {
 TEST_F(TuneJob, ARunStoppedBySigintResumesToTheUninterruptedResult) {
   const auto out = *dir_ / "sigint";
   const int status = interrupt_run((*dir_ / "killable.toml").string(), out, SIGINT, 3);
+  ASSERT_FALSE(std::filesystem::exists(out / "best.json")) << kEndedBeforeTheSignal;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  EXPECT_FALSE(std::filesystem::exists(out / "best.json"));
   EXPECT_EQ(read_json(out / "checkpoint.json")["state"]["status"], "interrupted");
   const auto r = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " + out.string() +
                               " --resume --threads 1 --quiet");
@@ -158,7 +164,9 @@ TEST_F(TuneJob, ARunStoppedBySigintResumesToTheUninterruptedResult) {
 TEST_F(TuneJob, ARunKilledBySigkillResumesToTheUninterruptedResult) {
   const auto out = *dir_ / "sigkill";
   const int status = interrupt_run((*dir_ / "killable.toml").string(), out, SIGKILL, 5);
+  ASSERT_FALSE(std::filesystem::exists(out / "best.json")) << kEndedBeforeTheSignal;
   ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
   const auto r = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " + out.string() +
                               " --resume --threads 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;

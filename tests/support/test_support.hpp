@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <fcntl.h>
 #include <functional>
@@ -13,7 +15,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace quadtune::testing {
@@ -72,28 +76,78 @@ inline std::string source_path(const std::string& rel) {
   return (std::filesystem::path(QUADTUNE_SOURCE_DIR) / rel).string();
 }
 
+/// What a shared run depends on besides the executable: the contents of these files (a
+/// directory stands for every file under it) and a text (e.g. a job written by the test).
+struct RunInputs {
+  std::vector<std::filesystem::path> files;
+  std::string text;
+};
+
+/// FNV-1a (64 bit), to key a shared run on its inputs.
+inline void fnv1a(std::uint64_t& h, const std::string& bytes) {
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  h = (h ^ 0xffu) * 1099511628211ull;  // a separator, so that "ab"+"c" differs from "a"+"bc"
+}
+
+/// A hex digest of the executable (size and modification time to the nanosecond) and of the
+/// inputs (each file's path and contents, then the text).
+inline std::string run_inputs_digest(const RunInputs& in) {
+  namespace fs = std::filesystem;
+  std::uint64_t h = 14695981039346656037ull;
+  struct stat st {};
+  ::stat(QUADTUNE_BINARY, &st);
+  fnv1a(h, std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+               std::to_string(st.st_mtim.tv_nsec));
+  std::vector<fs::path> files;
+  for (const fs::path& p : in.files) {
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::recursive_directory_iterator(p))
+        if (e.is_regular_file()) files.push_back(e.path());
+    } else {
+      files.push_back(p);  // a missing file hashes as empty; the run itself then fails
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    fnv1a(h, f.string());
+    fnv1a(h, read_file(f));
+  }
+  fnv1a(h, in.text);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 /// The output of an expensive run shared by every test process of one build: CTest runs each
 /// test in a process of its own, so a suite's expensive set-up would otherwise repeat per
 /// test. The first process to take the lock runs `make(dir)`; the others wait and reuse it.
-/// Keyed by the executable's modification time, so a rebuild runs it again.
-inline std::filesystem::path shared_run(const std::string& key,
+/// Keyed by the executable and by `inputs` (run_inputs_digest), so a rebuild or an edited
+/// input runs it again. The result is kept for later processes only when `make` returned
+/// without a failure (no failed ASSERT/EXPECT, no exception): a broken run is redone by the
+/// next process instead of being reused.
+inline std::filesystem::path shared_run(const std::string& key, const RunInputs& inputs,
                                         const std::function<void(const std::filesystem::path&)>& make) {
   namespace fs = std::filesystem;
-  struct stat st {};
-  ::stat(QUADTUNE_BINARY, &st);
   const fs::path cache = fs::path(QUADTUNE_BINARY).parent_path() / "test-cache";
   fs::create_directories(cache);
-  const fs::path dir = cache / (key + "-" + std::to_string(st.st_mtime));
-  const int fd = ::open((dir.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+  const fs::path dir = cache / (key + "-" + run_inputs_digest(inputs));
+  const int fd = ::open((dir.string() + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(dir.string() + ".lock: cannot open");
+  struct Unlock {
+    int fd;
+    ~Unlock() {
+      ::flock(fd, LOCK_UN);
+      ::close(fd);
+    }
+  } unlock{fd};
   ::flock(fd, LOCK_EX);
   if (!fs::exists(dir / ".complete")) {
     fs::remove_all(dir);
     fs::create_directories(dir);
-    make(dir);
-    write_file(dir / ".complete", "");
+    const bool clean_before = !::testing::Test::HasFailure();
+    make(dir);  // an exception leaves no marker
+    if (clean_before && !::testing::Test::HasFailure()) write_file(dir / ".complete", "");
   }
-  ::flock(fd, LOCK_UN);
-  ::close(fd);
   return dir;
 }
 
