@@ -417,6 +417,7 @@ WorkerSummary run_worker(const WorkerOptions& options) {
   JobStoreOptions so;
   so.max_attempts = o.max_attempts;
   so.busy_timeout_ms = o.busy_timeout_ms;
+  so.clock = o.clock;
   const fs::path file = job_store_path(o.state_dir);
 
   WorkerSummary summary;

@@ -46,6 +46,9 @@ struct WorkerOptions {
   std::string worker_id;            ///< empty: "<host>:<pid>:<start time in ms>"
   int max_attempts = 3;             ///< expired leases before a job is failed (JobStoreOptions)
   int busy_timeout_ms = 5000;       ///< wait for another process's lock [ms]
+  /// Unix time [s] of the store's leases and timestamps (JobStoreOptions::clock); empty = the
+  /// system clock. Tests inject their own, so that a lease runs out without waiting for it.
+  std::function<double()> clock;
   /// Polled between batches and between jobs: SIGINT/SIGTERM. Empty = never.
   std::function<bool()> should_stop;
   /// One line per event, without a newline (claimed, finished, re-queued, progress ...).

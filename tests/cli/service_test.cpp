@@ -281,7 +281,11 @@ TEST_F(ServiceTest, KilledWorkersJobIsResumedFromItsCheckpointAndEqualsAnUninter
   ASSERT_TRUE(fs::exists(out / "checkpoint.json"));
   EXPECT_FALSE(fs::exists(out / "best.json"));
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the lease runs out
+  // The lease runs out: moved into the past in the store instead of waiting for it in real
+  // time (the expiry itself is tested with an injected clock in job_store_test and
+  // service_worker_test).
+  quadtune::sqlite::Db::open(quadtune::job_store_path(state_))
+      .exec("UPDATE jobs SET lease_expires_at = 1 WHERE id = " + std::to_string(id));
   const CliResult next = cli({"worker", "--once", "--threads", "1", "--lease", "2"});
   ASSERT_EQ(next.code, 0) << next.err;
   EXPECT_THAT(next.err, HasSubstr("resuming from the checkpoint in " + out.string()));

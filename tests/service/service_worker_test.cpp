@@ -4,6 +4,7 @@
 
 #include <stdlib.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -54,13 +55,23 @@ class WorkerTest : public ::testing::Test {
  protected:
 
   fs::path state() const { return dir_ / "state"; }
-  JobStore store() { return JobStore::open(quadtune::job_store_path(state())); }
+  // The store and the workers share a clock the test moves by hand, so no lease test waits.
+  JobStore store() {
+    quadtune::JobStoreOptions so;
+    so.clock = clock();
+    return JobStore::open(quadtune::job_store_path(state()), true, so);
+  }
+  std::function<double()> clock() {
+    return [this] { return now_.load(); };
+  }
+  void advance(double seconds) { now_.store(now_.load() + seconds); }
 
   WorkerOptions options() {
     WorkerOptions o;
     o.state_dir = state();
     o.threads = 1;
     o.worker_id = "test-worker";
+    o.clock = clock();
     o.log = [this](const std::string& line) {
       std::lock_guard<std::mutex> lock(log_mutex_);
       log_ += line + "\n";
@@ -73,6 +84,7 @@ class WorkerTest : public ::testing::Test {
     return log_;
   }
 
+  std::atomic<double> now_{1.0e9};  ///< Unix time [s]
   quadtune::testing::TempDir tmp_{"worker-test"};
   const fs::path dir_ = tmp_.path();
   std::mutex log_mutex_;
@@ -177,12 +189,16 @@ TEST_F(WorkerTest, RunThatFinishedBeforeItsWorkerDiedIsMarkedDoneWithoutRunningA
   {
     auto s = store();
     s.submit("finished", job_text("finished", 1), 0);
-    ASSERT_TRUE(s.claim_next("dead-worker", 0.05).has_value());
+    ASSERT_TRUE(s.claim_next("dead-worker", 30.0).has_value());
   }
   const fs::path out = quadtune::job_run_dir(state(), 1, "finished");
   fs::create_directories(out);
   std::ofstream(out / "best.json") << R"({"cost": 1.25, "evaluations": 15})";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the dead worker's lease ends
+  WorkerOptions once = options();
+  once.mode = WorkerMode::Once;
+  advance(29.0);
+  EXPECT_EQ(quadtune::run_worker(once).jobs(), 0);  // still the dead worker's
+  advance(2.0);  // the dead worker's lease ends
 
   EXPECT_EQ(quadtune::run_worker(options()).done, 1);
   const JobRecord j = *store().get(1);
@@ -196,7 +212,11 @@ TEST_F(WorkerTest, RunThatFinishedBeforeItsWorkerDiedIsMarkedDoneWithoutRunningA
 TEST_F(WorkerTest, LostLeaseStopsTheRunAndLeavesTheJobToItsNewOwner) {
   store().submit("taken", job_text("taken", 30), 0);
   WorkerOptions o = options();
-  o.lease_s = 0.3;
+  // The test's clock does not move, so the lease never runs out; the worker learns that the
+  // job was taken from the store's refusal of its next progress report (one per batch here)
+  // or of its next lease renewal, whichever comes first.
+  o.lease_s = 30.0;
+  o.progress_interval_s = 1e-6;
   WorkerSummary summary;
   std::thread worker([&] { summary = quadtune::run_worker(o); });
 

@@ -1,11 +1,12 @@
 #include "tuner/batch_evaluator.hpp"
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -53,26 +54,33 @@ TEST(BatchEvaluator, GivesIdenticalCostsOnOneTwoAndAllThreads) {
   for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(c1[i], wiggly(points[i]));
 }
 
-// With 2 threads and 16 calls of 20 ms each, two calls overlap unless the second thread never
-// ran at all in 320 ms.
+// Scheduler-independent: the first call waits until a second one is in flight (a rendezvous,
+// not a time window), so the test passes as soon as the second thread runs at all, however
+// loaded the machine; the 60 s limit only turns "never concurrent" into a failure instead of
+// a hang. No call can see a third one in flight while the arena holds the evaluation to its
+// 2 threads.
 TEST(BatchEvaluator, RunsPointsConcurrentlyOnTwoThreads) {
-  std::atomic<int> running{0};
-  std::atomic<int> peak{0};
+  std::mutex mutex;
+  std::condition_variable met_cv;
+  int running = 0, peak = 0;
+  bool met = false;
   BatchEvaluator ev(
       [&](const Eigen::VectorXd& x) {
-        const int now = ++running;
-        int seen = peak.load();
-        while (now > seen && !peak.compare_exchange_weak(seen, now)) {
+        std::unique_lock<std::mutex> lock(mutex);
+        peak = std::max(peak, ++running);
+        if (running >= 2) {
+          met = true;
+          met_cv.notify_all();
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        met_cv.wait_for(lock, std::chrono::seconds(60), [&] { return met; });
         --running;
         return x.sum();
       },
       {2, 1e12});
   std::vector<double> c;
   ev(random_points(16, 2, 3), c);
-  EXPECT_GE(peak.load(), 2);
-  EXPECT_LE(peak.load(), 2);  // the arena holds the evaluation to its 2 threads
+  EXPECT_TRUE(met) << "no two calls were ever in flight together";
+  EXPECT_EQ(peak, 2);  // the arena holds the evaluation to its 2 threads
 }
 
 TEST(BatchEvaluator, TurnsNaNAndExceptionsIntoAPenaltyAndCountsThem) {
