@@ -8,13 +8,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# quadtune_add_tests(<folder> LIBS <libraries...> [NEEDS_APP]): one executable per
+# quadtune_add_tests(<folder> LIBS <libraries...> [NEEDS_APP] [LABEL l]): one executable per
 # <folder>/*_test.cpp (a broken file breaks only its own tests), linked with LIBS, its tests
-# labelled <folder>, all of them built by the target tests-<folder>.
+# labelled <folder> (or l), all of them built by the target tests-<folder> (or tests-l).
 function(quadtune_add_tests folder)
-  cmake_parse_arguments(ARG "NEEDS_APP" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "NEEDS_APP" "LABEL" "LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL ${folder})
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
-  add_custom_target(tests-${folder})
+  add_custom_target(tests-${ARG_LABEL})
   foreach(test_src ${sources})
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
@@ -27,8 +30,8 @@ function(quadtune_add_tests folder)
     if(ARG_NEEDS_APP)
       add_dependencies(${test_name} quadtune)
     endif()
-    add_dependencies(tests-${folder} ${test_name})
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${folder})
+    add_dependencies(tests-${ARG_LABEL} ${test_name})
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${ARG_LABEL})
   endforeach()
 endfunction()
 
@@ -41,3 +44,12 @@ quadtune_add_tests(study   LIBS quadtune_study)
 quadtune_add_tests(cli     LIBS quadtune_service quadtune_study quadtune_report quadtune_tuner NEEDS_APP)
 # The test helpers themselves (testing::shared_run).
 quadtune_add_tests(support LIBS nlohmann_json::nlohmann_json)
+
+# A test still added flat in tests/ (e.g. by a branch older than this layout) builds with every
+# library and the executable, labelled unsorted, until it is moved into its module's folder.
+file(GLOB QUADTUNE_UNSORTED_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(QUADTUNE_UNSORTED_TESTS)
+  message(WARNING "tests/: move ${QUADTUNE_UNSORTED_TESTS} into the folder of its module")
+endif()
+quadtune_add_tests(. LABEL unsorted
+  LIBS quadtune_service quadtune_study quadtune_report quadtune_tuner NEEDS_APP)
