@@ -45,9 +45,9 @@ int run_reproduce(const ReproduceFlags& f) {
   StudyResult r;
   try {
     r = run_study(o);
-  } catch (const std::runtime_error& e) {
+  } catch (...) {
     progress.finish();
-    throw UsageError(e.what());
+    throw;  // main maps it to its exit code (app/exit_codes.hpp): an I/O failure is 1
   }
   progress.finish();
   if (r.interrupted) {

@@ -1,5 +1,6 @@
 // The overnight service's commands: submit, status, cancel, worker, results (docs/service.md).
 // They share the state directory (--state) and the way store failures end the process:
+// (app/exit_codes.hpp):
 //   exit 1  the store cannot be used (missing, not a job store, damaged, unreadable), or the
 //           job asked for does not exist / has nothing to show
 //   exit 2  bad input (flags, an invalid job file: the same message and code as `tune`)
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/exit_codes.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
@@ -30,8 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kExitStore = 1;
-constexpr int kExitLocked = 75;
+constexpr int kExitStore = exit_code(ExitCode::Failed);
 
 double unix_now() {
   using namespace std::chrono;
@@ -47,15 +48,12 @@ template <class F>
 int with_store_errors(F&& body) {
   try {
     return body();
-  } catch (const JobStoreLocked& e) {
+  } catch (const JobStoreError& e) {  // JobStoreLocked: 75
     std::cerr << "quadtune: error: " << e.what() << "\n";
-    return kExitLocked;
-  } catch (const JobStoreError& e) {
-    std::cerr << "quadtune: error: " << e.what() << "\n";
-    return kExitStore;
+    return exit_code_for(e);
   } catch (const StateDirError& e) {
     std::cerr << "quadtune: error: " << e.what() << "; pass --state DIR\n";
-    return kExitStore;
+    return exit_code_for(e);
   }
 }
 

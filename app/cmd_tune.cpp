@@ -38,9 +38,9 @@ int run_tune(const TuneFlags& f) {
   TuneResult r;
   try {
     r = run_tuning_job(job, jf.text, o);
-  } catch (const TuneError& e) {
+  } catch (...) {
     progress.finish();
-    throw UsageError(e.what());
+    throw;  // main maps it to its exit code (app/exit_codes.hpp): a refusal 2, a failure 1
   }
   progress.finish();
   if (r.interrupted) {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/command_registry.hpp"
+#include "app/exit_codes.hpp"
 
 namespace quadtune::app {
 std::vector<CommandSpec>& command_registry() {
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   std::sort(registry.begin(), registry.end(),
             [](const CommandSpec& a, const CommandSpec& b) { return a.order < b.order; });
   for (auto& spec : registry) spec.add(root, exit_code);
+  root.footer(kExitCodesHelp);
+  for (CLI::App* cmd : root.get_subcommands([](CLI::App*) { return true; })) cmd->footer(kExitCodesHelp);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -34,13 +37,10 @@ int main(int argc, char** argv) {
     return root.exit(e);
   } catch (const CLI::ParseError& e) {
     root.exit(e);
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "quadtune: error: " << e.what() << "\n";
-    return 2;
+    return exit_code_for(e);
   } catch (const std::exception& e) {
-    std::cerr << "quadtune: internal error: " << e.what() << "\n";
-    return 3;
+    std::cerr << "quadtune: error: " << e.what() << "\n";
+    return exit_code_for(e);
   }
   return exit_code;
 }

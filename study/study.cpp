@@ -124,8 +124,8 @@ StudyResult run_study(const StudyOptions& o) {
   res.options = o;
   const fs::path& out = o.out;
   if (!o.resume && fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))
-    throw std::runtime_error("output directory " + out.string() +
-                             " already exists; continue it with --resume or choose another with --out");
+    throw TuneRefused("output directory " + out.string() +
+                      " already exists; continue it with --resume or choose another with --out");
   fs::create_directories(out / "jobs");
   fs::create_directories(out / "gains" / "untuned");
   fs::create_directories(out / "tuning");
@@ -154,8 +154,8 @@ StudyResult run_study(const StudyOptions& o) {
         const std::string text = job_text(o, profile, c, t, o.seed * 1000 + static_cast<std::uint64_t>(index));
         if (!fs::exists(job_file)) write_file_atomically(job_file, text);
         if (read_text(job_file) != text)
-          throw std::runtime_error(job_file.string() + " differs from what this study would write " +
-                                   "(another --quick, --seed or version?); use a new --out");
+          throw TuneRefused(job_file.string() + " differs from what this study would write " +
+                            "(another --quick, --seed or version?); use a new --out");
         if (!fs::exists(run_dir / "best.json")) {
           const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
           char line[200];

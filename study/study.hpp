@@ -90,7 +90,9 @@ struct StudyResult {
 /// The case names in table order.
 const std::vector<std::string>& study_case_names();
 
-/// Runs (or resumes) the whole study. Throws std::runtime_error for a study that cannot start.
+/// Runs (or resumes) the whole study. Throws TuneRefused for a study that cannot start (its
+/// output directory holds another run or another study), GainSetError for unreadable shipped
+/// gains, TuneError or std::runtime_error when a run or a write fails.
 StudyResult run_study(const StudyOptions& o);
 
 /// Writes tables (Markdown, CSV), gains, findings and report.html into o.out.

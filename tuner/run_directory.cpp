@@ -20,8 +20,8 @@ std::string read_text(const fs::path& p) {
 
 RunDirectory RunDirectory::start(const fs::path& dir, const std::string& job_text) {
   if (fs::exists(dir) && !(fs::is_directory(dir) && fs::is_empty(dir)))
-    throw TuneError("output directory " + dir.string() +
-                    " already exists; continue it with --resume or choose another with --out");
+    throw TuneRefused("output directory " + dir.string() +
+                      " already exists; continue it with --resume or choose another with --out");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw TuneError(dir.string() + ": cannot create the output directory: " + ec.message());
@@ -33,12 +33,12 @@ RunDirectory RunDirectory::start(const fs::path& dir, const std::string& job_tex
 RunDirectory RunDirectory::resume(const fs::path& dir, const std::string& job_text) {
   RunDirectory d(dir);
   if (!fs::exists(EvaluationLog::checkpoint_file(dir)))
-    throw TuneError(dir.string() + ": no checkpoint to resume from (checkpoint.json missing)");
+    throw TuneRefused(dir.string() + ": no checkpoint to resume from (checkpoint.json missing)");
   if (read_text(d.job_file()) != job_text)
-    throw TuneError(dir.string() + ": the job file differs from the one this run started with (" +
-                    d.job_file().string() + "); a resumed run must use the same job");
+    throw TuneRefused(dir.string() + ": the job file differs from the one this run started with (" +
+                      d.job_file().string() + "); a resumed run must use the same job");
   if (fs::exists(d.best_file()))
-    throw TuneError(dir.string() + ": this run has already finished (best.json exists)");
+    throw TuneRefused(dir.string() + ": this run has already finished (best.json exists)");
   return d;
 }
 

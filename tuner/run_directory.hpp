@@ -15,19 +15,26 @@
 
 namespace quadtune {
 
-/// A run that cannot start (output directory exists, nothing to resume, job changed).
+/// A run that failed: it cannot write its folder, its checkpoint does not match, the
+/// optimizer failed ("tuning failed: ...").
 struct TuneError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+/// A run refused before it starts, with nothing run or written: the output directory holds
+/// another run, nothing to resume, the job changed, the run already finished (bad input).
+struct TuneRefused : TuneError {
+  using TuneError::TuneError;
 };
 
 class RunDirectory {
  public:
   /// A new run in `dir`: refuses a folder that exists and is not empty, creates it, writes
-  /// job.toml. Throws TuneError.
+  /// job.toml. Throws TuneRefused, or TuneError when the folder cannot be made.
   static RunDirectory start(const std::filesystem::path& dir, const std::string& job_text);
 
   /// Continues the run in `dir`: needs its checkpoint, the same job.toml and no best.json.
-  /// Throws TuneError.
+  /// Throws TuneRefused.
   static RunDirectory resume(const std::filesystem::path& dir, const std::string& job_text);
 
   [[nodiscard]] const std::filesystem::path& path() const { return dir_; }
