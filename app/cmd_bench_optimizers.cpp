@@ -46,8 +46,8 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 std::string target_label(const OptimizerBenchmarkResult& r, std::size_t j) {
   const double tol = r.tolerances[j];
-  if (r.relative_targets) return "within " + report::format_number(100.0 * tol) + " %";
-  return "f <= " + report::format_number(tol);
+  if (r.relative_targets) return "within " + report::format_significant(100.0 * tol) + " %";
+  return "f <= " + report::format_significant(tol);
 }
 
 std::string markdown(const OptimizerBenchmarkResult& r, const std::string& command) {
@@ -57,13 +57,13 @@ std::string markdown(const OptimizerBenchmarkResult& r, const std::string& comma
      << "- problem: " << r.problem_description << "\n"
      << "- budget: " << o.budget << " evaluations per run; " << o.seeds << " seeds (1.." << o.seeds
      << ") per algorithm\n"
-     << "- best value of any run: f_best = " << report::format_number(r.f_best, 10) << "\n"
+     << "- best value of any run: f_best = " << report::format_significant(r.f_best, 10) << "\n"
      << "- targets: "
      << (r.relative_targets ? "f <= f_best + tol |f_best|, tol = 10 %, 1 %, 0.1 %, 0.01 %"
                             : "absolute, f <= 10, 1, 0.1, 0.01, 0.001, 1e-4 (f* = 0)")
      << "; a cell reads `runs that reached it / K, median evaluations they needed`\n"
      << "- wall time: median per run (each run evaluates serially; --threads runs go side by side)"
-     << "; whole benchmark " << report::format_number(r.wall_s, 3) << " s\n"
+     << "; whole benchmark " << report::format_significant(r.wall_s, 3) << " s\n"
      << "- command: `" << command << "`\n\n";
   report::Table t;
   t.header = {"algorithm", "median best", "IQR (q25 .. q75)"};
@@ -71,15 +71,15 @@ std::string markdown(const OptimizerBenchmarkResult& r, const std::string& comma
   t.header.push_back("wall [s]");
   t.header.push_back("failed");
   for (const AlgorithmSummary& s : r.summaries) {
-    std::vector<std::string> row{s.algorithm, report::format_number(s.median_best, 6),
-                                 report::format_number(s.q25_best, 6) + " .. " +
-                                     report::format_number(s.q75_best, 6)};
+    std::vector<std::string> row{s.algorithm, report::format_significant(s.median_best, 6),
+                                 report::format_significant(s.q25_best, 6) + " .. " +
+                                     report::format_significant(s.q75_best, 6)};
     for (std::size_t j = 0; j < r.targets.size(); ++j) {
       std::string cell = std::to_string(s.reached[j]) + "/" + std::to_string(o.seeds);
-      if (s.median_evaluations[j]) cell += ", " + report::format_number(*s.median_evaluations[j], 6);
+      if (s.median_evaluations[j]) cell += ", " + report::format_significant(*s.median_evaluations[j], 6);
       row.push_back(cell);
     }
-    row.push_back(report::format_number(s.median_wall_s, 3));
+    row.push_back(report::format_significant(s.median_wall_s, 3));
     row.push_back(std::to_string(s.failed));
     t.rows.push_back(std::move(row));
   }

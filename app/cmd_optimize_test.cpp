@@ -15,7 +15,7 @@
 #include "app/command_registry.hpp"
 #include "core/join.hpp"
 #include "tuner/batch_evaluator.hpp"
-#include "tuner/optimizer_factory.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
 
 namespace quadtune::app {

@@ -1,28 +1,33 @@
 #include "core/controller.hpp"
 
-#include <cmath>
-
-#include "core/controllers/gain_vector.hpp"
+#include "core/schema.hpp"
 
 namespace quadtune {
 
+const schema::Schema<ControllerOptions>& controller_options_schema() {
+  using namespace schema;
+  using O = ControllerOptions;
+  static const Schema<O> s{
+      "controller.options",
+      {
+          number("filter_wn", &O::filter_wn, positive(), "rad/s", "command-filter natural frequency"),
+          boolean("thrust_floor", &O::thrust_floor, "clamp the vertical command at f_min"),
+          number("thrust_floor_factor", &O::thrust_floor_factor,
+                 in_range({0.0, true}, {1.0, false}, "(a fraction of the hover thrust)"), "",
+                 "f_min = factor m^ g"),
+          boolean("tilt_limit", &O::tilt_limit, "saturate |phi_d| and |theta_d| at tilt_max"),
+          // Beyond pi/2 the angle formulas would command an upside-down vehicle.
+          number("tilt_max", &O::tilt_max, in_range({0.0, false}, {kPi / 2.0, false, "pi/2"}), "rad",
+                 "the tilt limit"),
+          number("sign_boundary", &O::sign_boundary, non_negative("(0 = true sign function)"), "",
+                 "SC: boundary-layer width of sign()"),
+      },
+      {}};
+  return s;
+}
+
 std::optional<std::string> ControllerOptions::validate() const {
-  auto bad = [](const char* name, double v, const char* want) {
-    return std::string("controller.") + name + " = " + format_number(v) + ": " + want;
-  };
-  if (!(std::isfinite(filter_wn) && filter_wn > 0.0))
-    return bad("filter_wn", filter_wn, "must be a finite number > 0 [rad/s]");
-  if (!(std::isfinite(thrust_floor_factor) && thrust_floor_factor >= 0.0 &&
-        thrust_floor_factor < 1.0))
-    return bad("thrust_floor_factor", thrust_floor_factor,
-               "must be in [0, 1) (a fraction of the hover thrust)");
-  // Beyond pi/2 the angle formulas would command an upside-down vehicle.
-  if (!(std::isfinite(tilt_max) && tilt_max > 0.0 && tilt_max < kPi / 2.0))
-    return bad("tilt_max", tilt_max, "must be in (0, pi/2) [rad]");
-  if (!(std::isfinite(sign_boundary) && sign_boundary >= 0.0))
-    return bad("sign_boundary", sign_boundary,
-               "must be a finite number >= 0 (0 = true sign function)");
-  return std::nullopt;
+  return controller_options_schema().validate(*this);
 }
 
 }  // namespace quadtune

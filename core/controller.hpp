@@ -18,6 +18,11 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 /// What the controller sees (SPEC §6): noisy pose, true velocity and body rates;
 /// eta_dot = W(eta_true)^-1 zeta computed by the simulation from the true attitude.
 struct Measurement {
@@ -45,8 +50,12 @@ struct ControllerOptions {
   double tilt_max = 1.0;             ///< [rad]
   double sign_boundary = 0.0;        ///< SC: 0 = true sign(); > 0 = boundary-layer width
 
+  /// "controller.options.<field> = <value>: ..." (controller_options_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// The [controller.options] table.
+[[nodiscard]] const schema::Schema<ControllerOptions>& controller_options_schema();
 
 /// The model a controller believes in (nominal parameters: m^, I^, g) and its options.
 struct ControllerContext {

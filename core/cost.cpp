@@ -1,24 +1,36 @@
 #include "core/cost.hpp"
 
+#include "core/enums.hpp"
+#include "core/schema.hpp"
+
 #include <cmath>
-#include <sstream>
 
 namespace quadtune {
 
-std::optional<std::string> CostOptions::validate() const {
-  const struct { const char* name; double v; } w[] = {
-      {"w_tracking", w_tracking}, {"w_mechanical", w_mechanical}, {"w_electrical", w_electrical}};
-  for (const auto& x : w) {
-    if (!std::isfinite(x.v) || x.v < 0.0) {
-      std::ostringstream os;
-      os << "cost." << x.name << " = " << x.v << ": must be a finite number >= 0";
-      return os.str();
-    }
-  }
-  if (w_tracking + w_mechanical + w_electrical <= 0.0)
-    return "cost: all three weights are zero: at least one must be positive";
-  return std::nullopt;
+const schema::Schema<CostOptions>& cost_options_schema() {
+  using namespace schema;
+  using C = CostOptions;
+  static const Schema<C> s{
+      "cost",
+      {
+          number("w_tracking", &C::w_tracking, non_negative(), "", "weight of the tracking term"),
+          number("w_mechanical", &C::w_mechanical, non_negative(), "1/W",
+                 "weight of the RMS mechanical power"),
+          number("w_electrical", &C::w_electrical, non_negative(), "1/W",
+                 "weight of the mean electrical power"),
+          enumeration("electrical", &C::electrical, &electrical_term_table,
+                      "the electrical term: the paper's, or above the hover power"),
+          enumeration("objective", &C::objective, &objective_table, "what the tuner minimises"),
+      },
+      [](const C& c, const Schema<C>&) -> std::optional<Violation> {
+        if (c.w_tracking + c.w_mechanical + c.w_electrical <= 0.0)
+          return Violation{"", "cost: all three weights are zero: at least one must be positive"};
+        return std::nullopt;
+      }};
+  return s;
 }
+
+std::optional<std::string> CostOptions::validate() const { return cost_options_schema().validate(*this); }
 
 CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, double Ts,
                      double pe_hover) {
@@ -31,22 +43,14 @@ CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, dou
   return c;
 }
 
-std::string_view electrical_term_name(ElectricalTerm e) {
-  return e == ElectricalTerm::Absolute ? "absolute" : "above_hover";
-}
+std::string_view electrical_term_name(ElectricalTerm e) { return electrical_term_table().name(e); }
 
 std::optional<ElectricalTerm> parse_electrical_term(std::string_view s) {
-  if (s == "absolute") return ElectricalTerm::Absolute;
-  if (s == "above_hover") return ElectricalTerm::AboveHover;
-  return std::nullopt;
+  return electrical_term_table().parse(s);
 }
 
-std::string_view objective_name(Objective o) { return o == Objective::L ? "L" : "L_rms"; }
+std::string_view objective_name(Objective o) { return objective_table().name(o); }
 
-std::optional<Objective> parse_objective(std::string_view s) {
-  if (s == "L") return Objective::L;
-  if (s == "L_rms") return Objective::L_rms;
-  return std::nullopt;
-}
+std::optional<Objective> parse_objective(std::string_view s) { return objective_table().parse(s); }
 
 }  // namespace quadtune

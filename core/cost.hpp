@@ -9,6 +9,11 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 enum class ElectricalTerm {
   Absolute,    ///< (1/Ts) int Pe dt, the paper's term
   AboveHover,  ///< (1/Ts) int (Pe - Pe_hover) dt, Pe_hover of the nominal vehicle
@@ -23,8 +28,12 @@ struct CostOptions {
   ElectricalTerm electrical = ElectricalTerm::Absolute;
   Objective objective = Objective::L;  ///< what the tuner minimises
 
+  /// "cost.<field> = <value>: ..." (cost_options_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// The [cost] table.
+[[nodiscard]] const schema::Schema<CostOptions>& cost_options_schema();
 
 /// The running integrals at some time t (all from 0 to t).
 struct CostIntegrals {

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "core/controllers/gain_vector.hpp"
+#include "core/format.hpp"
 #include "core/controllers/mc_controller.hpp"
 #include "core/controllers/pc_controller.hpp"
 #include "core/controllers/sc_controller.hpp"

@@ -8,6 +8,11 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 struct QuadParams {
   double m = 0.285;        ///< mass [kg]
   double g = 9.807;        ///< gravity [m/s^2]
@@ -29,11 +34,15 @@ struct QuadParams {
 
   Mat3 inertia() const { return Vec3(Ixx, Iyy, Izz).asDiagonal(); }
 
-  /// Empty when every field is physical; otherwise "params.<field> = <value>: <what is wanted>".
+  /// Empty when every field is physical; otherwise "vehicle.<field> = <value>: <what is
+  /// wanted>" (quad_params_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 
   /// The perturbed vehicle of SPEC §3: m and the three inertias scaled by `factor`.
   [[nodiscard]] QuadParams scaled_mass_inertia(double factor) const;
 };
+
+/// The [vehicle] table: every field, its unit, constraint and meaning.
+[[nodiscard]] const schema::Schema<QuadParams>& quad_params_schema();
 
 }  // namespace quadtune

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/controllers/gain_vector.hpp"
+#include "core/format.hpp"
 
 namespace quadtune {
 

@@ -85,7 +85,7 @@ bool looks_numeric(std::string_view cell) {
   return ec == std::errc{} && ptr == cell.data() + cell.size();
 }
 
-std::string format_number(double v, int significant) {
+std::string format_significant(double v, int significant) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == 0.0) return "0";

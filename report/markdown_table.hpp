@@ -30,9 +30,9 @@ struct Table {
 /// for 1e-3 <= |v| < 1e6 (integer digits are never dropped: 123456.7 -> "123457"), otherwise
 /// scientific with a short exponent ("1.235e-5", "4e+7"). 0 and -0 give "0"; NaN "NaN",
 /// infinities "inf" and "-inf". Locale-independent.
-[[nodiscard]] std::string format_number(double v, int significant = 4);
+[[nodiscard]] std::string format_significant(double v, int significant = 4);
 
-/// True for text that format_number or from_chars reads as a number (also "NaN", "inf").
+/// True for text that format_significant or from_chars reads as a number (also "NaN", "inf").
 [[nodiscard]] bool looks_numeric(std::string_view cell);
 
 }  // namespace quadtune::report

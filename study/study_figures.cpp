@@ -234,7 +234,7 @@ StudyFigure pc_current_figure(const StudyIndex& ix) {
               "PC in TG-P, per profile and task; the dashed line is the current at the rotor "
               "speed limit, i(w_max), above which a command is infeasible." +
               (spacing > 0.0 ? " The lines show one sample every " +
-                                   report::format_number(spacing * 1e3, 3) +
+                                   report::format_significant(spacing * 1e3, 3) +
                                    " ms; the peak currents of the tables and findings are taken "
                                    "over every sample of the run, so they can be higher."
                              : std::string());

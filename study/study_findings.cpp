@@ -11,18 +11,18 @@
 namespace quadtune {
 namespace {
 
-std::string num(double v, int digits = 6) { return report::format_number(v, digits); }
+std::string num(double v, int digits = 6) { return report::format_significant(v, digits); }
 std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
 
 // " (diverged at t = 12.3 s)" for a run that diverged, else nothing: its index is the penalty.
 std::string diverged(const RunSummary& s) {
-  return s.diverged ? " (diverged at t = " + report::format_number(s.t_end, 4) + " s)" : "";
+  return s.diverged ? " (diverged at t = " + report::format_significant(s.t_end, 4) + " s)" : "";
 }
 
 // "8.65 % lower" / "3.1 % higher" for a change from `before` to `after`.
 std::string change(double before, double after) {
   const double p = reduction_percent(before, after);
-  return report::format_number(std::abs(p), 3) + " % " + (p >= 0.0 ? "lower" : "higher");
+  return report::format_significant(std::abs(p), 3) + " % " + (p >= 0.0 ? "lower" : "higher");
 }
 
 // Claims (a) and (c): `who` has the smallest `value` among the controllers in every case.
@@ -123,7 +123,7 @@ ClaimVerdict pc_currents_feasible(const StudyIndex& ix, const std::string& profi
                        std::to_string(s.infeasible_samples) + " infeasible samples of " +
                        std::to_string(s.samples) +
                        (s.infeasible_samples > 0 && s.samples > 0
-                            ? " (" + report::format_number(100.0 * static_cast<double>(s.infeasible_samples) /
+                            ? " (" + report::format_significant(100.0 * static_cast<double>(s.infeasible_samples) /
                                                                 static_cast<double>(s.samples), 3) +
                                   " %)"
                             : std::string()) +
@@ -286,7 +286,7 @@ report::Table findings_reduction_table(const StudyFindings& f) {
       if (hit) {
         row.push_back(num(hit->ntng));
         row.push_back(num(hit->tg));
-        row.push_back(report::format_number(hit->percent, 4));
+        row.push_back(report::format_significant(hit->percent, 4));
       } else {
         row.insert(row.end(), 3, kMissingCell);
       }
@@ -308,7 +308,7 @@ std::string run_description(const StudyResult& r) {
     s += "Full study: " + std::to_string(o.effective_generations()) + " generations per tuning. ";
   if (r.interrupted) s += "Interrupted: the results hold only the runs finished so far. ";
   s += "Cuckoo search with " + std::to_string(o.nests) + " nests, pa = " +
-       report::format_number(o.pa, 3) + "; seed " + std::to_string(o.seed) + "; " +
+       report::format_significant(o.pa, 3) + "; seed " + std::to_string(o.seed) + "; " +
        std::to_string(r.tunings.size()) + " tuning runs with " + std::to_string(evaluations) +
        " evaluations in all; " + std::to_string(r.cases.size()) + " cases evaluated; wall time " +
        duration(r.wall_s) + ".";

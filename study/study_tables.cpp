@@ -43,7 +43,7 @@ report::Table StudyTable::formatted(int significant) const {
     std::vector<std::string> cells;
     cells.reserve(row.size());
     for (const auto& cell : row) {
-      cells.push_back(cell.number ? report::format_number(*cell.number, significant) : cell.text);
+      cells.push_back(cell.number ? report::format_significant(*cell.number, significant) : cell.text);
     }
     out.rows.push_back(std::move(cells));
   }

@@ -43,7 +43,7 @@ struct StudyTable {
   std::vector<std::string> header;
   std::vector<std::vector<StudyCell>> rows;
 
-  /// Numbers written with `significant` significant digits (report::format_number).
+  /// Numbers written with `significant` significant digits (report::format_significant).
   [[nodiscard]] report::Table formatted(int significant) const;
 };
 

@@ -442,18 +442,18 @@ TEST(ControllerOptions, DefaultsAreValid) { EXPECT_EQ(ControllerOptions{}.valida
 TEST(ControllerOptions, InvalidValuesAreNamed) {
   ControllerOptions o;
   o.filter_wn = 0.0;
-  EXPECT_EQ(o.validate(), "controller.filter_wn = 0: must be a finite number > 0 [rad/s]");
+  EXPECT_EQ(o.validate(), "controller.options.filter_wn = 0: must be finite and > 0");
   o = {};
   o.tilt_max = 1.6;
-  EXPECT_EQ(o.validate(), "controller.tilt_max = 1.6: must be in (0, pi/2) [rad]");
+  EXPECT_EQ(o.validate(), "controller.options.tilt_max = 1.6: must be in (0, pi/2)");
   o = {};
   o.thrust_floor_factor = 1.0;
   EXPECT_EQ(o.validate(),
-            "controller.thrust_floor_factor = 1: must be in [0, 1) (a fraction of the hover thrust)");
+            "controller.options.thrust_floor_factor = 1: must be in [0, 1) (a fraction of the hover thrust)");
   o = {};
   o.sign_boundary = -0.1;
   EXPECT_EQ(o.validate(),
-            "controller.sign_boundary = -0.1: must be a finite number >= 0 (0 = true sign function)");
+            "controller.options.sign_boundary = -0.1: must be finite and >= 0 (0 = true sign function)");
 }
 
 TEST(ControllerKind, ParsesNamesCaseInsensitively) {

@@ -63,16 +63,16 @@ TEST(CuckooOptions, DefaultsAreValidAndThePapers) {
 TEST(CuckooOptions, ValidateGivesTheFieldValueAndRange) {
   CuckooOptions o;
   o.nests = 3;
-  EXPECT_EQ(o.validate().value_or(""), "cuckoo.nests = 3: must be at least 5");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.nests = 3: must be at least 5");
   o = {};
   o.pa = 1.5;
-  EXPECT_EQ(o.validate().value_or(""), "cuckoo.pa = 1.5: must be in [0, 1]");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.pa = 1.5: must be in [0, 1]");
   o = {};
   o.beta = 2.0;
-  EXPECT_EQ(o.validate().value_or(""), "cuckoo.beta = 2: must be in (0, 2)");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.beta = 2: must be in (0, 2)");
   o = {};
   o.alpha = 0.0;
-  EXPECT_EQ(o.validate().value_or(""), "cuckoo.alpha = 0: must be finite and > 0");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.alpha = 0: must be finite and > 0");
   o = {};
   o.nests = 4;
   EXPECT_THROW(CuckooSearch(o, 1), std::invalid_argument);
@@ -81,15 +81,15 @@ TEST(CuckooOptions, ValidateGivesTheFieldValueAndRange) {
 TEST(StopCriteria, DefaultsNeedABudgetSoThatARunEnds) {
   StopCriteria s;
   EXPECT_EQ(s.validate().value_or(""),
-            "stop: none of max_evaluations, max_generations, wall_seconds is set: set at least "
+            "budget: none of max_evaluations, max_generations, wall_seconds is set: set at least "
             "one so that the run ends");
   s.wall_seconds = 10.0;
   EXPECT_FALSE(s.validate());
   s.max_evaluations = -1;
-  EXPECT_EQ(s.validate().value_or(""), "stop.max_evaluations = -1: must be >= 0 (0 = no limit)");
+  EXPECT_EQ(s.validate().value_or(""), "budget.max_evaluations = -1: must be at least 0 (0 = no limit)");
   s.max_evaluations = 0;
   s.stagnation_tolerance = -1.0;
-  EXPECT_EQ(s.validate().value_or(""), "stop.stagnation_tolerance = -1: must be finite and >= 0");
+  EXPECT_EQ(s.validate().value_or(""), "budget.stagnation_tolerance = -1: must be finite and >= 0");
 }
 
 TEST(StopReason, NamesRoundTrip) {

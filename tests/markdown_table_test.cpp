@@ -75,31 +75,31 @@ TEST(ToCsv, EveryRecordHasTheHeaderWidth) {
 }
 
 TEST(FormatNumber, GivesSignificantDigitsWithoutTrailingZeros) {
-  EXPECT_EQ(format_number(40.6), "40.6");
-  EXPECT_EQ(format_number(1234.5678), "1235");
-  EXPECT_EQ(format_number(123456.7), "123457");
-  EXPECT_EQ(format_number(0.1 + 0.2), "0.3");
-  EXPECT_EQ(format_number(-2.5), "-2.5");
-  EXPECT_EQ(format_number(9.99996), "10");
-  EXPECT_EQ(format_number(0.00123456), "0.001235");
-  EXPECT_EQ(format_number(0.000123456), "1.235e-4");
-  EXPECT_EQ(format_number(4e7), "4e+7");
-  EXPECT_EQ(format_number(999999.7), "1e+6");
-  EXPECT_EQ(format_number(3.14159, 2), "3.1");
-  EXPECT_EQ(format_number(0.0), "0");
-  EXPECT_EQ(format_number(-0.0), "0");
-  EXPECT_EQ(format_number(-1e-12), "-1e-12");
+  EXPECT_EQ(format_significant(40.6), "40.6");
+  EXPECT_EQ(format_significant(1234.5678), "1235");
+  EXPECT_EQ(format_significant(123456.7), "123457");
+  EXPECT_EQ(format_significant(0.1 + 0.2), "0.3");
+  EXPECT_EQ(format_significant(-2.5), "-2.5");
+  EXPECT_EQ(format_significant(9.99996), "10");
+  EXPECT_EQ(format_significant(0.00123456), "0.001235");
+  EXPECT_EQ(format_significant(0.000123456), "1.235e-4");
+  EXPECT_EQ(format_significant(4e7), "4e+7");
+  EXPECT_EQ(format_significant(999999.7), "1e+6");
+  EXPECT_EQ(format_significant(3.14159, 2), "3.1");
+  EXPECT_EQ(format_significant(0.0), "0");
+  EXPECT_EQ(format_significant(-0.0), "0");
+  EXPECT_EQ(format_significant(-1e-12), "-1e-12");
 }
 
 TEST(FormatNumber, NamesNonFiniteValues) {
-  EXPECT_EQ(format_number(std::nan("")), "NaN");
-  EXPECT_EQ(format_number(std::numeric_limits<double>::infinity()), "inf");
-  EXPECT_EQ(format_number(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(format_significant(std::nan("")), "NaN");
+  EXPECT_EQ(format_significant(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(format_significant(-std::numeric_limits<double>::infinity()), "-inf");
 }
 
 TEST(LooksNumeric, ReadsWhatFormatNumberWrites) {
   for (double v : {40.6, -2.5, 1.235e-4, 4e7, 0.0, std::nan("")})
-    EXPECT_TRUE(looks_numeric(format_number(v))) << format_number(v);
+    EXPECT_TRUE(looks_numeric(format_significant(v))) << format_significant(v);
   EXPECT_FALSE(looks_numeric("PC"));
   EXPECT_FALSE(looks_numeric("12 W"));
   EXPECT_FALSE(looks_numeric(""));

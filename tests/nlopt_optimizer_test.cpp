@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tuner/optimizer_factory.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
 
 namespace quadtune {
@@ -43,17 +43,17 @@ TEST(NloptOptions, ValidateGivesTheFieldValueAndRange) {
   NloptOptions o;
   o.local_algorithm = "GN_ESCH";
   EXPECT_EQ(o.validate().value_or(""),
-            "nlopt.local_algorithm = GN_ESCH: expected one of LN_SBPLX, LN_NELDERMEAD, LN_BOBYQA, "
+            "optimizer.local_algorithm = GN_ESCH: expected one of LN_SBPLX, LN_NELDERMEAD, LN_BOBYQA, "
             "LN_COBYLA, LN_PRAXIS, LN_NEWUOA_BOUND");
   o = {};
   o.population = -1;
-  EXPECT_EQ(o.validate().value_or(""), "nlopt.population = -1: must be >= 0 (0 = NLopt's default)");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.population = -1: must be at least 0 (0 = NLopt's default)");
   o = {};
   o.xtol_rel = -1e-3;
-  EXPECT_EQ(o.validate().value_or(""), "nlopt.xtol_rel = -0.001: must be finite and >= 0 (0 = off)");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.xtol_rel = -0.001: must be finite and >= 0 (0 = off)");
   o = {};
   o.record_every = 0;
-  EXPECT_EQ(o.validate().value_or(""), "nlopt.record_every = 0: must be at least 1");
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.record_every = 0: must be at least 1");
 }
 
 TEST(NloptOptimizer, OffersTheAlgorithmsSpecSection8Requires) {
@@ -204,7 +204,7 @@ TEST(OptimizerFactory, UnknownNameListsTheValidOnes) {
     (void)make_optimizer("csa", bad);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "cuckoo.nests = 3: must be at least 5");
+    EXPECT_STREQ(e.what(), "optimizer.nests = 3: must be at least 5");
   }
 }
 

@@ -62,7 +62,7 @@ TEST(OptimizeTestCli, UnknownFunctionAndBadOptionsAreUsageErrors) {
       << r.err;
   r = run_cli("--nests 3");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("cuckoo.nests = 3: must be at least 5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("optimizer.nests = 3: must be at least 5"), std::string::npos) << r.err;
 }
 
 }  // namespace

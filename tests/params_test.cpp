@@ -15,16 +15,16 @@ TEST(QuadParams, DefaultsAreValid) {
 TEST(QuadParams, NegativeMassIsRejectedByName) {
   QuadParams p;
   p.m = -1.0;
-  EXPECT_EQ(p.validate(), "params.m = -1: must be finite and > 0");
+  EXPECT_EQ(p.validate(), "vehicle.m = -1: must be finite and > 0");
 }
 
 TEST(QuadParams, NonFiniteAndNegativeOptionalFieldsAreRejected) {
   QuadParams p;
   p.Izz = std::nan("");
-  EXPECT_EQ(p.validate(), "params.Izz = nan: must be finite and > 0");
+  EXPECT_EQ(p.validate(), "vehicle.Izz = nan: must be finite and > 0");
   p = QuadParams{};
   p.k1e = -0.5;
-  EXPECT_EQ(p.validate(), "params.k1e = -0.5: must be finite and >= 0");
+  EXPECT_EQ(p.validate(), "vehicle.k1e = -0.5: must be finite and >= 0");
   p = QuadParams{};
   p.I_r = 0.0;  // zero is allowed for the optional effects
   EXPECT_EQ(p.validate(), std::nullopt);
@@ -34,8 +34,8 @@ TEST(QuadParams, RotorsThatCannotLiftTheVehicleAreRejected) {
   QuadParams p;
   p.w_max = 100.0;
   EXPECT_EQ(p.validate(),
-            "params.w_max = 100: the four rotors at full speed give 1.252 N, less than the weight "
-            "2.79499 N");
+            "vehicle.w_max = 100: the four rotors at full speed give 1.252 N, less than the weight "
+            "2.7949949999999997 N");
 }
 
 TEST(QuadParams, ScaledMassInertiaScalesMassAndInertiaOnly) {

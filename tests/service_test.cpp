@@ -332,7 +332,7 @@ TEST_F(ServiceTest, InvalidJobFailsAtSubmitWithTunesMessageAndQueuesNothing) {
   EXPECT_EQ(sub.code, 2);
   EXPECT_EQ(sub.err, tune.err);
   EXPECT_THAT(sub.err, HasSubstr("quadtune: error: " + bad.string() + ":"));
-  EXPECT_THAT(sub.err, HasSubstr("cuckoo.nests = 3: must be at least 5"));
+  EXPECT_THAT(sub.err, HasSubstr("optimizer.nests = 3: must be at least 5"));
   EXPECT_EQ(sub.out, "");
 
   const CliResult missing = cli({"submit", (dir_ / "absent.toml").string()});

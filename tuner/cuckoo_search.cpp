@@ -9,26 +9,30 @@
 #include <stdexcept>
 
 #include "core/rng.hpp"
+#include "core/schema.hpp"
 #include "tuner/levy.hpp"
 
 namespace quadtune {
 
-std::optional<std::string> CuckooOptions::validate() const {
-  std::ostringstream os;
-  if (nests < 5) {
-    // Fewer nests leave the discovery phase (differences of random nest pairs) nothing to mix.
-    os << "cuckoo.nests = " << nests << ": must be at least 5";
-  } else if (!(pa >= 0.0 && pa <= 1.0)) {
-    os << "cuckoo.pa = " << pa << ": must be in [0, 1]";
-  } else if (!(beta > 0.0 && beta < 2.0)) {
-    os << "cuckoo.beta = " << beta << ": must be in (0, 2)";
-  } else if (!(alpha > 0.0 && std::isfinite(alpha))) {
-    os << "cuckoo.alpha = " << alpha << ": must be finite and > 0";
-  } else {
-    return std::nullopt;
-  }
-  return os.str();
+const schema::Schema<CuckooOptions>& cuckoo_options_schema() {
+  using namespace schema;
+  using C = CuckooOptions;
+  static const Schema<C> s{
+      "optimizer",
+      {
+          // Fewer nests leave the discovery phase (differences of random nest pairs) nothing to mix.
+          integer("nests", &C::nests, at_least(5), "population n (paper: 15)"),
+          number("pa", &C::pa, in_range({0.0, true}, {1.0, true}), "",
+                 "discovery probability: a coordinate moves when U(0,1) > pa"),
+          number("beta", &C::beta, in_range({0.0, false}, {2.0, false}), "", "Lévy exponent"),
+          number("alpha", &C::alpha, positive(), "",
+                 "Lévy step scale, relative to the distance to the best nest"),
+      },
+      {}};
+  return s;
 }
+
+std::optional<std::string> CuckooOptions::validate() const { return cuckoo_options_schema().validate(*this); }
 
 CuckooSearch::CuckooSearch(CuckooOptions options, std::uint64_t seed)
     : options_(options), seed_(seed) {

@@ -27,14 +27,23 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 struct CuckooOptions {
   int nests = 15;      ///< n, population (paper: 15)
   double pa = 0.5;     ///< discovery probability: a coordinate moves when U(0,1) > pa
   double beta = 1.5;   ///< Lévy exponent, in (0, 2)
   double alpha = 0.01; ///< Lévy step scale (relative to the distance to the best nest)
 
+  /// "optimizer.<field> = <value>: ..." (cuckoo_options_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// Cuckoo search's keys of the [optimizer] table.
+[[nodiscard]] const schema::Schema<CuckooOptions>& cuckoo_options_schema();
 
 class CuckooSearch final : public Optimizer {
  public:

@@ -7,118 +7,25 @@
 
 #include <toml++/toml.h>
 
+#include "core/enums.hpp"
+#include "core/format.hpp"
 #include "core/join.hpp"
+#include "core/schema.hpp"
+#include "tuner/table_reader.hpp"
 
 namespace quadtune {
 
 namespace {
 
-/// Reads one TOML table, remembering its dotted path and the keys it was asked for, so that
-/// any other key is reported as unknown.
-class TableReader {
- public:
-  TableReader(const toml::table& t, std::string path, const std::string& origin)
-      : t_(t), path_(std::move(path)), origin_(origin) {}
-
-  std::string where(const toml::node* n) const {
-    std::ostringstream os;
-    os << origin_;
-    const auto& src = n ? n->source() : t_.source();
-    if (src.begin.line > 0) os << ":" << src.begin.line << ":" << src.begin.column;
-    return os.str();
-  }
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-
-  [[noreturn]] void fail(const toml::node* n, const std::string& k, const std::string& msg) const {
-    throw JobError(where(n) + ": " + key(k) + ": " + msg);
-  }
-
-  const toml::node* get(const std::string& k) {
-    asked_.insert(k);
-    return t_.get(k);
-  }
-
-  bool has(const std::string& k) {
-    asked_.insert(k);
-    return t_.contains(k);
-  }
-
-  std::optional<double> number(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return std::nullopt;
-    if (!n->is_number()) fail(n, k, "expected a number, got " + type_name(*n));
-    const double v = n->value<double>().value();
-    if (!std::isfinite(v)) fail(n, k, "expected a finite number");
-    return v;
-  }
-  double number(const std::string& k, double def) { return number(k).value_or(def); }
-
-  std::optional<std::int64_t> integer(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return std::nullopt;
-    if (!n->is_integer()) fail(n, k, "expected an integer, got " + type_name(*n));
-    return n->value<std::int64_t>().value();
-  }
-
-  std::optional<std::string> string(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return std::nullopt;
-    if (!n->is_string()) fail(n, k, "expected a string, got " + type_name(*n));
-    return n->value<std::string>().value();
-  }
-
-  std::optional<bool> boolean(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return std::nullopt;
-    if (!n->is_boolean()) fail(n, k, "expected true or false, got " + type_name(*n));
-    return n->value<bool>().value();
-  }
-
-  const toml::table* table(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return nullptr;
-    if (!n->is_table()) fail(n, k, "expected a table, got " + type_name(*n));
-    return n->as_table();
-  }
-
-  const toml::array* array(const std::string& k) {
-    const toml::node* n = get(k);
-    if (!n) return nullptr;
-    if (!n->is_array()) fail(n, k, "expected an array, got " + type_name(*n));
-    return n->as_array();
-  }
-
-  /// Throws on the first key nobody asked for.
-  void reject_unknown(const std::string& expected) const {
-    for (auto&& [k, v] : t_) {
-      const std::string name(k.str());
-      if (!asked_.count(name))
-        fail(&v, name, "unknown key; expected one of " + expected);
-    }
-  }
-
-  static std::string type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date or time";
-    }
-  }
-
-  const toml::table& raw() const { return t_; }
-  const std::string& origin() const { return origin_; }
-  const std::string& path() const { return path_; }
-
- private:
-  const toml::table& t_;
-  std::string path_;
-  const std::string& origin_;
-  std::set<std::string> asked_;
-};
+/// An enum key read through its table: names ignore case; a bad name lists the valid ones.
+template <class E>
+std::optional<E> parse_enum(TableReader& r, const std::string& k, const EnumTable<E>& table) {
+  const auto s = r.string(k);
+  if (!s) return std::nullopt;
+  auto v = table.parse(*s);
+  if (!v) r.fail(r.get(k), k, "\"" + *s + "\" is not valid; expected " + table.expected());
+  return v;
+}
 
 template <class Parse>
 auto parse_enum(TableReader& r, const std::string& k, Parse parse, const std::string& expected)
@@ -130,40 +37,14 @@ auto parse_enum(TableReader& r, const std::string& k, Parse parse, const std::st
   return v;
 }
 
-void read_vehicle(TableReader r, QuadParams& p) {
-  struct F { const char* name; double* field; };
-  const F fields[] = {{"m", &p.m},       {"g", &p.g},       {"Ixx", &p.Ixx},   {"Iyy", &p.Iyy},
-                      {"Izz", &p.Izz},   {"I_r", &p.I_r},   {"b", &p.b},       {"d", &p.d},
-                      {"L", &p.L},       {"k_m", &p.k_m},   {"c_v", &p.c_v},   {"R_a", &p.R_a},
-                      {"w_max", &p.w_max}, {"k1e", &p.k1e}, {"k2e", &p.k2e},   {"k3e", &p.k3e},
-                      {"k4e", &p.k4e}};
-  for (const F& f : fields)
-    if (auto v = r.number(f.name)) *f.field = *v;
-  r.reject_unknown("m, g, Ixx, Iyy, Izz, I_r, b, d, L, k_m, c_v, R_a, w_max, k1e, k2e, k3e, k4e");
-  if (auto e = p.validate()) r.fail(nullptr, "", *e);
-}
-
-void read_controller_options(TableReader r, ControllerOptions& o) {
-  o.filter_wn = r.number("filter_wn", o.filter_wn);
-  if (auto b = r.boolean("thrust_floor")) o.thrust_floor = *b;
-  o.thrust_floor_factor = r.number("thrust_floor_factor", o.thrust_floor_factor);
-  if (auto b = r.boolean("tilt_limit")) o.tilt_limit = *b;
-  o.tilt_max = r.number("tilt_max", o.tilt_max);
-  o.sign_boundary = r.number("sign_boundary", o.sign_boundary);
-  r.reject_unknown(
-      "filter_wn, thrust_floor, thrust_floor_factor, tilt_limit, tilt_max, sign_boundary");
-  if (auto e = o.validate()) r.fail(nullptr, "", *e);
-}
-
 /// [task], [cost], [simulation] fill a template scenario that each [[scenarios]] entry copies.
 void read_task(TableReader r, Scenario& s) {
-  if (auto k = parse_enum(r, "kind", parse_task_kind, "\"p2p\" or \"helix\"")) s.task.kind = *k;
-  if (auto t = parse_enum(r, "traj", parse_traj_mode, "\"NT\" or \"T\"")) s.task.traj = *t;
-  auto profile = parse_enum(r, "profile", parse_profile, "\"default\" or \"paper\"");
+  if (auto k = parse_enum(r, "kind", task_kind_table())) s.task.kind = *k;
+  if (auto t = parse_enum(r, "traj", traj_mode_table())) s.task.traj = *t;
+  auto profile = parse_enum(r, "profile", profile_table());
   apply_profile(s, profile.value_or(Profile::Default));
-  if (auto y = parse_enum(r, "yaw", parse_yaw_mode, "\"shaped\" or \"steps\"")) s.task.yaw = *y;
-  if (auto f = parse_enum(r, "feedforward", parse_feedforward, "\"full\" or \"none\""))
-    s.feedforward = *f;
+  if (auto y = parse_enum(r, "yaw", yaw_mode_table())) s.task.yaw = *y;
+  if (auto f = parse_enum(r, "feedforward", feedforward_table())) s.feedforward = *f;
   if (auto b = r.boolean("velocity_continuous_join")) s.task.velocity_continuous_join = *b;
   if (const toml::array* wps = r.array("waypoints")) {
     PlanSpec plan;
@@ -198,32 +79,18 @@ void read_task(TableReader r, Scenario& s) {
       r.fail(r.get("waypoints"), "waypoints", "the first waypoint must be at t = 0");
     s.waypoints = plan;
   }
-  r.reject_unknown("kind, traj, profile, yaw, feedforward, velocity_continuous_join, waypoints");
-}
-
-void read_cost(TableReader r, CostOptions& c) {
-  c.w_tracking = r.number("w_tracking", c.w_tracking);
-  c.w_mechanical = r.number("w_mechanical", c.w_mechanical);
-  c.w_electrical = r.number("w_electrical", c.w_electrical);
-  if (auto e = parse_enum(r, "electrical", parse_electrical_term,
-                          "\"absolute\" or \"above_hover\""))
-    c.electrical = *e;
-  if (auto o = parse_enum(r, "objective", parse_objective, "\"L\" or \"L_rms\"")) c.objective = *o;
-  r.reject_unknown("w_tracking, w_mechanical, w_electrical, electrical, objective");
-  if (auto e = c.validate()) r.fail(nullptr, "", *e);
+  r.reject_unknown();
 }
 
 void read_simulation(TableReader r, Scenario& s) {
-  if (auto m = parse_enum(r, "integrator", parse_integrator, "\"bs3\", \"rk4\" or \"dp45\""))
-    s.method = *m;
+  if (auto m = parse_enum(r, "integrator", integrator_table())) s.method = *m;
   s.step = r.number("step", s.step);
   s.dp45_rtol = r.number("dp45_rtol", s.dp45_rtol);
   s.dp45_atol = r.number("dp45_atol", s.dp45_atol);
   s.divergence.max_tilt = r.number("max_tilt", s.divergence.max_tilt);
   s.divergence.max_position_error = r.number("max_position_error", s.divergence.max_position_error);
   s.divergence.penalty = r.number("divergence_penalty", s.divergence.penalty);
-  r.reject_unknown(
-      "integrator, step, dp45_rtol, dp45_atol, max_tilt, max_position_error, divergence_penalty");
+  r.reject_unknown();
 }
 
 /// One [[scenarios]] entry; a `seeds` array expands it into one scenario per seed.
@@ -259,9 +126,7 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
       seeds.push_back(static_cast<std::uint64_t>(n.value<std::int64_t>().value()));
     }
   }
-  r.reject_unknown(
-      "label, plant, actuator, perturbation_factor, noise, noise_variance, sensor_period, wind, "
-      "weight, seed, seeds");
+  r.reject_unknown();
   if (seeds.empty()) seeds.push_back(s.seed);
   for (std::uint64_t seed : seeds) {
     Scenario si = s;
@@ -274,9 +139,8 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
 
 void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSpec& job,
                      ControllerOptions& options) {
-  const auto kind = parse_enum(r, "kind", parse_controller_kind,
-                               "\"pc\", \"wc\", \"mc\" or \"sc\"");
-  if (!kind) r.fail(nullptr, "kind", "missing; expected \"pc\", \"wc\", \"mc\" or \"sc\"");
+  const auto kind = parse_enum(r, "kind", controller_kind_table());
+  if (!kind) r.fail(nullptr, "kind", "missing; expected " + controller_kind_table().expected());
   job.controller = *kind;
 
   const std::string base = r.string("base_gains").value_or("paper");
@@ -319,12 +183,7 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
 
   const double factor = r.number("bounds_factor", 10.0);
   if (!(factor > 1.0)) r.fail(r.get("bounds_factor"), "bounds_factor", "expected a number > 1");
-  Scale scale = Scale::Log;
-  if (auto s = r.string("scale")) {
-    if (*s == "log") scale = Scale::Log;
-    else if (*s == "linear") scale = Scale::Linear;
-    else r.fail(r.get("scale"), "scale", "\"" + *s + "\" is not valid; expected \"log\" or \"linear\"");
-  }
+  const Scale scale = parse_enum(r, "scale", scale_table()).value_or(Scale::Log);
 
   Eigen::VectorXd base_values(static_cast<Eigen::Index>(free.size()));
   for (size_t i = 0; i < free.size(); ++i) {
@@ -350,11 +209,9 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
       if (a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
         b.fail(b.get(free[i]), free[i], "expected [lower, upper], two numbers");
       const double l = (*a)[0].value<double>().value(), u = (*a)[1].value<double>().value();
-      if (!(l < u)) {
-        std::ostringstream os;
-        os << "lower bound " << l << " is not below upper bound " << u;
-        b.fail(b.get(free[i]), free[i], os.str());
-      }
+      if (!(l < u))
+        b.fail(b.get(free[i]), free[i],
+               "lower bound " + format_number(l) + " is not below upper bound " + format_number(u));
       if (l < 0.0) b.fail(b.get(free[i]), free[i], "gains are >= 0: expected lower >= 0");
       lo[static_cast<Eigen::Index>(i)] = l;
       hi[static_cast<Eigen::Index>(i)] = u;
@@ -369,56 +226,8 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
   if (auto e = job.space.validate()) r.fail(nullptr, "bounds", *e);
 
   if (const toml::table* ot = r.table("options"))
-    read_controller_options(TableReader(*ot, r.key("options"), r.origin()), options);
-  r.reject_unknown("kind, base_gains, free, bounds_factor, scale, bounds, options");
-}
-
-void read_optimizer(TableReader r, JobSpec& job) {
-  job.algorithm = r.string("algorithm").value_or("csa");
-  std::string lower = job.algorithm;
-  std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
-  const bool csa = lower == "csa" || lower == "cuckoo";
-  if (!csa) {
-    bool known = false;
-    std::string list = "csa";
-    for (const auto& a : nlopt_algorithm_names()) {
-      list += ", " + a;
-      std::string al = a;
-      std::transform(al.begin(), al.end(), al.begin(), ::tolower);
-      if (al == lower) {
-        known = true;
-        job.algorithm = a;
-      }
-    }
-    if (!known) r.fail(r.get("algorithm"), "algorithm", "\"" + job.algorithm +
-                                                         "\" is not offered; expected one of " + list);
-  } else {
-    job.algorithm = "csa";
-  }
-  if (auto v = r.integer("nests")) job.cuckoo.nests = static_cast<int>(*v);
-  job.cuckoo.pa = r.number("pa", job.cuckoo.pa);
-  job.cuckoo.beta = r.number("beta", job.cuckoo.beta);
-  job.cuckoo.alpha = r.number("alpha", job.cuckoo.alpha);
-  if (auto s = r.string("local_algorithm")) job.nlopt.local_algorithm = *s;
-  if (auto v = r.integer("population")) job.nlopt.population = static_cast<int>(*v);
-  job.nlopt.xtol_rel = r.number("xtol_rel", job.nlopt.xtol_rel);
-  job.nlopt.ftol_rel = r.number("ftol_rel", job.nlopt.ftol_rel);
-  r.reject_unknown(
-      "algorithm, nests, pa, beta, alpha, local_algorithm, population, xtol_rel, ftol_rel");
-  if (auto e = csa ? job.cuckoo.validate() : job.nlopt.validate()) r.fail(nullptr, "", *e);
-}
-
-void read_budget(TableReader r, StopCriteria& b) {
-  if (auto v = r.integer("max_evaluations")) b.max_evaluations = *v;
-  if (auto v = r.integer("max_generations")) b.max_generations = *v;
-  if (auto v = r.number("target_cost")) b.target_cost = *v;
-  b.wall_seconds = r.number("wall_seconds", b.wall_seconds);
-  if (auto v = r.integer("stagnation_generations")) b.stagnation_generations = *v;
-  b.stagnation_tolerance = r.number("stagnation_tolerance", b.stagnation_tolerance);
-  r.reject_unknown(
-      "max_evaluations, max_generations, target_cost, wall_seconds, stagnation_generations, "
-      "stagnation_tolerance");
-  if (auto e = b.validate()) r.fail(nullptr, "", *e);
+    read_table(TableReader(*ot, r.key("options"), r.origin()), controller_options_schema(), options);
+  r.reject_unknown();
 }
 
 }  // namespace
@@ -463,13 +272,15 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   }
 
   Scenario base;
-  if (const toml::table* t = r.table("vehicle")) read_vehicle(TableReader(*t, "vehicle", origin), base.vehicle);
+  if (const toml::table* t = r.table("vehicle"))
+    read_table(TableReader(*t, "vehicle", origin), quad_params_schema(), base.vehicle);
   const toml::table* ct = r.table("controller");
   if (!ct) throw JobError(origin + ": controller: missing table [controller]; expected at least kind = \"pc\"|\"wc\"|\"mc\"|\"sc\"");
   read_controller(TableReader(*ct, "controller", origin), base_dir, job, base.controller);
   if (const toml::table* t = r.table("task")) read_task(TableReader(*t, "task", origin), base);
   else apply_profile(base, Profile::Default);
-  if (const toml::table* t = r.table("cost")) read_cost(TableReader(*t, "cost", origin), base.cost);
+  if (const toml::table* t = r.table("cost"))
+    read_table(TableReader(*t, "cost", origin), cost_options_schema(), base.cost);
   if (const toml::table* t = r.table("simulation")) read_simulation(TableReader(*t, "simulation", origin), base);
 
   if (const toml::array* a = r.array("scenarios")) {
@@ -482,17 +293,20 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
     if (auto e = base.validate()) throw JobError(origin + ": " + *e);
     job.scenarios.push_back({"nominal", base, 1.0});
   }
-  if (const toml::table* t = r.table("optimizer")) read_optimizer(TableReader(*t, "optimizer", origin), job);
+  if (const toml::table* t = r.table("optimizer")) {
+    TableReader o(*t, "optimizer", origin);
+    job.algorithm = read_optimizer_table(o, job.optimizer);
+  }
   const toml::table* bt = r.table("budget");
   if (!bt) throw JobError(origin + ": budget: missing table [budget]; expected max_evaluations, max_generations or wall_seconds");
-  read_budget(TableReader(*bt, "budget", origin), job.budget);
-  r.reject_unknown(
-      "name, seed, output, checkpoint_every, vehicle, controller, task, cost, simulation, "
-      "scenarios, optimizer, budget");
-  if (job.algorithm == "csa" && job.budget.max_evaluations > 0 &&
-      job.budget.max_evaluations < job.cuckoo.nests)
-    throw JobError(origin + ": budget.max_evaluations = " + std::to_string(job.budget.max_evaluations) +
-                   ": below one population of " + std::to_string(job.cuckoo.nests) + " nests");
+  read_table(TableReader(*bt, "budget", origin), stop_criteria_schema(), job.budget);
+  r.reject_unknown();
+  job.optimizer.seed = job.seed;
+  if (auto e = find_optimizer(job.algorithm)->check_budget)
+    if (auto msg = e(job.optimizer, job.budget)) {
+      const toml::node* at = bt->get("max_evaluations");
+      throw JobError(TableReader(*bt, "budget", origin).where(at) + ": " + *msg);
+    }
   return job;
 }
 

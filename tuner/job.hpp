@@ -5,7 +5,6 @@
 // the line, the key and what was expected.
 #include <cstdint>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,17 +13,12 @@
 #include "core/controllers/controller_kind.hpp"
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
-#include "tuner/cuckoo_search.hpp"
-#include "tuner/nlopt_optimizer.hpp"
+#include "tuner/job_error.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/stop_criteria.hpp"
 
 namespace quadtune {
-
-/// A bad job file: "<file>:<line>:<column>: <key>: <problem>".
-struct JobError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// One scenario of the objective; the objective is the weighted mean of their costs.
 struct JobScenario {
@@ -46,9 +40,8 @@ struct JobSpec {
 
   std::vector<JobScenario> scenarios;
 
-  std::string algorithm = "csa";
-  CuckooOptions cuckoo;
-  NloptOptions nlopt;
+  std::string algorithm = "csa";   ///< canonical name of an optimizer_registry() entry
+  OptimizerOptions optimizer;      ///< its options as [optimizer] set them (seed: see `seed`)
   StopCriteria budget;
   long checkpoint_every = 1;      ///< batches between checkpoints (a stop always checkpoints)
 

@@ -12,6 +12,7 @@
 #include <nlopt.hpp>
 
 #include "core/join.hpp"
+#include "core/schema.hpp"
 
 namespace quadtune {
 
@@ -199,25 +200,38 @@ const std::vector<std::string>& nlopt_local_algorithm_names() {
   return names;
 }
 
-std::optional<std::string> NloptOptions::validate() const {
-  std::ostringstream os;
-  const AlgorithmEntry* local = find_algorithm(local_algorithm);
-  if (local == nullptr || !is_local(local->name)) {
-    os << "nlopt.local_algorithm = " << local_algorithm << ": expected one of "
-       << join(nlopt_local_algorithm_names());
-  } else if (population < 0) {
-    os << "nlopt.population = " << population << ": must be >= 0 (0 = NLopt's default)";
-  } else if (!(xtol_rel >= 0.0 && std::isfinite(xtol_rel))) {
-    os << "nlopt.xtol_rel = " << xtol_rel << ": must be finite and >= 0 (0 = off)";
-  } else if (!(ftol_rel >= 0.0 && std::isfinite(ftol_rel))) {
-    os << "nlopt.ftol_rel = " << ftol_rel << ": must be finite and >= 0 (0 = off)";
-  } else if (record_every < 1) {
-    os << "nlopt.record_every = " << record_every << ": must be at least 1";
-  } else {
-    return std::nullopt;
-  }
-  return os.str();
+const schema::Schema<NloptOptions>& nlopt_options_schema() {
+  using namespace schema;
+  using O = NloptOptions;
+  static const Schema<O> s = [] {
+    Schema<O> sc{
+        "optimizer",
+        {
+            text("local_algorithm", &O::local_algorithm, "MLSL's local method: an LN_ name"),
+            integer("population", &O::population, at_least(0, "(0 = NLopt's default)"),
+                    "population of CRS2, ISRES, ESCH and MLSL"),
+            number("xtol_rel", &O::xtol_rel, non_negative("(0 = off)"), "",
+                   "NLopt's relative x tolerance"),
+            number("ftol_rel", &O::ftol_rel, non_negative("(0 = off)"), "",
+                   "NLopt's relative f tolerance"),
+            integer("record_every", &O::record_every, at_least(1),
+                    "evaluations per history record"),
+        },
+        [](const O& o, const Schema<O>& sc) -> std::optional<Violation> {
+          const AlgorithmEntry* local = find_algorithm(o.local_algorithm);
+          if (local == nullptr || !is_local(local->name))
+            return Violation{"local_algorithm", sc.path("local_algorithm") + " = " + o.local_algorithm +
+                                                    ": expected one of " +
+                                                    join(nlopt_local_algorithm_names())};
+          return std::nullopt;
+        }};
+    sc.fields.back().in_file = false;
+    return sc;
+  }();
+  return s;
 }
+
+std::optional<std::string> NloptOptions::validate() const { return nlopt_options_schema().validate(*this); }
 
 NloptOptimizer::NloptOptimizer(const std::string& algorithm, NloptOptions options,
                                std::uint64_t seed)

@@ -18,6 +18,11 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 struct NloptOptions {
   std::string local_algorithm = "LN_SBPLX";  ///< the local method MLSL runs from its samples
   int population = 0;     ///< CRS2/ISRES/ESCH/MLSL population; 0 = NLopt's default
@@ -25,8 +30,12 @@ struct NloptOptions {
   double ftol_rel = 0.0;  ///< NLopt relative f tolerance; 0 = off
   int record_every = 15;  ///< evaluations per history record (and per "generation")
 
+  /// "optimizer.<field> = <value>: ..." (nlopt_options_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// NLopt's keys of the [optimizer] table (record_every is validated but not a job-file key).
+[[nodiscard]] const schema::Schema<NloptOptions>& nlopt_options_schema();
 
 /// The algorithms offered, global first: GN_DIRECT, GN_DIRECT_L, GN_DIRECT_L_RAND,
 /// GN_CRS2_LM, GN_ISRES, GN_ESCH, GN_MLSL_LDS, LN_SBPLX, LN_NELDERMEAD, LN_BOBYQA,

@@ -17,7 +17,7 @@
 
 #include "core/join.hpp"
 #include "tuner/job.hpp"
-#include "tuner/optimizer_factory.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
 #include "tuner/tuning_objective.hpp"
 
@@ -150,20 +150,14 @@ std::optional<std::string> OptimizerBenchmarkOptions::validate() const {
   if (budget < 1) return "budget = " + std::to_string(budget) + ": must be at least 1";
   if (seeds < 1) return "seeds = " + std::to_string(seeds) + ": must be at least 1";
   if (threads < 0) return "threads = " + std::to_string(threads) + ": must be >= 0 (0 = all cores)";
-  const auto known = optimizer_names();
   for (const std::string& a : algorithms) {
-    std::string lower = a;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    const bool found = std::any_of(known.begin(), known.end(), [&](const std::string& k) {
-      std::string kl = k;
-      std::transform(kl.begin(), kl.end(), kl.begin(), [](unsigned char c) { return std::tolower(c); });
-      return kl == lower;
-    });
-    if (!found) return "algorithms: " + a + ": expected one of " + join(known);
-    const int nests = CuckooOptions{}.nests;
-    if ((lower == "csa" || lower == "cuckoo") && budget < nests)
+    const OptimizerEntry* e = find_optimizer(a);
+    if (!e) return "algorithms: " + a + ": expected one of " + join(optimizer_names());
+    StopCriteria b;
+    b.max_evaluations = budget;
+    if (e->check_budget && e->check_budget(OptimizerOptions{}, b))
       return "budget = " + std::to_string(budget) + ": cuckoo search needs at least one population (" +
-             std::to_string(nests) + " nests)";
+             std::to_string(CuckooOptions{}.nests) + " nests)";
   }
   return std::nullopt;
 }

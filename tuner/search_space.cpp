@@ -6,9 +6,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/format.hpp"
+
 namespace quadtune {
 
-const char* scale_name(Scale scale) { return scale == Scale::Log ? "log" : "linear"; }
+const EnumTable<Scale>& scale_table() {
+  static const EnumTable<Scale> t({
+      {Scale::Log, "log", "p = lower (upper / lower)^u: equal unit steps are equal factors"},
+      {Scale::Linear, "linear", "p = lower + u (upper - lower)"},
+  });
+  return t;
+}
+
+const char* scale_name(Scale scale) { return scale_table().name(scale).data(); }
 
 SearchSpace SearchSpace::around(const std::vector<std::string>& names, const Eigen::VectorXd& base,
                                 double factor, bool log) {
@@ -19,7 +29,7 @@ SearchSpace SearchSpace::around(const std::vector<std::string>& names, const Eig
   }
   if (!(factor > 1.0) || !std::isfinite(factor)) {
     std::ostringstream os;
-    os << "SearchSpace::around: factor = " << factor << ": must be finite and > 1";
+    os << "SearchSpace::around: factor = " << format_number(factor) << ": must be finite and > 1";
     throw std::invalid_argument(os.str());
   }
   SearchSpace s;
@@ -92,21 +102,21 @@ std::optional<std::string> SearchSpace::validate() const {
       return os.str();
     }
     if (!std::isfinite(lower[i]) || !std::isfinite(upper[i])) {
-      os << "bounds." << name << ": lower " << lower[i] << ", upper " << upper[i]
+      os << "bounds." << name << ": lower " << format_number(lower[i]) << ", upper " << format_number(upper[i])
          << ": both must be finite";
       return os.str();
     }
     if (lower[i] > upper[i]) {
-      os << "bounds." << name << ": lower " << lower[i] << " > upper " << upper[i];
+      os << "bounds." << name << ": lower " << format_number(lower[i]) << " > upper " << format_number(upper[i]);
       return os.str();
     }
     if (lower[i] == upper[i]) {
-      os << "bounds." << name << ": lower " << lower[i] << " = upper " << upper[i]
+      os << "bounds." << name << ": lower " << format_number(lower[i]) << " = upper " << format_number(upper[i])
          << ": the interval is empty (leave the gain out of the search instead)";
       return os.str();
     }
     if (scales[k] == Scale::Log && lower[i] <= 0.0) {
-      os << "bounds." << name << ": lower " << lower[i]
+      os << "bounds." << name << ": lower " << format_number(lower[i])
          << " on a log scale: must be > 0 (use a linear scale for signed gains)";
       return os.str();
     }

@@ -13,12 +13,16 @@
 
 #include <Eigen/Core>
 
+#include "core/enum_table.hpp"
+
 namespace quadtune {
 
 enum class Scale { Linear, Log };
 
 /// "linear" / "log".
 [[nodiscard]] const char* scale_name(Scale scale);
+/// The names of Scale (core/enum_table.hpp: ASCII case ignored).
+[[nodiscard]] const EnumTable<Scale>& scale_table();
 
 struct SearchSpace {
   std::vector<std::string> names;  ///< one per dimension, unique (e.g. "kp_x")

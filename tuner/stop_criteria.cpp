@@ -1,35 +1,39 @@
 #include "tuner/stop_criteria.hpp"
 
-#include <cmath>
-#include <sstream>
+#include "core/schema.hpp"
 
 namespace quadtune {
 
-namespace {
-template <typename T>
-std::string bad(const char* field, T value, const char* want) {
-  std::ostringstream os;
-  os << "stop." << field << " = " << value << ": " << want;
-  return os.str();
+const schema::Schema<StopCriteria>& stop_criteria_schema() {
+  using namespace schema;
+  using B = StopCriteria;
+  static const Schema<B> s{
+      "budget",
+      {
+          integer("max_evaluations", &B::max_evaluations, at_least(0, "(0 = no limit)"),
+                  "objective evaluations; never exceeded"),
+          integer("max_generations", &B::max_generations, at_least(0, "(0 = no limit)"),
+                  "completed generations"),
+          number("wall_seconds", &B::wall_seconds, non_negative("(0 = no limit)"), "s",
+                 "wall-clock budget"),
+          optional_number("target_cost", &B::target_cost, any_number(), "",
+                          "stop once the best cost is at or below this (the paper's rule)"),
+          integer("stagnation_generations", &B::stagnation_generations, at_least(0, "(0 = off)"),
+                  "stop after this many generations without improvement"),
+          number("stagnation_tolerance", &B::stagnation_tolerance, non_negative(), "",
+                 "an improvement counts when it lowers the best cost by more than this fraction "
+                 "of its magnitude"),
+      },
+      [](const B& b, const Schema<B>&) -> std::optional<Violation> {
+        if (b.max_evaluations == 0 && b.max_generations == 0 && b.wall_seconds == 0.0)
+          return Violation{"", "budget: none of max_evaluations, max_generations, wall_seconds is "
+                               "set: set at least one so that the run ends"};
+        return std::nullopt;
+      }};
+  return s;
 }
-}  // namespace
 
-std::optional<std::string> StopCriteria::validate() const {
-  if (max_evaluations < 0) return bad("max_evaluations", max_evaluations, "must be >= 0 (0 = no limit)");
-  if (max_generations < 0) return bad("max_generations", max_generations, "must be >= 0 (0 = no limit)");
-  if (!(std::isfinite(wall_seconds) && wall_seconds >= 0.0))
-    return bad("wall_seconds", wall_seconds, "must be finite and >= 0 (0 = no limit)");
-  if (target_cost && std::isnan(*target_cost)) return bad("target_cost", *target_cost, "must be a number");
-  if (stagnation_generations < 0)
-    return bad("stagnation_generations", stagnation_generations, "must be >= 0 (0 = off)");
-  if (!(std::isfinite(stagnation_tolerance) && stagnation_tolerance >= 0.0))
-    return bad("stagnation_tolerance", stagnation_tolerance, "must be finite and >= 0");
-  if (max_evaluations == 0 && max_generations == 0 && wall_seconds == 0.0)
-    return std::string(
-        "stop: none of max_evaluations, max_generations, wall_seconds is set: set at least one "
-        "so that the run ends");
-  return std::nullopt;
-}
+std::optional<std::string> StopCriteria::validate() const { return stop_criteria_schema().validate(*this); }
 
 namespace {
 struct NameOf {

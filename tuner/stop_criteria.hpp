@@ -7,6 +7,11 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 struct StopCriteria {
   long max_evaluations = 0;    ///< objective evaluations; 0 = no limit. Never exceeded.
   long max_generations = 0;    ///< completed generations; 0 = no limit
@@ -17,9 +22,12 @@ struct StopCriteria {
   double stagnation_tolerance = 1e-9;
 
   /// At least one of max_evaluations, max_generations, wall_seconds must be set so that every
-  /// run ends. nullopt when valid.
+  /// run ends. nullopt when valid; else "budget.<field> = <value>: ..." (stop_criteria_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// The [budget] table.
+[[nodiscard]] const schema::Schema<StopCriteria>& stop_criteria_schema();
 
 enum class StopReason {
   MaxEvaluations,  ///< the evaluation budget (or: the next batch would exceed it)

@@ -11,7 +11,7 @@
 
 #include "core/run_summary.hpp"
 #include "tuner/checkpoint.hpp"
-#include "tuner/optimizer_factory.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/tuning_objective.hpp"
 
 namespace quadtune {
@@ -23,15 +23,6 @@ std::string read_text(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-long planned_evaluations(const JobSpec& job) {
-  long plan = job.budget.max_evaluations;
-  if (job.algorithm == "csa" && job.budget.max_generations > 0) {
-    const long by_gen = job.cuckoo.nests * (1 + 2 * job.budget.max_generations);
-    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
-  }
-  return plan;
 }
 
 nlohmann::json runs_json(const JobSpec& job, const std::vector<RunSummary>& runs) {
@@ -116,7 +107,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
 
   const auto t0 = std::chrono::steady_clock::now();
   const double previous_elapsed = elog.replay().empty() ? 0.0 : elog.replay().back().elapsed_s;
-  const long planned = planned_evaluations(job);
+  const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
   size_t replay_next = 0;
   long batch = 0, live_evals = 0;
   double live_time = 0.0, last_elapsed = 0.0;
@@ -180,10 +171,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     return replay_next >= elog.replay().size() && o.should_stop && o.should_stop();
   };
 
-  OptimizerOptions oo;
+  OptimizerOptions oo = job.optimizer;
   oo.seed = job.seed;
-  oo.cuckoo = job.cuckoo;
-  oo.nlopt = job.nlopt;
   std::unique_ptr<Optimizer> opt = make_optimizer(job.algorithm, oo);
   // The base gains start the search (cuckoo search: nest 0; local methods: the start point),
   // clipped into the box when the job's bounds exclude them.

@@ -1,9 +1,8 @@
 #pragma once
 // What the four Gains structs share: their flat (name, value) form for the tuner and the
-// gain-set files, the check that every gain is a finite number >= 0, and the number format
-// used in messages (shortest text that reads back to the same double).
+// gain-set files and the check that every gain is a finite number >= 0 (messages use
+// core/format.hpp).
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -14,15 +13,9 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/format.hpp"
 
 namespace quadtune {
-
-/// Shortest decimal text that parses back to `v` ("-1", "0.0926", "nan", "inf").
-inline std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
 
 /// "<prefix>.<name> = <value>: must be a finite number >= 0" for the first bad gain.
 template <std::size_t N>

@@ -27,6 +27,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/format.hpp"
 #include "core/integrators/integrator.hpp"
 
 namespace quadtune {
@@ -42,7 +43,7 @@ struct Dp45Options {
   [[nodiscard]] std::optional<std::string> validate() const {
     auto fail = [](const char* name, double value, const char* want) {
       std::ostringstream os;
-      os << "dp45." << name << " = " << value << ": " << want;
+      os << "dp45." << name << " = " << format_number(value) << ": " << want;
       return std::optional<std::string>(os.str());
     };
     if (!(std::isfinite(rtol) && rtol >= 0.0)) return fail("rtol", rtol, "must be finite and >= 0");

@@ -1,0 +1,286 @@
+#pragma once
+// One schema per options struct: for each field the key as the user writes it in the job
+// file, its type, constraint, unit and doc. From the schema come
+//   - validate(): "<section>.<key> = <value>: must be <constraint>", the value in the one
+//     number format (core/format.hpp) — Ceres's OPTION_GT idea, with the job-file key path;
+//   - the TOML reader (tuner/table_reader.hpp: read_table), whose unknown-key message lists
+//     the schema's keys;
+//   - the key tables of docs/jobs.md (markdown_table; `quadtune schema --markdown` prints
+//     them and a test keeps docs/jobs.md equal to them).
+// A schema is built once (a function-local static) and only read afterwards.
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "core/enum_table.hpp"
+#include "core/format.hpp"
+
+namespace quadtune::schema {
+
+/// One end of a range; `text` replaces the number in messages and docs ("pi/2").
+struct Bound {
+  double value = 0.0;
+  bool inclusive = true;
+  std::string_view text = {};
+
+  [[nodiscard]] std::string str() const { return text.empty() ? format_number(value) : std::string(text); }
+};
+
+/// What a number field admits: an optional lower and upper bound, finiteness, and a note
+/// appended to the message ("(0 = no limit)").
+struct Constraint {
+  std::optional<Bound> lo, hi;
+  bool finite = true;     ///< false: any number but NaN (infinities allowed)
+  std::string_view note;  ///< e.g. "(0 = off)"
+
+  [[nodiscard]] bool admits(double v) const {
+    if (std::isnan(v)) return false;
+    if (finite && !std::isfinite(v)) return false;
+    if (lo && !(lo->inclusive ? v >= lo->value : v > lo->value)) return false;
+    if (hi && !(hi->inclusive ? v <= hi->value : v < hi->value)) return false;
+    return true;
+  }
+
+  /// "finite and > 0", "in [0, 1)", "at least 5" (integers), "finite", "a number".
+  [[nodiscard]] std::string text(bool integer) const {
+    std::string s;
+    if (lo && hi) {
+      s = std::string("in ") + (lo->inclusive ? "[" : "(") + lo->str() + ", " + hi->str() +
+          (hi->inclusive ? "]" : ")");
+    } else if (lo || hi) {
+      const Bound& b = lo ? *lo : *hi;
+      if (integer && b.inclusive) {
+        s = std::string(lo ? "at least " : "at most ") + b.str();
+      } else {
+        s = std::string(finite && !integer ? "finite and " : "") + (lo ? ">" : "<") +
+            (b.inclusive ? "= " : " ") + b.str();
+      }
+    } else {
+      s = finite ? "finite" : "a number";
+    }
+    if (!note.empty()) s += " " + std::string(note);
+    return s;
+  }
+};
+
+inline Constraint positive(std::string_view note = {}) { return {Bound{0.0, false}, std::nullopt, true, note}; }
+inline Constraint non_negative(std::string_view note = {}) { return {Bound{0.0, true}, std::nullopt, true, note}; }
+inline Constraint at_least(double lo, std::string_view note = {}) { return {Bound{lo, true}, std::nullopt, true, note}; }
+inline Constraint in_range(Bound lo, Bound hi, std::string_view note = {}) { return {lo, hi, true, note}; }
+inline Constraint finite_number(std::string_view note = {}) { return {std::nullopt, std::nullopt, true, note}; }
+inline Constraint any_number(std::string_view note = {}) { return {std::nullopt, std::nullopt, false, note}; }
+
+enum class Type { Number, Integer, Boolean, String, Enum, OptionalNumber };
+
+/// A field's access, erased: a reference to the member inside a struct (nested members too).
+template <class S, class T>
+using Ref = std::function<T&(S&)>;
+
+template <class S>
+struct EnumRef {
+  std::function<std::string_view(const S&)> name_of;
+  std::function<bool(S&, std::string_view)> set;  ///< false: not a name of the enum
+  std::function<std::string()> expected;          ///< "\"p2p\" or \"helix\""
+  std::function<std::vector<std::string_view>()> names;
+};
+
+template <class S>
+using Access = std::variant<Ref<S, double>, Ref<S, int>, Ref<S, long>, Ref<S, bool>,
+                            Ref<S, std::optional<double>>, Ref<S, std::string>, EnumRef<S>>;
+
+template <class S>
+struct Field {
+  std::string_view key;   ///< as the user writes it, relative to the schema's section
+  Type type = Type::Number;
+  Access<S> access;
+  Constraint constraint;  ///< numbers and integers only
+  std::string_view unit;  ///< SI unit for docs ("kg", "rad/s"); empty when unitless
+  std::string_view doc;
+  bool in_file = true;    ///< false: validated, but not a job-file key (and not documented)
+  std::string_view default_text = {};  ///< docs: replaces the default read from S{}
+
+  // Typed access; each asserts nothing: call the one matching `type`.
+  [[nodiscard]] double number(const S& s) const {
+    S& m = const_cast<S&>(s);
+    if (auto* r = std::get_if<Ref<S, double>>(&access)) return (*r)(m);
+    if (auto* r = std::get_if<Ref<S, int>>(&access)) return (*r)(m);
+    if (auto* r = std::get_if<Ref<S, long>>(&access)) return static_cast<double>((*r)(m));
+    if (auto* r = std::get_if<Ref<S, std::optional<double>>>(&access)) return (*r)(m).value_or(0.0);
+    return 0.0;
+  }
+
+  /// The value as text: shortest round-trip numbers, integers in full, enum names quoted.
+  [[nodiscard]] std::string value_text(const S& s, bool quote_strings = false) const {
+    S& m = const_cast<S&>(s);
+    return std::visit(
+        [&](const auto& r) -> std::string {
+          using R = std::decay_t<decltype(r)>;
+          const std::string q = quote_strings ? "\"" : "";
+          if constexpr (std::is_same_v<R, Ref<S, double>>) return format_number(r(m));
+          else if constexpr (std::is_same_v<R, Ref<S, int>> || std::is_same_v<R, Ref<S, long>>)
+            return std::to_string(r(m));
+          else if constexpr (std::is_same_v<R, Ref<S, bool>>) return r(m) ? "true" : "false";
+          else if constexpr (std::is_same_v<R, Ref<S, std::optional<double>>>)
+            return r(m) ? format_number(*r(m)) : std::string("none");
+          else if constexpr (std::is_same_v<R, Ref<S, std::string>>) return q + r(m) + q;
+          else return q + std::string(r.name_of(s)) + q;
+        },
+        access);
+  }
+};
+
+/// What is wrong, and with which key (relative to the section; empty for the whole table).
+struct Violation {
+  std::string key;
+  std::string message;
+};
+
+template <class S>
+struct Schema {
+  std::string section;  ///< the job-file table: "vehicle", "controller.options", "budget"
+  std::vector<Field<S>> fields;
+  /// Rules across fields, checked after every field passed; may be empty.
+  std::function<std::optional<Violation>(const S&, const Schema&)> check;
+
+  [[nodiscard]] std::string path(std::string_view key) const {
+    return section.empty() ? std::string(key) : section + "." + std::string(key);
+  }
+
+  [[nodiscard]] const Field<S>* find(std::string_view key) const {
+    for (const Field<S>& f : fields)
+      if (f.key == key) return &f;
+    return nullptr;
+  }
+
+  /// "<section>.<key> = <value>: <what>", the message every schema violation uses.
+  [[nodiscard]] Violation violation(const S& s, std::string_view key, std::string_view what) const {
+    const Field<S>* f = find(key);
+    std::string m = path(key);
+    if (f) m += " = " + f->value_text(s);
+    return {std::string(key), m + ": " + std::string(what)};
+  }
+
+  /// The first field outside its constraint, then the first failed cross-field rule.
+  [[nodiscard]] std::optional<Violation> first_violation(const S& s) const {
+    for (const Field<S>& f : fields) {
+      bool ok = true;
+      if (f.type == Type::Number || f.type == Type::Integer) {
+        ok = f.constraint.admits(f.number(s));
+      } else if (f.type == Type::OptionalNumber) {
+        auto& r = std::get<Ref<S, std::optional<double>>>(f.access);
+        const auto& v = r(const_cast<S&>(s));
+        ok = !v || f.constraint.admits(*v);
+      }
+      if (!ok)
+        return violation(s, f.key, "must be " + f.constraint.text(f.type == Type::Integer));
+    }
+    if (check) return check(s, *this);
+    return std::nullopt;
+  }
+
+  [[nodiscard]] std::optional<std::string> validate(const S& s) const {
+    if (auto v = first_violation(s)) return v->message;
+    return std::nullopt;
+  }
+};
+
+// ---- building fields -------------------------------------------------------------------
+
+template <class S, class T>
+Ref<S, T> member(T S::*m) {
+  return [m](S& s) -> T& { return s.*m; };
+}
+
+template <class S>
+Field<S> number(std::string_view key, Ref<S, double> r, Constraint c, std::string_view unit,
+                std::string_view doc) {
+  return {key, Type::Number, std::move(r), c, unit, doc};
+}
+template <class S>
+Field<S> number(std::string_view key, double S::*m, Constraint c, std::string_view unit,
+                std::string_view doc) {
+  return number<S>(key, member(m), c, unit, doc);
+}
+template <class S>
+Field<S> optional_number(std::string_view key, std::optional<double> S::*m, Constraint c,
+                         std::string_view unit, std::string_view doc) {
+  return {key, Type::OptionalNumber, member(m), c, unit, doc};
+}
+template <class S, class I>
+Field<S> integer(std::string_view key, I S::*m, Constraint c, std::string_view doc) {
+  return {key, Type::Integer, member(m), c, {}, doc};
+}
+template <class S>
+Field<S> boolean(std::string_view key, Ref<S, bool> r, std::string_view doc) {
+  return {key, Type::Boolean, std::move(r), {}, {}, doc};
+}
+template <class S>
+Field<S> boolean(std::string_view key, bool S::*m, std::string_view doc) {
+  return boolean<S>(key, member(m), doc);
+}
+template <class S>
+Field<S> text(std::string_view key, std::string S::*m, std::string_view doc) {
+  return {key, Type::String, member(m), {}, {}, doc};
+}
+/// An enum field read and written through its EnumTable (`table` is e.g. &task_kind_table).
+template <class S, class E>
+Field<S> enumeration(std::string_view key, Ref<S, E> r, const EnumTable<E>& (*table)(),
+                     std::string_view doc) {
+  EnumRef<S> e;
+  e.name_of = [r, table](const S& s) { return table().name(r(const_cast<S&>(s))); };
+  e.set = [r, table](S& s, std::string_view name) {
+    auto v = table().parse(name);
+    if (v) r(s) = *v;
+    return v.has_value();
+  };
+  e.expected = [table] { return table().expected(); };
+  e.names = [table] {
+    std::vector<std::string_view> v;
+    for (const auto& en : table().entries()) v.push_back(en.name);
+    return v;
+  };
+  return {key, Type::Enum, std::move(e), {}, {}, doc};
+}
+template <class S, class E>
+Field<S> enumeration(std::string_view key, E S::*m, const EnumTable<E>& (*table)(),
+                     std::string_view doc) {
+  return enumeration<S, E>(key, member(m), table, doc);
+}
+
+// ---- docs ------------------------------------------------------------------------------
+
+/// The docs/jobs.md table of a schema: | key | type | default | allowed | unit | meaning |,
+/// defaults taken from `defaults` (usually S{}) unless a field gives default_text.
+template <class S>
+std::string markdown_table(const Schema<S>& schema, const S& defaults) {
+  std::string out = "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+  for (const Field<S>& f : schema.fields) {
+    if (!f.in_file) continue;
+    std::string type, allowed;
+    switch (f.type) {
+      case Type::Number: type = "number"; allowed = f.constraint.text(false); break;
+      case Type::OptionalNumber: type = "number"; allowed = f.constraint.text(false); break;
+      case Type::Integer: type = "integer"; allowed = f.constraint.text(true); break;
+      case Type::Boolean: type = "bool"; allowed = "true, false"; break;
+      case Type::String: type = "string"; break;
+      case Type::Enum: {
+        type = "string";
+        const auto names = std::get<EnumRef<S>>(f.access).names();
+        for (std::size_t i = 0; i < names.size(); ++i)
+          allowed += (i ? ", " : "") + std::string("`\"") + std::string(names[i]) + "\"`";
+        break;
+      }
+    }
+    std::string def = f.default_text.empty() ? f.value_text(defaults, true) : std::string(f.default_text);
+    if (f.default_text.empty()) def = "`" + def + "`";
+    out += "| `" + std::string(f.key) + "` | " + type + " | " + def + " | " + allowed + " | " +
+           std::string(f.unit) + " | " + std::string(f.doc) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace quadtune::schema

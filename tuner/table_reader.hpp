@@ -1,0 +1,123 @@
+#pragma once
+// Reads one TOML table of a job file: typed getters that name the file, line, column and the
+// key path the user wrote in every error, a reader driven by a schema (core/schema.hpp), and
+// the unknown-key check, which lists the keys the table was asked for.
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/schema.hpp"
+#include "tuner/job_error.hpp"
+
+namespace quadtune {
+
+class TableReader {
+ public:
+  /// `path` is the table's dotted key path ("" at the top level, "controller.options").
+  TableReader(const toml::table& t, std::string path, const std::string& origin);
+
+  /// "<file>:<line>:<column>" of `n` (or of the table when null).
+  [[nodiscard]] std::string where(const toml::node* n) const;
+  /// The key path the user wrote: "<path>.<k>".
+  [[nodiscard]] std::string key(const std::string& k) const;
+
+  /// Throws JobError("<where>: <path>.<k>: <msg>").
+  [[noreturn]] void fail(const toml::node* n, const std::string& k, const std::string& msg) const;
+  /// Throws JobError("<where>: <msg>"); `msg` names the key itself (a schema violation).
+  [[noreturn]] void fail_at(const toml::node* n, const std::string& msg) const;
+
+  const toml::node* get(const std::string& k);
+  bool has(const std::string& k);
+  /// The node of `k` without marking it asked for (for error positions).
+  [[nodiscard]] const toml::node* peek(const std::string& k) const { return t_.get(k); }
+
+  std::optional<double> number(const std::string& k);
+  double number(const std::string& k, double def) { return number(k).value_or(def); }
+  std::optional<std::int64_t> integer(const std::string& k);
+  std::optional<std::string> string(const std::string& k);
+  std::optional<bool> boolean(const std::string& k);
+  const toml::table* table(const std::string& k);
+  const toml::array* array(const std::string& k);
+
+  /// Throws on the first key nobody asked for: "unknown key; expected one of <the keys
+  /// asked for, in the order asked>" (or `expected` when given).
+  void reject_unknown(const std::string& expected = {}) const;
+  /// The keys present in the table that nobody asked for, in file order.
+  [[nodiscard]] std::vector<std::string> unasked() const;
+
+  [[nodiscard]] static std::string type_name(const toml::node& n);
+
+  [[nodiscard]] const toml::table& raw() const { return t_; }
+  [[nodiscard]] const std::string& origin() const { return origin_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  void ask(const std::string& k);
+
+  const toml::table& t_;
+  std::string path_;
+  const std::string& origin_;
+  std::set<std::string> asked_;
+  std::vector<std::string> asked_order_;
+};
+
+/// Reads one field of a schema from the table, if present (type and enum names checked).
+template <class S>
+void read_field(TableReader& r, const schema::Field<S>& f, S& out) {
+  using namespace schema;
+  const std::string k(f.key);
+  switch (f.type) {
+    case Type::Number:
+      if (auto v = r.number(k)) std::get<Ref<S, double>>(f.access)(out) = *v;
+      break;
+    case Type::OptionalNumber:
+      if (auto v = r.number(k)) std::get<Ref<S, std::optional<double>>>(f.access)(out) = *v;
+      break;
+    case Type::Integer:
+      if (auto v = r.integer(k)) {
+        if (auto* ri = std::get_if<Ref<S, int>>(&f.access)) {
+          if (*v < INT32_MIN || *v > INT32_MAX)
+            r.fail(r.get(k), k, "expected an integer between " + std::to_string(INT32_MIN) +
+                                    " and " + std::to_string(INT32_MAX));
+          (*ri)(out) = static_cast<int>(*v);
+        } else {
+          std::get<Ref<S, long>>(f.access)(out) = static_cast<long>(*v);
+        }
+      }
+      break;
+    case Type::Boolean:
+      if (auto v = r.boolean(k)) std::get<Ref<S, bool>>(f.access)(out) = *v;
+      break;
+    case Type::String:
+      if (auto v = r.string(k)) std::get<Ref<S, std::string>>(f.access)(out) = *v;
+      break;
+    case Type::Enum:
+      if (auto v = r.string(k)) {
+        const auto& e = std::get<EnumRef<S>>(f.access);
+        if (!e.set(out, *v)) r.fail(r.get(k), k, "\"" + *v + "\" is not valid; expected " + e.expected());
+      }
+      break;
+  }
+}
+
+/// Throws JobError at the offending key's line (or the table's) when `s` violates the schema:
+/// "<file>:<line>:<column>: <section>.<key> = <value>: must be ...".
+template <class S>
+void check_schema(const TableReader& r, const schema::Schema<S>& sc, const S& s) {
+  if (auto v = sc.first_violation(s)) r.fail_at(v->key.empty() ? nullptr : r.peek(v->key), v->message);
+}
+
+/// The whole table from its schema: every job-file field, then unknown keys, then validate.
+template <class S>
+void read_table(TableReader r, const schema::Schema<S>& sc, S& out) {
+  for (const auto& f : sc.fields)
+    if (f.in_file) read_field(r, f, out);
+  r.reject_unknown();
+  check_schema(r, sc, out);
+}
+
+}  // namespace quadtune
