@@ -1,11 +1,13 @@
 #include "app/scenario_flags.hpp"
 
 #include "app/command_registry.hpp"
+#include "core/enums.hpp"
 
 namespace quadtune::app {
 
 void ScenarioFlags::add_to(CLI::App* cmd) {
-  cmd->add_option("--task", task, "p2p | helix (docs/trajectories.md)")->capture_default_str();
+  cmd->add_option("--task", task, task_kind_table().names() + " (docs/trajectories.md)")
+      ->capture_default_str();
   cmd->add_option("--traj", traj, "NT (raw set points) | T (quintic trajectory design)")
       ->capture_default_str();
   cmd->add_option("--scenario", scenario,
@@ -15,12 +17,14 @@ void ScenarioFlags::add_to(CLI::App* cmd) {
                   "default (yaw shaped, feed-forward full) | paper (yaw steps; feed-forward "
                   "none on p2p, full on helix)")
       ->capture_default_str();
-  cmd->add_option("--yaw", yaw, "shaped | steps (overrides the profile)");
-  cmd->add_option("--feedforward", feedforward, "full | none (overrides the profile)");
-  cmd->add_option("--actuator", actuator, "ideal | clipped (docs/model.md)")->capture_default_str();
-  cmd->add_option("--integrator", integrator, "bs3 | rk4 | dp45")->capture_default_str();
+  cmd->add_option("--yaw", yaw, yaw_mode_table().names() + " (overrides the profile)");
+  cmd->add_option("--feedforward", feedforward, feedforward_table().names() + " (overrides the profile)");
+  cmd->add_option("--actuator", actuator, actuator_table().names() + " (docs/model.md)")
+      ->capture_default_str();
+  cmd->add_option("--integrator", integrator, integrator_table().names())->capture_default_str();
   cmd->add_option("--step", step, "integration step and recording grid [s]")->capture_default_str();
-  cmd->add_option("--electrical", electrical, "absolute | above_hover (cost's electrical term)")
+  cmd->add_option("--electrical", electrical,
+                  electrical_term_table().names() + " (cost's electrical term)")
       ->capture_default_str();
   cmd->add_option("--noise", noise,
                   "on | off: measurement noise (default: on for --scenario perturbed, off for nominal)");
@@ -37,41 +41,27 @@ namespace {
 [[noreturn]] void fail(const std::string& flag, const std::string& value, const std::string& want) {
   throw UsageError(flag + " = " + value + ": expected " + want);
 }
+
+/// A flag's value through its enum table: the one case rule, the table's expected text.
+template <class E>
+E parse_flag(const char* flag, const std::string& value, const EnumTable<E>& table) {
+  const auto v = table.parse(value);
+  if (!v) fail(flag, value, table.expected(false));
+  return *v;
+}
 }  // namespace
 
 Scenario ScenarioFlags::resolve() const {
   Scenario s;
-  const auto kind = parse_task_kind(task);
-  if (!kind) fail("--task", task, "p2p or helix");
-  s.task.kind = *kind;
-  const auto tm = parse_traj_mode(traj);
-  if (!tm) fail("--traj", traj, "NT or T");
-  s.task.traj = *tm;
-  const auto pc = parse_plant_case(scenario);
-  if (!pc) fail("--scenario", scenario, "nominal or perturbed");
-  s.plant = *pc;
-  const auto pr = parse_profile(profile);
-  if (!pr) fail("--profile", profile, "default or paper");
-  apply_profile(s, *pr);
-  if (!yaw.empty()) {
-    const auto y = parse_yaw_mode(yaw);
-    if (!y) fail("--yaw", yaw, "shaped or steps");
-    s.task.yaw = *y;
-  }
-  if (!feedforward.empty()) {
-    const auto f = parse_feedforward(feedforward);
-    if (!f) fail("--feedforward", feedforward, "full or none");
-    s.feedforward = *f;
-  }
-  const auto act = parse_actuator(actuator);
-  if (!act) fail("--actuator", actuator, "ideal or clipped");
-  s.actuator = *act;
-  const auto m = parse_integrator(integrator);
-  if (!m) fail("--integrator", integrator, "bs3, rk4 or dp45");
-  s.method = *m;
-  const auto el = parse_electrical_term(electrical);
-  if (!el) fail("--electrical", electrical, "absolute or above_hover");
-  s.cost.electrical = *el;
+  s.task.kind = parse_flag("--task", task, task_kind_table());
+  s.task.traj = parse_flag("--traj", traj, traj_mode_table());
+  s.plant = parse_flag("--scenario", scenario, plant_case_table());
+  apply_profile(s, parse_flag("--profile", profile, profile_table()));
+  if (!yaw.empty()) s.task.yaw = parse_flag("--yaw", yaw, yaw_mode_table());
+  if (!feedforward.empty()) s.feedforward = parse_flag("--feedforward", feedforward, feedforward_table());
+  s.actuator = parse_flag("--actuator", actuator, actuator_table());
+  s.method = parse_flag("--integrator", integrator, integrator_table());
+  s.cost.electrical = parse_flag("--electrical", electrical, electrical_term_table());
   auto on_off = [](const char* flag, const std::string& v) -> std::optional<bool> {
     if (v.empty()) return std::nullopt;
     if (v != "on" && v != "off") fail(flag, v, "on or off");

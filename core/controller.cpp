@@ -15,7 +15,7 @@ const schema::Schema<ControllerOptions>& controller_options_schema() {
           number("thrust_floor_factor", &O::thrust_floor_factor,
                  in_range({0.0, true}, {1.0, false}, "(a fraction of the hover thrust)"), "",
                  "f_min = factor m^ g"),
-          boolean("tilt_limit", &O::tilt_limit, "saturate |phi_d| and |theta_d| at tilt_max"),
+          boolean("tilt_limit", &O::tilt_limit, "limit the commanded roll and pitch to plus or minus tilt_max"),
           // Beyond pi/2 the angle formulas would command an upside-down vehicle.
           number("tilt_max", &O::tilt_max, in_range({0.0, false}, {kPi / 2.0, false, "pi/2"}), "rad",
                  "the tilt limit"),

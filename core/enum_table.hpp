@@ -56,12 +56,15 @@ class EnumTable {
     return "?";
   }
 
-  /// `"p2p" or "helix"`, `"bs3", "rk4" or "dp45"`: what an error message says was expected.
-  [[nodiscard]] std::string expected() const {
+  /// `"p2p" or "helix"`, `"bs3", "rk4" or "dp45"`: what an error message says was expected,
+  /// quoted as a job file's TOML strings are (`quoted = false`: bare words, for command-line
+  /// flags: `p2p or helix`).
+  [[nodiscard]] std::string expected(bool quoted = true) const {
+    const std::string q = quoted ? "\"" : "";
     std::string s;
     for (std::size_t i = 0; i < entries_.size(); ++i) {
       if (i > 0) s += i + 1 == entries_.size() ? " or " : ", ";
-      s += "\"" + std::string(entries_[i].name) + "\"";
+      s += q + std::string(entries_[i].name) + q;
     }
     return s;
   }

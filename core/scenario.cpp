@@ -1,5 +1,7 @@
 #include "core/scenario.hpp"
 
+#include "core/format.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -9,7 +11,7 @@ namespace quadtune {
 namespace {
 std::string bad(const char* field, double v, const char* want) {
   std::ostringstream os;
-  os << "scenario." << field << " = " << v << ": " << want;
+  os << "scenario." << field << " = " << format_number(v) << ": " << want;
   return os.str();
 }
 }  // namespace

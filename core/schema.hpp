@@ -74,7 +74,11 @@ inline Constraint in_range(Bound lo, Bound hi, std::string_view note = {}) { ret
 inline Constraint finite_number(std::string_view note = {}) { return {std::nullopt, std::nullopt, true, note}; }
 inline Constraint any_number(std::string_view note = {}) { return {std::nullopt, std::nullopt, false, note}; }
 
-enum class Type { Number, Integer, Boolean, String, Enum, OptionalNumber };
+enum class Type {
+  Number, Integer, Boolean, String, Enum, OptionalNumber,
+  OptionalBoolean,  ///< unset = "as something else says" (e.g. the plant preset)
+  Custom,           ///< read by hand (arrays, tables, keys that act on others); documented only
+};
 
 /// A field's access, erased: a reference to the member inside a struct (nested members too).
 template <class S, class T>
@@ -90,7 +94,8 @@ struct EnumRef {
 
 template <class S>
 using Access = std::variant<Ref<S, double>, Ref<S, int>, Ref<S, long>, Ref<S, bool>,
-                            Ref<S, std::optional<double>>, Ref<S, std::string>, EnumRef<S>>;
+                            Ref<S, std::optional<double>>, Ref<S, std::string>, EnumRef<S>,
+                            Ref<S, std::optional<bool>>, std::monostate>;
 
 template <class S>
 struct Field {
@@ -102,6 +107,8 @@ struct Field {
   std::string_view doc;
   bool in_file = true;    ///< false: validated, but not a job-file key (and not documented)
   std::string_view default_text = {};  ///< docs: replaces the default read from S{}
+  std::string_view type_text = {};     ///< docs: replaces the type column (Custom fields)
+  std::string_view allowed_text = {};  ///< docs: replaces the allowed column
 
   // Typed access; each asserts nothing: call the one matching `type`.
   [[nodiscard]] double number(const S& s) const {
@@ -127,6 +134,9 @@ struct Field {
           else if constexpr (std::is_same_v<R, Ref<S, std::optional<double>>>)
             return r(m) ? format_number(*r(m)) : std::string("none");
           else if constexpr (std::is_same_v<R, Ref<S, std::string>>) return q + r(m) + q;
+          else if constexpr (std::is_same_v<R, Ref<S, std::optional<bool>>>)
+            return r(m) ? (*r(m) ? "true" : "false") : std::string("unset");
+          else if constexpr (std::is_same_v<R, std::monostate>) return std::string(default_text);
           else return q + std::string(r.name_of(s)) + q;
         },
         access);
@@ -223,8 +233,29 @@ Field<S> boolean(std::string_view key, bool S::*m, std::string_view doc) {
   return boolean<S>(key, member(m), doc);
 }
 template <class S>
+Field<S> optional_boolean(std::string_view key, Ref<S, std::optional<bool>> r,
+                          std::string_view default_text, std::string_view doc) {
+  Field<S> f{key, Type::OptionalBoolean, std::move(r), {}, {}, doc};
+  f.default_text = default_text;
+  return f;
+}
+template <class S>
 Field<S> text(std::string_view key, std::string S::*m, std::string_view doc) {
   return {key, Type::String, member(m), {}, {}, doc};
+}
+template <class S>
+Field<S> text(std::string_view key, Ref<S, std::string> r, std::string_view doc) {
+  return {key, Type::String, std::move(r), {}, {}, doc};
+}
+/// A key the reader handles by hand; the schema lists it (unknown-key message, docs).
+template <class S>
+Field<S> custom(std::string_view key, std::string_view type_text, std::string_view default_text,
+                std::string_view allowed_text, std::string_view unit, std::string_view doc) {
+  Field<S> f{key, Type::Custom, std::monostate{}, {}, unit, doc};
+  f.default_text = default_text;
+  f.type_text = type_text;
+  f.allowed_text = allowed_text;
+  return f;
 }
 /// An enum field read and written through its EnumTable (`table` is e.g. &task_kind_table).
 template <class S, class E>
@@ -267,6 +298,8 @@ std::string markdown_table(const Schema<S>& schema, const S& defaults) {
       case Type::Integer: type = "integer"; allowed = f.constraint.text(true); break;
       case Type::Boolean: type = "bool"; allowed = "true, false"; break;
       case Type::String: type = "string"; break;
+      case Type::OptionalBoolean: type = "bool"; allowed = "true, false"; break;
+      case Type::Custom: break;
       case Type::Enum: {
         type = "string";
         const auto names = std::get<EnumRef<S>>(f.access).names();
@@ -275,8 +308,10 @@ std::string markdown_table(const Schema<S>& schema, const S& defaults) {
         break;
       }
     }
+    if (!f.type_text.empty()) type = f.type_text;
+    if (!f.allowed_text.empty()) allowed = f.allowed_text;
     std::string def = f.default_text.empty() ? f.value_text(defaults, true) : std::string(f.default_text);
-    if (f.default_text.empty()) def = "`" + def + "`";
+    if (f.default_text.empty() && f.type != Type::Custom) def = "`" + def + "`";
     out += "| `" + std::string(f.key) + "` | " + type + " | " + def + " | " + allowed + " | " +
            std::string(f.unit) + " | " + std::string(f.doc) + " |\n";
   }

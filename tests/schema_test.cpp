@@ -94,6 +94,27 @@ TEST(JobFile, MessagesNameFileLineAndKeyPath) {
             "j.toml:4:13: cost.objective: \"rms\" is not valid; expected \"L\" or \"L_rms\"");
 }
 
+TEST(JobFile, ScenarioTablesComeFromTheirSchemas) {
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[simulation]\nstep = 0.10000001\n" + kTail),
+            "j.toml:4:8: simulation.step = 0.10000001: must be in (0, 0.1]");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[simulation]\nmax_tilt = 2\n" + kTail),
+            "j.toml:4:12: simulation.max_tilt = 2: must be in (0, pi/2)");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[task]\nkind = \"loop\"\n" + kTail),
+            "j.toml:4:8: task.kind: \"loop\" is not valid; expected \"p2p\" or \"helix\"");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[task]\ncolour = 1\n" + kTail),
+            "j.toml:4:10: task.colour: unknown key; expected one of kind, traj, profile, yaw, "
+            "feedforward, velocity_continuous_join, waypoints");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[[scenarios]]\nplant = \"perturbed\"\n"
+                      "noise_variance = -1\n" + kTail),
+            "j.toml:5:18: scenarios.noise_variance = -1: must be finite and >= 0");
+  const JobSpec j = parse_job_text("[controller]\nkind = \"pc\"\n[task]\ntraj = \"nt\"\n[[scenarios]]\n"
+                                   "plant = \"Perturbed\"\ndrag = false\n" + kTail,
+                                   "j.toml", ".");
+  EXPECT_EQ(j.scenarios.at(0).scenario.task.traj, TrajMode::NT);
+  EXPECT_TRUE(j.scenarios.at(0).scenario.perturbed());
+  EXPECT_EQ(j.scenarios.at(0).scenario.drag, false);
+}
+
 TEST(JobFile, EnumNamesIgnoreCase) {
   const JobSpec j = parse_job_text("[controller]\nkind = \"PC\"\nscale = \"Linear\"\n[cost]\nobjective = "
                                    "\"l_rms\"\n" + kTail,

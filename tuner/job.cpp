@@ -10,6 +10,7 @@
 #include "core/enums.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
+#include "core/scenario_schema.hpp"
 #include "core/schema.hpp"
 #include "tuner/table_reader.hpp"
 
@@ -27,25 +28,17 @@ std::optional<E> parse_enum(TableReader& r, const std::string& k, const EnumTabl
   return v;
 }
 
-template <class Parse>
-auto parse_enum(TableReader& r, const std::string& k, Parse parse, const std::string& expected)
-    -> decltype(parse(std::string_view{})) {
-  const auto s = r.string(k);
-  if (!s) return std::nullopt;
-  auto v = parse(*s);
-  if (!v) r.fail(r.get(k), k, "\"" + *s + "\" is not valid; expected " + expected);
-  return v;
-}
-
 /// [task], [cost], [simulation] fill a template scenario that each [[scenarios]] entry copies.
 void read_task(TableReader r, Scenario& s) {
-  if (auto k = parse_enum(r, "kind", task_kind_table())) s.task.kind = *k;
-  if (auto t = parse_enum(r, "traj", traj_mode_table())) s.task.traj = *t;
+  const auto& sc = task_schema();
+  read_field(r, sc, "kind", s);
+  read_field(r, sc, "traj", s);
+  // The profile sets yaw and feed-forward for the kind; explicit keys then override it.
   auto profile = parse_enum(r, "profile", profile_table());
   apply_profile(s, profile.value_or(Profile::Default));
-  if (auto y = parse_enum(r, "yaw", yaw_mode_table())) s.task.yaw = *y;
-  if (auto f = parse_enum(r, "feedforward", feedforward_table())) s.feedforward = *f;
-  if (auto b = r.boolean("velocity_continuous_join")) s.task.velocity_continuous_join = *b;
+  read_field(r, sc, "yaw", s);
+  read_field(r, sc, "feedforward", s);
+  read_field(r, sc, "velocity_continuous_join", s);
   if (const toml::array* wps = r.array("waypoints")) {
     PlanSpec plan;
     for (size_t i = 0; i < wps->size(); ++i) {
@@ -79,32 +72,17 @@ void read_task(TableReader r, Scenario& s) {
       r.fail(r.get("waypoints"), "waypoints", "the first waypoint must be at t = 0");
     s.waypoints = plan;
   }
-  r.reject_unknown();
+  r.reject_unknown(schema_keys(sc));
 }
 
-void read_simulation(TableReader r, Scenario& s) {
-  if (auto m = parse_enum(r, "integrator", integrator_table())) s.method = *m;
-  s.step = r.number("step", s.step);
-  s.dp45_rtol = r.number("dp45_rtol", s.dp45_rtol);
-  s.dp45_atol = r.number("dp45_atol", s.dp45_atol);
-  s.divergence.max_tilt = r.number("max_tilt", s.divergence.max_tilt);
-  s.divergence.max_position_error = r.number("max_position_error", s.divergence.max_position_error);
-  s.divergence.penalty = r.number("divergence_penalty", s.divergence.penalty);
-  r.reject_unknown();
-}
+void read_simulation(TableReader r, Scenario& s) { read_table(r, simulation_schema(), s); }
 
 /// One [[scenarios]] entry; a `seeds` array expands it into one scenario per seed.
 void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobScenario>& out) {
+  const auto& sc = scenario_entry_schema();
   Scenario s = base;
-  if (auto p = parse_enum(r, "plant", parse_plant_case, "\"nominal\" or \"perturbed\""))
-    s.plant = *p;
-  if (auto a = parse_enum(r, "actuator", parse_actuator, "\"ideal\" or \"clipped\"")) s.actuator = *a;
-  s.perturbation_factor = r.number("perturbation_factor", s.perturbation_factor);
-  if (auto b = r.boolean("drag")) s.drag = *b;
-  if (auto b = r.boolean("gyroscopic")) s.gyroscopic = *b;
-  if (auto b = r.boolean("noise")) s.noise.enabled = *b;
-  s.noise.variance = r.number("noise_variance", s.noise.variance);
-  s.noise.sensor_period = r.number("sensor_period", s.noise.sensor_period);
+  for (const auto& f : sc.fields)
+    if (f.type != schema::Type::Custom) read_field(r, f, s);
   if (const toml::array* w = r.array("wind")) {
     bool ok = w->size() == 3;
     for (size_t i = 0; ok && i < w->size(); ++i) ok = (*w)[i].is_number();
@@ -124,6 +102,7 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   if (r.has("wind") && !s.drag.value_or(s.perturbed()))
     r.fail(r.get("wind"), "wind", "acts through the drag model, which is off in this scenario "
                                   "(set drag = true)");
+  check_schema(r, sc, s);
   const double weight = r.number("weight", 1.0);
   if (!(weight > 0.0)) r.fail(r.get("weight"), "weight", "expected a number > 0");
   std::string label = r.string("label").value_or(std::string(plant_case_name(s.plant)));
@@ -141,7 +120,7 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
       seeds.push_back(static_cast<std::uint64_t>(n.value<std::int64_t>().value()));
     }
   }
-  r.reject_unknown();
+  r.reject_unknown(schema_keys(sc));
   if (seeds.empty()) seeds.push_back(s.seed);
   for (std::uint64_t seed : seeds) {
     Scenario si = s;

@@ -6,6 +6,7 @@
 #include "core/cost.hpp"
 #include "core/enums.hpp"
 #include "core/params.hpp"
+#include "core/scenario_schema.hpp"
 #include "core/schema.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/search_space.hpp"
@@ -50,6 +51,9 @@ std::vector<std::pair<std::string, std::string>> job_doc_tables() {
       {"vehicle", schema::markdown_table(quad_params_schema(), QuadParams{})},
       {"controller.options", schema::markdown_table(controller_options_schema(), ControllerOptions{})},
       {"cost", schema::markdown_table(cost_options_schema(), CostOptions{})},
+      {"task", schema::markdown_table(task_schema(), Scenario{})},
+      {"scenarios", schema::markdown_table(scenario_entry_schema(), Scenario{})},
+      {"simulation", schema::markdown_table(simulation_schema(), Scenario{})},
       {"optimizer", optimizer_markdown()},
       {"budget", schema::markdown_table(stop_criteria_schema(), StopCriteria{})},
       {"enums", enums_markdown()},

@@ -92,6 +92,11 @@ void read_field(TableReader& r, const schema::Field<S>& f, S& out) {
     case Type::Boolean:
       if (auto v = r.boolean(k)) std::get<Ref<S, bool>>(f.access)(out) = *v;
       break;
+    case Type::OptionalBoolean:
+      if (auto v = r.boolean(k)) std::get<Ref<S, std::optional<bool>>>(f.access)(out) = *v;
+      break;
+    case Type::Custom:
+      break;
     case Type::String:
       if (auto v = r.string(k)) std::get<Ref<S, std::string>>(f.access)(out) = *v;
       break;
@@ -111,12 +116,30 @@ void check_schema(const TableReader& r, const schema::Schema<S>& sc, const S& s)
   if (auto v = sc.first_violation(s)) r.fail_at(v->key.empty() ? nullptr : r.peek(v->key), v->message);
 }
 
-/// The whole table from its schema: every job-file field, then unknown keys, then validate.
+/// Reads the field `key` of the schema (which must list it).
+template <class S>
+void read_field(TableReader& r, const schema::Schema<S>& sc, std::string_view key, S& out) {
+  read_field(r, *sc.find(key), out);
+}
+
+/// "a, b, c": the job-file keys of a schema, in its order (for the unknown-key message).
+template <class S>
+std::string schema_keys(const schema::Schema<S>& sc) {
+  std::string out;
+  for (const auto& f : sc.fields)
+    if (f.in_file) out += (out.empty() ? "" : ", ") + std::string(f.key);
+  return out;
+}
+
+/// The whole table from its schema: every job-file field, then unknown keys (listed from the
+/// schema), then validate. Custom fields are the caller's (read them before).
 template <class S>
 void read_table(TableReader r, const schema::Schema<S>& sc, S& out) {
   for (const auto& f : sc.fields)
     if (f.in_file) read_field(r, f, out);
-  r.reject_unknown();
+  for (const auto& f : sc.fields)
+    if (f.in_file) (void)r.has(std::string(f.key));
+  r.reject_unknown(schema_keys(sc));
   check_schema(r, sc, out);
 }
 
