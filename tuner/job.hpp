@@ -13,10 +13,13 @@
 #include "core/controllers/controller_kind.hpp"
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
+#include "tuner/constraints.hpp"
 #include "tuner/job_error.hpp"
 #include "tuner/optimizer_registry.hpp"
+#include "tuner/robust_aggregate.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/stop_criteria.hpp"
+#include "tuner/uncertainty_set.hpp"
 
 namespace quadtune {
 
@@ -39,6 +42,10 @@ struct JobSpec {
   SearchSpace space;              ///< the free gains and their bounds
 
   std::vector<JobScenario> scenarios;
+  UncertaintySet uncertainty;     ///< [uncertainty]: crossed with the scenarios (empty: none)
+  AggregateOptions aggregate;     ///< [objective]: how a candidate's case costs become one
+  ConstraintOptions constraints;  ///< [constraints]
+  ValidationOptions validation;   ///< [validation]: the held-out check after tuning
 
   std::string algorithm = "csa";   ///< canonical name of an optimizer_registry() entry
   OptimizerOptions optimizer;      ///< its options as [optimizer] set them (seed: see `seed`)
