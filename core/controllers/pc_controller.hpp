@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -42,6 +43,8 @@ struct PcGains {
   /// kp_x kp_y kp_z kd_x kd_y kd_z ki_x ki_y ki_z lambda_phi lambda_theta lambda_psi
   /// k_phi k_theta k_psi — the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static PcGains paper() { return PcGains{}; }
 
   Eigen::VectorXd to_vector() const;
@@ -54,6 +57,9 @@ struct PcGains {
 
 class PcController {
  public:
+  using Gains = PcGains;
+  static constexpr ControllerKind kind = ControllerKind::PC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   PcController(const PcGains& gains, const ControllerContext& context);
 

@@ -6,41 +6,55 @@
 #include <Eigen/Geometry>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
-#include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
 namespace {
-constexpr std::array<std::string_view, ScGains::size> kNames = {
-    "k3_x",   "k3_y",   "k3_z",   "k3_phi",   "k3_theta",   "k3_psi",
-    "q_x",    "q_y",    "q_z",    "q_phi",    "q_theta",    "q_psi",
-    "lbar_x", "lbar_y", "lbar_z", "lbar_phi", "lbar_theta", "lbar_psi",
-    "abar_x", "abar_y", "abar_z", "abar_phi", "abar_theta", "abar_psi"};
+
+// Per channel: position channels in m and s, attitude channels in rad and s.
+constexpr std::string_view kK3 = "surface gain [1/s]", kQ = "switching gain [m/s^2 | rad/s^2]",
+                           kLbar = "surface slope [1/s]", kAbar = "surface integral gain [1/s^2]";
+constexpr GainTable<ScGains, Vec6, ScGains::size> kTable{
+    "sc",
+    {{{"k3_x", &ScGains::k3, 0, kK3},
+      {"k3_y", &ScGains::k3, 1, kK3},
+      {"k3_z", &ScGains::k3, 2, kK3},
+      {"k3_phi", &ScGains::k3, 3, kK3},
+      {"k3_theta", &ScGains::k3, 4, kK3},
+      {"k3_psi", &ScGains::k3, 5, kK3},
+      {"q_x", &ScGains::q, 0, kQ},
+      {"q_y", &ScGains::q, 1, kQ},
+      {"q_z", &ScGains::q, 2, kQ},
+      {"q_phi", &ScGains::q, 3, kQ},
+      {"q_theta", &ScGains::q, 4, kQ},
+      {"q_psi", &ScGains::q, 5, kQ},
+      {"lbar_x", &ScGains::lbar, 0, kLbar},
+      {"lbar_y", &ScGains::lbar, 1, kLbar},
+      {"lbar_z", &ScGains::lbar, 2, kLbar},
+      {"lbar_phi", &ScGains::lbar, 3, kLbar},
+      {"lbar_theta", &ScGains::lbar, 4, kLbar},
+      {"lbar_psi", &ScGains::lbar, 5, kLbar},
+      {"abar_x", &ScGains::abar, 0, kAbar},
+      {"abar_y", &ScGains::abar, 1, kAbar},
+      {"abar_z", &ScGains::abar, 2, kAbar},
+      {"abar_phi", &ScGains::abar, 3, kAbar},
+      {"abar_theta", &ScGains::abar, 4, kAbar},
+      {"abar_psi", &ScGains::abar, 5, kAbar}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(ScGains) == sizeof(double) * ScGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
+
 }  // namespace
 
 const std::array<std::string_view, ScGains::size>& ScGains::names() { return kNames; }
-
-Eigen::VectorXd ScGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << k3, q, lbar, abar;
-  return v;
-}
-
-ScGains ScGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("sc", size, v);
-  ScGains g;
-  g.k3 = v.segment<6>(0);
-  g.q = v.segment<6>(6);
-  g.lbar = v.segment<6>(12);
-  g.abar = v.segment<6>(18);
-  return g;
-}
-
-std::optional<std::string> ScGains::validate() const {
-  return check_gain_vector("sc", kNames, to_vector());
-}
+const std::array<std::string_view, ScGains::size>& ScGains::docs() { return kDocs; }
+Eigen::VectorXd ScGains::to_vector() const { return kTable.to_vector(*this); }
+ScGains ScGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> ScGains::validate() const { return kTable.validate(*this); }
 
 ScController::ScController(const ScGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
@@ -60,31 +74,18 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
   ControllerOutput out;
 
   // Position channels j = 0..2: they set the attitude command, so they come first.
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
+  const PositionErrors e = position_errors(y, ref);
   Vec3 v_r;
   for (int j = 0; j < 3; ++j) {
-    const double sj = e_v[j] + g_.lbar[j] * e_r[j] + g_.abar[j] * s.xi[j];
-    v_r[j] = ref.acc[j] + g_.lbar[j] * e_v[j] + g_.abar[j] * e_r[j] + g_.k3[j] * sj +
+    const double sj = e.e_v[j] + g_.lbar[j] * e.e_r[j] + g_.abar[j] * s.xi[j];
+    v_r[j] = ref.acc[j] + g_.lbar[j] * e.e_v[j] + g_.abar[j] * e.e_r[j] + g_.k3[j] * sj +
              g_.q[j] * sgn(sj);
   }
-  double w = v_r.z() + p.g;
-  const double w_min = o.thrust_floor_factor * p.g;
-  if (o.thrust_floor && w < w_min) {
-    w = w_min;
-    out.thrust_floor_active = true;
-  }
+  const double w = apply_thrust_floor(v_r.z() + p.g, thrust_floor_acceleration(ctx_), o, out);
   out.command.F = p.m * std::sqrt(v_r.x() * v_r.x() + v_r.y() * v_r.y() + w * w);
+  // SC uses the measured yaw where the others use psi_d (docs/controllers.md).
   const SinCos yaw{trig_y.ss, trig_y.cs};
-  const double sp = yaw.s, cp = yaw.c;
-  const double a = v_r.x() * sp - v_r.y() * cp;
-  const Vec2 att_raw(std::atan(a / w),
-                     std::atan((v_r.x() * cp + v_r.y() * sp) / std::sqrt(a * a + w * w)));
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  finish_outer_loop(attitude_from_force(Vec3(v_r.x(), v_r.y(), w), yaw), e.e_r, s, o, out);
 
   // Attitude channels j = 3..5.
   const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
@@ -97,10 +98,9 @@ ControllerOutput ScController::compute(const Measurement& y, const Reference& re
     v_o[j] = d.eta_ddot[j] + g_.lbar[c] * e_o_dot[j] + g_.abar[c] * e_o[j] + g_.k3[c] * sj +
              g_.q[c] * sgn(sj);
   }
-  const AttitudeTrig tr(trig_y);
   const Vec3 Iz = I_hat_ * y.zeta_B;
   out.command.tau_B =
-      I_hat_ * (tr.W() * v_o + tr.W_dot(y.eta_dot) * y.eta_dot) + y.zeta_B.cross(Iz);
+      I_hat_ * (trig_y.W() * v_o + trig_y.W_dot(y.eta_dot) * y.eta_dot) + y.zeta_B.cross(Iz);
   out.xi_eta_dot = e_o;
   return out;
 }

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -42,6 +43,8 @@ struct ScGains {
   /// k3_x k3_y k3_z k3_phi k3_theta k3_psi, then q_*, lbar_*, abar_* with the same suffixes —
   /// the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static ScGains paper() { return ScGains{}; }
 
   Eigen::VectorXd to_vector() const;
@@ -53,6 +56,9 @@ struct ScGains {
 
 class ScController {
  public:
+  using Gains = ScGains;
+  static constexpr ControllerKind kind = ControllerKind::SC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   ScController(const ScGains& gains, const ControllerContext& context);
 

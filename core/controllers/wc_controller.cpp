@@ -3,42 +3,49 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
 namespace {
-constexpr std::array<std::string_view, WcGains::size> kNames = {
-    "kpx", "kix", "kdx", "kpy", "kiy", "kdy", "kpz", "kiz", "kdz",
-    "kp_phi", "kd_phi", "kp_theta", "kd_theta", "kp_psi", "kd_psi"};
+
+// x and y gains act on the tilt angle [rad], z gains on the thrust [N].
+constexpr std::string_view kP = "position P [rad/m | N/m]",
+                           kI = "position I [rad/(m s) | N/(m s)]",
+                           kD = "position D [rad s/m | N s/m]", kPatt = "attitude P [N m/rad]",
+                           kDatt = "attitude D [N m s/rad]";
+// Grouped by axis, as the paper lists them (not by member).
+constexpr GainTable<WcGains, Vec3, WcGains::size> kTable{
+    "wc",
+    {{{"kpx", &WcGains::kp, 0, kP},
+      {"kix", &WcGains::ki, 0, kI},
+      {"kdx", &WcGains::kd, 0, kD},
+      {"kpy", &WcGains::kp, 1, kP},
+      {"kiy", &WcGains::ki, 1, kI},
+      {"kdy", &WcGains::kd, 1, kD},
+      {"kpz", &WcGains::kp, 2, kP},
+      {"kiz", &WcGains::ki, 2, kI},
+      {"kdz", &WcGains::kd, 2, kD},
+      {"kp_phi", &WcGains::kp_att, 0, kPatt},
+      {"kd_phi", &WcGains::kd_att, 0, kDatt},
+      {"kp_theta", &WcGains::kp_att, 1, kPatt},
+      {"kd_theta", &WcGains::kd_att, 1, kDatt},
+      {"kp_psi", &WcGains::kp_att, 2, kPatt},
+      {"kd_psi", &WcGains::kd_att, 2, kDatt}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(WcGains) == sizeof(double) * WcGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
+
 }  // namespace
 
 const std::array<std::string_view, WcGains::size>& WcGains::names() { return kNames; }
-
-Eigen::VectorXd WcGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << kp.x(), ki.x(), kd.x(), kp.y(), ki.y(), kd.y(), kp.z(), ki.z(), kd.z(),
-       kp_att.x(), kd_att.x(), kp_att.y(), kd_att.y(), kp_att.z(), kd_att.z();
-  return v;
-}
-
-WcGains WcGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("wc", size, v);
-  WcGains g;
-  for (int a = 0; a < 3; ++a) {
-    g.kp[a] = v[3 * a];
-    g.ki[a] = v[3 * a + 1];
-    g.kd[a] = v[3 * a + 2];
-    g.kp_att[a] = v[9 + 2 * a];
-    g.kd_att[a] = v[9 + 2 * a + 1];
-  }
-  return g;
-}
-
-std::optional<std::string> WcGains::validate() const {
-  return check_gain_vector("wc", kNames, to_vector());
-}
+const std::array<std::string_view, WcGains::size>& WcGains::docs() { return kDocs; }
+Eigen::VectorXd WcGains::to_vector() const { return kTable.to_vector(*this); }
+WcGains WcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> WcGains::validate() const { return kTable.validate(*this); }
 
 WcController::WcController(const WcGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context) {
@@ -51,26 +58,13 @@ ControllerOutput WcController::compute(const Measurement& y, const Reference& re
   const ControllerOptions& o = ctx_.options;
   ControllerOutput out;
 
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
-  const Vec3 u = g_.kp.cwiseProduct(e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e_v);
-  const SinCos psi_d = sin_cos(ref.psi);
-  const double spd = psi_d.s, cpd = psi_d.c;
-  const Vec2 att_raw(u.x() * spd - u.y() * cpd, u.x() * cpd + u.y() * spd);
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  const PositionErrors e = position_errors(y, ref);
+  const Vec3 u = g_.kp.cwiseProduct(e.e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e.e_v);
+  finish_outer_loop(yaw_frame(u.x(), u.y(), sin_cos(ref.psi)), e.e_r, s, o, out);
 
   const double cf = trig_y.cf, ct = trig_y.ct;
-  double F = p.m * p.g / (cf * ct) + u.z();
-  const double f_min = o.thrust_floor_factor * p.m * p.g;
-  if (o.thrust_floor && F < f_min) {
-    F = f_min;
-    out.thrust_floor_active = true;
-  }
-  out.command.F = F;
+  out.command.F =
+      apply_thrust_floor(p.m * p.g / (cf * ct) + u.z(), thrust_floor_force(ctx_), o, out);
 
   const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
   out.command.tau_B = g_.kp_att.cwiseProduct(d.eta - y.eta) - g_.kd_att.cwiseProduct(y.eta_dot);

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -34,6 +35,8 @@ struct WcGains {
   /// kpx kix kdx kpy kiy kdy kpz kiz kdz kp_phi kd_phi kp_theta kd_theta kp_psi kd_psi —
   /// the order of to_vector().
   static const std::array<std::string_view, size>& names();
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, size>& docs();
   static WcGains paper() { return WcGains{}; }
 
   Eigen::VectorXd to_vector() const;
@@ -45,6 +48,9 @@ struct WcGains {
 
 class WcController {
  public:
+  using Gains = WcGains;
+  static constexpr ControllerKind kind = ControllerKind::WC;
+
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
   WcController(const WcGains& gains, const ControllerContext& context);
 
