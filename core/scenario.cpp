@@ -41,13 +41,7 @@ std::optional<std::string> Scenario::validate() const {
   if (!wind_I.isZero(0.0) && !terms().drag)
     return "scenario.wind: wind acts through the drag model, which is off in this scenario; "
            "set drag = true or plant = \"perturbed\"";
-  if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
-    return bad("divergence.max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
-  if (!(divergence.max_position_error > 0.0))
-    return bad("divergence.max_position_error", divergence.max_position_error, "must be > 0 m");
-  if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
-    return bad("divergence.penalty", divergence.penalty, "must be a finite number > 0");
-  return std::nullopt;
+  return divergence.validate();
 }
 
 DisturbanceTerms Scenario::terms() const {

@@ -24,12 +24,15 @@ std::optional<std::string> SimSetup::validate() const {
     return bad("dp45_atol", dp45_atol, "must be a finite number > 0");
   if (!(sensor_period > 0.0) || !std::isfinite(sensor_period))
     return bad("sensor_period", sensor_period, "must be a finite number > 0 [s]");
-  if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
-    return bad("max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
-  if (!(divergence.max_position_error > 0.0))
-    return bad("max_position_error", divergence.max_position_error, "must be > 0 m");
-  if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
-    return bad("divergence_penalty", divergence.penalty, "must be a finite number > 0");
+  return divergence.validate();
+}
+
+std::optional<std::string> DivergenceOptions::validate() const {
+  if (!(max_tilt > 0.0) || !(max_tilt < 1.5707963267948966))
+    return bad("max_tilt", max_tilt, "must lie in (0, pi/2) rad");
+  if (!(max_position_error > 0.0)) return bad("max_position_error", max_position_error, "must be > 0 m");
+  if (!(penalty > 0.0) || !std::isfinite(penalty))
+    return bad("divergence_penalty", penalty, "must be a finite number > 0");
   return std::nullopt;
 }
 

@@ -37,6 +37,9 @@ struct DivergenceOptions {
   double max_tilt = 1.2;              ///< |phi| or |theta| above this diverges [rad]
   double max_position_error = 10.0;   ///< ||r_d - r|| above this diverges [m]
   double penalty = 1e6;               ///< cost = penalty * (2 - t_div / Ts)
+
+  /// Messages name the [simulation] keys: "simulation.max_tilt = 2: must lie in (0, pi/2) rad".
+  [[nodiscard]] std::optional<std::string> validate() const;
 };
 
 struct SimSetup {

@@ -250,8 +250,8 @@ TEST(JobFile, BaseGainsFromAFileRelativeToTheJobsFolder) {
 TEST(JobFile, AnNloptAlgorithmIsMatchedWithoutCaseAndGetsItsOptions) {
   const JobSpec j = parse(kController + kBudget + "[optimizer]\nalgorithm = \"ln_sbplx\"\nxtol_rel = 1e-4\n");
   EXPECT_EQ(j.algorithm, "LN_SBPLX");
-  EXPECT_EQ(j.nlopt.xtol_rel, 1e-4);
-  EXPECT_EQ(parse(kController + kBudget + "[optimizer]\nalgorithm = \"cuckoo\"\nnests = 8\n").cuckoo.nests, 8);
+  EXPECT_EQ(j.optimizer.nlopt.xtol_rel, 1e-4);
+  EXPECT_EQ(parse(kController + kBudget + "[optimizer]\nalgorithm = \"cuckoo\"\nnests = 8\n").optimizer.cuckoo.nests, 8);
 }
 
 TEST(JobFile, LoadJobFileKeepsTheExactTextAndReadsRelativePathsFromItsFolder) {
@@ -444,11 +444,11 @@ TEST(JobFileErrors, OptimizerAndBudgetRanges) {
   EXPECT_THAT(l.problem, HasSubstr("below one population of 20 nests"));
 }
 
-// --- correct messages that the schema-driven reader will give ---------------------------
-// Today these name C++ structs ("vehicle.: params.m = -1"), lose the line, or pass.
+// --- messages of the schema-driven reader: the key path as the file writes it, and its line ---
+// Before the schema-driven reader these named C++ structs ("vehicle.: params.m = -1"), lost
+// the line, or passed.
 
 TEST(JobFileErrorsSchema, AnInvalidVehicleValueNamesItsKeyAndLine) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: \"vehicle.: params.m = -1: ...\")";
   const std::string text = "[vehicle]\nm = -1\n" + kController + kBudget;
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "m = -1"));
@@ -456,7 +456,6 @@ TEST(JobFileErrorsSchema, AnInvalidVehicleValueNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnInvalidControllerOptionNamesItsKeyAndLine) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: \"controller.options.: controller.tilt_max = 2\")";
   const std::string text = kController + "[controller.options]\ntilt_max = 2\n" + kBudget;
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "tilt_max"));
@@ -464,7 +463,6 @@ TEST(JobFileErrorsSchema, AnInvalidControllerOptionNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnInvalidCostWeightNamesItsKeyAndLine) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: \"cost.: cost....\")";
   const std::string text = kController + kBudget + "[cost]\nw_tracking = -1\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "w_tracking"));
@@ -472,7 +470,6 @@ TEST(JobFileErrorsSchema, AnInvalidCostWeightNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnInvalidSimulationStepNamesItsKeyAndLine) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: no line, \"scenario.step\")";
   const std::string text = kController + kBudget + "[simulation]\nstep = 0\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "step = 0"));
@@ -480,7 +477,6 @@ TEST(JobFileErrorsSchema, AnInvalidSimulationStepNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnInvalidOptimizerOptionNamesItsKeyAndLine) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: \"optimizer.: ...\")";
   const std::string text = kController + kBudget + "[optimizer]\npa = 7\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "pa = 7"));
@@ -488,7 +484,6 @@ TEST(JobFileErrorsSchema, AnInvalidOptimizerOptionNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnOptionOfAnotherAlgorithmIsRefused) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: pa under LN_SBPLX is accepted)";
   const std::string text = kController + kBudget + "[optimizer]\nalgorithm = \"LN_SBPLX\"\npa = 0.3\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "pa = 0.3"));
@@ -496,7 +491,6 @@ TEST(JobFileErrorsSchema, AnOptionOfAnotherAlgorithmIsRefused) {
 }
 
 TEST(JobFileErrorsSchema, ABudgetWithoutALimitNamesItsTable) {
-  GTEST_SKIP() << "enabled when the schema reader lands (today: \"budget.: ...\")";
   const std::string text = kController + "[budget]\nstagnation_tolerance = 0.1\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "[budget]"));
