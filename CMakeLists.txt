@@ -59,6 +59,9 @@ file(GLOB QUADTUNE_REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
 add_library(quadtune_report STATIC ${QUADTUNE_REPORT_SOURCES})
 target_include_directories(quadtune_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_report PUBLIC nlohmann_json::nlohmann_json)
+# report/ depends on nothing of ours, so any layer may render with it: the tuner writes the
+# validation report of every tuning run (tuner/validation.hpp).
+target_link_libraries(quadtune_tuner PUBLIC quadtune_report)
 
 # service/: the durable job store (SQLite) and the workers that drain it.
 find_package(SQLite3 REQUIRED)

@@ -3,12 +3,16 @@
 #include <iostream>
 
 #include "app/command_registry.hpp"
+#include "app/job_loading.hpp"
 #include "app/scenario_flags.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/gain_set.hpp"
 #include "core/run_summary.hpp"
 #include "core/simulation.hpp"
 #include "core/time_series.hpp"
+#include "tuner/case_set.hpp"
+#include "tuner/job.hpp"
+#include "tuner/validation.hpp"
 
 namespace quadtune::app {
 namespace {
@@ -19,26 +23,106 @@ struct SimulateFlags {
   std::string csv_file;
   bool json = false;
   ScenarioFlags scenario;
+  // One run of a job's validation set (docs/jobs.md#validation): the scenario and the sample
+  // come from the job, not from the scenario flags.
+  std::string job_file;
+  long validation_run = 0;
+  long validation_runs = 0;
+  std::uint64_t validation_seed = 0;
+  bool run_given = false, runs_given = false, seed_given = false, controller_given = false;
+  std::vector<std::string> scenario_flags_given;
 };
 
+GainSet read_gains_or_usage_error(const std::string& file, ControllerKind kind,
+                                  const std::string& expected_from) {
+  GainSet gains;
+  try {
+    gains = read_gain_set(file);
+  } catch (const GainSetError& e) {
+    throw UsageError(e.what());
+  }
+  if (gains.controller != kind)
+    throw UsageError(file + ": gains are for controller " +
+                     std::string(controller_kind_name(gains.controller)) + ", but " + expected_from);
+  return gains;
+}
+
+/// Rebuilds run I of the job's validation set exactly (the same CaseSet as `validate`) and
+/// simulates it.
+int run_validation_case(const SimulateFlags& f) {
+  if (!f.scenario_flags_given.empty())
+    throw UsageError(f.scenario_flags_given.front() +
+                     " cannot be combined with --job: the run's scenario comes from the job");
+  if (!f.run_given)
+    throw UsageError("--job needs --validation-run I: the run of the job's validation set to simulate");
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  const JobSpec& job = jf.spec;
+  const std::string kind_name(controller_kind_name(job.controller));
+  if (f.controller_given && parse_controller_kind(f.controller) != job.controller)
+    throw UsageError("--controller = " + f.controller + ": job " + f.job_file + " tunes " + kind_name);
+  const GainSet gains = f.gains_file.empty()
+                            ? paper_gains(job.controller)
+                            : read_gains_or_usage_error(f.gains_file, job.controller,
+                                                        "job " + f.job_file + " tunes " + kind_name);
+  const long runs = f.runs_given ? f.validation_runs : job.validation.runs;
+  if (runs < 1)
+    throw UsageError("--validation-runs = " + std::to_string(runs) + ": expected at least 1");
+  if (f.validation_run < 1 || f.validation_run > runs)
+    throw UsageError("--validation-run = " + std::to_string(f.validation_run) +
+                     ": expected a run between 1 and " + std::to_string(runs));
+  const std::uint64_t seed = f.seed_given ? f.validation_seed : validation_seed(job);
+
+  const CaseSet cs = CaseSet::for_validation(job, static_cast<std::size_t>(runs), seed);
+  const auto i = static_cast<std::size_t>(f.validation_run - 1);
+  const ScenarioCase& c = cs.cases()[i];
+  const Scenario& s = cs.scenarios()[cs.scenario_of(i)];
+  std::optional<AnyController> controller;
+  try {
+    controller = make_controller(gains, ControllerContext{c.setup->nominal, c.setup->controller});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError((f.gains_file.empty() ? std::string("paper gains") : f.gains_file) + ": " + e.what());
+  }
+  TimeSeries series;
+  const RunSummary r = simulate(*c.setup, c.sample, *controller, f.csv_file.empty() ? nullptr : &series);
+  if (!f.csv_file.empty()) write_time_series_csv(f.csv_file, series.samples());
+  if (f.json) {
+    nlohmann::json j = scenario_to_json(s);
+    j["controller"] = kind_name;
+    j["gains"] = f.gains_file.empty() ? std::string("paper") : f.gains_file;
+    j["job"] = job.name;
+    j["job_file"] = f.job_file;
+    j["label"] = cs.labels()[i];
+    j["validation_run"] = f.validation_run;
+    j["validation_runs"] = runs;
+    j["validation_seed"] = seed;
+    j["noise_seed"] = c.sample.noise_seed;
+    j.update(summary_to_json(r));
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "quadtune simulate: " << kind_name << ", validation run " << f.validation_run
+              << " of " << runs << " (seed " << seed << ") of job " << job.name << ": "
+              << cs.labels()[i] << "\n  " << task_kind_name(s.task.kind) << "-"
+              << traj_mode_name(s.task.traj) << ", " << plant_case_name(s.plant) << " (yaw "
+              << yaw_mode_name(s.task.yaw) << ", feed-forward " << feedforward_name(s.feedforward)
+              << ", actuator " << actuator_name(s.actuator) << ", noise seed " << c.sample.noise_seed
+              << ")\n"
+              << summary_to_text(r);
+    if (!f.csv_file.empty()) std::cout << "time series   " << f.csv_file << "\n";
+  }
+  return 0;
+}
+
 int run_simulate(const SimulateFlags& f) {
+  if (!f.job_file.empty()) return run_validation_case(f);
+  if (f.run_given || f.runs_given || f.seed_given)
+    throw UsageError("--validation-run, --validation-runs and --validation-seed need --job JOB.toml");
   const auto kind = parse_controller_kind(f.controller);
   if (!kind) throw UsageError("--controller = " + f.controller + ": expected pc, wc, mc or sc");
   Scenario s = f.scenario.resolve();
-  GainSet gains;
-  if (f.gains_file.empty()) {
-    gains = paper_gains(*kind);
-  } else {
-    try {
-      gains = read_gain_set(f.gains_file);
-    } catch (const GainSetError& e) {
-      throw UsageError(e.what());
-    }
-    if (gains.controller != *kind)
-      throw UsageError(f.gains_file + ": gains are for controller " +
-                       std::string(controller_kind_name(gains.controller)) + ", but --controller = " +
-                       f.controller);
-  }
+  const GainSet gains = f.gains_file.empty()
+                            ? paper_gains(*kind)
+                            : read_gains_or_usage_error(f.gains_file, *kind,
+                                                        "--controller = " + f.controller);
   TimeSeries series;
   const RunSummary r = simulate(s, gains, f.csv_file.empty() ? nullptr : &series);
   if (!f.csv_file.empty()) write_time_series_csv(f.csv_file, series.samples());
@@ -70,7 +154,31 @@ CommandRegistrar reg(20, [](CLI::App& root, int& exit_code) {
   flags->scenario.add_to(cmd);
   cmd->add_option("--csv", flags->csv_file, "write the full time series to this CSV file");
   cmd->add_flag("--json", flags->json, "print exactly one JSON object on stdout");
-  cmd->callback([flags, &exit_code] { exit_code = run_simulate(*flags); });
+  cmd->add_option("--job", flags->job_file,
+                  "with --validation-run: simulate one run of this job's validation set "
+                  "(docs/jobs.md#validation; the scenario flags do not apply)");
+  cmd->add_option("--validation-run", flags->validation_run,
+                  "the run to rebuild, 1..N, as `validate` numbers and lists them");
+  cmd->add_option("--validation-runs", flags->validation_runs,
+                  "N, the size of the validation set (default: the job's [validation] runs)");
+  cmd->add_option("--validation-seed", flags->validation_seed,
+                  "its seed (default: [validation] seed, else the uncertainty seed + 1)");
+  cmd->callback([flags, cmd, &exit_code] {
+    flags->runs_given = cmd->count("--validation-runs") > 0;
+    flags->seed_given = cmd->count("--validation-seed") > 0;
+    flags->controller_given = cmd->count("--controller") > 0;
+    flags->run_given = cmd->count("--validation-run") > 0;
+    // Every other option given is a scenario flag, which --job replaces.
+    flags->scenario_flags_given.clear();
+    for (const CLI::Option* opt : cmd->get_options()) {
+      const std::string name = opt->get_name();
+      if (opt->count() == 0 || name.starts_with("--validation") || name == "--controller" ||
+          name == "--gains" || name == "--csv" || name == "--json" || name == "--job")
+        continue;
+      flags->scenario_flags_given.push_back(name);
+    }
+    exit_code = run_simulate(*flags);
+  });
 });
 
 }  // namespace

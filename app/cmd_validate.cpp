@@ -1,0 +1,155 @@
+// quadtune validate: Monte-Carlo validation of a gain set on a held-out draw of a job's
+// uncertainty (docs/jobs.md#validation).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/command_registry.hpp"
+#include "app/job_loading.hpp"
+#include "core/gain_set.hpp"
+#include "tuner/job.hpp"
+#include "tuner/validation.hpp"
+
+namespace quadtune::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ValidateFlags {
+  std::string gains_file;
+  std::string job_file;
+  long runs = 0;             ///< given when count("--runs")
+  std::uint64_t seed = 0;    ///< given when count("--seed")
+  std::string out = ".";
+  int threads = 0;
+  bool quiet = false;
+  bool json = false;
+  bool runs_given = false, seed_given = false;
+};
+
+/// Runs done on stderr: a counter on a terminal, a line every few seconds otherwise.
+class RunProgress {
+ public:
+  explicit RunProgress(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
+  void operator()(std::size_t done, std::size_t total) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (done < total && since < (tty_ ? 0.2 : 5.0)) return;
+    last_ = now;
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[Kvalidate: %zu/%zu runs", done, total);
+      open_ = true;
+    } else {
+      std::fprintf(stderr, "validate: %zu/%zu runs\n", done, total);
+    }
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (open_) std::fprintf(stderr, "\n");
+    open_ = false;
+  }
+
+ private:
+  bool enabled_, tty_;
+  bool open_ = false;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+int run_validate(const ValidateFlags& f) {
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  const JobSpec& job = jf.spec;
+  GainSet gains;
+  try {
+    gains = read_gain_set(f.gains_file);
+  } catch (const GainSetError& e) {
+    throw UsageError(e.what());
+  }
+  if (gains.controller != job.controller)
+    throw UsageError(f.gains_file + ": gains are for controller " +
+                     std::string(controller_kind_name(gains.controller)) + ", but job " +
+                     f.job_file + " tunes " + std::string(controller_kind_name(job.controller)));
+  if (f.runs_given && f.runs < 1)
+    throw UsageError("--runs = " + std::to_string(f.runs) + ": expected at least 1");
+  if (!f.runs_given && job.validation.runs < 1)
+    throw UsageError(f.job_file + ": validation.runs = " + std::to_string(job.validation.runs) +
+                     " (validation off); give --runs N with N >= 1");
+  if (f.threads < 0) throw UsageError("--threads = " + std::to_string(f.threads) + ": expected >= 0");
+  if (fs::exists(f.out) && !fs::is_directory(f.out))
+    throw UsageError("--out = " + f.out + ": exists and is not a directory");
+
+  ValidationRunOptions o;
+  if (f.runs_given) o.runs = static_cast<std::size_t>(f.runs);
+  if (f.seed_given) o.seed = f.seed;
+  o.threads = f.threads;
+  o.gains_file = f.gains_file;
+  RunProgress progress(!f.quiet);
+  o.on_progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
+
+  ValidationResult r;
+  try {
+    r = validate_gains(job, gains, o);
+  } catch (const std::invalid_argument& e) {
+    progress.finish();
+    throw UsageError(f.gains_file + ": " + e.what());
+  }
+  progress.finish();
+
+  std::error_code ec;
+  fs::create_directories(f.out, ec);
+  if (ec) throw UsageError("--out = " + f.out + ": cannot create the directory: " + ec.message());
+  write_validation(f.out, r);
+
+  if (f.json) {
+    nlohmann::json j = validation_summary_json(r);
+    j["validation_json"] = (fs::path(f.out) / "validation.json").string();
+    j["validation_html"] = (fs::path(f.out) / "validation.html").string();
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "quadtune validate: " << r.controller << " gains " << f.gains_file << " on job "
+              << job.name << ": " << (r.failures.empty() ? "no run failed" : "some runs FAILED")
+              << "\n"
+              << validation_text(r) << "  results       "
+              << (fs::path(f.out) / "validation.json").string() << ", "
+              << (fs::path(f.out) / "validation.html").string() << "\n";
+  }
+  return r.failures.empty() ? 0 : 1;
+}
+
+CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+  auto f = std::make_shared<ValidateFlags>();
+  CLI::App* cmd = root.add_subcommand(
+      "validate",
+      "Monte-Carlo validation of a gain set on held-out draws of a job's uncertainty "
+      "(exit 0: no run failed, 1: some failed)");
+  cmd->footer(
+      "A failure is a run that diverged or whose solver failed; the failure probability is "
+      "reported with its one-sided 95 % Clopper-Pearson upper bound. Without [uncertainty] the "
+      "job's scenarios run under the paper's perturbation with fresh noise seeds. Writes "
+      "DIR/validation.json and a self-contained DIR/validation.html; every failed run is listed "
+      "with the `quadtune simulate --job ... --validation-run I` command that reproduces it. "
+      "See docs/jobs.md#validation.");
+  cmd->add_option("gains", f->gains_file, "gain-set JSON (e.g. a tuning run's best.json)")->required();
+  cmd->add_option("--job", f->job_file, "the job file whose scenarios and uncertainty to draw from")
+      ->required();
+  cmd->add_option("--runs", f->runs, "number of runs (default: the job's [validation] runs, 200)");
+  cmd->add_option("--seed", f->seed,
+                  "seed of the held-out draws (default: [validation] seed, else the "
+                  "uncertainty seed + 1)");
+  cmd->add_option("--out", f->out, "output directory (created)")->capture_default_str();
+  cmd->add_option("--threads", f->threads,
+                  "worker threads (default: all cores); results do not depend on it");
+  cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
+  cmd->add_flag("--json", f->json, "print the summary as one JSON object");
+  cmd->callback([f, cmd, &exit_code] {
+    f->runs_given = cmd->count("--runs") > 0;
+    f->seed_given = cmd->count("--seed") > 0;
+    exit_code = run_validate(*f);
+  });
+});
+
+}  // namespace
+}  // namespace quadtune::app

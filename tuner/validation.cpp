@@ -1,0 +1,297 @@
+#include "tuner/validation.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/controllers/any_controller.hpp"
+#include "tuner/case_set.hpp"
+#include "tuner/checkpoint.hpp"
+#include "tuner/job.hpp"
+#include "tuner/optimizer_benchmark.hpp"  // quantile (type 7)
+#include "tuner/thread_pool.hpp"
+
+namespace quadtune {
+
+namespace {
+
+/// Keeps ||e_pos|| of every `stride`-th grid sample: one allocation per run (reserved at
+/// begin), nothing per step.
+class PositionErrorSink final : public SampleSink {
+ public:
+  PositionErrorSink(long stride, std::vector<double>& out) : stride_(stride), out_(out) {}
+  void begin(long samples) override {
+    out_.clear();
+    out_.reserve(static_cast<std::size_t>(samples / stride_ + 1));
+  }
+  void record(const Sample& s) override {
+    if (k_ % stride_ == 0) out_.push_back(s.e_pos.norm());
+    ++k_;
+  }
+
+ private:
+  long stride_;
+  long k_ = 0;
+  std::vector<double>& out_;
+};
+
+bool shell_safe(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ||
+           c == '/' || c == '=' || c == ':' || c == '+' || c == ',';
+  });
+}
+
+std::string shell_quote(const std::string& s) {
+  if (shell_safe(s)) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json run_json(const ValidationResult& r, std::size_t i, bool with_command) {
+  const ValidationRun& v = r.run[i];
+  nlohmann::json j;
+  j["run"] = v.run;
+  j["label"] = v.label;
+  j["scenario"] = v.scenario;
+  j["status"] = v.error.empty() ? std::string(run_status_name(v.status)) : std::string("error");
+  j["failed"] = v.failed;
+  j["sentence"] = v.sentence;
+  if (!v.error.empty()) j["error"] = v.error;
+  j["L"] = v.L;
+  j["L_rms"] = v.L_rms;
+  j["objective"] = v.objective;
+  j["peak_current"] = v.peak_current;
+  j["infeasible_fraction"] = v.infeasible_fraction;
+  j["t_end"] = v.t_end;
+  if (with_command)
+    j["reproduce"] = reproduce_command(r.job_file, r.gains_file, v.run, r.runs, r.seed);
+  return j;
+}
+
+}  // namespace
+
+std::uint64_t validation_seed(const JobSpec& job) {
+  return job.validation.seed ? *job.validation.seed : job.uncertainty.seed + 1;
+}
+
+ValidationHistogram histogram_of(const std::vector<double>& values) {
+  ValidationHistogram h;
+  if (values.empty()) return h;
+  const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
+  const double lo = *mn, hi = *mx;
+  const std::size_t bins =
+      hi > lo ? std::clamp<std::size_t>(
+                    static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(values.size())))),
+                    1, 30)
+              : 1;
+  const double width = hi > lo ? (hi - lo) / static_cast<double>(bins) : 1.0;
+  for (std::size_t b = 0; b <= bins; ++b)
+    h.edges.push_back(b == bins ? (hi > lo ? hi : lo + width) : lo + width * static_cast<double>(b));
+  h.counts.assign(bins, 0);
+  for (double v : values) {
+    auto b = static_cast<std::size_t>(std::floor((v - lo) / width));
+    h.counts[std::min(b, bins - 1)]++;
+  }
+  return h;
+}
+
+std::string reproduce_command(const std::string& job_file, const std::string& gains_file,
+                              std::size_t run, std::size_t runs, std::uint64_t seed) {
+  return "quadtune simulate --job " + shell_quote(job_file) + " --gains " +
+         shell_quote(gains_file.empty() ? std::string("GAINS") : gains_file) +
+         " --validation-run " + std::to_string(run) + " --validation-runs " + std::to_string(runs) +
+         " --validation-seed " + std::to_string(seed);
+}
+
+ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
+                                const ValidationRunOptions& o) {
+  if (gains.controller != job.controller)
+    throw std::invalid_argument("gains are for controller " +
+                                std::string(controller_kind_name(gains.controller)) +
+                                ", but the job tunes " +
+                                std::string(controller_kind_name(job.controller)));
+  const long runs_wanted = o.runs ? static_cast<long>(*o.runs) : job.validation.runs;
+  if (runs_wanted < 1)
+    throw std::invalid_argument("validation runs = " + std::to_string(runs_wanted) +
+                                ": expected at least 1");
+  if (!(o.envelope_dt > 0.0) || !std::isfinite(o.envelope_dt))
+    throw std::invalid_argument("envelope_dt must be a number > 0 [s]");
+  const auto runs = static_cast<std::size_t>(runs_wanted);
+
+  ValidationResult r;
+  r.job = job.name;
+  r.job_file = job.file.string();
+  r.gains_file = o.gains_file;
+  r.controller = controller_kind_name(job.controller);
+  r.runs = runs;
+  r.seed = o.seed ? *o.seed : validation_seed(job);
+  r.uncertainty = !job.uncertainty.empty();
+
+  const CaseSet cs = CaseSet::for_validation(job, runs, r.seed);
+  // One controller per job scenario: each is built on its setup's nominal model (throws
+  // std::invalid_argument for gains that cannot build one: bad input, nothing run).
+  std::vector<AnyController> controllers;
+  std::vector<long> strides;
+  for (std::size_t s = 0; s < cs.scenarios().size(); ++s) {
+    const SimSetup& setup = cs.setup(s);
+    controllers.push_back(make_controller(gains, ControllerContext{setup.nominal, setup.controller}));
+    strides.push_back(std::max(1L, std::lround(o.envelope_dt / setup.step)));
+  }
+
+  r.run.resize(runs);
+  std::vector<std::vector<double>> traces(o.record_envelope ? runs : 0);
+  std::vector<long> samples(runs, 0), infeasible(runs, 0);
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  ThreadPool pool(o.threads);
+  pool.for_each(runs, [&](std::size_t i) {
+    const ScenarioCase& c = cs.cases()[i];
+    ValidationRun& v = r.run[i];
+    v.run = i + 1;
+    v.label = cs.labels()[i];
+    v.scenario = cs.scenario_of(i);
+    try {
+      std::optional<PositionErrorSink> sink;
+      if (o.record_envelope) sink.emplace(strides[v.scenario], traces[i]);
+      const RunSummary s =
+          simulate(*c.setup, c.sample, controllers[v.scenario], sink ? &*sink : nullptr);
+      v.status = s.status;
+      v.failed = s.diverged || !std::isfinite(s.objective);
+      v.sentence = s.sentence;
+      v.L = s.terms.L;
+      v.L_rms = s.L_rms;
+      v.objective = s.objective;
+      v.peak_current = s.peak_current;
+      v.t_end = s.t_end;
+      samples[i] = s.samples;
+      infeasible[i] = s.infeasible_samples;
+      v.infeasible_fraction =
+          s.samples > 0 ? static_cast<double>(s.infeasible_samples) / static_cast<double>(s.samples) : 0.0;
+    } catch (const std::exception& e) {
+      v.failed = true;
+      v.error = e.what();
+      v.sentence = std::string("the run threw: ") + e.what();
+      v.L = v.L_rms = v.objective = failure_penalty(c.setup->divergence);
+    }
+    if (o.on_progress) {
+      const std::size_t n = ++done;
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.on_progress(n, runs);
+    }
+  });
+
+  // Everything below runs in index order: the same at any thread count.
+  std::vector<double> completed_L;
+  long all_samples = 0, all_infeasible = 0;
+  for (std::size_t i = 0; i < runs; ++i) {
+    if (r.run[i].failed) r.failures.push_back(i);
+    else completed_L.push_back(r.run[i].L);
+    all_samples += samples[i];
+    all_infeasible += infeasible[i];
+  }
+  r.bound = failure_bound(r.failures.size(), runs);
+  r.completed = completed_L.size();
+  if (!completed_L.empty()) {
+    r.median_L = quantile(completed_L, 0.5);
+    r.worst_L = *std::max_element(completed_L.begin(), completed_L.end());
+  }
+  r.infeasible_fraction =
+      all_samples > 0 ? static_cast<double>(all_infeasible) / static_cast<double>(all_samples) : 0.0;
+  r.histogram = histogram_of(completed_L);
+
+  std::vector<std::size_t> order(runs);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return r.run[a].objective > r.run[b].objective;
+  });
+  order.resize(std::min<std::size_t>(5, runs));
+  r.worst = order;
+
+  if (o.record_envelope) {
+    r.envelope.dt = o.envelope_dt;
+    std::size_t bins = 0;
+    for (const auto& t : traces) bins = std::max(bins, t.size());
+    std::vector<double> column;
+    for (std::size_t b = 0; b < bins; ++b) {
+      column.clear();
+      for (const auto& t : traces)
+        if (b < t.size() && std::isfinite(t[b])) column.push_back(t[b]);
+      if (column.empty()) continue;
+      r.envelope.t.push_back(static_cast<double>(b) * o.envelope_dt);
+      r.envelope.median.push_back(quantile(column, 0.5));
+      r.envelope.p95.push_back(quantile(column, 0.95));
+      r.envelope.max.push_back(*std::max_element(column.begin(), column.end()));
+      r.envelope.runs.push_back(column.size());
+    }
+  }
+  return r;
+}
+
+nlohmann::json validation_summary_json(const ValidationResult& r) {
+  nlohmann::json j;
+  j["runs"] = r.runs;
+  j["failures"] = r.failures.size();
+  j["failure_upper_95"] = r.bound.upper;
+  j["median_L"] = optional_number(r.median_L);
+  j["worst_L"] = optional_number(r.worst_L);
+  j["infeasible_fraction"] = r.infeasible_fraction;
+  j["seed"] = r.seed;
+  return j;
+}
+
+nlohmann::json validation_json(const ValidationResult& r) {
+  nlohmann::json j;
+  j["software"] = std::string("quadtune ") + QUADTUNE_VERSION;
+  j["job"] = r.job;
+  j["job_file"] = r.job_file;
+  j["gains_file"] = r.gains_file;
+  j["controller"] = r.controller;
+  j["draws"] = r.uncertainty ? "uncertainty set (held-out Latin hypercube from the seed)"
+                             : "the job's scenarios under the paper's perturbation, fresh noise seeds";
+  j.update(validation_summary_json(r));
+  j["completed"] = r.completed;
+  j["failure_probability"] = {{"estimate", r.bound.estimate},
+                              {"upper", r.bound.upper},
+                              {"confidence", r.bound.confidence},
+                              {"method", "one-sided Clopper-Pearson"}};
+  j["definitions"] = {
+      {"failure", "a run that diverged (non-finite state, tilt or position limit), whose solver "
+                  "failed, or that threw"},
+      {"failure_upper_95", "one-sided 95 % Clopper-Pearson upper bound of the failure probability"},
+      {"median_L", "median of L over the completed runs"},
+      {"worst_L", "largest L over the completed runs"},
+      {"infeasible_fraction", "share of all scored samples with a rotor speed outside [0, w_max]"},
+      {"envelope", "per time bin, median, 95th percentile and maximum of ||e_pos|| over the runs "
+                   "still flying"}};
+  nlohmann::json failures = nlohmann::json::array();
+  for (std::size_t i : r.failures) failures.push_back(run_json(r, i, true));
+  j["failed_runs"] = failures;
+  nlohmann::json worst = nlohmann::json::array();
+  for (std::size_t i : r.worst) worst.push_back(run_json(r, i, true));
+  j["worst_runs"] = worst;
+  j["histogram_L"] = {{"edges", r.histogram.edges}, {"counts", r.histogram.counts}};
+  j["envelope"] = {{"dt", r.envelope.dt},       {"t", r.envelope.t},
+                   {"median", r.envelope.median}, {"p95", r.envelope.p95},
+                   {"max", r.envelope.max},     {"runs", r.envelope.runs}};
+  nlohmann::json all = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.run.size(); ++i) all.push_back(run_json(r, i, false));
+  j["run_list"] = all;
+  return j;
+}
+
+void write_validation(const std::filesystem::path& dir, const ValidationResult& r) {
+  write_file_atomically(dir / "validation.json", validation_json(r).dump(2) + "\n");
+  write_file_atomically(dir / "validation.html", validation_html(r));
+}
+
+}  // namespace quadtune
