@@ -1,6 +1,7 @@
 // quadtune tune: run one tuning job in the foreground.
 #include <csignal>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -60,6 +61,18 @@ int run_tune(const TuneFlags& f) {
             << "quadtune simulate --gains)\n"
             << "              " << (r.out / "history.csv").string() << ", "
             << (r.out / "summary.json").string() << ", " << (r.out / "tune.log").string() << "\n";
+  if (r.validation.contains("runs")) {
+    const auto& v = r.validation;
+    std::cout << "  validation  " << v["failures"].get<long>() << " of " << v["runs"].get<long>()
+              << " held-out runs failed (failure probability <= "
+              << std::setprecision(3) << 100.0 * v["failure_upper_95"].get<double>()
+              << std::setprecision(6) << " % at 95 %), seed "
+              << v["seed"].get<std::uint64_t>() << "\n"
+              << "              " << (r.out / "validation.html").string() << ", "
+              << (r.out / "validation.json").string() << "\n";
+  } else if (r.validation.contains("error")) {
+    std::cout << "  validation  could not run: " << r.validation["error"].get<std::string>() << "\n";
+  }
   return 0;
 }
 

@@ -13,6 +13,7 @@
 #include "tuner/run_history.hpp"
 #include "tuner/optimizer_factory.hpp"
 #include "tuner/tuning_objective.hpp"
+#include "tuner/validation.hpp"
 
 namespace quadtune {
 
@@ -57,6 +58,7 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   j["generations"] = r.optimizer.generations;
   j["stop_reason"] = stop_reason_name(r.optimizer.reason);
   j["scenarios"] = runs_json(job, r.best_runs);
+  if (!r.validation.is_null()) j["validation"] = r.validation;
   return j;
 }
 
@@ -204,6 +206,24 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   summary["base_cost"] = res.base_cost;
   summary["finished"] = true;
   summary["scenarios"] = runs_json(job, res.best_runs);
+  // The held-out check of the best gains (docs/jobs.md#validation), before best.json so
+  // that best.json carries its summary.
+  if (job.validation.runs > 0) {
+    ValidationRunOptions vo;
+    vo.threads = o.threads;
+    vo.gains_file = dir.best_file().string();
+    try {
+      const ValidationResult v = validate_gains(job, res.best_gains, vo);
+      write_validation(dir.path(), v);
+      res.validation = validation_summary_json(v);
+      log->info("validation: {} of {} held-out runs failed (upper bound {:.4g} at 95 %), seed {}",
+                v.failures.size(), v.runs, v.bound.upper, v.seed);
+    } catch (const std::exception& e) {
+      res.validation = {{"error", e.what()}};
+      log->error("validation failed: {}", e.what());
+    }
+    summary["validation"] = res.validation;
+  }
   dir.write_summary(summary);
   dir.write_best(best_json(job, res));
   res.finished = true;
