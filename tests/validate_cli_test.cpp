@@ -113,6 +113,21 @@ TEST(ValidateCli, ExitsZeroWhenNoRunFails) {
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
 }
 
+TEST(ValidateCli, WithAnUncertaintySetTheListedCommandRebuildsTheDrawnVehicle) {
+  TempDir d("validate");
+  const auto r = run_quadtune("validate " + source_path("data/gains/untuned/pc.json") + " --job " +
+                              source_path("data/jobs/robust-uncertain-pc-p2p.toml") +
+                              " --runs 4 --threads 2 --quiet --out " + quote(d / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = read_json(d / "out/validation.json");
+  EXPECT_EQ(j["seed"], 8);  // [uncertainty] seed 7 + 1
+  // Each run drew its own vehicle and wind: the L differ, and each is rebuilt exactly.
+  const nlohmann::json& runs = j["run_list"];
+  EXPECT_NE(runs[0]["L"], runs[1]["L"]);
+  for (const nlohmann::json& w : {j["worst_runs"][0], j["worst_runs"][3]})
+    EXPECT_EQ(run_listed(w["reproduce"])["L"].get<double>(), w["L"].get<double>()) << w["reproduce"];
+}
+
 TEST(ValidateCli, BadInputExitsTwoAndWritesNothing) {
   TempDir d("validate");
   const std::string job = source_path("data/jobs/quick-pc-p2p.toml");
