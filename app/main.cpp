@@ -26,7 +26,10 @@ int main(int argc, char** argv) {
             [](const CommandSpec& a, const CommandSpec& b) { return a.order < b.order; });
   for (auto& spec : registry) spec.add(root, exit_code);
   root.footer(kExitCodesHelp);
-  for (CLI::App* cmd : root.get_subcommands([](CLI::App*) { return true; })) cmd->footer(kExitCodesHelp);
+  // After a command's own footer (its definitions), if it has one.
+  for (CLI::App* cmd : root.get_subcommands([](CLI::App*) { return true; }))
+    cmd->footer(cmd->get_footer().empty() ? std::string(kExitCodesHelp)
+                                          : cmd->get_footer() + "\n\n" + kExitCodesHelp);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
