@@ -8,6 +8,7 @@
 
 #include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/format.hpp"
 #include "core/join.hpp"
 
 namespace quadtune {

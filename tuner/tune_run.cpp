@@ -11,22 +11,13 @@
 #include "tuner/logged_objective.hpp"
 #include "tuner/replay_objective.hpp"
 #include "tuner/run_history.hpp"
-#include "tuner/optimizer_factory.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/tuning_objective.hpp"
 #include "tuner/validation.hpp"
 
 namespace quadtune {
 
 namespace {
-
-long planned_evaluations(const JobSpec& job) {
-  long plan = job.budget.max_evaluations;
-  if (job.algorithm == "csa" && job.budget.max_generations > 0) {
-    const long by_gen = job.cuckoo.nests * (1 + 2 * job.budget.max_generations);
-    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
-  }
-  return plan;
-}
 
 /// One entry per case: the scenario it came from, its label (with the draw), its weight.
 nlohmann::json runs_json(const JobSpec& job, const TuneResult& r) {
@@ -181,7 +172,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
 
   // history.csv is rebuilt from the replayed batches, then grows batch by batch.
   HistoryWriter history(dir.history_file());
-  const long planned = planned_evaluations(job);
+  const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
   long batch = 0;
 
   // The optimizer reports a record after each batch (NLopt: after each group of evaluations);
@@ -212,10 +203,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     return !replay.replaying() && o.should_stop && o.should_stop();
   };
 
-  OptimizerOptions oo;
+  OptimizerOptions oo = job.optimizer;
   oo.seed = job.seed;
-  oo.cuckoo = job.cuckoo;
-  oo.nlopt = job.nlopt;
   std::unique_ptr<Optimizer> opt = make_optimizer(job.algorithm, oo);
   const Eigen::VectorXd x0 = start_point(job);
   res.optimizer = opt->minimize(replay.objective(), job.space.dim(), x0, job.budget, hooks);

@@ -1,12 +1,11 @@
 #pragma once
 // What the four Gains structs share: their flat (name, value) form for the tuner and the
-// gain-set files, the check that every gain is a finite number >= 0, and the number format
-// used in messages (shortest text that reads back to the same double). Each Gains struct
+// gain-set files and the check that every gain is a finite number >= 0 (messages use
+// core/format.hpp, the shortest text that reads back to the same double). Each Gains struct
 // describes itself once, in a GainTable (its .cpp), and names(), to_vector(), from_vector()
 // and validate() are read off that table, so a gain cannot be named in one place and
 // forgotten in another.
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -17,15 +16,9 @@
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/format.hpp"
 
 namespace quadtune {
-
-/// Shortest decimal text that parses back to `v` ("-1", "0.0926", "nan", "inf").
-inline std::string format_number(double v) {
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
 
 /// Throws std::invalid_argument unless `v` has one entry per name.
 inline void require_gain_count(std::string_view prefix, std::size_t n, const Eigen::VectorXd& v) {
