@@ -11,9 +11,9 @@ namespace quadtune {
 
 namespace {
 
-std::string num(double v, int digits = 4) { return report::format_number(v, digits); }
+std::string num(double v, int digits = 4) { return report::format_significant(v, digits); }
 
-std::string percent(double fraction) { return report::format_number(100.0 * fraction, 3) + " %"; }
+std::string percent(double fraction) { return report::format_significant(100.0 * fraction, 3) + " %"; }
 
 std::string optional_num(const std::optional<double>& v) { return v ? num(*v, 6) : "none"; }
 
