@@ -13,6 +13,7 @@
 #include "tuner/run_history.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/tuning_objective.hpp"
+#include "tuner/validation.hpp"
 
 namespace quadtune {
 
@@ -114,6 +115,7 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   j["scenarios"] = runs_json(job, r);
   // Only robust jobs carry these, so a nominal job's best.json reads as it always has.
   if (!job.uncertainty.empty() || job.aggregate.kind != AggregateKind::Mean) j["robust"] = robust_json(job);
+  if (!r.validation.is_null()) j["validation"] = r.validation;
   return j;
 }
 
@@ -268,6 +270,24 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   summary["constraints"] = constraints_report(job, objective, res.best_runs, res.best_params,
                                               res.constraint_notes);
   for (const std::string& n : res.constraint_notes) log->info("constraint {}", n);
+  // The held-out check of the best gains (docs/jobs.md#validation), before best.json so
+  // that best.json carries its summary.
+  if (job.validation.runs > 0) {
+    ValidationRunOptions vo;
+    vo.threads = o.threads;
+    vo.gains_file = dir.best_file().string();
+    try {
+      const ValidationResult v = validate_gains(job, res.best_gains, vo);
+      write_validation(dir.path(), v);
+      res.validation = validation_summary_json(v);
+      log->info("validation: {} of {} held-out runs failed (upper bound {:.4g} at 95 %), seed {}",
+                v.failures.size(), v.runs, v.bound.upper, v.seed);
+    } catch (const std::exception& e) {
+      res.validation = {{"error", e.what()}};
+      log->error("validation failed: {}", e.what());
+    }
+    summary["validation"] = res.validation;
+  }
   dir.write_summary(summary);
   dir.write_best(best_json(job, res));
   res.finished = true;
