@@ -86,7 +86,9 @@ std::string job_text(const StudyOptions& o, const std::string& profile, Controll
      << "[task]\nkind = \"" << task_kind_name(t) << "\"\ntraj = \"T\"\nprofile = \"" << profile << "\"\n\n"
      << "[[scenarios]]\nplant = \"nominal\"\n\n"
      << "[optimizer]\nalgorithm = \"csa\"\nnests = " << o.nests << "\npa = " << o.pa << "\n\n"
-     << "[budget]\nmax_generations = " << o.effective_generations() << "\n";
+     << "[budget]\nmax_generations = " << o.effective_generations() << "\n\n"
+     << "# The study scores every gain set on its own cases; no per-tuning validation.\n"
+     << "[validation]\nruns = 0\n";
   return os.str();
 }
 
