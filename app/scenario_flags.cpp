@@ -29,6 +29,25 @@ void ScenarioFlags::add_to(CLI::App* cmd) {
   cmd->add_option("--gyro", gyro, "on | off: rotor gyroscopic torque (default: the scenario's)");
   cmd->add_option("--wind", wind, "constant wind vx vy vz [m/s] (needs drag: --drag on or perturbed)")
       ->expected(3);
+  cmd->add_option("--rotor-tau", rotor_tau,
+                  "rotor time constant [s]: first-order lag of the rotors' squared speeds, "
+                  "0 = instant (docs/model.md#rotor-lag)")
+      ->capture_default_str();
+  cmd->add_option("--delay", delay,
+                  "measurement delay [s], rounded to whole steps, at most 0.1 "
+                  "(docs/model.md#measurement-delay)")
+      ->capture_default_str();
+  cmd->add_option("--turbulence", turbulence,
+                  "Dryden turbulence W20 [m/s], 0 = none; needs drag (docs/model.md#dryden-turbulence)")
+      ->capture_default_str();
+  turbulence_seed_flag =
+      cmd->add_option("--turbulence-seed", turbulence_seed, "gust seed (default: --seed)");
+  cmd->add_option("--initial-position-offset", initial_position_offset,
+                  "dx dy dz [m]: the run starts there instead of the origin")
+      ->expected(3);
+  cmd->add_option("--initial-attitude-offset", initial_attitude_offset,
+                  "dphi dtheta dpsi [rad]: the run starts at this attitude instead of level")
+      ->expected(3);
   cmd->add_option("--seed", seed, "measurement-noise seed (perturbed scenario)")
       ->capture_default_str();
 }
@@ -83,6 +102,20 @@ Scenario ScenarioFlags::resolve() const {
   if (!wind.empty()) s.wind_I = Vec3(wind[0], wind[1], wind[2]);
   s.step = step;
   s.seed = seed;
+  s.rotor_time_constant = rotor_tau;
+  s.measurement_delay = delay;
+  s.turbulence_w20 = turbulence;
+  if (turbulence_seed_flag && turbulence_seed_flag->count() > 0) {
+    if (!(turbulence > 0.0))
+      fail("--turbulence-seed", std::to_string(turbulence_seed), "--turbulence W20 > 0 with it");
+    s.turbulence_seed = turbulence_seed;
+  }
+  if (!initial_position_offset.empty())
+    s.initial_position_offset =
+        Vec3(initial_position_offset[0], initial_position_offset[1], initial_position_offset[2]);
+  if (!initial_attitude_offset.empty())
+    s.initial_attitude_offset =
+        Vec3(initial_attitude_offset[0], initial_attitude_offset[1], initial_attitude_offset[2]);
   if (auto e = s.validate()) throw UsageError(*e);
   return s;
 }

@@ -24,6 +24,13 @@ struct ScenarioFlags {
   std::string drag;         ///< on | off; empty: the preset's
   std::string gyro;         ///< on | off; empty: the preset's
   std::vector<double> wind; ///< empty or three numbers [m/s]
+  double rotor_tau = 0.0;   ///< rotor time constant [s]; 0: instant rotors
+  double delay = 0.0;       ///< measurement delay [s]; 0: none
+  double turbulence = 0.0;  ///< Dryden W20 [m/s]; 0: none
+  std::uint64_t turbulence_seed = 1;             ///< when given; otherwise --seed
+  CLI::Option* turbulence_seed_flag = nullptr;   ///< set by add_to: was --turbulence-seed given
+  std::vector<double> initial_position_offset;   ///< empty or three numbers [m]
+  std::vector<double> initial_attitude_offset;   ///< empty or three numbers [rad]
   double step = 1e-3;
   std::uint64_t seed = 1;
 

@@ -40,6 +40,8 @@ class Plant {
 
   const QuadParams& params() const { return p_; }
   const PlantOptions& options() const { return o_; }
+  /// The wind the drag model sees from now on (turbulence changes it once per grid step).
+  void set_wind(const Vec3& wind_I) { o_.wind_I = wind_I; }
 
  private:
   QuadParams p_;

@@ -14,6 +14,18 @@ nlohmann::json scenario_to_json(const Scenario& s) {
   if (s.gyroscopic) j["gyroscopic"] = *s.gyroscopic;
   if (s.noise.enabled) j["noise"] = *s.noise.enabled;
   if (!s.wind_I.isZero(0.0)) j["wind"] = {s.wind_I[0], s.wind_I[1], s.wind_I[2]};
+  // The effects the paper's plant lacks, only where on: a scenario without them reads as before.
+  if (s.rotor_time_constant > 0.0) j["rotor_time_constant"] = s.rotor_time_constant;
+  if (s.measurement_delay > 0.0) j["measurement_delay"] = s.measurement_delay;
+  if (s.turbulence_w20 > 0.0) {
+    j["turbulence"] = s.turbulence_w20;
+    j["turbulence_seed"] = s.turbulence_seed.value_or(s.seed);
+  }
+  const auto vec = [](const Vec3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); };
+  if (!s.initial_position_offset.isZero(0.0))
+    j["initial_position_offset"] = vec(s.initial_position_offset);
+  if (!s.initial_attitude_offset.isZero(0.0))
+    j["initial_attitude_offset"] = vec(s.initial_attitude_offset);
   j["yaw"] = yaw_mode_name(s.task.yaw);
   j["feedforward"] = feedforward_name(s.feedforward);
   j["actuator"] = actuator_name(s.actuator);

@@ -39,6 +39,28 @@ std::optional<std::string> Scenario::validate() const {
   if (!wind_I.isZero(0.0) && !terms().drag)
     return "scenario.wind: wind acts through the drag model, which is off in this scenario; "
            "set drag = true or plant = \"perturbed\"";
+  if (!(rotor_time_constant >= 0.0) || !std::isfinite(rotor_time_constant))
+    return bad("rotor_time_constant", rotor_time_constant, "must be a finite number >= 0 [s]");
+  if (rotor_time_constant > 0.0 && !(rotor_time_constant >= step))
+    return bad("rotor_time_constant", rotor_time_constant,
+               "must be 0 (instant rotors) or >= the step: a faster lag is a stiff state the "
+               "fixed-step integrators cannot follow");
+  if (!(measurement_delay >= 0.0) || !(measurement_delay <= kMaxMeasurementDelay))
+    return bad("measurement_delay", measurement_delay, "must lie in [0, 0.1] s");
+  if (!(turbulence_w20 >= 0.0) || !std::isfinite(turbulence_w20))
+    return bad("turbulence", turbulence_w20, "W20 must be a finite number >= 0 [m/s]");
+  // Like the constant wind, the gusts act only through the drag model.
+  if (turbulence_w20 > 0.0 && !terms().drag)
+    return "scenario.turbulence: the gusts act through the drag model, which is off in this "
+           "scenario; set drag = true or plant = \"perturbed\"";
+  if (!initial_position_offset.allFinite())
+    return "scenario.initial_position_offset: must be finite";
+  if (!initial_attitude_offset.allFinite())
+    return "scenario.initial_attitude_offset: must be finite";
+  for (int i = 0; i < 2; ++i)
+    if (!(std::abs(initial_attitude_offset[i]) < 1.5707963267948966))
+      return bad(i == 0 ? "initial_attitude_offset[0]" : "initial_attitude_offset[1]",
+                 initial_attitude_offset[i], "roll and pitch must lie in (-pi/2, pi/2) rad");
   if (!(divergence.max_tilt > 0.0) || !(divergence.max_tilt < 1.5707963267948966))
     return bad("divergence.max_tilt", divergence.max_tilt, "must lie in (0, pi/2) rad");
   if (!(divergence.max_position_error > 0.0))
@@ -55,6 +77,9 @@ DisturbanceTerms Scenario::terms() const {
   t.gyroscopic = gyroscopic.value_or(p);
   // A zero variance is no noise: the run then takes the noise-free path exactly.
   t.noise = noise.enabled.value_or(p) && noise.variance > 0.0;
+  t.rotor_lag = rotor_time_constant > 0.0;
+  t.delay = measurement_delay > 0.0;
+  t.turbulence = turbulence_w20 > 0.0;
   return t;
 }
 
@@ -83,6 +108,12 @@ PlantSample Scenario::sample() const {
   p.wind_I = wind_I;
   p.noise_seed = seed;
   p.noise_variance = noise.variance;
+  p.rotor_time_constant = rotor_time_constant;
+  p.measurement_delay = measurement_delay;
+  p.turbulence_w20 = turbulence_w20;
+  p.turbulence_seed = turbulence_seed.value_or(seed);
+  p.initial_position_offset = initial_position_offset;
+  p.initial_attitude_offset = initial_attitude_offset;
   return p;
 }
 

@@ -55,6 +55,14 @@ struct Scenario {
   std::uint64_t seed = 1;                 ///< measurement noise seed
   NoiseOptions noise;
   Vec3 wind_I = Vec3::Zero();             ///< constant wind [m/s]; needs drag on
+  /// Effects the paper's plant does not have (docs/model.md); each is on when its magnitude
+  /// is > 0, and off (today's plant, bit for bit) at the default 0.
+  double rotor_time_constant = 0.0;       ///< first-order rotor lag tau_m [s]; >= step when on
+  double measurement_delay = 0.0;         ///< delay of the measurements [s], in [0, 0.1]
+  double turbulence_w20 = 0.0;            ///< Dryden turbulence W20 [m/s]; needs drag on
+  std::optional<std::uint64_t> turbulence_seed;  ///< gust stream; unset: `seed`
+  Vec3 initial_position_offset = Vec3::Zero();   ///< r0 = start (origin) + this [m]
+  Vec3 initial_attitude_offset = Vec3::Zero();   ///< eta0 = this [rad]
 
   QuadParams vehicle;                     ///< nominal vehicle (the controllers' model)
   ControllerOptions controller;

@@ -30,6 +30,24 @@ std::optional<std::string> SimSetup::validate() const {
     return bad("max_position_error", divergence.max_position_error, "must be > 0 m");
   if (!(divergence.penalty > 0.0) || !std::isfinite(divergence.penalty))
     return bad("divergence_penalty", divergence.penalty, "must be a finite number > 0");
+  if (terms.turbulence && !terms.drag)
+    return "simulation.turbulence: the gusts act through the drag model, which is off";
+  return std::nullopt;
+}
+
+long SimSetup::delay_steps(const PlantSample& sample) const {
+  return std::lround(sample.measurement_delay / step);
+}
+
+std::optional<std::string> SimSetup::validate_sample(const PlantSample& p) const {
+  if (auto e = p.validate()) return e;
+  if (terms.rotor_lag && !(p.rotor_time_constant >= step))
+    return "sample.rotor_time_constant = " + format_number(p.rotor_time_constant) +
+           ": must be >= the step (" + format_number(step) +
+           " s) when the rotor lag is on; a faster lag is a stiff state the fixed-step "
+           "integrators cannot follow (docs/model.md#rotor-lag)";
+  if (terms.turbulence)
+    if (auto e = p.turbulence_options(step).validate()) return e;
   return std::nullopt;
 }
 

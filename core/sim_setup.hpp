@@ -14,6 +14,7 @@
 #include "core/cost.hpp"
 #include "core/integrators/integrator.hpp"
 #include "core/params.hpp"
+#include "core/plant_sample.hpp"
 #include "core/rotor_mixer.hpp"
 #include "trajgen/task.hpp"
 
@@ -26,11 +27,21 @@ enum class FeedForward {
 
 /// Which disturbance terms the true plant has. Each is a switch of the setup, so that every
 /// run of a batch integrates the same equations; their magnitudes (wind, noise level, the
-/// true parameters) belong to the sample.
+/// true parameters, the rotor time constant, the delay, the turbulence intensity) belong to
+/// the sample. With every switch off a run is the paper's plant, bit for bit.
 struct DisturbanceTerms {
   bool drag = false;        ///< aerodynamic drag force and torque, with the sample's wind
   bool gyroscopic = false;  ///< rotor gyroscopic torque
   bool noise = false;       ///< measurement noise on position and attitude
+  /// First-order lag of the rotors' squared speeds, time constant from the sample; adds four
+  /// states to the ODE (docs/model.md#rotor-lag).
+  bool rotor_lag = false;
+  /// The controller sees the grid sample of the sample's delay ago, held over the step's
+  /// stages (docs/model.md#measurement-delay).
+  bool delay = false;
+  /// Dryden gusts added to the wind the drag model sees; needs drag
+  /// (docs/model.md#dryden-turbulence).
+  bool turbulence = false;
 };
 
 struct DivergenceOptions {
@@ -55,6 +66,14 @@ struct SimSetup {
   double sensor_period = 1e-3;         ///< noise: one sample per period, held in between [s]
 
   [[nodiscard]] std::optional<std::string> validate() const;
+
+  /// Whether a sample can run under this setup: sample.validate() and what depends on both
+  /// (a rotor time constant the step can integrate, a delay the step resolves, turbulence
+  /// options). Empty when it can.
+  [[nodiscard]] std::optional<std::string> validate_sample(const PlantSample& sample) const;
+
+  /// The measurement delay of a sample in whole steps: round(measurement_delay / step).
+  [[nodiscard]] long delay_steps(const PlantSample& sample) const;
 };
 
 /// The cost of a run that diverged at t_div (docs/model.md#divergence): penalty (2 - t/Ts),

@@ -2,10 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "core/controllers/any_controller.hpp"
+#include "core/dryden_turbulence.hpp"
 #include "core/gain_set.hpp"
 #include "core/integrators/bs3.hpp"
 #include "core/integrators/dp45.hpp"
@@ -14,13 +18,13 @@
 #include "core/motor.hpp"
 #include "core/plant.hpp"
 #include "core/rng.hpp"
+#include "core/rotor_lag.hpp"
 
 namespace quadtune {
 
 namespace {
 
 namespace ix = sim_index;
-using SimState = StateVec<ix::size>;
 
 // A fixed key so the noise stream of a scenario seed never coincides with other streams.
 constexpr std::uint64_t kNoiseStream = 0x6E6F697365ull;  // "noise"
@@ -34,11 +38,16 @@ struct StageInfo {
   ActuatorOutput act;
   Vec4 currents = Vec4::Zero();
   double Pm = 0.0, Pe = 0.0;
+  Vec4 rotor_target = Vec4::Zero();  ///< rotor lag: the w^2 the rotors are driven toward
 };
 
-template <class Controller>
+/// kLag: the rotor lag's four states are part of the ODE (a different state size, so a
+/// different instantiation: the run without them is today's code, unchanged).
+template <class Controller, bool kLag>
 class ClosedLoop {
  public:
+  using SimState = StateVec<kLag ? ix::size_rotor_lag : ix::size>;
+
   ClosedLoop(const SimSetup& s, const PlantSample& sample, const Controller& c)
       : s_(s),
         c_(c),
@@ -46,7 +55,9 @@ class ClosedLoop {
         plant_(truth_, PlantOptions{s.terms.drag, s.terms.gyroscopic,
                                     s.terms.drag ? sample.wind_I : Vec3::Zero()}),
         task_(*s.reference),
-        feedforward_(s.feedforward == FeedForward::Full) {}
+        feedforward_(s.feedforward == FeedForward::Full),
+        delayed_(s.terms.delay),
+        inv_tau_(kLag ? 1.0 / sample.rotor_time_constant : 0.0) {}
 
   double duration() const { return task_.duration(); }
 
@@ -68,6 +79,21 @@ class ClosedLoop {
     noisy_attitude_ = !eta.isZero(0.0);
   }
 
+  /// Measurement delay: the controller sees this past grid state (with the noise held now)
+  /// at every stage of the coming step (docs/model.md#measurement-delay).
+  void hold_measurement(const RigidState& past) {
+    const EulerTrig trig(past.eta);
+    held_y_.r_I = past.r_I + noise_r_;
+    held_y_.v_I = past.v_I;
+    held_y_.eta = past.eta + noise_eta_;
+    held_y_.zeta_B = past.zeta_B;
+    held_y_.eta_dot = euler_rates(trig, past.zeta_B);
+    held_trig_ = EulerTrig(held_y_.eta);
+  }
+
+  /// Turbulence: the wind the drag model sees over the coming step.
+  void set_wind(const Vec3& wind_I) { plant_.set_wind(wind_I); }
+
   SimState derivative(double t, const SimState& x, StageInfo* info) const {
     return derivative(t, reference(t), x, info);
   }
@@ -76,30 +102,47 @@ class ClosedLoop {
   /// divergence check).
   SimState derivative(double t, const Reference& ref, const SimState& x, StageInfo* info) const {
     RigidState rs;
-    rs.r_I = x.segment<3>(ix::r);
-    rs.v_I = x.segment<3>(ix::v);
-    rs.eta = x.segment<3>(ix::eta);
-    rs.zeta_B = x.segment<3>(ix::zeta);
+    rs.r_I = x.template segment<3>(ix::r);
+    rs.v_I = x.template segment<3>(ix::v);
+    rs.eta = x.template segment<3>(ix::eta);
+    rs.zeta_B = x.template segment<3>(ix::zeta);
 
     ControllerState cs;
-    cs.xi = x.segment<3>(ix::xi);
-    cs.xi_eta = x.segment<3>(ix::xi_eta);
-    cs.att_d = x.segment<2>(ix::att_d);
-    cs.att_d_dot = x.segment<2>(ix::att_d_dot);
+    cs.xi = x.template segment<3>(ix::xi);
+    cs.xi_eta = x.template segment<3>(ix::xi_eta);
+    cs.att_d = x.template segment<2>(ix::att_d);
+    cs.att_d_dot = x.template segment<2>(ix::att_d_dot);
 
     // sin/cos of the true attitude once, for W^-1 zeta, the plant and the thrust axis.
     const EulerTrig trig(rs.eta);
     Measurement y;
-    y.r_I = rs.r_I + noise_r_;
-    y.v_I = rs.v_I;
-    y.eta = rs.eta + noise_eta_;
-    y.zeta_B = rs.zeta_B;
-    y.eta_dot = euler_rates(trig, rs.zeta_B);
+    if (delayed_) {
+      y = held_y_;
+    } else {
+      y.r_I = rs.r_I + noise_r_;
+      y.v_I = rs.v_I;
+      y.eta = rs.eta + noise_eta_;
+      y.zeta_B = rs.zeta_B;
+      y.eta_dot = euler_rates(trig, rs.zeta_B);
+    }
 
-    // Without noise the controller's sin/cos of y.eta are the truth's, already taken.
-    const ControllerOutput out =
-        noisy_attitude_ ? c_.compute(y, ref, cs) : c_.compute(y, ref, cs, trig);
-    const ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
+    // Without noise the controller's sin/cos of y.eta are the truth's, already taken; with a
+    // delay they were taken once for the step.
+    const ControllerOutput out = delayed_          ? c_.compute(y, ref, cs, held_trig_)
+                                 : noisy_attitude_ ? c_.compute(y, ref, cs)
+                                                   : c_.compute(y, ref, cs, trig);
+    ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
+    [[maybe_unused]] Vec4 rotor_target;
+    [[maybe_unused]] Vec4 rotor_dot;
+    if constexpr (kLag) {
+      // The rotors are driven toward the commanded w^2 (unclipped in the ideal mode, as the
+      // ideal mode applies the command itself; clipped in the clipped mode) and the plant
+      // receives the wrench of the lagged w^2. Feasibility still judges the command.
+      const Vec4 lag = x.template segment<4>(ix::rotor_w_sq);
+      rotor_target = rotor_lag_target(truth_, s_.actuator, out.command, act);
+      rotor_dot = rotor_lag_rate(rotor_target, lag, inv_tau_);
+      apply_rotor_lag(truth_, s_.actuator, lag, act);
+    }
     const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w, trig);
 
     const Vec3 thrust_I = thrust_axis_I(trig) * act.applied.F;
@@ -108,17 +151,18 @@ class ClosedLoop {
     const double Pe = electrical_power(truth_, currents);
 
     SimState dx;
-    dx.segment<3>(ix::r) = d.r_dot;
-    dx.segment<3>(ix::v) = d.v_dot;
-    dx.segment<3>(ix::eta) = d.eta_dot;
-    dx.segment<3>(ix::zeta) = d.zeta_dot;
-    dx.segment<3>(ix::xi) = out.xi_dot;
-    dx.segment<3>(ix::xi_eta) = out.xi_eta_dot;
-    dx.segment<2>(ix::att_d) = cs.att_d_dot;
-    dx.segment<2>(ix::att_d_dot) = out.att_d_ddot;
+    dx.template segment<3>(ix::r) = d.r_dot;
+    dx.template segment<3>(ix::v) = d.v_dot;
+    dx.template segment<3>(ix::eta) = d.eta_dot;
+    dx.template segment<3>(ix::zeta) = d.zeta_dot;
+    dx.template segment<3>(ix::xi) = out.xi_dot;
+    dx.template segment<3>(ix::xi_eta) = out.xi_eta_dot;
+    dx.template segment<2>(ix::att_d) = cs.att_d_dot;
+    dx.template segment<2>(ix::att_d_dot) = out.att_d_ddot;
     dx[ix::cost_tracking] = t * (ref.pos - rs.r_I).norm();
     dx[ix::cost_pm_sq] = Pm * Pm;
     dx[ix::cost_pe] = Pe;
+    if constexpr (kLag) dx.template segment<4>(ix::rotor_w_sq) = rotor_dot;
 
     if (info) {
       info->y = y;
@@ -128,6 +172,7 @@ class ClosedLoop {
       info->currents = currents;
       info->Pm = Pm;
       info->Pe = Pe;
+      if constexpr (kLag) info->rotor_target = rotor_target;
     }
     return dx;
   }
@@ -137,8 +182,18 @@ class ClosedLoop {
   void initialise_filter(SimState& x) const {
     StageInfo info;
     derivative(0.0, x, &info);
-    x.segment<2>(ix::att_d) = info.out.att_cmd;
-    x.segment<2>(ix::att_d_dot).setZero();
+    x.template segment<2>(ix::att_d) = info.out.att_cmd;
+    x.template segment<2>(ix::att_d_dot).setZero();
+  }
+
+  /// Rotor lag: the rotors start at the first command, like the filter (after it, so that
+  /// the command is the one the filtered attitude gives).
+  void initialise_rotors(SimState& x) const {
+    if constexpr (kLag) {
+      StageInfo info;
+      derivative(0.0, x, &info);
+      x.template segment<4>(ix::rotor_w_sq) = info.rotor_target;
+    }
   }
 
  private:
@@ -151,6 +206,10 @@ class ClosedLoop {
   Vec3 noise_r_ = Vec3::Zero();
   Vec3 noise_eta_ = Vec3::Zero();
   bool noisy_attitude_ = false;
+  bool delayed_ = false;
+  double inv_tau_ = 0.0;
+  Measurement held_y_;
+  EulerTrig held_trig_{Vec3::Zero()};
 };
 
 std::string sentence_for(RunStatus s, double t) {
@@ -175,11 +234,13 @@ std::string sentence_for(RunStatus s, double t) {
   return buf;
 }
 
-template <class Controller>
+template <class Controller, bool kLag>
 RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& controller,
                SampleSink* sink) {
   const auto wall0 = std::chrono::steady_clock::now();
-  ClosedLoop<Controller> loop(s, sample, controller);
+  using Loop = ClosedLoop<Controller, kLag>;
+  using SimState = typename Loop::SimState;
+  Loop loop(s, sample, controller);
   const double Ts = loop.duration();
   const double h = s.step;
   const long N = std::lround(Ts / h);
@@ -194,6 +255,9 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   if (sink) sink->begin(N + 1);
 
   SimState x = SimState::Zero();
+  // The start state, offset by the sample (zero offsets leave it exactly as it was).
+  x.template segment<3>(ix::r) = sample.initial_position_offset;
+  x.template segment<3>(ix::eta) = sample.initial_attitude_offset;
   long sensor_index = -1;
   auto update_noise = [&](long k) {
     if (!noisy) return;
@@ -207,8 +271,32 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     loop.set_noise(nr, ne);
   };
 
+  // Measurement delay: the last D + 1 grid states in a ring sized once, before the loop; the
+  // controller at step k sees state max(k - D, 0).
+  const bool delayed = s.terms.delay;
+  const long D = delayed ? s.delay_steps(sample) : 0;
+  std::vector<RigidState> past(delayed ? static_cast<std::size_t>(D + 1) : 0);
+  auto hold_measurement = [&](long k) {
+    if (!delayed) return;
+    RigidState& now = past[static_cast<std::size_t>(k % (D + 1))];
+    now.r_I = x.template segment<3>(ix::r);
+    now.v_I = x.template segment<3>(ix::v);
+    now.eta = x.template segment<3>(ix::eta);
+    now.zeta_B = x.template segment<3>(ix::zeta);
+    loop.hold_measurement(past[static_cast<std::size_t>((k < D ? 0 : k - D) % (D + 1))]);
+  };
+
+  // Turbulence: one gust per grid sample, held over the step's stages.
+  std::optional<DrydenTurbulence> gust;
+  if (s.terms.turbulence && s.terms.drag) {
+    gust.emplace(sample.turbulence_options(h));
+    loop.set_wind(sample.wind_I + gust->gust_I());
+  }
+
   update_noise(0);
+  hold_measurement(0);
   loop.initialise_filter(x);
+  loop.initialise_rotors(x);
 
   auto f = [&loop](double t, const SimState& xs) { return loop.derivative(t, xs, nullptr); };
 
@@ -223,23 +311,28 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   for (long k = 0; k <= N; ++k) {
     const double t = static_cast<double>(k) * h;
     update_noise(k);
+    if (gust && k > 0) {
+      gust->step();
+      loop.set_wind(sample.wind_I + gust->gust_I());
+    }
 
     // Divergence is judged on the grid, before the step.
     const Reference ref_k = loop.reference(t);
-    const Vec3 eta = x.segment<3>(ix::eta);
+    const Vec3 eta = x.template segment<3>(ix::eta);
     // A sum is finite only if every term is: one reduction instead of a check per element,
     // with the full check only when the sum is not finite (it may have overflowed).
     if (!std::isfinite(x.sum()) && !x.allFinite()) {
       status = RunStatus::DivergedNonFinite;
     } else if (std::abs(eta[0]) > s.divergence.max_tilt || std::abs(eta[1]) > s.divergence.max_tilt) {
       status = RunStatus::DivergedTilt;
-    } else if ((ref_k.pos - x.segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
+    } else if ((ref_k.pos - x.template segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
       status = RunStatus::DivergedPosition;
     }
     if (status != RunStatus::Completed) {
       t_end = t;
       break;
     }
+    hold_measurement(k);
 
     const SimState k1 = loop.derivative(t, ref_k, x, &info);
 
@@ -247,7 +340,7 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
     const CostTerms Lt = cost_terms(s.cost, I, t, Ts, pe_hover);
     const Vec3 eta_d(x[ix::att_d], x[ix::att_d + 1], info.ref.psi);
-    const Vec3 e_pos = info.ref.pos - x.segment<3>(ix::r);
+    const Vec3 e_pos = info.ref.pos - x.template segment<3>(ix::r);
     const Vec3 e_att = eta_d - eta;
     sq_pos += e_pos.cwiseAbs2();
     sq_att += e_att.cwiseAbs2();
@@ -265,10 +358,10 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     if (sink) {
       Sample smp;
       smp.t = t;
-      smp.x.r_I = x.segment<3>(ix::r);
-      smp.x.v_I = x.segment<3>(ix::v);
+      smp.x.r_I = x.template segment<3>(ix::r);
+      smp.x.v_I = x.template segment<3>(ix::v);
       smp.x.eta = eta;
-      smp.x.zeta_B = x.segment<3>(ix::zeta);
+      smp.x.zeta_B = x.template segment<3>(ix::zeta);
       smp.y = info.y;
       smp.ref = info.ref;
       smp.eta_d = eta_d;
@@ -357,7 +450,13 @@ std::string_view run_status_name(RunStatus s) {
 
 RunSummary simulate(const SimSetup& setup, const PlantSample& sample,
                     const AnyController& controller, SampleSink* sink) {
-  return std::visit([&](const auto& c) { return run(setup, sample, c, sink); }, controller);
+  // The rotor lag changes the state's size: one instantiation each, chosen once per run.
+  return std::visit(
+      [&](const auto& c) {
+        return setup.terms.rotor_lag ? run<std::decay_t<decltype(c)>, true>(setup, sample, c, sink)
+                                     : run<std::decay_t<decltype(c)>, false>(setup, sample, c, sink);
+      },
+      controller);
 }
 
 RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink) {

@@ -29,6 +29,10 @@ inline constexpr int xi = 12, xi_eta = 15;                   // controller integ
 inline constexpr int att_d = 18, att_d_dot = 20;             // command filter
 inline constexpr int cost_tracking = 22, cost_pm_sq = 23, cost_pe = 24;
 inline constexpr int size = 25;
+/// With the rotor lag on (DisturbanceTerms::rotor_lag) the state grows by the four rotors'
+/// squared speeds w_k^2 [rad^2/s^2], after everything above (docs/model.md#rotor-lag).
+inline constexpr int rotor_w_sq = 25;
+inline constexpr int size_rotor_lag = 29;
 }  // namespace sim_index
 
 enum class RunStatus {

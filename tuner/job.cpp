@@ -244,6 +244,24 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
     if (!ok) r.fail(r.get("wind"), "wind", "expected an array of three numbers [m/s]");
     for (int i = 0; i < 3; ++i) s.wind_I[i] = (*w)[static_cast<size_t>(i)].value<double>().value();
   }
+  // Effects the paper's plant lacks (docs/model.md), each off at its default 0.
+  s.rotor_time_constant = r.number("rotor_time_constant", s.rotor_time_constant);
+  s.measurement_delay = r.number("measurement_delay", s.measurement_delay);
+  s.turbulence_w20 = r.number("turbulence", s.turbulence_w20);
+  if (auto ts = r.integer("turbulence_seed")) {
+    if (*ts < 0) r.fail(r.get("turbulence_seed"), "turbulence_seed", "expected an integer >= 0");
+    s.turbulence_seed = static_cast<std::uint64_t>(*ts);
+  }
+  for (auto [k, field] : {std::pair<const char*, Vec3*>{"initial_position_offset",
+                                                        &s.initial_position_offset},
+                          {"initial_attitude_offset", &s.initial_attitude_offset}}) {
+    const toml::array* a = r.array(k);
+    if (!a) continue;
+    bool ok = a->size() == 3;
+    for (size_t i = 0; ok && i < a->size(); ++i) ok = (*a)[i].is_number();
+    if (!ok) r.fail(r.get(k), k, "expected an array of three numbers");
+    for (int i = 0; i < 3; ++i) (*field)[i] = (*a)[static_cast<size_t>(i)].value<double>().value();
+  }
   // A key that would change nothing is refused, not dropped (docs/jobs.md#scenarios).
   if (!s.perturbed() && r.has("perturbation_factor"))
     r.fail(r.get("perturbation_factor"), "perturbation_factor",
@@ -257,6 +275,12 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   if (r.has("wind") && !s.drag.value_or(s.perturbed()))
     r.fail(r.get("wind"), "wind", "acts through the drag model, which is off in this scenario "
                                   "(set drag = true)");
+  if (r.has("turbulence") && s.turbulence_w20 > 0.0 && !s.drag.value_or(s.perturbed()))
+    r.fail(r.get("turbulence"), "turbulence",
+           "the gusts act through the drag model, which is off in this scenario (set drag = true)");
+  if (r.has("turbulence_seed") && !(s.turbulence_w20 > 0.0))
+    r.fail(r.get("turbulence_seed"), "turbulence_seed",
+           "seeds the turbulence, which is off in this scenario (set turbulence = W20 > 0)");
   const double weight = r.number("weight", 1.0);
   if (!(weight > 0.0)) r.fail(r.get("weight"), "weight", "expected a number > 0");
   std::string label = r.string("label").value_or(std::string(plant_case_name(s.plant)));
@@ -276,7 +300,8 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   }
   r.reject_unknown(
       "label, plant, actuator, perturbation_factor, drag, gyroscopic, noise, noise_variance, "
-      "sensor_period, wind, weight, seed, seeds");
+      "sensor_period, wind, rotor_time_constant, measurement_delay, turbulence, "
+      "turbulence_seed, initial_position_offset, initial_attitude_offset, weight, seed, seeds");
   if (seeds.empty()) seeds.push_back(s.seed);
   for (std::uint64_t seed : seeds) {
     Scenario si = s;

@@ -1,0 +1,46 @@
+#pragma once
+// First-order rotor lag (docs/model.md#rotor-lag): the rotors' squared speeds follow the
+// commanded ones,
+//   d(w_k^2)/dt = (w_cmd,k^2 - w_k^2) / tau_m,
+// and the plant receives the wrench of the lagged w^2 (mix, core/rotor_mixer.hpp). The state
+// is w^2 rather than w because thrust and torques are linear in it: the lag is then the same
+// first-order lag on the wrench, so the ideal actuator mode keeps its meaning (the command
+// itself, only late) and tau_m -> 0 is the instant rotor exactly. About an operating point the
+// two forms agree to first order (d(w^2) = 2 w dw), with the same tau_m.
+//
+// Inline: the simulation calls these at every solver stage.
+#include "core/params.hpp"
+#include "core/rotor_mixer.hpp"
+#include "core/types.hpp"
+
+namespace quadtune {
+
+/// The w^2 the rotors are driven toward: in the ideal mode the unclipped inverse mix of the
+/// command (which may be negative or above w_max^2, as the ideal mode applies any command), in
+/// the clipped mode what the rotors can turn, `act.w_sq` of actuate().
+inline Vec4 rotor_lag_target(const QuadParams& p, ActuatorMode mode, const Wrench& command,
+                             const ActuatorOutput& act) {
+  return mode == ActuatorMode::Ideal ? inverse_mix(p, command) : act.w_sq;
+}
+
+/// d(w^2)/dt of the lag, with 1 / tau_m given.
+inline Vec4 rotor_lag_rate(const Vec4& target, const Vec4& w_sq_lagged, double inv_tau) {
+  return (target - w_sq_lagged) * inv_tau;
+}
+
+/// Replaces what actuate() made of the command by what the lagged rotors do: w^2 clipped to
+/// [0, w_max^2] and w for the power model and the gyroscopic torque, and the applied wrench
+/// (of the lagged w^2 itself in the ideal mode, of the clipped one in the clipped mode).
+/// `out_of_range` keeps judging the command.
+inline void apply_rotor_lag(const QuadParams& p, ActuatorMode mode, const Vec4& w_sq_lagged,
+                            ActuatorOutput& act) {
+  const double w_sq_max = p.w_max * p.w_max;
+  for (int k = 0; k < 4; ++k) {
+    const double v = w_sq_lagged[k];
+    act.w_sq[k] = v >= 0.0 ? (v <= w_sq_max ? v : w_sq_max) : 0.0;
+    act.w[k] = std::sqrt(act.w_sq[k]);
+  }
+  act.applied = mix(p, mode == ActuatorMode::Ideal ? w_sq_lagged : act.w_sq);
+}
+
+}  // namespace quadtune
