@@ -27,8 +27,9 @@ inline Vec3 thrust_axis_I(const EulerTrig& tr) {
 }
 
 /// euler_rate_matrix_inverse(eta) * zeta_B from trigonometry already taken: the rows of W^-1
-/// written out with the products in the same order (the zero entries dropped).
-inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
+/// written out with the products in the same order (the zero entries dropped). Always inlined:
+/// the simulation calls it at every stage from several instantiations of its loop.
+[[gnu::always_inline]] inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
   const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
   return Vec3(tr.ct * z0 + tr.st * z2,
               tr.sf * tr.st / tr.cf * z0 + z1 + -tr.sf * tr.ct / tr.cf * z2,

@@ -115,16 +115,11 @@ class ClosedLoop {
 
     // sin/cos of the true attitude once, for W^-1 zeta, the plant and the thrust axis.
     const EulerTrig trig(rs.eta);
-    Measurement y;
-    if (delayed_) {
-      y = held_y_;
-    } else {
-      y.r_I = rs.r_I + noise_r_;
-      y.v_I = rs.v_I;
-      y.eta = rs.eta + noise_eta_;
-      y.zeta_B = rs.zeta_B;
-      y.eta_dot = euler_rates(trig, rs.zeta_B);
-    }
+    // Built whole (no default-initialised fields to overwrite); with a delay the controller
+    // reads the held measurement instead.
+    const Measurement y_now{rs.r_I + noise_r_, rs.v_I, rs.eta + noise_eta_, rs.zeta_B,
+                            euler_rates(trig, rs.zeta_B)};
+    const Measurement& y = delayed_ ? held_y_ : y_now;
 
     // Without noise the controller's sin/cos of y.eta are the truth's, already taken; with a
     // delay they were taken once for the step.
