@@ -4,17 +4,38 @@
 #include <cmath>
 
 #include "core/command_filter.hpp"
-#include "core/sin_cos.hpp"
-#include "core/controllers/attitude_trig.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
 namespace {
 
-constexpr std::array<std::string_view, PcGains::size> kNames = {
-    "kp_x", "kp_y", "kp_z", "kd_x", "kd_y", "kd_z", "ki_x", "ki_y", "ki_z",
-    "lambda_phi", "lambda_theta", "lambda_psi", "k_phi", "k_theta", "k_psi"};
+constexpr std::string_view kP = "position P [N/m]", kD = "position D [N s/m]",
+                           kI = "position I [N/(m s)]", kLambda = "sliding-surface slope [1/s]",
+                           kK = "surface gain [N m s/rad]";
+constexpr GainTable<PcGains, Vec3, PcGains::size> kTable{
+    "pc",
+    {{{"kp_x", &PcGains::kp, 0, kP},
+      {"kp_y", &PcGains::kp, 1, kP},
+      {"kp_z", &PcGains::kp, 2, kP},
+      {"kd_x", &PcGains::kd, 0, kD},
+      {"kd_y", &PcGains::kd, 1, kD},
+      {"kd_z", &PcGains::kd, 2, kD},
+      {"ki_x", &PcGains::ki, 0, kI},
+      {"ki_y", &PcGains::ki, 1, kI},
+      {"ki_z", &PcGains::ki, 2, kI},
+      {"lambda_phi", &PcGains::lambda, 0, kLambda},
+      {"lambda_theta", &PcGains::lambda, 1, kLambda},
+      {"lambda_psi", &PcGains::lambda, 2, kLambda},
+      {"k_phi", &PcGains::k, 0, kK},
+      {"k_theta", &PcGains::k, 1, kK},
+      {"k_psi", &PcGains::k, 2, kK}}}};
+static_assert(kTable.covers_each_component_once() &&
+              sizeof(PcGains) == sizeof(double) * PcGains::size);
+constexpr auto kNames = kTable.names();
+constexpr auto kDocs = kTable.docs();
 
 /// The inner loop's model terms M^_o a + C^_o b as products on the sparse W (SPEC §1) and
 /// a diagonal I, never forming M_o or C_o as dense matrices:
@@ -33,8 +54,8 @@ constexpr std::array<std::string_view, PcGains::size> kNames = {
 ///   dM_theta = [2 P0 0 r; 0 0 0; r 0 2 Q2],  r = Q0 + P2.
 class InnerModel {
  public:
-  InnerModel(const Vec3& I, const AttitudeTrig& tr)
-      : I_(I), tr_(tr), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct) {
+  InnerModel(const Vec3& I, const EulerTrig& tr)
+      : I_(I), sf_(tr.sf), st_(tr.st), ct_(tr.ct), cfst_(tr.cf * tr.st), cfct_(tr.cf * tr.ct) {
     const double sfst = tr.sf * tr.st, sfct = tr.sf * tr.ct;
     a_ = Wt(Vec3(I[0] * sfst, I[1] * tr.cf, -I[2] * sfct));
     const Vec3 P = Wt(Vec3(-I[0] * tr.st, 0.0, I[2] * tr.ct));
@@ -57,10 +78,10 @@ class InnerModel {
  private:
   // W = [ct 0 -cf st; 0 1 sf; st 0 cf ct].
   Vec3 W(const Vec3& x) const {
-    return Vec3(tr_.ct * x[0] - cfst_ * x[2], x[1] + tr_.sf * x[2], tr_.st * x[0] + cfct_ * x[2]);
+    return Vec3(ct_ * x[0] - cfst_ * x[2], x[1] + sf_ * x[2], st_ * x[0] + cfct_ * x[2]);
   }
   Vec3 Wt(const Vec3& y) const {
-    return Vec3(tr_.ct * y[0] + tr_.st * y[2], y[1], -cfst_ * y[0] + tr_.sf * y[1] + cfct_ * y[2]);
+    return Vec3(ct_ * y[0] + st_ * y[2], y[1], -cfst_ * y[0] + sf_ * y[1] + cfct_ * y[2]);
   }
   Vec3 dM_phi(const Vec3& x) const {
     return Vec3(a_[0] * x[2], a_[1] * x[2], a_[0] * x[0] + a_[1] * x[1] + 2.0 * a_[2] * x[2]);
@@ -71,8 +92,7 @@ class InnerModel {
 
   // Copies, not references: the compiler may keep them in registers.
   const Vec3 I_;
-  const AttitudeTrig tr_;
-  const double cfst_, cfct_;
+  const double sf_, st_, ct_, cfst_, cfct_;
   Vec3 a_;                 // third column of A_phi
   double p0_, q2_, r_;     // dM_theta's entries
 };
@@ -80,27 +100,10 @@ class InnerModel {
 }  // namespace
 
 const std::array<std::string_view, PcGains::size>& PcGains::names() { return kNames; }
-
-Eigen::VectorXd PcGains::to_vector() const {
-  Eigen::VectorXd v(size);
-  v << kp, kd, ki, lambda, k;
-  return v;
-}
-
-PcGains PcGains::from_vector(const Eigen::VectorXd& v) {
-  require_gain_count("pc", size, v);
-  PcGains g;
-  g.kp = v.segment<3>(0);
-  g.kd = v.segment<3>(3);
-  g.ki = v.segment<3>(6);
-  g.lambda = v.segment<3>(9);
-  g.k = v.segment<3>(12);
-  return g;
-}
-
-std::optional<std::string> PcGains::validate() const {
-  return check_gain_vector("pc", kNames, to_vector());
-}
+const std::array<std::string_view, PcGains::size>& PcGains::docs() { return kDocs; }
+Eigen::VectorXd PcGains::to_vector() const { return kTable.to_vector(*this); }
+PcGains PcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+std::optional<std::string> PcGains::validate() const { return kTable.validate(*this); }
 
 PcController::PcController(const PcGains& gains, const ControllerContext& context)
     : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
@@ -114,28 +117,14 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   ControllerOutput out;
 
   // Outer loop.
-  const Vec3 e_r = ref.pos - y.r_I;
-  const Vec3 e_v = ref.vel - y.v_I;
-  Vec3 f_p = p.m * ref.acc + g_.kp.cwiseProduct(e_r) + g_.kd.cwiseProduct(e_v) +
+  const PositionErrors e = position_errors(y, ref);
+  Vec3 f_p = p.m * ref.acc + g_.kp.cwiseProduct(e.e_r) + g_.kd.cwiseProduct(e.e_v) +
              g_.ki.cwiseProduct(s.xi);
   f_p.z() += p.m * p.g;
-  const double f_min = o.thrust_floor_factor * p.m * p.g;
-  if (o.thrust_floor && f_p.z() < f_min) {
-    f_p.z() = f_min;
-    out.thrust_floor_active = true;
-  }
-  const SinCos psi_d = sin_cos(ref.psi);
-  const double spd = psi_d.s, cpd = psi_d.c;
-  const double a = spd * f_p.x() - cpd * f_p.y();
-  const Vec2 att_raw(std::atan(a / f_p.z()),
-                     std::atan((cpd * f_p.x() + spd * f_p.y()) / std::sqrt(a * a + f_p.z() * f_p.z())));
-  const TiltLimited tilt = limit_tilt(att_raw, o);
-  out.att_cmd = tilt.att_cmd;
-  out.tilt_limit_active = tilt.active;
-  out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);
-  out.xi_dot = e_r;
+  f_p.z() = apply_thrust_floor(f_p.z(), thrust_floor_force(ctx_), o, out);
+  finish_outer_loop(attitude_from_force(f_p, sin_cos(ref.psi)), e.e_r, s, o, out);
 
-  const AttitudeTrig tr(trig_y);
+  const EulerTrig& tr = trig_y;
   out.command.F = f_p.z() / (tr.cf * tr.ct);
 
   // Inner loop.
@@ -147,7 +136,7 @@ ControllerOutput PcController::compute(const Measurement& y, const Reference& re
   const Vec3 tau_o = model.M_times(d.eta_ddot + g_.lambda.cwiseProduct(e_eta_dot)) +
                      model.C_times(y.eta_dot, d.eta_dot + g_.lambda.cwiseProduct(e_eta)) +
                      g_.k.cwiseProduct(surface);
-  // tau_bar = W^-T tau_o, the columns of W^-1 (attitude_trig.hpp) written out.
+  // tau_bar = W^-T tau_o, the columns of W^-1 (core/kinematics.hpp) written out.
   const double inv_cf = 1.0 / tr.cf;
   out.command.tau_B = Vec3(tr.ct * tau_o[0] + (tr.sf * tr.st * tau_o[1] - tr.st * tau_o[2]) * inv_cf,
                            tau_o[1],
