@@ -56,8 +56,9 @@ inline Vec3 thrust_axis_I(const EulerTrig& tr) {
 
 /// W^-1 zeta_B: the rows of W^-1 above written out with the products in the same order (the
 /// zero entries dropped). Singular at |phi| = pi/2, which the tilt limit and the divergence
-/// check keep away.
-inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
+/// check keep away. Always inlined: the simulation calls it at every stage from several
+/// instantiations of its loop.
+[[gnu::always_inline]] inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
   const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
   return Vec3(tr.ct * z0 + tr.st * z2,
               tr.sf * tr.st / tr.cf * z0 + z1 + -tr.sf * tr.ct / tr.cf * z2,

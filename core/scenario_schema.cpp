@@ -78,6 +78,22 @@ const schema::Schema<Scenario>& scenario_entry_schema() {
                     "one sample per period, held in between; refused when noise is off"),
           custom<S>("wind", "[vx, vy, vz]", "`[0, 0, 0]`", "three finite numbers", "m/s",
                     "constant wind; acts through drag, so refused when drag is off"),
+          custom<S>("rotor_time_constant", "number", "`0`", "0, or >= `[simulation] step`", "s",
+                    "first-order lag of the rotors' squared speeds; 0 = instant rotors "
+                    "(docs/model.md#rotor-lag)"),
+          custom<S>("measurement_delay", "number", "`0`", "in [0, 0.1]", "s",
+                    "the controller sees the grid sample this long ago, rounded to whole steps "
+                    "(docs/model.md#measurement-delay)"),
+          custom<S>("turbulence", "number", "`0`", "finite and >= 0", "m/s",
+                    "Dryden turbulence intensity W20; the gusts add to `wind` in the drag model, so "
+                    "refused when drag is off (docs/model.md#dryden-turbulence)"),
+          custom<S>("turbulence_seed", "integer", "`seed`", "at least 0", "",
+                    "the gusts' seed (a stream of its own); refused when `turbulence` is 0"),
+          custom<S>("initial_position_offset", "[dx, dy, dz]", "`[0, 0, 0]`", "three finite numbers",
+                    "m", "the run starts here instead of the origin (docs/model.md#initial-state-offsets)"),
+          custom<S>("initial_attitude_offset", "[dphi, dtheta, dpsi]", "`[0, 0, 0]`",
+                    "three finite numbers, roll and pitch in (-pi/2, pi/2)", "rad",
+                    "the start attitude instead of level"),
           custom<S>("weight", "number", "`1`", "> 0", "", "weight in the mean"),
           custom<S>("seed", "integer", "`1`", "at least 0", "", "measurement-noise seed"),
           custom<S>("seeds", "array of integers", "", "at least 0 each, non-empty", "",

@@ -24,7 +24,25 @@ std::optional<std::string> SimSetup::validate() const {
     return bad("dp45_atol", dp45_atol, "must be a finite number > 0");
   if (!(sensor_period > 0.0) || !std::isfinite(sensor_period))
     return bad("sensor_period", sensor_period, "must be a finite number > 0 [s]");
+  if (terms.turbulence && !terms.drag)
+    return "simulation.turbulence: the gusts act through the drag model, which is off";
   return divergence.validate();
+}
+
+long SimSetup::delay_steps(const PlantSample& sample) const {
+  return std::lround(sample.measurement_delay / step);
+}
+
+std::optional<std::string> SimSetup::validate_sample(const PlantSample& p) const {
+  if (auto e = p.validate()) return e;
+  if (terms.rotor_lag && !(p.rotor_time_constant >= step))
+    return "sample.rotor_time_constant = " + format_number(p.rotor_time_constant) +
+           ": must be >= the step (" + format_number(step) +
+           " s) when the rotor lag is on; a faster lag is a stiff state the fixed-step "
+           "integrators cannot follow (docs/model.md#rotor-lag)";
+  if (terms.turbulence)
+    if (auto e = p.turbulence_options(step).validate()) return e;
+  return std::nullopt;
 }
 
 std::optional<std::string> DivergenceOptions::validate() const {
