@@ -71,6 +71,9 @@ class StepLoop : public ::testing::TestWithParam<Case> {};
 
 TEST_P(StepLoop, A100000StepRunAllocatesExactlyAsOftenAsA25000StepRun) {
   const GainSet gains = paper_gains(GetParam().controller);
+  // One run first: function-local tables (schemas, controller traits) are built on first
+  // use, once per process, and must not be charged to whichever run happens to go first.
+  (void)simulate(scenario_of(GetParam(), 1e-3), gains);
   const Counted long_run = counted_run(scenario_of(GetParam(), 2.5e-4), gains);
   const Counted short_run = counted_run(scenario_of(GetParam(), 1e-3), gains);
   ASSERT_FALSE(long_run.summary.diverged) << long_run.summary.sentence;

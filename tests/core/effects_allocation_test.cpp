@@ -59,6 +59,9 @@ class EffectsLoop : public ::testing::TestWithParam<ControllerKind> {};
 
 TEST_P(EffectsLoop, A100000StepRunAllocatesExactlyAsOftenAsA25000StepRun) {
   const GainSet gains = paper_gains(GetParam());
+  // One run first: function-local tables (schemas, controller traits) are built on first
+  // use, once per process, and must not be charged to whichever run happens to go first.
+  (void)simulate(all_effects(GetParam(), 1e-3), gains);
   const Counted long_run = counted_run(all_effects(GetParam(), 2.5e-4), gains);
   const Counted short_run = counted_run(all_effects(GetParam(), 1e-3), gains);
   ASSERT_FALSE(long_run.summary.diverged) << long_run.summary.sentence;
