@@ -3,23 +3,14 @@
 // an impossible value is refused with the key.
 #include <gtest/gtest.h>
 
+#include "scenario_job.hpp"
 #include "tuner/job.hpp"
 
 namespace quadtune {
 namespace {
 
-std::string job_with(const std::string& scenario) {
-  return "[controller]\nkind = \"pc\"\n[budget]\nmax_evaluations = 100\n[[scenarios]]\n" + scenario;
-}
-
-std::string error_of(const std::string& scenario) {
-  try {
-    (void)parse_job_text(job_with(scenario), "j.toml", ".");
-  } catch (const JobError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
+using testing::job_with;
 
 TEST(JobEffects, EveryKeyReachesTheSetupAndTheSample) {
   const JobSpec j = parse_job_text(
