@@ -18,7 +18,30 @@ struct ReproduceFlags {
   long generations = 200;
   std::string data = QUADTUNE_DATA_DIR;
   bool quiet = false;
+  bool no_robust = false;
+  int seeds = 1;
+  long validation_runs = 1000;
+  long robust_evaluations = 3015;
+  std::size_t robust_draws = 8;
+  std::vector<std::string> robust_profiles = {"paper"};
 };
+
+// The flags a --resume must repeat (the study refuses job files that differ).
+std::string budget_flags(const ReproduceFlags& f) {
+  std::string s = f.quick ? " --quick" : "";
+  if (f.generations != 200) s += " --generations " + std::to_string(f.generations);
+  if (f.seed != 1) s += " --seed " + std::to_string(f.seed);
+  if (f.seeds != 1) s += " --seeds " + std::to_string(f.seeds);
+  if (f.no_robust) return s + " --no-robust";
+  if (f.validation_runs != 1000) s += " --validation-runs " + std::to_string(f.validation_runs);
+  if (f.robust_evaluations != 3015) s += " --robust-evaluations " + std::to_string(f.robust_evaluations);
+  if (f.robust_draws != 8) s += " --robust-draws " + std::to_string(f.robust_draws);
+  if (f.robust_profiles != std::vector<std::string>{"paper"}) {
+    s += " --robust-profiles ";
+    for (std::size_t i = 0; i < f.robust_profiles.size(); ++i) s += (i ? "," : "") + f.robust_profiles[i];
+  }
+  return s;
+}
 
 int run_reproduce(const ReproduceFlags& f) {
   StudyOptions o;
@@ -29,6 +52,12 @@ int run_reproduce(const ReproduceFlags& f) {
   o.resume = f.resume;
   o.generations = f.generations;
   o.data_dir = f.data;
+  o.robust = !f.no_robust;
+  o.seeds = f.seeds;
+  o.validation_runs = f.validation_runs;
+  o.robust_evaluations = f.robust_evaluations;
+  o.robust_draws = f.robust_draws;
+  o.robust_profiles = f.robust_profiles;
   if (auto e = o.validate()) throw UsageError(e->substr(e->find('.') + 1).insert(0, "--"));
   install_stop_handlers();
   o.should_stop = [] { return stop_requested(); };
@@ -41,6 +70,10 @@ int run_reproduce(const ReproduceFlags& f) {
   if (f.quick)
     std::cerr << "quadtune reproduce: QUICK run: " << o.effective_generations()
               << " generations per tuning instead of " << f.generations
+              << (o.robust ? ", " + std::to_string(o.effective_robust_evaluations()) +
+                                 " evaluations per robust tuning and " +
+                                 std::to_string(o.effective_validation_runs()) + " held-out runs"
+                           : std::string())
               << "; the figures show the method, not the study's results\n";
   StudyResult r;
   try {
@@ -53,13 +86,16 @@ int run_reproduce(const ReproduceFlags& f) {
   if (r.interrupted) {
     std::cerr << "quadtune reproduce: interrupted; checkpoints are in " << f.out
               << "\n  continue with: quadtune reproduce --resume --out " << f.out
-              << (f.quick ? " --quick" : "") << "\n";
+              << budget_flags(f) << "\n";
     return 128 + stop_signal();
   }
   write_study_outputs(r);
   std::cout << "quadtune reproduce: done in " << format_duration(r.wall_s) << (f.quick ? " (quick run)" : "")
             << "\n  report   " << (f.out + "/report.html") << "\n  tables   " << f.out
             << "/tables/\n  findings " << f.out << "/findings.md\n  gains    " << f.out << "/gains/\n";
+  if (!r.validations.empty())
+    std::cout << "  held-out " << f.out << "/validation/ (" << r.validations.size()
+              << " validations, tables/fragility.md)\n";
   return 0;
 }
 
@@ -68,8 +104,20 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
   CLI::App* cmd = root.add_subcommand(
       "reproduce",
       "Reproduce the paper's study: tune PC, WC, MC, SC on p2p and helix, evaluate NTNG, TG, "
-      "NTNG-P, TG-P (and the paper's gains), under the paper and default profiles; write tables, "
-      "findings and report.html");
+      "NTNG-P, TG-P (and the paper's gains), under the paper and default profiles; add robust "
+      "tunings (TG-R) and a held-out validation of every gain set; write tables, findings and "
+      "report.html");
+  cmd->footer(
+      "TG-R is tuned on the paper's perturbed plant crossed with an uncertainty set of 8 draws "
+      "(true mass and inertias +-25 %, which contains the paper's x1.2, thrust and drag "
+      "coefficients, a wind of up to 1.5 m/s; CVaR of the worst quarter; Theorem 1 for PC). "
+      "The untuned, TG, TG-R and the paper's gains of each controller and task are validated on "
+      "the same held-out runs, drawn from that set with a seed no tuning saw; tables/fragility.md "
+      "lists failures, the 95 % Clopper-Pearson bound, median and worst L and the infeasible "
+      "fraction side by side. --seeds K repeats TG and TG-R with K optimizer seeds; each verdict "
+      "then reads \"holds in k of K\". An interrupted study continues with --resume and the same "
+      "flags; finished tunings and validations are read back, so the outputs equal an "
+      "uninterrupted run's. See docs/reproduce.md.");
   cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning): minutes, not a night");
   cmd->add_option("--out", f->out, "output directory")->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores)");
@@ -79,6 +127,23 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--data", f->data, "folder with gains/untuned/*.json")->capture_default_str();
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
+  cmd->add_flag("--no-robust", f->no_robust,
+                "skip the robust part (TG-R tunings and held-out validations): the study as before");
+  cmd->add_option("--seeds", f->seeds,
+                  "optimizer seeds per tuning (TG and TG-R); verdicts read \"holds in k of K\"")
+      ->capture_default_str();
+  cmd->add_option("--validation-runs", f->validation_runs,
+                  "held-out runs per gain set (full study; --quick uses at most 100)")
+      ->capture_default_str();
+  cmd->add_option("--robust-evaluations", f->robust_evaluations,
+                  "evaluations per TG-R tuning (full study; --quick uses at most 75)")
+      ->capture_default_str();
+  cmd->add_option("--robust-draws", f->robust_draws, "draws of the TG-R uncertainty set")
+      ->capture_default_str();
+  cmd->add_option("--robust-profiles", f->robust_profiles,
+                  "profiles with a robust part, comma-separated (paper, default)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->callback([f, &exit_code] { exit_code = run_reproduce(*f); });
 });
 

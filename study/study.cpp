@@ -1,5 +1,6 @@
 #include "study/study.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "tuner/job.hpp"
 #include "tuner/run_directory.hpp"
 #include "tuner/run_history.hpp"
+#include "tuner/validation.hpp"
 
 namespace quadtune {
 
@@ -26,6 +28,15 @@ std::optional<std::string> StudyOptions::validate() const {
   if (nests < 5) return "reproduce.nests = " + std::to_string(nests) + ": must be at least 5";
   if (!(pa >= 0.0 && pa <= 1.0)) return "reproduce.pa = " + std::to_string(pa) + ": must lie in [0, 1]";
   if (threads < 0) return "reproduce.threads = " + std::to_string(threads) + ": must be >= 0";
+  if (seeds < 1) return "reproduce.seeds = " + std::to_string(seeds) + ": must be at least 1";
+  if (robust_draws < 1) return "reproduce.robust-draws = " + std::to_string(robust_draws) + ": must be at least 1";
+  if (robust_evaluations < 1)
+    return "reproduce.robust-evaluations = " + std::to_string(robust_evaluations) + ": must be at least 1";
+  if (validation_runs < 1)
+    return "reproduce.validation-runs = " + std::to_string(validation_runs) + ": must be at least 1";
+  for (const std::string& p : robust_profiles)
+    if (p != "paper" && p != "default")
+      return "reproduce.robust-profiles = " + p + ": expected paper or default";
   return std::nullopt;
 }
 
@@ -72,14 +83,30 @@ std::string job_name(const std::string& profile, ControllerKind c, TaskKind t) {
   return profile + "-" + std::string(controller_kind_name(c)) + "-" + std::string(task_kind_name(t));
 }
 
+// "-s2" for optimizer seed 2 of K; nothing for the first.
+std::string repeat_suffix(int repeat) { return repeat > 1 ? "-s" + std::to_string(repeat) : ""; }
+
+// The optimizer seeds: TG of tuning `index` (1..16 in the whole study's order) with repeat k,
+// and TG-R alike; the TG-R uncertainty set's seed and its held-out seed (shared by every
+// repeat, so every optimizer seed faces the same problem and the same validation).
+std::uint64_t tg_seed(const StudyOptions& o, int index, int repeat) {
+  return o.seed * 1000 + static_cast<std::uint64_t>(index) + 100000ULL * static_cast<std::uint64_t>(repeat - 1);
+}
+std::uint64_t tgr_seed(const StudyOptions& o, int index, int repeat) { return tg_seed(o, index, repeat) + 500; }
+std::uint64_t draws_seed(const StudyOptions& o, int index) {
+  return o.seed * 1000 + 200 + 2 * static_cast<std::uint64_t>(index);
+}
+
 /// The tuning job of one (profile, controller, task), as a job file a user can rerun alone.
 std::string job_text(const StudyOptions& o, const std::string& profile, ControllerKind c, TaskKind t,
-                     std::uint64_t seed) {
+                     std::uint64_t seed, int repeat = 1) {
   std::ostringstream os;
   os << "# quadtune reproduce: tuning of " << controller_kind_label(c) << " on " << task_kind_name(t)
-     << "-T, " << profile << " profile" << (o.quick ? " (quick budget)" : "") << ".\n"
+     << "-T, " << profile << " profile" << (o.quick ? " (quick budget)" : "");
+  if (repeat > 1) os << ", optimizer seed " << repeat << " of " << o.seeds;
+  os << ".\n"
      << "# Rerun alone with: quadtune tune <this file> --out DIR\n"
-     << "name = \"" << job_name(profile, c, t) << "\"\n"
+     << "name = \"" << job_name(profile, c, t) << repeat_suffix(repeat) << "\"\n"
      << "seed = " << seed << "\n\n"
      << "[controller]\nkind = \"" << controller_kind_name(c) << "\"\n"
      << "base_gains = \"../gains/untuned/" << controller_kind_name(c) << ".json\"\n\n"
@@ -89,6 +116,46 @@ std::string job_text(const StudyOptions& o, const std::string& profile, Controll
      << "[budget]\nmax_generations = " << o.effective_generations() << "\n\n"
      << "# The study scores every gain set on its own cases; no per-tuning validation.\n"
      << "[validation]\nruns = 0\n";
+  return os.str();
+}
+
+/// The robust tuning job (TG-R) of one (profile, controller, task): the paper's perturbed
+/// scenario (TG-P's: drag, gyroscopic torque, sensor noise) crossed with robust_draws draws of
+/// the true vehicle and a constant wind, whose mass and inertia range (+-25 %) contains the
+/// paper's x1.2; CVaR of the worst quarter; Theorem 1 for PC. Its [validation] seed is the
+/// held-out draw every gain set of this controller and task is validated on.
+std::string robust_job_text(const StudyOptions& o, const std::string& profile, ControllerKind c,
+                            TaskKind t, int index, int repeat) {
+  const std::uint64_t u = draws_seed(o, index);
+  std::ostringstream os;
+  os << "# quadtune reproduce: robust tuning (TG-R) of " << controller_kind_label(c) << " on "
+     << task_kind_name(t) << "-T, " << profile << " profile" << (o.quick ? " (quick budget)" : "");
+  if (repeat > 1) os << ", optimizer seed " << repeat << " of " << o.seeds;
+  os << ".\n"
+     << "# The paper's perturbed plant crossed with " << o.robust_draws
+     << " draws of the true vehicle and a wind (docs/reproduce.md#robustness).\n"
+     << "# Rerun alone with: quadtune tune <this file> --out DIR\n"
+     << "name = \"" << job_name(profile, c, t) << "-robust" << repeat_suffix(repeat) << "\"\n"
+     << "seed = " << tgr_seed(o, index, repeat) << "\n\n"
+     << "[controller]\nkind = \"" << controller_kind_name(c) << "\"\n"
+     << "base_gains = \"../gains/untuned/" << controller_kind_name(c) << ".json\"\n\n"
+     << "[task]\nkind = \"" << task_kind_name(t) << "\"\ntraj = \"T\"\nprofile = \"" << profile << "\"\n\n"
+     << "[[scenarios]]\nlabel = \"perturbed\"\nplant = \"perturbed\"\nseed = " << o.seed << "\n\n"
+     << "[uncertainty]\nsamples = " << o.robust_draws << "\nseed = " << u << "\n"
+     << "m = { dist = \"uniform\", rel = 0.25 }\n"
+     << "Ixx = { dist = \"uniform\", rel = 0.25 }\n"
+     << "Iyy = { dist = \"uniform\", rel = 0.25 }\n"
+     << "Izz = { dist = \"uniform\", rel = 0.25 }\n"
+     << "b = { dist = \"normal\", rel_sd = 0.05 }\n"
+     << "k1e = { dist = \"uniform\", rel = 0.5 }\n"
+     << "wind_x = { dist = \"uniform\", range = [-1.5, 1.5] }\n"
+     << "wind_y = { dist = \"uniform\", range = [-1.5, 1.5] }\n\n"
+     << "[objective]\naggregate = \"cvar\"\ncvar_level = 0.75\n\n";
+  if (c == ControllerKind::PC) os << "[constraints]\ntheorem1 = true\n\n";
+  os << "[optimizer]\nalgorithm = \"csa\"\nnests = " << o.nests << "\npa = " << o.pa << "\n\n"
+     << "[budget]\nmax_evaluations = " << o.effective_robust_evaluations() << "\n\n"
+     << "# The study validates every gain set on the same held-out draw (this seed); none here.\n"
+     << "[validation]\nruns = 0\nseed = " << (u + 1) << "\n";
   return os.str();
 }
 
@@ -117,7 +184,97 @@ Scenario case_scenario(const std::string& profile, TaskKind task, const std::str
   return s;
 }
 
+template <class T>
+bool selected(const std::vector<T>& subset, const T& x) {
+  return subset.empty() || std::find(subset.begin(), subset.end(), x) != subset.end();
+}
+
+/// One (profile, controller, task) of the study, at its place in the whole study's order.
+struct StudySlot {
+  std::string profile;
+  ControllerKind controller;
+  TaskKind task;
+  int index;  ///< 1..16 in the whole study
+};
+
+std::vector<StudySlot> study_slots(const StudyOptions& o) {
+  std::vector<StudySlot> out;
+  int index = 0;
+  for (const char* profile : kProfiles)
+    for (ControllerKind c : kAllControllerKinds)
+      for (TaskKind t : {TaskKind::P2P, TaskKind::Helix}) {
+        ++index;
+        if (selected(o.profiles, std::string(profile)) && selected(o.controllers, c) && selected(o.tasks, t))
+          out.push_back({profile, c, t, index});
+      }
+  return out;
+}
+
+/// Writes (or checks) a job file; throws TuneRefused when a different one is there.
+void ensure_job_file(const fs::path& job_file, const std::string& text) {
+  if (!fs::exists(job_file)) write_file_atomically(job_file, text);
+  if (read_text(job_file) != text)
+    throw TuneRefused(job_file.string() + " differs from what this study would write " +
+                      "(another --quick, --seed, budget or version?); use a new --out");
+}
+
+/// Runs (or resumes, or reads back) one tuning; false when it was interrupted.
+bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::string& text,
+                 const fs::path& run_dir, const std::string& what, TuningRecord& rec) {
+  ensure_job_file(job_file, text);
+  if (!fs::exists(run_dir / "best.json")) {
+    const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
+    if (o.on_status) o.on_status((resume ? "resuming " : "") + what);
+    const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
+    TuneOptions to;
+    to.threads = o.threads;
+    to.resume = resume;
+    to.out = run_dir;
+    to.should_stop = o.should_stop;
+    to.on_progress = o.on_progress;
+    const TuneResult tr = run_tuning_job(job, text, to);
+    if (tr.interrupted) return false;
+  }
+  const std::string profile = rec.profile, set = rec.gain_set;
+  const ControllerKind c = rec.controller;
+  const TaskKind t = rec.task;
+  const int repeat = rec.repeat;
+  rec = load_record(run_dir);
+  rec.profile = profile;
+  rec.gain_set = set;
+  rec.controller = c;
+  rec.task = t;
+  rec.repeat = repeat;
+  rec.job_file = job_file;
+  return true;
+}
+
+ValidationRecord read_validation_record(const fs::path& dir) {
+  const nlohmann::json j = nlohmann::json::parse(read_text(dir / "validation.json"));
+  ValidationRecord v;
+  v.runs = j.at("runs").get<std::size_t>();
+  v.failures = j.at("failures").get<std::size_t>();
+  v.completed = j.at("completed").get<std::size_t>();
+  v.failure_upper_95 = j.at("failure_upper_95").get<double>();
+  if (!j.at("median_L").is_null()) v.median_L = j.at("median_L").get<double>();
+  if (!j.at("worst_L").is_null()) v.worst_L = j.at("worst_L").get<double>();
+  v.infeasible_fraction = j.at("infeasible_fraction").get<double>();
+  v.seed = j.at("seed").get<std::uint64_t>();
+  v.dir = dir;
+  return v;
+}
+
+std::string lower(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
 }  // namespace
+
+const std::vector<std::string>& study_validation_sets() {
+  static const std::vector<std::string> names = {"untuned", "TG", "TG-R", "PG"};
+  return names;
+}
 
 StudyResult run_study(const StudyOptions& o) {
   if (auto e = o.validate()) throw std::runtime_error(*e);
@@ -139,59 +296,146 @@ StudyResult run_study(const StudyOptions& o) {
     const GainSet g = read_gain_set(o.data_dir / "gains" / "untuned" / file);
     if (!fs::exists(dst)) write_file_atomically(dst, to_json(g).dump(2) + "\n");
   }
-
-  auto status = [&](const std::string& s) {
-    if (o.on_status) o.on_status(s);
+  auto untuned_of = [&](ControllerKind c) {
+    return read_gain_set(out / "gains" / "untuned" / (std::string(controller_kind_name(c)) + ".json"));
+  };
+  auto stopped = [&] {
+    res.interrupted = true;
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
   };
 
-  const int total = 2 * 4 * 2;
-  int index = 0;
-  for (const char* profile : kProfiles) {
-    for (ControllerKind c : kAllControllerKinds) {
-      for (TaskKind t : {TaskKind::P2P, TaskKind::Helix}) {
-        ++index;
-        const std::string name = job_name(profile, c, t);
-        const fs::path job_file = out / "jobs" / (name + ".toml");
-        const fs::path run_dir = out / "tuning" / name;
-        const std::string text = job_text(o, profile, c, t, o.seed * 1000 + static_cast<std::uint64_t>(index));
-        if (!fs::exists(job_file)) write_file_atomically(job_file, text);
-        if (read_text(job_file) != text)
-          throw TuneRefused(job_file.string() + " differs from what this study would write " +
-                            "(another --quick, --seed or version?); use a new --out");
-        if (!fs::exists(run_dir / "best.json")) {
-          const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
-          char line[200];
-          std::snprintf(line, sizeof line, "[%d/%d] %s %s on %s-T (%s profile)", index, total,
-                        resume ? "resuming tuning of" : "tuning", controller_kind_label(c).data(),
-                        task_kind_name(t).data(), profile);
-          status(line);
-          const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
-          TuneOptions to;
-          to.threads = o.threads;
-          to.resume = resume;
-          to.out = run_dir;
-          to.should_stop = o.should_stop;
-          to.on_progress = o.on_progress;
-          const TuneResult tr = run_tuning_job(job, text, to);
-          if (tr.interrupted) {
-            res.interrupted = true;
-            res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            return res;
-          }
-        }
-        TuningRecord rec = load_record(run_dir);
-        rec.profile = profile;
-        rec.controller = c;
-        rec.task = t;
-        rec.untuned = read_gain_set(out / "gains" / "untuned" / (std::string(controller_kind_name(c)) + ".json"));
-        rec.job_file = job_file;
-        res.tunings.push_back(std::move(rec));
+  const std::vector<StudySlot> slots = study_slots(o);
+  auto robust_slot = [&](const StudySlot& s) {
+    return o.robust && std::find(o.robust_profiles.begin(), o.robust_profiles.end(), s.profile) !=
+                           o.robust_profiles.end();
+  };
+  int total = 0;
+  for (const StudySlot& s : slots) total += o.seeds * (robust_slot(s) ? 2 : 1);
+  int step = 0;
+  auto what = [&](const char* kind, const StudySlot& s, int repeat) {
+    char line[240];
+    std::snprintf(line, sizeof line, "[%d/%d] %s %s on %s-T (%s profile%s)", ++step, total, kind,
+                  controller_kind_label(s.controller).data(), task_kind_name(s.task).data(),
+                  s.profile.c_str(),
+                  repeat > 1 ? (", optimizer seed " + std::to_string(repeat)).c_str() : "");
+    return std::string(line);
+  };
+
+  // TG with the first seed: the study as it always was; then its repeats; then TG-R.
+  for (int repeat = 1; repeat <= o.seeds; ++repeat)
+    for (const StudySlot& s : slots) {
+      const std::string name = job_name(s.profile, s.controller, s.task) + repeat_suffix(repeat);
+      TuningRecord rec;
+      rec.profile = s.profile;
+      rec.controller = s.controller;
+      rec.task = s.task;
+      rec.repeat = repeat;
+      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
+                       job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+                       out / "tuning" / name, what("tuning", s, repeat), rec))
+        return stopped();
+      rec.untuned = untuned_of(s.controller);
+      (repeat == 1 ? res.tunings : res.repeats).push_back(std::move(rec));
+    }
+  for (int repeat = 1; repeat <= o.seeds; ++repeat)
+    for (const StudySlot& s : slots) {
+      if (!robust_slot(s)) continue;
+      const std::string name = job_name(s.profile, s.controller, s.task) + "-robust" + repeat_suffix(repeat);
+      TuningRecord rec;
+      rec.profile = s.profile;
+      rec.gain_set = "TG-R";
+      rec.controller = s.controller;
+      rec.task = s.task;
+      rec.repeat = repeat;
+      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
+                       robust_job_text(o, s.profile, s.controller, s.task, s.index, repeat),
+                       out / "tuning" / name, what("robust tuning (TG-R) of", s, repeat), rec))
+        return stopped();
+      rec.untuned = untuned_of(s.controller);
+      res.robust.push_back(std::move(rec));
+    }
+
+  // The held-out validations: every gain set of a controller and task on the same draw (the
+  // robust job's [validation] seed), each written to its folder and read back from it.
+  const long runs = o.effective_validation_runs();
+  int validations = 0, done = 0;
+  for (const StudySlot& s : slots)
+    if (robust_slot(s)) validations += 2 + 2 * o.seeds;
+  for (const StudySlot& s : slots) {
+    if (!robust_slot(s)) continue;
+    const std::string name = job_name(s.profile, s.controller, s.task);
+    const fs::path job_file = out / "jobs" / (name + "-robust.toml");
+    const std::string job_text_read = read_text(job_file);
+    const JobSpec job = parse_job_text(job_text_read, job_file.string(), job_file.parent_path());
+    const std::string ctrl(controller_kind_name(s.controller));
+    const fs::path published = out / "gains" / "published" / (ctrl + ".json");
+    if (!fs::exists(published)) {
+      fs::create_directories(published.parent_path());
+      write_file_atomically(published, to_json(paper_gains(s.controller)).dump(2) + "\n");
+    }
+    struct Pending {
+      std::string set;
+      int repeat;
+      GainSet gains;
+      fs::path gains_file;
+    };
+    std::vector<Pending> sets;
+    sets.push_back({"untuned", 1, untuned_of(s.controller), out / "gains" / "untuned" / (ctrl + ".json")});
+    auto add_tuned = [&](const std::vector<TuningRecord>& recs) {
+      for (const TuningRecord& t : recs)
+        if (t.profile == s.profile && t.controller == s.controller && t.task == s.task)
+          sets.push_back({t.gain_set, t.repeat, t.tuned, t.run_dir / "best.json"});
+    };
+    add_tuned(res.tunings);
+    add_tuned(res.repeats);
+    add_tuned(res.robust);
+    sets.push_back({"PG", 1, paper_gains(s.controller), published});
+    for (const Pending& p : sets) {
+      const fs::path dir = out / "validation" / name / (lower(p.set) + repeat_suffix(p.repeat));
+      nlohmann::json inputs;
+      // What the validation depends on, independent of where the study folder is.
+      inputs["job_file"] = (fs::path("jobs") / job_file.filename()).string();
+      inputs["job"] = job_text_read;
+      inputs["gains"] = to_json(p.gains);
+      inputs["runs"] = runs;
+      inputs["seed"] = validation_seed(job);
+      const std::string inputs_text = inputs.dump(2) + "\n";
+      const fs::path inputs_file = dir / "inputs.json";
+      if (fs::exists(inputs_file) && read_text(inputs_file) != inputs_text)
+        throw TuneRefused(inputs_file.string() + " differs from what this study would validate " +
+                          "(another --quick, --seed, budget or version?); use a new --out");
+      ++done;
+      if (!(fs::exists(inputs_file) && fs::exists(dir / "validation.json") &&
+            fs::exists(dir / "validation.html"))) {
+        if (o.should_stop && o.should_stop()) return stopped();
+        if (o.on_status)
+          o.on_status("[" + std::to_string(done) + "/" + std::to_string(validations) +
+                      "] validating " + p.set + repeat_suffix(p.repeat) + " of " + name + " on " +
+                      std::to_string(runs) + " held-out runs");
+        ValidationRunOptions vo;
+        vo.runs = static_cast<std::size_t>(runs);
+        vo.threads = o.threads;
+        vo.gains_file = p.gains_file.string();
+        const ValidationResult vr = validate_gains(job, p.gains, vo);
+        fs::create_directories(dir);
+        write_file_atomically(inputs_file, inputs_text);
+        write_validation(dir, vr);
       }
+      ValidationRecord v = read_validation_record(dir);
+      v.profile = s.profile;
+      v.controller = s.controller;
+      v.task = s.task;
+      v.gain_set = p.set;
+      v.repeat = p.repeat;
+      res.validations.push_back(std::move(v));
     }
   }
 
   // The cases: independent runs, evaluated in parallel and stored by index.
-  status("evaluating " + std::to_string(res.tunings.size() * study_case_names().size()) + " cases");
+  if (o.on_status)
+    o.on_status("evaluating " + std::to_string(res.tunings.size() * study_case_names().size() +
+                                               2 * res.repeats.size()) + " cases");
   for (const TuningRecord& tr : res.tunings) {
     for (const std::string& cn : study_case_names()) {
       CaseRecord cr;
@@ -203,18 +447,35 @@ StudyResult run_study(const StudyOptions& o) {
       res.cases.push_back(std::move(cr));
     }
   }
+  for (const TuningRecord& tr : res.repeats)
+    for (const char* cn : {"TG", "TG-P"}) {
+      CaseRecord cr;
+      cr.profile = tr.profile;
+      cr.controller = tr.controller;
+      cr.task = tr.task;
+      cr.case_name = cn;
+      cr.repeat = tr.repeat;
+      cr.scenario = case_scenario(tr.profile, tr.task, cn, o.seed);
+      res.repeat_cases.push_back(std::move(cr));
+    }
+  std::vector<std::pair<CaseRecord*, GainSet>> work;
+  for (auto* list : {&res.cases, &res.repeat_cases})
+    for (CaseRecord& cr : *list) {
+      const auto& tunings = cr.repeat > 1 ? res.repeats : res.tunings;
+      const auto& tr = *std::find_if(tunings.begin(), tunings.end(), [&](const TuningRecord& r) {
+        return r.profile == cr.profile && r.controller == cr.controller && r.task == cr.task &&
+               r.repeat == cr.repeat;
+      });
+      work.emplace_back(&cr, cr.case_name.rfind("NTNG", 0) == 0 ? tr.untuned
+                             : cr.case_name.rfind("PG", 0) == 0  ? paper_gains(cr.controller)
+                                                                 : tr.tuned);
+    }
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(size_t{0}, res.cases.size(), [&](size_t i) {
-      CaseRecord& cr = res.cases[i];
-      const auto& tr = *std::find_if(res.tunings.begin(), res.tunings.end(), [&](const TuningRecord& r) {
-        return r.profile == cr.profile && r.controller == cr.controller && r.task == cr.task;
-      });
-      const GainSet& g = cr.case_name.rfind("NTNG", 0) == 0 ? tr.untuned
-                         : cr.case_name.rfind("PG", 0) == 0  ? paper_gains(cr.controller)
-                                                             : tr.tuned;
+    tbb::parallel_for(size_t{0}, work.size(), [&](size_t i) {
+      CaseRecord& cr = *work[i].first;
       ThinSink sink(cr.series, 10);
-      cr.summary = simulate(cr.scenario, g, &sink);
+      cr.summary = simulate(cr.scenario, work[i].second, &sink);
     });
   });
 

@@ -7,9 +7,20 @@
 //
 // Each tuning is an ordinary tuning job (written to DIR/jobs/ so that it can be rerun alone)
 // with its own checkpoint under DIR/tuning/, so the study resumes exactly like `tune`.
+//
+// The robust part (on unless StudyOptions::robust is false; docs/reproduce.md#robustness):
+// per profile in robust_profiles, controller and task, a robust tuning TG-R on the paper's
+// perturbed scenario crossed with an uncertainty set of robust_draws draws (Theorem 1 enforced
+// for PC), and a held-out Monte-Carlo validation (tuner/validation.hpp, validation_runs runs
+// from one held-out seed per controller and task) of the untuned, TG, TG-R and the paper's
+// gains, each written to DIR/validation/ and read back on resume. With seeds = K > 1 the TG
+// and TG-R tunings are repeated with K optimizer seeds, and every verdict counts the seeds it
+// holds in.
 #include <cstdint>
 #include <filesystem>
+#include <algorithm>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,12 +42,26 @@ struct StudyOptions {
   bool resume = false;
   std::filesystem::path out = "reproduce";
   std::filesystem::path data_dir;      ///< holds gains/untuned/*.json
+  // The robust part and its repeats (docs/reproduce.md#robustness).
+  bool robust = true;                  ///< TG-R tunings and held-out validations
+  std::vector<std::string> robust_profiles = {"paper"};
+  std::size_t robust_draws = 8;        ///< draws of the TG-R uncertainty set
+  long robust_evaluations = 3015;      ///< per TG-R tuning (full study); quick uses 75
+  long validation_runs = 1000;         ///< held-out runs per gain set (full study); quick uses 100
+  int seeds = 1;                       ///< K: optimizer seeds per tuning (TG and TG-R)
+  // Subsets, for tests and partial studies: empty = all. A selected tuning has the optimizer
+  // seed it has in the whole study.
+  std::vector<std::string> profiles;
+  std::vector<ControllerKind> controllers;
+  std::vector<TaskKind> tasks;
   std::function<bool()> should_stop;
   std::function<void(const std::string&)> on_status;  ///< one line per step, for people
   std::function<void(const TuneProgress&)> on_progress;  ///< inside each tuning run
 
   [[nodiscard]] std::optional<std::string> validate() const;
   long effective_generations() const { return quick ? 6 : generations; }
+  long effective_robust_evaluations() const { return quick ? std::min(75L, robust_evaluations) : robust_evaluations; }
+  long effective_validation_runs() const { return quick ? std::min(100L, validation_runs) : validation_runs; }
 };
 
 /// A time series thinned for plots (every `stride`-th grid sample).
@@ -53,6 +78,8 @@ struct HistoryPoint {
 
 struct TuningRecord {
   std::string profile;               ///< "paper" | "default"
+  std::string gain_set = "TG";       ///< "TG" (nominal plant) or "TG-R" (robust)
+  int repeat = 1;                    ///< optimizer seed 1..K of the study
   ControllerKind controller = ControllerKind::PC;
   TaskKind task = TaskKind::P2P;
   GainSet untuned, tuned;
@@ -71,6 +98,26 @@ struct CaseRecord {
   Scenario scenario;
   RunSummary summary;
   ThinSeries series;
+  int repeat = 1;                    ///< which TG's seed (TG, TG-P); 1 for the others
+};
+
+/// The gain sets a held-out validation compares, in table order.
+const std::vector<std::string>& study_validation_sets();  // untuned, TG, TG-R, PG
+
+/// The summary of one held-out validation (tuner/validation.hpp), as read back from its
+/// validation.json, so that a resumed study reports exactly what a fresh one does.
+struct ValidationRecord {
+  std::string profile;
+  ControllerKind controller = ControllerKind::PC;
+  TaskKind task = TaskKind::P2P;
+  std::string gain_set;              ///< untuned, TG, TG-R, PG
+  int repeat = 1;                    ///< optimizer seed of TG and TG-R; 1 for untuned and PG
+  std::size_t runs = 0, failures = 0, completed = 0;
+  double failure_upper_95 = 0.0;     ///< one-sided 95 % Clopper-Pearson upper bound
+  std::optional<double> median_L, worst_L;  ///< over the completed runs
+  double infeasible_fraction = 0.0;
+  std::uint64_t seed = 0;            ///< the held-out draws' seed
+  std::filesystem::path dir;         ///< holds validation.json and validation.html
 };
 
 struct ReferenceCurve {
@@ -83,6 +130,10 @@ struct StudyResult {
   std::vector<TuningRecord> tunings;
   std::vector<CaseRecord> cases;
   std::vector<ReferenceCurve> references;   ///< T references of both tasks (Fig. 4)
+  std::vector<TuningRecord> repeats;        ///< TG with optimizer seeds 2..K
+  std::vector<CaseRecord> repeat_cases;     ///< TG and TG-P of those repeats
+  std::vector<TuningRecord> robust;         ///< TG-R, seeds 1..K
+  std::vector<ValidationRecord> validations;
   double wall_s = 0.0;
   bool interrupted = false;
 };

@@ -6,6 +6,7 @@
 
 #include "report/markdown_table.hpp"
 #include "report/svg_plot.hpp"
+#include "study/study_robust.hpp"
 #include "study/study_tables.hpp"
 
 namespace quadtune {
@@ -30,7 +31,7 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
                                   const std::string& profile, TaskKind task,
                                   double (*value)(const RunSummary&), const char* unit,
                                   int digits) {
-  ClaimVerdict v{claim, profile, task, true, {}};
+  ClaimVerdict v{claim, profile, task, true, {}, {}};
   bool missing = false, contradicted = false;
   auto line = [&](const std::string& c, bool counts) {
     const CaseRecord* mine = ix.find(profile, who, task, c);
@@ -72,7 +73,7 @@ ClaimVerdict lowest_in_every_case(const StudyIndex& ix, StudyClaim claim, Contro
 
 ClaimVerdict design_and_tuning_lower(const StudyIndex& ix, const std::string& profile,
                                      TaskKind task) {
-  ClaimVerdict v{StudyClaim::DesignAndTuningLower, profile, task, true, {}};
+  ClaimVerdict v{StudyClaim::DesignAndTuningLower, profile, task, true, {}, {}};
   const std::pair<const char*, const char*> pairs[] = {{"NTNG", "TG"}, {"NTNG-P", "TG-P"}};
   bool missing = false;
   for (ControllerKind k : ix.controllers()) {
@@ -108,7 +109,7 @@ ClaimVerdict design_and_tuning_lower(const StudyIndex& ix, const std::string& pr
 
 ClaimVerdict pc_currents_feasible(const StudyIndex& ix, const std::string& profile,
                                   TaskKind task) {
-  ClaimVerdict v{StudyClaim::PcCurrentsFeasible, profile, task, std::nullopt, {}};
+  ClaimVerdict v{StudyClaim::PcCurrentsFeasible, profile, task, std::nullopt, {}, {}};
   const CaseRecord* pc = ix.find(profile, ControllerKind::PC, task, "TG-P");
   if (!pc) {
     v.evidence.push_back("TG-P of PC not evaluated");
@@ -165,7 +166,7 @@ report::Table verdict_table(const StudyFindings& f) {
                                     std::string(claim_statement(c))};
     for (const auto& [p, task] : cols) {
       const ClaimVerdict* v = f.find(c, p, task);
-      row.push_back(v ? std::string(verdict_word(v->holds)) : "not evaluated");
+      row.push_back(v ? verdict_text(v->holds, v->per_seed) : "not evaluated");
     }
     t.rows.push_back(std::move(row));
   }
@@ -219,6 +220,74 @@ std::string_view claim_test(StudyClaim c) {
 std::string_view verdict_word(const std::optional<bool>& holds) {
   if (!holds) return "not evaluated";
   return *holds ? "holds" : "does not hold";
+}
+
+std::string verdict_text(const std::optional<bool>& holds,
+                         const std::vector<std::optional<bool>>& per_seed) {
+  if (per_seed.empty()) return std::string(verdict_word(holds));
+  long k = 0, missing = 0;
+  for (const auto& h : per_seed) {
+    k += h && *h;
+    missing += !h;
+  }
+  std::string s = "holds in " + std::to_string(k) + " of " + std::to_string(per_seed.size());
+  if (missing > 0) s += ", " + std::to_string(missing) + " not evaluated";
+  return s;
+}
+
+std::string per_seed_note(const std::vector<std::optional<bool>>& per_seed) {
+  if (per_seed.empty()) return {};
+  std::string s = " (";
+  for (std::size_t i = 0; i < per_seed.size(); ++i)
+    s += (i ? ", " : "") + std::string("seed ") + std::to_string(i + 1) + " " +
+         std::string(verdict_word(per_seed[i]));
+  return s + "; the numbers below are seed 1's)";
+}
+
+StudyFindings evaluate_findings_over_seeds(const StudyResult& r) {
+  const StudyIndex ix(r);
+  StudyFindings f = evaluate_findings(ix);
+  const int K = r.options.seeds;
+  if (K <= 1) return f;
+  for (auto& v : f.verdicts) v.per_seed.push_back(v.holds);
+  for (int k = 2; k <= K; ++k) {
+    StudyResult view;
+    view.options = r.options;
+    view.tunings = r.tunings;
+    for (const CaseRecord& c : r.cases) {
+      if (c.case_name == "TG" || c.case_name == "TG-P") {
+        const auto it = std::find_if(r.repeat_cases.begin(), r.repeat_cases.end(), [&](const CaseRecord& x) {
+          return x.repeat == k && x.profile == c.profile && x.controller == c.controller &&
+                 x.task == c.task && x.case_name == c.case_name;
+        });
+        if (it == r.repeat_cases.end()) continue;  // that seed's record is missing
+        CaseRecord copy;
+        copy.profile = it->profile;
+        copy.controller = it->controller;
+        copy.task = it->task;
+        copy.case_name = it->case_name;
+        copy.scenario = it->scenario;
+        copy.summary = it->summary;
+        view.cases.push_back(std::move(copy));
+      } else {
+        CaseRecord copy;
+        copy.profile = c.profile;
+        copy.controller = c.controller;
+        copy.task = c.task;
+        copy.case_name = c.case_name;
+        copy.scenario = c.scenario;
+        copy.summary = c.summary;
+        view.cases.push_back(std::move(copy));
+      }
+    }
+    const StudyIndex vix(view);
+    const StudyFindings fk = evaluate_findings(vix);
+    for (auto& v : f.verdicts) {
+      const ClaimVerdict* other = fk.find(v.claim, v.profile, v.task);
+      v.per_seed.push_back(other ? other->holds : std::nullopt);
+    }
+  }
+  return f;
 }
 
 const ClaimVerdict* StudyFindings::find(StudyClaim c, std::string_view profile,
@@ -312,6 +381,7 @@ std::string run_description(const StudyResult& r) {
        std::to_string(r.tunings.size()) + " tuning runs with " + std::to_string(evaluations) +
        " evaluations in all; " + std::to_string(r.cases.size()) + " cases evaluated; wall time " +
        duration(r.wall_s) + ".";
+  if (const std::string more = robust_run_description(r); !more.empty()) s += " " + more;
   return s;
 }
 
@@ -327,7 +397,7 @@ std::string findings_markdown(const StudyFindings& f, const StudyResult& r) {
     for (const auto& v : f.verdicts) {
       if (v.claim != c) continue;
       s += "- " + v.profile + ", " + std::string(task_kind_name(v.task)) + ": **" +
-           std::string(verdict_word(v.holds)) + "**\n";
+           verdict_text(v.holds, v.per_seed) + "**" + per_seed_note(v.per_seed) + "\n";
       for (const auto& e : v.evidence) s += "  - " + e + "\n";
     }
     s += "\n";
@@ -348,7 +418,8 @@ std::string findings_html(const StudyFindings& f) {
     for (const auto& v : f.verdicts) {
       if (v.claim != c) continue;
       s += "<li>" + xml_escape(v.profile + ", " + std::string(task_kind_name(v.task))) +
-           ": <strong>" + std::string(verdict_word(v.holds)) + "</strong>\n<ul>\n";
+           ": <strong>" + xml_escape(verdict_text(v.holds, v.per_seed)) + "</strong>" +
+           xml_escape(per_seed_note(v.per_seed)) + "\n<ul>\n";
       for (const auto& e : v.evidence) s += "<li>" + xml_escape(e) + "</li>\n";
       s += "</ul></li>\n";
     }

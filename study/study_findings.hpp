@@ -42,10 +42,21 @@ struct ClaimVerdict {
   TaskKind task = TaskKind::P2P;
   std::optional<bool> holds;          ///< nullopt: a record it needs is missing
   std::vector<std::string> evidence;  ///< one line per case or controller, with the numbers
+  /// With K > 1 optimizer seeds: the verdict with each seed's tunings (seed 1 first, the one
+  /// `holds` and `evidence` are about); empty with one seed.
+  std::vector<std::optional<bool>> per_seed;
 };
 
 /// "holds", "does not hold" or "not evaluated".
 std::string_view verdict_word(const std::optional<bool>& holds);
+
+/// verdict_word(holds) with one seed; "holds in k of K" over K seeds (", m not evaluated"
+/// when some seed lacks a record).
+std::string verdict_text(const std::optional<bool>& holds,
+                         const std::vector<std::optional<bool>>& per_seed);
+
+/// " (seed 1 holds, seed 2 does not hold, ...)" or nothing with one seed.
+std::string per_seed_note(const std::vector<std::optional<bool>>& per_seed);
 
 struct IndexReduction {
   std::string profile;
@@ -63,6 +74,11 @@ struct StudyFindings {
 };
 
 StudyFindings evaluate_findings(const StudyIndex& ix);
+
+/// evaluate_findings on the result, and with K > 1 seeds each claim's verdict per seed: the
+/// TG and TG-P cases replaced by those of the seed's tunings (NTNG, NTNG-P, PG, PG-P do not
+/// depend on the optimizer seed).
+StudyFindings evaluate_findings_over_seeds(const StudyResult& r);
 
 /// Rows claim, columns "profile, task": the verdict words.
 report::Table findings_verdict_table(const StudyFindings& f);

@@ -7,6 +7,7 @@
 #include "study/study_figures.hpp"
 #include "study/study_findings.hpp"
 #include "study/study_index.hpp"
+#include "study/study_robust.hpp"
 #include "study/study_tables.hpp"
 #include "tuner/checkpoint.hpp"
 
@@ -53,7 +54,11 @@ std::string file_list(const StudyIndex& ix, const std::vector<StudyTable>& table
   std::string s = "report.html      this page\nfindings.md      the findings section as Markdown\n";
   for (const auto& t : tables)
     s += "tables/" + t.stem + ".md, .csv\n";
-  for (const auto& t : ix.result().tunings) s += tuned_gains_path(t).string() + "\n";
+  for (const auto* list : {&ix.result().tunings, &ix.result().repeats, &ix.result().robust})
+    for (const auto& t : *list) s += tuned_gains_path(t).string() + "\n";
+  if (!ix.result().validations.empty())
+    s += "gains/published/<controller>.json  the paper's gains, as validated\n"
+         "validation/<job>/<gain set>/validation.json, .html  each held-out validation\n";
   for (const auto& f : figures) s += "figures/" + f.stem + ".svg\n";
   return s;
 }
@@ -61,7 +66,10 @@ std::string file_list(const StudyIndex& ix, const std::vector<StudyTable>& table
 }  // namespace
 
 fs::path tuned_gains_path(const TuningRecord& t) {
-  return fs::path("gains") / t.profile /
+  fs::path dir = "gains";
+  if (t.gain_set == "TG-R") dir /= "robust";
+  if (t.repeat > 1) dir /= "seed-" + std::to_string(t.repeat);
+  return dir / t.profile /
          (std::string(controller_kind_name(t.controller)) + "-" +
           std::string(task_kind_name(t.task)) + ".json");
 }
@@ -75,6 +83,8 @@ nlohmann::json tuned_gains_json(const TuningRecord& t, std::uint64_t seed) {
   j["seed"] = seed;
   j["profile"] = t.profile;
   j["task"] = std::string(task_kind_name(t.task));
+  if (t.gain_set != "TG") j["gain_set"] = t.gain_set;
+  if (t.repeat > 1) j["optimizer_seed_index"] = t.repeat;
   j["untuned"] = to_json(t.untuned)["gains"];
   if (!t.job_file.empty()) j["job_file"] = t.job_file.string();
   if (!t.run_dir.empty()) j["run_dir"] = t.run_dir.string();
@@ -84,7 +94,8 @@ nlohmann::json tuned_gains_json(const TuningRecord& t, std::uint64_t seed) {
 namespace {
 
 std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& tables,
-                          const std::vector<StudyFigure>& figures, const StudyFindings& findings) {
+                          const std::vector<StudyFigure>& figures, const StudyFindings& findings,
+                          const std::vector<RobustVerdict>& robust) {
   const StudyResult& r = ix.result();
   report::HtmlReport html;
   html.add_paragraph(run_description(r));
@@ -124,6 +135,23 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
   add_table(html, table(tables, "tuning"));
   add_figures(html, figures, "convergence");
 
+  if (!robust.empty() || table(tables, "fragility")) {
+    html.add_heading(2, "Robustness on a held-out draw");
+    html.add_paragraph(
+        "TG-R: gains tuned on the paper's perturbed plant crossed with an uncertainty set of " +
+        std::to_string(r.options.robust_draws) +
+        " draws of the true vehicle and a wind (Theorem 1 enforced for PC). The untuned, TG, "
+        "TG-R and the paper's gains of each controller and task are validated on the same " +
+        std::to_string(r.options.effective_validation_runs()) +
+        " held-out runs, drawn from the same set with a seed no tuning saw.");
+    if (!robust.empty()) {
+      html.add_table(robust_verdict_table(robust), "Summary of the robustness verdicts");
+      html.add_html(robust_findings_html(robust));
+    }
+    add_table(html, table(tables, "fragility"));
+    add_table(html, table(tables, "robust_tuning"));
+  }
+
   html.add_heading(2, "References");
   add_figures(html, figures, "references");
 
@@ -136,30 +164,39 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
                      (r.options.quick ? " (quick run)" : ""));
 }
 
+std::vector<StudyTable> all_tables(const StudyIndex& ix) {
+  std::vector<StudyTable> tables = study_tables(ix);
+  for (auto& t : robust_tables(ix.result())) tables.push_back(std::move(t));
+  return tables;
+}
+
 }  // namespace
 
 std::string study_report_html(const StudyResult& r) {
   const StudyIndex ix(r);
-  return render_report(ix, study_tables(ix), all_figures(ix), evaluate_findings(ix));
+  return render_report(ix, all_tables(ix), all_figures(ix), evaluate_findings_over_seeds(r),
+                       evaluate_robust_findings(r));
 }
 
 void write_study_outputs(const StudyResult& r) {
   const fs::path& out = r.options.out;
   const StudyIndex ix(r);
 
-  const std::vector<StudyTable> tables = study_tables(ix);
+  const std::vector<StudyTable> tables = all_tables(ix);
   const std::vector<StudyFigure> figures = all_figures(ix);
-  const StudyFindings findings = evaluate_findings(ix);
+  const StudyFindings findings = evaluate_findings_over_seeds(r);
+  const std::vector<RobustVerdict> robust = evaluate_robust_findings(r);
   for (const auto& t : tables) {
     write_text(out / "tables" / (t.stem + ".md"), table_markdown_file(t));
     write_text(out / "tables" / (t.stem + ".csv"), table_csv_file(t));
   }
-  for (const auto& t : r.tunings)
-    write_text(out / tuned_gains_path(t), tuned_gains_json(t, r.options.seed).dump(2) + "\n");
+  for (const auto* list : {&r.tunings, &r.repeats, &r.robust})
+    for (const auto& t : *list)
+      write_text(out / tuned_gains_path(t), tuned_gains_json(t, r.options.seed).dump(2) + "\n");
   for (const auto& f : figures) write_text(out / "figures" / (f.stem + ".svg"), f.svg + "\n");
-  write_text(out / "findings.md", findings_markdown(findings, r));
+  write_text(out / "findings.md", findings_markdown(findings, r) + robust_findings_markdown(robust, r));
   // Last: a complete report.html means every other file is in place.
-  write_text(out / "report.html", render_report(ix, tables, figures, findings));
+  write_text(out / "report.html", render_report(ix, tables, figures, findings, robust));
 }
 
 }  // namespace quadtune
