@@ -118,7 +118,7 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
       "then reads \"holds in k of K\". An interrupted study continues with --resume and the same "
       "flags; finished tunings and validations are read back, so the outputs equal an "
       "uninterrupted run's. See docs/reproduce.md.");
-  cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning; TG-R 45 evaluations, 50 held-out runs): minutes, not a night");
+  cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning; TG-R 15 evaluations, 30 held-out runs): minutes, not a night");
   cmd->add_option("--out", f->out, "output directory")->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores)");
   cmd->add_option("--seed", f->seed, "seed of the optimizers and of the perturbed cases' noise")->capture_default_str();
@@ -133,10 +133,10 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
                   "optimizer seeds per tuning (TG and TG-R); verdicts read \"holds in k of K\"")
       ->capture_default_str();
   cmd->add_option("--validation-runs", f->validation_runs,
-                  "held-out runs per gain set (full study; --quick uses at most 50)")
+                  "held-out runs per gain set (full study; --quick uses at most 30)")
       ->capture_default_str();
   cmd->add_option("--robust-evaluations", f->robust_evaluations,
-                  "evaluations per TG-R tuning (full study; --quick uses at most 45)")
+                  "evaluations per TG-R tuning (full study; --quick uses at most 15)")
       ->capture_default_str();
   cmd->add_option("--robust-draws", f->robust_draws, "draws of the TG-R uncertainty set")
       ->capture_default_str();

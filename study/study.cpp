@@ -397,7 +397,8 @@ StudyResult run_study(const StudyOptions& o) {
       // What the validation depends on, independent of where the study folder is.
       inputs["job_file"] = (fs::path("jobs") / job_file.filename()).string();
       inputs["job"] = job_text_read;
-      inputs["gains"] = to_json(p.gains);
+      inputs["controller"] = ctrl;
+      inputs["gains"] = to_json(p.gains)["gains"];  // the values, not where they came from
       inputs["runs"] = runs;
       inputs["seed"] = validation_seed(job);
       const std::string inputs_text = inputs.dump(2) + "\n";

@@ -46,8 +46,8 @@ struct StudyOptions {
   bool robust = true;                  ///< TG-R tunings and held-out validations
   std::vector<std::string> robust_profiles = {"paper"};
   std::size_t robust_draws = 8;        ///< draws of the TG-R uncertainty set
-  long robust_evaluations = 3015;      ///< per TG-R tuning (full study); quick uses 45
-  long validation_runs = 1000;         ///< held-out runs per gain set (full study); quick uses 50
+  long robust_evaluations = 3015;      ///< per TG-R tuning (full study); quick uses 15
+  long validation_runs = 1000;         ///< held-out runs per gain set (full study); quick uses 30
   int seeds = 1;                       ///< K: optimizer seeds per tuning (TG and TG-R)
   // Subsets, for tests and partial studies: empty = all. A selected tuning has the optimizer
   // seed it has in the whole study.
@@ -60,8 +60,8 @@ struct StudyOptions {
 
   [[nodiscard]] std::optional<std::string> validate() const;
   long effective_generations() const { return quick ? 6 : generations; }
-  long effective_robust_evaluations() const { return quick ? std::min(45L, robust_evaluations) : robust_evaluations; }
-  long effective_validation_runs() const { return quick ? std::min(50L, validation_runs) : validation_runs; }
+  long effective_robust_evaluations() const { return quick ? std::min(15L, robust_evaluations) : robust_evaluations; }
+  long effective_validation_runs() const { return quick ? std::min(30L, validation_runs) : validation_runs; }
 };
 
 /// A time series thinned for plots (every `stride`-th grid sample).

@@ -185,5 +185,18 @@ TEST(ReproduceCli, AnExistingOutputDirectoryIsRefusedWithoutResume) {
   EXPECT_NE(r.err.find("already exists; continue it with --resume"), std::string::npos) << r.err;
 }
 
+TEST(ReproduceCli, BadRobustFlagsAreRefusedAndNothingIsWritten) {
+  TempDir d("repro-flags");
+  for (const char* flags : {"--seeds 0", "--validation-runs 0", "--robust-evaluations 0",
+                            "--robust-profiles paper,nominal"}) {
+    const auto r = run_quadtune(std::string("reproduce --quick --quiet ") + flags + " --out " +
+                                (d / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << flags;
+    EXPECT_NE(r.err.find(std::string(flags).substr(0, std::string(flags).find(' '))), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(d / "out")) << flags;
+  }
+}
+
 }  // namespace
 }  // namespace quadtune

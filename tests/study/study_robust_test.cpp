@@ -87,6 +87,29 @@ class StudyPipeline : public ::testing::Test {
     delete full_;
     delete dir_;
   }
+  // The outputs of `other` equal those of the uninterrupted study byte for byte, but for the
+  // study's own folder named in paths; files under `rerun` were rewritten by a rerun
+  // validation, whose runs must be equal.
+  static void expect_same_outputs(const fs::path& other, const std::string& rerun = "\x01") {
+    const auto a = outputs(dir_->path() / "full");
+    const auto b = outputs(other);
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [rel, text] : a) {
+      ASSERT_TRUE(b.count(rel)) << rel;
+      if (rel.find(rerun) != std::string::npos) {
+        if (rel.ends_with(".json"))
+          EXPECT_EQ(nlohmann::json::parse(text).at("run_list"), nlohmann::json::parse(b.at(rel)).at("run_list"));
+        continue;
+      }
+      const auto normal = [&](std::string t) {
+        for (const std::string& from : {shared_.string(), (dir_->path() / "full").string(), other.string()})
+          for (std::size_t p; (p = t.find(from)) != std::string::npos;) t.replace(p, from.size(), "<study>");
+        return t;
+      };
+      const std::string x = normal(text), y = normal(b.at(rel));
+      EXPECT_EQ(x, y) << rel;
+    }
+  }
   static TempDir* dir_;
   static StudyResult* full_;
   static inline fs::path shared_;  ///< where the copied study ran (its files name it)
@@ -176,22 +199,30 @@ TEST_F(StudyPipeline, AnInterruptedStudyResumesToBitIdenticalOutputs) {
   }
   EXPECT_GT(attempts, 3);
   finish(std::move(r));
-  const auto a = outputs(dir_->path() / "full");
-  const auto b = outputs(out);
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [rel, text] : a) {
-    ASSERT_TRUE(b.count(rel)) << rel;
-    // Paths inside validation.json name the folder; everything else must be equal.
-    if (rel.find("validation") != std::string::npos || rel.find("gains/") == 0) {
-      std::string x = text, y = b.at(rel);
-      const std::string to = out.string();
-      for (const std::string& from : {shared_.string(), (dir_->path() / "full").string()})
-        for (std::size_t p; (p = x.find(from)) != std::string::npos;) x.replace(p, from.size(), to);
-      EXPECT_EQ(x, y) << rel;
-    } else {
-      EXPECT_EQ(text, b.at(rel)) << rel;
-    }
+  expect_same_outputs(out);
+}
+
+TEST_F(StudyPipeline, AStudyKilledMidWriteRedoesOnlyWhatIsIncomplete) {
+  // As if killed between a validation's two files, and after a tuning's last checkpoint but
+  // before its best.json: the resume redoes exactly those, and the outputs do not change.
+  const fs::path d = dir_->path() / "killed";
+  fs::copy(dir_->path() / "full", d, fs::copy_options::recursive);
+  fs::remove(d / "validation" / "paper-wc-p2p" / "tg-r" / "validation.html");
+  fs::remove(d / "tuning" / "paper-pc-p2p-robust-s2" / "best.json");
+  for (const char* f : {"tables", "findings.md", "report.html", "gains"}) fs::remove_all(d / f);
+  StudyOptions o = tiny(d);
+  o.resume = true;
+  std::vector<std::string> lines;
+  o.on_status = [&](const std::string& s) { lines.push_back(s); };
+  finish(run_study(o));
+  long tunings = 0, validations = 0;
+  for (const auto& l : lines) {
+    tunings += l.find("resuming") != std::string::npos;
+    validations += l.find("validating") != std::string::npos;
   }
+  EXPECT_EQ(tunings, 1);
+  EXPECT_EQ(validations, 1);
+  expect_same_outputs(d, "paper-wc-p2p/tg-r/validation");
 }
 
 TEST_F(StudyPipeline, ResumingAFinishedStudyReusesEveryTuningAndValidation) {
