@@ -5,6 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
+#include "core/enums.hpp"
+#include "core/schema.hpp"
+#include "tuner/constraints.hpp"
 #include "core/gain_set.hpp"
 #include "core/params.hpp"
 #include "core/theorem1.hpp"
@@ -21,12 +25,16 @@ struct CheckFlags {
 };
 
 int run_check(const CheckFlags& f) {
-  const auto kind = parse_controller_kind(f.controller);
-  if (!kind) throw UsageError("--controller = " + f.controller + ": expected pc, wc, mc or sc");
-  if (*kind != ControllerKind::PC)
+  const ControllerKind kind = parse_flag("--controller", f.controller, controller_kind_table());
+  if (kind != ControllerKind::PC)
     throw UsageError("--controller = " + f.controller +
                      ": Theorem 1 gives conditions for the PC controller only; expected pc");
-  if (auto e = f.eps.validate()) throw UsageError(*e);
+  // The constants are [constraints]' keys; the flags carry their names.
+  ConstraintOptions c;
+  c.theorem1_options = f.eps;
+  if (auto v = constraint_options_schema().first_violation(c))
+    throw UsageError(flag_message(*v, {{"epsilon1", "--epsilon1"}, {"epsilon2", "--epsilon2"},
+                                       {"epsilon3", "--epsilon3"}}));
   if (!(f.mass > 0.0)) throw UsageError("--mass = " + std::to_string(f.mass) + ": expected a number > 0 [kg]");
   GainSet g;
   if (f.gains_file.empty()) {

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
 #include "tuner/checkpoint.hpp"
 #include "tuner/gain_export.hpp"
 
@@ -16,8 +17,7 @@ struct ExportFlags {
 };
 
 int run_export(const ExportFlags& f) {
-  const auto fmt = parse_export_format(f.format);
-  if (!fmt) throw UsageError("--format = " + f.format + ": expected json, csv, yaml or cpp");
+  const std::optional<ExportFormat> fmt = parse_flag("--format", f.format, export_format_table());
   GainSet g;
   try {
     g = read_gain_set(f.file);

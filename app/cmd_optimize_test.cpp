@@ -13,8 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
+#include "core/schema.hpp"
 #include "core/join.hpp"
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/cuckoo_search.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
 
@@ -52,7 +55,9 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   options.seed = a.seed;
   options.cuckoo.nests = a.nests;
   options.cuckoo.pa = a.pa;
-  if (auto err = options.validate()) throw UsageError(*err);
+  // The cuckoo options are [optimizer] keys; here the flags set them, and messages say so.
+  if (auto v = cuckoo_options_schema().first_violation(options.cuckoo))
+    throw UsageError(flag_message(*v, {{"nests", "--nests"}, {"pa", "--pa"}}));
   std::unique_ptr<Optimizer> optimizer;
   try {
     optimizer = make_optimizer(a.algorithm, options);

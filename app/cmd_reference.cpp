@@ -9,6 +9,8 @@
 #include <string>
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
+#include "core/enums.hpp"
 #include "trajgen/task.hpp"
 
 namespace quadtune::app {
@@ -24,12 +26,9 @@ struct ReferenceArgs {
 
 TaskOptions to_options(const ReferenceArgs& a) {
   TaskOptions o;
-  if (auto k = parse_task_kind(a.task)) o.kind = *k;
-  else throw UsageError("--task = " + a.task + ": expected p2p or helix");
-  if (auto m = parse_traj_mode(a.traj)) o.traj = *m;
-  else throw UsageError("--traj = " + a.traj + ": expected NT or T");
-  if (auto y = parse_yaw_mode(a.yaw)) o.yaw = *y;
-  else throw UsageError("--yaw = " + a.yaw + ": expected shaped or steps");
+  o.kind = parse_flag("--task", a.task, task_kind_table());
+  o.traj = parse_flag("--traj", a.traj, traj_mode_table());
+  o.yaw = parse_flag("--yaw", a.yaw, yaw_mode_table());
   o.velocity_continuous_join = a.velocity_join;
   return o;
 }

@@ -18,6 +18,7 @@
 
 #include "app/command_registry.hpp"
 #include "app/exit_codes.hpp"
+#include "app/flag_errors.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
@@ -315,8 +316,7 @@ struct ResultsFlags {
 int run_results(const ResultsFlags& f) {
   std::optional<ExportFormat> fmt;
   if (!f.format.empty()) {
-    fmt = parse_export_format(f.format);
-    if (!fmt) throw UsageError("--export = " + f.format + ": expected json, csv, yaml or cpp");
+    fmt = parse_flag("--export", f.format, export_format_table());
   }
   return with_store_errors([&] {
     auto store = JobStore::open(job_store_path(resolve_state_dir(f.state)), false);

@@ -4,8 +4,10 @@
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
+#include "app/flag_errors.hpp"
 #include "app/scenario_flags.hpp"
 #include "core/controllers/controller_kind.hpp"
+#include "core/enums.hpp"
 #include "core/gain_set.hpp"
 #include "core/run_summary.hpp"
 #include "core/simulation.hpp"
@@ -58,7 +60,7 @@ int run_validation_case(const SimulateFlags& f) {
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
   const std::string kind_name(controller_kind_name(job.controller));
-  if (f.controller_given && parse_controller_kind(f.controller) != job.controller)
+  if (f.controller_given && controller_kind_table().parse(f.controller) != job.controller)
     throw UsageError("--controller = " + f.controller + ": job " + f.job_file + " tunes " + kind_name);
   const GainSet gains = f.gains_file.empty()
                             ? paper_gains(job.controller)
@@ -116,8 +118,7 @@ int run_simulate(const SimulateFlags& f) {
   if (!f.job_file.empty()) return run_validation_case(f);
   if (f.run_given || f.runs_given || f.seed_given)
     throw UsageError("--validation-run, --validation-runs and --validation-seed need --job JOB.toml");
-  const auto kind = parse_controller_kind(f.controller);
-  if (!kind) throw UsageError("--controller = " + f.controller + ": expected pc, wc, mc or sc");
+  const std::optional<ControllerKind> kind = parse_flag("--controller", f.controller, controller_kind_table());
   Scenario s = f.scenario.resolve();
   const GainSet gains = f.gains_file.empty()
                             ? paper_gains(*kind)

@@ -1,7 +1,9 @@
 #include "app/scenario_flags.hpp"
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
 #include "core/enums.hpp"
+#include "core/scenario_schema.hpp"
 
 namespace quadtune::app {
 
@@ -61,12 +63,19 @@ namespace {
   throw UsageError(flag + " = " + value + ": expected " + want);
 }
 
-/// A flag's value through its enum table: the one case rule, the table's expected text.
-template <class E>
-E parse_flag(const char* flag, const std::string& value, const EnumTable<E>& table) {
-  const auto v = table.parse(value);
-  if (!v) fail(flag, value, table.expected(false));
-  return *v;
+/// A scenario's violation named by the flag that set the key (`--step = 0: must be in
+/// (0, 0.1]`); a key no flag sets keeps its job-file key path.
+std::string scenario_flag_message(const ScenarioViolation& e) {
+  if (e.section == "simulation") return flag_message(e.violation, {{"step", "--step"}});
+  if (e.section == "scenarios")
+    return flag_message(e.violation, {{"wind", "--wind"},
+                                      {"rotor_time_constant", "--rotor-tau"},
+                                      {"measurement_delay", "--delay"},
+                                      {"turbulence", "--turbulence"},
+                                      {"seed", "--seed"},
+                                      {"initial_position_offset", "--initial-position-offset"},
+                                      {"initial_attitude_offset", "--initial-attitude-offset"}});
+  return e.violation.message;
 }
 }  // namespace
 
@@ -106,7 +115,7 @@ Scenario ScenarioFlags::resolve() const {
   if (!initial_attitude_offset.empty())
     s.initial_attitude_offset =
         Vec3(initial_attitude_offset[0], initial_attitude_offset[1], initial_attitude_offset[2]);
-  if (auto e = s.validate()) throw UsageError(*e);
+  if (auto e = scenario_violation(s)) throw UsageError(scenario_flag_message(*e));
   return s;
 }
 

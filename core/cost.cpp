@@ -19,8 +19,10 @@ const schema::Schema<CostOptions>& cost_options_schema() {
           number("w_electrical", &C::w_electrical, non_negative(), "1/W",
                  "weight of the mean electrical power"),
           enumeration("electrical", &C::electrical, &electrical_term_table,
-                      "the electrical term: the paper's, or above the hover power"),
-          enumeration("objective", &C::objective, &objective_table, "what the tuner minimises"),
+                      "the electrical term: the paper's, or above the hover power")
+              .in_json(Json::Always),
+          enumeration("objective", &C::objective, &objective_table, "what the tuner minimises")
+              .in_json(Json::Always),
       },
       [](const C& c, const Schema<C>&) -> std::optional<Violation> {
         if (c.w_tracking + c.w_mechanical + c.w_electrical <= 0.0)
@@ -45,12 +47,6 @@ CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, dou
 
 std::string_view electrical_term_name(ElectricalTerm e) { return electrical_term_table().name(e); }
 
-std::optional<ElectricalTerm> parse_electrical_term(std::string_view s) {
-  return electrical_term_table().parse(s);
-}
-
 std::string_view objective_name(Objective o) { return objective_table().name(o); }
-
-std::optional<Objective> parse_objective(std::string_view s) { return objective_table().parse(s); }
 
 }  // namespace quadtune

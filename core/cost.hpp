@@ -53,9 +53,8 @@ struct CostTerms {
 CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, double Ts,
                      double pe_hover);
 
+// Names for text; electrical_term_table() and objective_table() (core/enums.hpp) parse them.
 std::string_view electrical_term_name(ElectricalTerm e);
-std::optional<ElectricalTerm> parse_electrical_term(std::string_view s);
 std::string_view objective_name(Objective o);
-std::optional<Objective> parse_objective(std::string_view s);
 
 }  // namespace quadtune

@@ -8,6 +8,7 @@
 
 #include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/enums.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
 
@@ -80,7 +81,7 @@ GainSet parse_gain_set(const nlohmann::json& j, const std::string& origin) {
   const auto ctrl = j.find("controller");
   if (ctrl == j.end()) fail(origin, std::string("controller missing: ") + kControllerChoices);
   std::optional<ControllerKind> kind;
-  if (ctrl->is_string()) kind = parse_controller_kind(ctrl->get<std::string>());
+  if (ctrl->is_string()) kind = controller_kind_table().parse(ctrl->get<std::string>());
   if (!kind) fail(origin, "controller = " + ctrl->dump() + ": " + kControllerChoices);
 
   const auto gains = j.find("gains");

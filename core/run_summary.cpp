@@ -2,38 +2,24 @@
 
 #include <cstdio>
 
+#include "core/scenario_schema.hpp"
+#include "core/schema_json.hpp"
+
 namespace quadtune {
 
 nlohmann::json scenario_to_json(const Scenario& s) {
+  // The fields each table's schema marks `json` (core/scenario_schema.cpp); the overrides of
+  // the plant preset and the effects the paper's plant lacks only where set, so a scenario
+  // without them reads as before they existed.
   nlohmann::json j;
-  j["task"] = s.waypoints ? std::string_view("waypoints") : task_kind_name(s.task.kind);
-  j["traj"] = traj_mode_name(s.task.traj);
-  j["scenario"] = plant_case_name(s.plant);
-  // Overrides of the plant preset, only where set: a preset-only scenario reads as before.
-  if (s.drag) j["drag"] = *s.drag;
-  if (s.gyroscopic) j["gyroscopic"] = *s.gyroscopic;
-  if (s.noise.enabled) j["noise"] = *s.noise.enabled;
-  if (!s.wind_I.isZero(0.0)) j["wind"] = {s.wind_I[0], s.wind_I[1], s.wind_I[2]};
-  // The effects the paper's plant lacks, only where on: a scenario without them reads as before.
-  if (s.rotor_time_constant > 0.0) j["rotor_time_constant"] = s.rotor_time_constant;
-  if (s.measurement_delay > 0.0) j["measurement_delay"] = s.measurement_delay;
-  if (s.turbulence_w20 > 0.0) {
-    j["turbulence"] = s.turbulence_w20;
-    j["turbulence_seed"] = s.turbulence_seed.value_or(s.seed);
-  }
-  const auto vec = [](const Vec3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); };
-  if (!s.initial_position_offset.isZero(0.0))
-    j["initial_position_offset"] = vec(s.initial_position_offset);
-  if (!s.initial_attitude_offset.isZero(0.0))
-    j["initial_attitude_offset"] = vec(s.initial_attitude_offset);
-  j["yaw"] = yaw_mode_name(s.task.yaw);
-  j["feedforward"] = feedforward_name(s.feedforward);
-  j["actuator"] = actuator_name(s.actuator);
-  j["seed"] = s.seed;
-  j["integrator"] = integrator_name(s.method);
-  j["step"] = s.step;
-  j["electrical"] = electrical_term_name(s.cost.electrical);
-  j["objective"] = objective_name(s.cost.objective);
+  schema::add_to_json(task_schema(), s, j);
+  schema::add_to_json(scenario_entry_schema(), s, j);
+  schema::add_to_json(simulation_schema(), s, j);
+  schema::add_to_json(cost_options_schema(), s.cost, j);
+  // Two values no single key holds: a waypoint plan replaces the task, and the gusts' seed
+  // defaults to the noise seed.
+  if (s.waypoints) j["task"] = "waypoints";
+  if (s.turbulence_w20 > 0.0) j["turbulence_seed"] = s.turbulence_seed.value_or(s.seed);
   return j;
 }
 

@@ -75,6 +75,8 @@ struct Scenario {
   CostOptions cost;
   DivergenceOptions divergence;
 
+  /// nullopt when valid; else the first violation, named by its job-file key path
+  /// ("simulation.step = 0: must be in (0, 0.1]"; scenario_violation() says which table).
   [[nodiscard]] std::optional<std::string> validate() const;
 
   /// The true vehicle: nominal, or scaled in mass and inertia when perturbed.
@@ -99,12 +101,8 @@ struct Scenario {
 void apply_profile(Scenario& s, Profile p);
 
 std::string_view plant_case_name(PlantCase c);
-std::optional<PlantCase> parse_plant_case(std::string_view s);
 std::string_view feedforward_name(FeedForward f);
-std::optional<FeedForward> parse_feedforward(std::string_view s);
 std::string_view profile_name(Profile p);
-std::optional<Profile> parse_profile(std::string_view s);
 std::string_view actuator_name(ActuatorMode m);
-std::optional<ActuatorMode> parse_actuator(std::string_view s);
 
 }  // namespace quadtune

@@ -6,9 +6,13 @@
 //   - the TOML reader (tuner/table_reader.hpp: read_table), whose unknown-key message lists
 //     the schema's keys;
 //   - the key tables of docs/jobs.md (markdown_table; `quadtune schema --markdown` prints
-//     them and a test keeps docs/jobs.md equal to them).
+//     them and a test keeps docs/jobs.md equal to them);
+//   - JSON records of the struct (core/schema_json.hpp: the fields marked `json`);
+//   - the messages of other front ends: a Violation keeps its value and its complaint apart
+//     from the key, so a command-line flag or an indexed path (`scenarios[2]`) can name it.
 // A schema is built once (a function-local static) and only read afterwards.
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -18,6 +22,7 @@
 
 #include "core/enum_table.hpp"
 #include "core/format.hpp"
+#include "core/types.hpp"
 
 namespace quadtune::schema {
 
@@ -77,8 +82,23 @@ inline Constraint any_number(std::string_view note = {}) { return {std::nullopt,
 enum class Type {
   Number, Integer, Boolean, String, Enum, OptionalNumber,
   OptionalBoolean,  ///< unset = "as something else says" (e.g. the plant preset)
+  OptionalInteger,  ///< unset = "as something else says" (e.g. a seed that defaults to another)
+  Vector3,          ///< three numbers, `[x, y, z]`; the constraint holds for each
   Custom,           ///< read by hand (arrays, tables, keys that act on others); documented only
 };
+
+/// When a field goes into the struct's JSON record (core/schema_json.hpp).
+enum class Json {
+  Off,      ///< not written
+  Always,
+  WhenSet,  ///< optionals when set, numbers and vectors when not zero: a record without the
+            ///< feature reads exactly as before the feature existed
+};
+
+/// "[1, 0, -0.5]": a vector in the one number format.
+inline std::string vector_text(const Vec3& v) {
+  return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
+}
 
 /// A field's access, erased: a reference to the member inside a struct (nested members too).
 template <class S, class T>
@@ -92,10 +112,13 @@ struct EnumRef {
   std::function<std::vector<std::string_view>()> names;
 };
 
+// Unsigned integers are std::uint64_t (seeds; std::size_t is the same type on the platforms
+// quadtune builds on).
 template <class S>
 using Access = std::variant<Ref<S, double>, Ref<S, int>, Ref<S, long>, Ref<S, bool>,
                             Ref<S, std::optional<double>>, Ref<S, std::string>, EnumRef<S>,
-                            Ref<S, std::optional<bool>>, std::monostate>;
+                            Ref<S, std::optional<bool>>, Ref<S, std::uint64_t>,
+                            Ref<S, std::optional<std::uint64_t>>, Ref<S, Vec3>, std::monostate>;
 
 template <class S>
 struct Field {
@@ -109,6 +132,37 @@ struct Field {
   std::string_view default_text = {};  ///< docs: replaces the default read from S{}
   std::string_view type_text = {};     ///< docs: replaces the type column (Custom fields)
   std::string_view allowed_text = {};  ///< docs: replaces the allowed column
+  bool required = false;               ///< the reader refuses a table without it
+  /// When the key means something (null: always). A key written where it does not apply is
+  /// refused with `applies_text` (it would change nothing), and validate() skips its constraint.
+  std::function<bool(const S&)> applies = {};
+  std::string_view applies_text = {};
+  Json json = Json::Off;
+  std::string_view json_key = {};      ///< the record's name when it differs from `key`
+
+  [[nodiscard]] bool applies_to(const S& s) const { return !applies || applies(s); }
+
+  // Refinements, chained on a built field: number(...).only_when(...).in_json(Json::Always).
+  Field only_when(std::function<bool(const S&)> p, std::string_view text) && {
+    applies = std::move(p);
+    applies_text = text;
+    return std::move(*this);
+  }
+  Field in_json(Json j, std::string_view name = {}) && {
+    json = j;
+    json_key = name;
+    return std::move(*this);
+  }
+  Field mandatory() && {
+    required = true;
+    return std::move(*this);
+  }
+  Field docs(std::string_view default_t, std::string_view allowed_t = {}, std::string_view type_t = {}) && {
+    if (!default_t.empty()) default_text = default_t;
+    if (!allowed_t.empty()) allowed_text = allowed_t;
+    if (!type_t.empty()) type_text = type_t;
+    return std::move(*this);
+  }
 
   // Typed access; each asserts nothing: call the one matching `type`.
   [[nodiscard]] double number(const S& s) const {
@@ -117,6 +171,9 @@ struct Field {
     if (auto* r = std::get_if<Ref<S, int>>(&access)) return (*r)(m);
     if (auto* r = std::get_if<Ref<S, long>>(&access)) return static_cast<double>((*r)(m));
     if (auto* r = std::get_if<Ref<S, std::optional<double>>>(&access)) return (*r)(m).value_or(0.0);
+    if (auto* r = std::get_if<Ref<S, std::uint64_t>>(&access)) return static_cast<double>((*r)(m));
+    if (auto* r = std::get_if<Ref<S, std::optional<std::uint64_t>>>(&access))
+      return static_cast<double>((*r)(m).value_or(0));
     return 0.0;
   }
 
@@ -128,8 +185,13 @@ struct Field {
           using R = std::decay_t<decltype(r)>;
           const std::string q = quote_strings ? "\"" : "";
           if constexpr (std::is_same_v<R, Ref<S, double>>) return format_number(r(m));
-          else if constexpr (std::is_same_v<R, Ref<S, int>> || std::is_same_v<R, Ref<S, long>>)
+          else if constexpr (std::is_same_v<R, Ref<S, int>> || std::is_same_v<R, Ref<S, long>> ||
+                             std::is_same_v<R, Ref<S, std::uint64_t>>)
             return std::to_string(r(m));
+          else if constexpr (std::is_same_v<R, Ref<S, std::optional<std::uint64_t>>>)
+            return r(m) ? std::to_string(*r(m)) : std::string("unset");
+          else if constexpr (std::is_same_v<R, Ref<S, Vec3>>)
+            return vector_text(r(m));
           else if constexpr (std::is_same_v<R, Ref<S, bool>>) return r(m) ? "true" : "false";
           else if constexpr (std::is_same_v<R, Ref<S, std::optional<double>>>)
             return r(m) ? format_number(*r(m)) : std::string("none");
@@ -144,9 +206,19 @@ struct Field {
 };
 
 /// What is wrong, and with which key (relative to the section; empty for the whole table).
+/// `message` names the job-file key path; `value` and `what` let another front end name the
+/// same violation its own way (named()).
 struct Violation {
   std::string key;
-  std::string message;
+  std::string message;  ///< "<section>.<key> = <value>: <what>"
+  std::string value = {};  ///< the value as text; empty when the message shows none
+  std::string what = {};   ///< "must be finite and > 0"; empty: only `message` is known
+
+  /// The message with `name` in place of the key path ("--nests", "scenarios[2].step").
+  [[nodiscard]] std::string named(std::string_view name) const {
+    if (what.empty()) return message;
+    return std::string(name) + (value.empty() ? "" : " = " + value) + ": " + what;
+  }
 };
 
 template <class S>
@@ -169,24 +241,31 @@ struct Schema {
   /// "<section>.<key> = <value>: <what>", the message every schema violation uses.
   [[nodiscard]] Violation violation(const S& s, std::string_view key, std::string_view what) const {
     const Field<S>* f = find(key);
-    std::string m = path(key);
-    if (f) m += " = " + f->value_text(s);
-    return {std::string(key), m + ": " + std::string(what)};
+    Violation v{std::string(key), "", f ? f->value_text(s) : std::string(), std::string(what)};
+    v.message = v.named(path(key));
+    return v;
   }
 
   /// The first field outside its constraint, then the first failed cross-field rule.
   [[nodiscard]] std::optional<Violation> first_violation(const S& s) const {
     for (const Field<S>& f : fields) {
+      if (!f.applies_to(s)) continue;
       bool ok = true;
+      S& m = const_cast<S&>(s);
       if (f.type == Type::Number || f.type == Type::Integer) {
         ok = f.constraint.admits(f.number(s));
       } else if (f.type == Type::OptionalNumber) {
-        auto& r = std::get<Ref<S, std::optional<double>>>(f.access);
-        const auto& v = r(const_cast<S&>(s));
+        const auto& v = std::get<Ref<S, std::optional<double>>>(f.access)(m);
         ok = !v || f.constraint.admits(*v);
+      } else if (f.type == Type::OptionalInteger) {
+        const auto& v = std::get<Ref<S, std::optional<std::uint64_t>>>(f.access)(m);
+        ok = !v || f.constraint.admits(static_cast<double>(*v));
+      } else if (f.type == Type::Vector3) {
+        const Vec3& v = std::get<Ref<S, Vec3>>(f.access)(m);
+        for (int i = 0; i < 3; ++i) ok = ok && f.constraint.admits(v[i]);
       }
-      if (!ok)
-        return violation(s, f.key, "must be " + f.constraint.text(f.type == Type::Integer));
+      const bool integer = f.type == Type::Integer || f.type == Type::OptionalInteger;
+      if (!ok) return violation(s, f.key, "must be " + f.constraint.text(integer));
     }
     if (check) return check(s, *this);
     return std::nullopt;
@@ -221,8 +300,35 @@ Field<S> optional_number(std::string_view key, std::optional<double> S::*m, Cons
   return {key, Type::OptionalNumber, member(m), c, unit, doc};
 }
 template <class S, class I>
+Field<S> integer(std::string_view key, Ref<S, I> r, Constraint c, std::string_view doc) {
+  return {key, Type::Integer, std::move(r), c, {}, doc};
+}
+template <class S, class I>
 Field<S> integer(std::string_view key, I S::*m, Constraint c, std::string_view doc) {
-  return {key, Type::Integer, member(m), c, {}, doc};
+  return integer<S, I>(key, member(m), c, doc);
+}
+template <class S>
+Field<S> optional_integer(std::string_view key, Ref<S, std::optional<std::uint64_t>> r, Constraint c,
+                          std::string_view default_text, std::string_view doc) {
+  Field<S> f{key, Type::OptionalInteger, std::move(r), c, {}, doc};
+  f.default_text = default_text;
+  return f;
+}
+template <class S>
+Field<S> optional_integer(std::string_view key, std::optional<std::uint64_t> S::*m, Constraint c,
+                          std::string_view default_text, std::string_view doc) {
+  return optional_integer<S>(key, member(m), c, default_text, doc);
+}
+/// Three numbers `[x, y, z]`, each within `c`.
+template <class S>
+Field<S> vector3(std::string_view key, Ref<S, Vec3> r, Constraint c, std::string_view unit,
+                 std::string_view doc) {
+  return {key, Type::Vector3, std::move(r), c, unit, doc};
+}
+template <class S>
+Field<S> vector3(std::string_view key, Vec3 S::*m, Constraint c, std::string_view unit,
+                 std::string_view doc) {
+  return vector3<S>(key, member(m), c, unit, doc);
 }
 template <class S>
 Field<S> boolean(std::string_view key, Ref<S, bool> r, std::string_view doc) {
@@ -299,6 +405,8 @@ std::string markdown_table(const Schema<S>& schema, const S& defaults) {
       case Type::Boolean: type = "bool"; allowed = "true, false"; break;
       case Type::String: type = "string"; break;
       case Type::OptionalBoolean: type = "bool"; allowed = "true, false"; break;
+      case Type::OptionalInteger: type = "integer"; allowed = f.constraint.text(true); break;
+      case Type::Vector3: type = "[x, y, z]"; allowed = "three numbers, each " + f.constraint.text(false); break;
       case Type::Custom: break;
       case Type::Enum: {
         type = "string";
@@ -312,6 +420,7 @@ std::string markdown_table(const Schema<S>& schema, const S& defaults) {
     if (!f.allowed_text.empty()) allowed = f.allowed_text;
     std::string def = f.default_text.empty() ? f.value_text(defaults, true) : std::string(f.default_text);
     if (f.default_text.empty() && f.type != Type::Custom) def = "`" + def + "`";
+    if (f.required) def = "required";
     out += "| `" + std::string(f.key) + "` | " + type + " | " + def + " | " + allowed + " | " +
            std::string(f.unit) + " | " + std::string(f.doc) + " |\n";
   }

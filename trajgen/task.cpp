@@ -13,16 +13,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
-
 struct SetPoint {
   double x, y, z, psi;
   [[nodiscard]] double operator[](int i) const {
@@ -121,24 +111,6 @@ PiecewiseReference build_task(const TaskOptions& o) {
 }
 
 }  // namespace
-
-std::optional<TaskKind> parse_task_kind(std::string_view name) {
-  if (iequals(name, "p2p")) return TaskKind::P2P;
-  if (iequals(name, "helix")) return TaskKind::Helix;
-  return std::nullopt;
-}
-
-std::optional<TrajMode> parse_traj_mode(std::string_view name) {
-  if (iequals(name, "NT")) return TrajMode::NT;
-  if (iequals(name, "T")) return TrajMode::T;
-  return std::nullopt;
-}
-
-std::optional<YawMode> parse_yaw_mode(std::string_view name) {
-  if (iequals(name, "shaped")) return YawMode::Shaped;
-  if (iequals(name, "steps")) return YawMode::Steps;
-  return std::nullopt;
-}
 
 std::string_view task_kind_name(TaskKind kind) {
   switch (kind) {

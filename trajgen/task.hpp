@@ -37,10 +37,8 @@ enum class TaskKind { P2P, Helix };
 enum class TrajMode { NT, T };
 enum class YawMode { Shaped, Steps };
 
-/// Names are "p2p" / "helix", "NT" / "T", "shaped" / "steps"; parsing ignores case.
-[[nodiscard]] std::optional<TaskKind> parse_task_kind(std::string_view name);
-[[nodiscard]] std::optional<TrajMode> parse_traj_mode(std::string_view name);
-[[nodiscard]] std::optional<YawMode> parse_yaw_mode(std::string_view name);
+/// Names are "p2p" / "helix", "NT" / "T", "shaped" / "steps"; the enum tables of
+/// core/enums.hpp parse them (ignoring case).
 [[nodiscard]] std::string_view task_kind_name(TaskKind kind);
 [[nodiscard]] std::string_view traj_mode_name(TrajMode mode);
 [[nodiscard]] std::string_view yaw_mode_name(YawMode mode);

@@ -4,25 +4,62 @@
 #include <cmath>
 
 #include "core/controllers/gain_vector.hpp"
+#include "core/schema.hpp"
 
 namespace quadtune {
 
+const schema::Schema<ConstraintOptions>& constraint_options_schema() {
+  using namespace schema;
+  using C = ConstraintOptions;
+  auto epsilon = [](std::string_view key, double Theorem1Options::*m) {
+    return number<C>(key, [m](C& c) -> double& { return c.theorem1_options.*m; }, positive(), "",
+                     "Theorem 1's constant");
+  };
+  static const Schema<C> s{
+      "constraints",
+      {
+          boolean("theorem1", &C::theorem1,
+                  "PC only: enforce conditions (41)-(43) of the paper's Theorem 1 "
+                  "([controllers](controllers.md)) at the nominal mass and at every drawn mass. A "
+                  "violating candidate is not simulated; it costs `divergence_penalty x (3 + v)`, v "
+                  "its summed relative violation, so it ranks above every feasible candidate and "
+                  "the optimizer is led back"),
+          epsilon("epsilon1", &Theorem1Options::epsilon1),
+          epsilon("epsilon2", &Theorem1Options::epsilon2),
+          epsilon("epsilon3", &Theorem1Options::epsilon3),
+          optional_number("max_infeasible_fraction", &C::max_infeasible_fraction,
+                          in_range({0.0, true}, {1.0, false}), "",
+                          "per run: samples with a rotor speed outside [0, w_max] / samples"),
+          optional_number("max_peak_current", &C::max_peak_current, positive(), "A",
+                          "per run: peak motor current"),
+          optional_number("max_tilt", &C::max_tilt, in_range({0.0, false}, {kPi / 2.0, false, "pi/2"}),
+                          "rad", "per run: peak roll or pitch"),
+      },
+      {}};
+  return s;
+}
+
 std::optional<std::string> ConstraintOptions::validate() const {
-  if (auto e = theorem1_options.validate()) return "constraints." + *e;
-  if (max_infeasible_fraction && !(*max_infeasible_fraction >= 0.0 && *max_infeasible_fraction < 1.0))
-    return "constraints.max_infeasible_fraction = " + format_number(*max_infeasible_fraction) +
-           ": must lie in [0, 1)";
-  if (max_peak_current && !(*max_peak_current > 0.0 && std::isfinite(*max_peak_current)))
-    return "constraints.max_peak_current = " + format_number(*max_peak_current) +
-           ": must be a finite number > 0 [A]";
-  if (max_tilt && !(*max_tilt > 0.0 && *max_tilt < 1.5707963267948966))
-    return "constraints.max_tilt = " + format_number(*max_tilt) + ": must lie in (0, pi/2) rad";
-  return std::nullopt;
+  return constraint_options_schema().validate(*this);
+}
+
+const schema::Schema<ValidationOptions>& validation_options_schema() {
+  using namespace schema;
+  using V = ValidationOptions;
+  static const Schema<V> s{
+      "validation",
+      {
+          integer("runs", &V::runs, at_least(0, "(0 = none)"),
+                  "Monte-Carlo runs on held-out draws after tuning"),
+          optional_integer("seed", &V::seed, at_least(0), "the uncertainty seed + 1",
+                           "the held-out draws' seed"),
+      },
+      {}};
+  return s;
 }
 
 std::optional<std::string> ValidationOptions::validate() const {
-  if (runs < 0) return "validation.runs = " + std::to_string(runs) + ": must be >= 0 (0 = none)";
-  return std::nullopt;
+  return validation_options_schema().validate(*this);
 }
 
 double theorem1_violation(const PcGains& gains, std::span<const double> masses,

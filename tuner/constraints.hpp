@@ -20,6 +20,12 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
+/// [constraints] in a job file (constraint_options_schema()).
 struct ConstraintOptions {
   bool theorem1 = false;
   Theorem1Options theorem1_options;
@@ -61,5 +67,10 @@ struct ValidationOptions {
   std::optional<std::uint64_t> seed;  ///< unset: the uncertainty seed + 1 (never the tuning draws)
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// The [constraints] table: theorem1 and its constants, the per-run limits.
+[[nodiscard]] const schema::Schema<ConstraintOptions>& constraint_options_schema();
+/// The [validation] table: runs, seed.
+[[nodiscard]] const schema::Schema<ValidationOptions>& validation_options_schema();
 
 }  // namespace quadtune

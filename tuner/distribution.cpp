@@ -20,20 +20,37 @@ std::string message(const std::string& key, const std::string& field, double val
 
 }  // namespace
 
-const char* distribution_kind_name(DistributionKind kind) {
-  switch (kind) {
-    case DistributionKind::Uniform: return "uniform";
-    case DistributionKind::Normal: return "normal";
-    case DistributionKind::List: return "list";
-  }
-  return "?";
+const EnumTable<DistributionKind>& distribution_kind_table() {
+  static const EnumTable<DistributionKind> t({
+      {DistributionKind::Uniform, "uniform", "uniform on nominal (1 +- rel), or on range"},
+      {DistributionKind::Normal, "normal", "normal around the nominal, truncated at truncation sd"},
+      {DistributionKind::List, "list", "one of the values, equally likely"},
+  });
+  return t;
 }
 
-std::optional<DistributionKind> parse_distribution_kind(std::string_view name) {
-  if (name == "uniform") return DistributionKind::Uniform;
-  if (name == "normal") return DistributionKind::Normal;
-  if (name == "list") return DistributionKind::List;
-  return std::nullopt;
+const char* distribution_kind_name(DistributionKind kind) { return distribution_kind_table().name(kind).data(); }
+
+std::span<const DistributionKey> distribution_keys() {
+  using K = DistributionKind;
+  static const DistributionKey keys[] = {
+      {"dist", std::nullopt, "the distribution (required)"},
+      {"rel", K::Uniform, "nominal x (1 +- rel); relative to the `[vehicle]` value"},
+      {"range", K::Uniform, "`[lo, hi]`, absolute"},
+      {"rel_sd", K::Normal, "sd as a fraction of the nominal (the mean)"},
+      {"sd", K::Normal, "sd, absolute"},
+      {"truncation", K::Normal, "truncated at mean +- truncation sd (default 3)"},
+      {"rel_values", K::List, "multiples of the nominal"},
+      {"values", K::List, "the values, absolute"},
+  };
+  return keys;
+}
+
+std::string distribution_key_list(DistributionKind kind) {
+  std::string out;
+  for (const DistributionKey& k : distribution_keys())
+    if (!k.kind || *k.kind == kind) out += (out.empty() ? "" : ", ") + std::string(k.key);
+  return out;
 }
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }

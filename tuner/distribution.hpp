@@ -9,17 +9,33 @@
 //            x = mean + sd Phi^-1(Phi(-k) + u (Phi(k) - Phi(-k)))
 //   list     values[floor(u n)] (relative: nominal * values[...])
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/enum_table.hpp"
 
 namespace quadtune {
 
 enum class DistributionKind { Uniform, Normal, List };
 
+/// `dist = "uniform"`, `"normal"`, `"list"`: the names a job file writes.
+[[nodiscard]] const EnumTable<DistributionKind>& distribution_kind_table();
 /// "uniform" / "normal" / "list".
 [[nodiscard]] const char* distribution_kind_name(DistributionKind kind);
-[[nodiscard]] std::optional<DistributionKind> parse_distribution_kind(std::string_view name);
+
+/// One key of a distribution's inline table (`m = { dist = "normal", rel_sd = 0.05 }`) and the
+/// kind that reads it; `dist` is every kind's. The job reader's unknown-key message and the
+/// docs/jobs.md table come from this one list.
+struct DistributionKey {
+  std::string_view key;
+  std::optional<DistributionKind> kind;  ///< nullopt: every kind
+  std::string_view doc;
+};
+[[nodiscard]] std::span<const DistributionKey> distribution_keys();
+/// "dist, rel, range": the keys `kind` reads, in the table's order.
+[[nodiscard]] std::string distribution_key_list(DistributionKind kind);
 
 struct DistributionOptions {
   std::string key = "uncertainty.param";  ///< prefix of validate()'s messages

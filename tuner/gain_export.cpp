@@ -5,12 +5,14 @@
 
 namespace quadtune {
 
-std::optional<ExportFormat> parse_export_format(std::string_view s) {
-  if (s == "json") return ExportFormat::Json;
-  if (s == "csv") return ExportFormat::Csv;
-  if (s == "yaml") return ExportFormat::Yaml;
-  if (s == "cpp") return ExportFormat::Cpp;
-  return std::nullopt;
+const EnumTable<ExportFormat>& export_format_table() {
+  static const EnumTable<ExportFormat> t({
+      {ExportFormat::Json, "json", "the gain-set file format"},
+      {ExportFormat::Csv, "csv", "name,value rows"},
+      {ExportFormat::Yaml, "yaml", "a YAML mapping"},
+      {ExportFormat::Cpp, "cpp", "a C++ header with a constexpr struct"},
+  });
+  return t;
 }
 
 namespace {

@@ -5,13 +5,15 @@
 #include <string>
 #include <string_view>
 
+#include "core/enum_table.hpp"
 #include "core/gain_set.hpp"
 
 namespace quadtune {
 
 enum class ExportFormat { Json, Csv, Yaml, Cpp };
 
-std::optional<ExportFormat> parse_export_format(std::string_view s);
+/// `--format json|csv|yaml|cpp`.
+const EnumTable<ExportFormat>& export_format_table();
 std::string export_gain_set(const GainSet& g, ExportFormat f);
 
 }  // namespace quadtune

@@ -12,6 +12,7 @@
 #include "core/join.hpp"
 #include "core/scenario_schema.hpp"
 #include "core/schema.hpp"
+#include "tuner/job_schema.hpp"
 #include "tuner/table_reader.hpp"
 
 namespace quadtune {
@@ -25,17 +26,6 @@ std::optional<E> parse_enum(TableReader& r, const std::string& k, const EnumTabl
   if (!s) return std::nullopt;
   auto v = table.parse(*s);
   if (!v) r.fail(r.get(k), k, "\"" + *s + "\" is not valid; expected " + table.expected());
-  return v;
-}
-
-/// The same for an enum without an EnumTable yet ([uncertainty] dist, [objective] aggregate).
-template <class Parse>
-auto parse_enum(TableReader& r, const std::string& k, Parse parse, const std::string& expected)
-    -> decltype(parse(std::string_view{})) {
-  const auto s = r.string(k);
-  if (!s) return std::nullopt;
-  auto v = parse(*s);
-  if (!v) r.fail(r.get(k), k, "\"" + *s + "\" is not valid; expected " + expected);
   return v;
 }
 
@@ -88,65 +78,20 @@ void read_task(TableReader r, Scenario& s) {
 
 void read_simulation(TableReader r, Scenario& s) { read_table(r, simulation_schema(), s); }
 
-/// One [[scenarios]] entry; a `seeds` array expands it into one scenario per seed.
+/// One [[scenarios]] entry (the reader's path is `scenarios[i]`); a `seeds` array expands it
+/// into one scenario per seed.
 void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobScenario>& out) {
   const auto& sc = scenario_entry_schema();
   Scenario s = base;
-  for (const auto& f : sc.fields)
-    if (f.type != schema::Type::Custom) read_field(r, f, s);
-  if (const toml::array* w = r.array("wind")) {
-    bool ok = w->size() == 3;
-    for (size_t i = 0; ok && i < w->size(); ++i) ok = (*w)[i].is_number();
-    if (!ok) r.fail(r.get("wind"), "wind", "expected an array of three numbers [m/s]");
-    for (int i = 0; i < 3; ++i) s.wind_I[i] = (*w)[static_cast<size_t>(i)].value<double>().value();
-  }
-  // Effects the paper's plant lacks (docs/model.md), each off at its default 0.
-  s.rotor_time_constant = r.number("rotor_time_constant", s.rotor_time_constant);
-  s.measurement_delay = r.number("measurement_delay", s.measurement_delay);
-  s.turbulence_w20 = r.number("turbulence", s.turbulence_w20);
-  if (auto ts = r.integer("turbulence_seed")) {
-    if (*ts < 0) r.fail(r.get("turbulence_seed"), "turbulence_seed", "expected an integer >= 0");
-    s.turbulence_seed = static_cast<std::uint64_t>(*ts);
-  }
-  for (auto [k, field] : {std::pair<const char*, Vec3*>{"initial_position_offset",
-                                                        &s.initial_position_offset},
-                          {"initial_attitude_offset", &s.initial_attitude_offset}}) {
-    const toml::array* a = r.array(k);
-    if (!a) continue;
-    bool ok = a->size() == 3;
-    for (size_t i = 0; ok && i < a->size(); ++i) ok = (*a)[i].is_number();
-    if (!ok) r.fail(r.get(k), k, "expected an array of three numbers");
-    for (int i = 0; i < 3; ++i) (*field)[i] = (*a)[static_cast<size_t>(i)].value<double>().value();
-  }
-  // A key that would change nothing is refused, not dropped (docs/jobs.md#scenarios).
-  if (!s.perturbed() && r.has("perturbation_factor"))
-    r.fail(r.get("perturbation_factor"), "perturbation_factor",
-           "scales the true mass and inertia of the perturbed plant only; this scenario's plant "
-           "is \"nominal\" (set plant = \"perturbed\")");
-  if (!s.noise.enabled.value_or(s.perturbed()))
-    for (const char* k : {"noise_variance", "sensor_period"})
-      if (r.has(k))
-        r.fail(r.get(k), k, "sets the measurement noise, which is off in this scenario (set "
-                            "noise = true)");
-  if (r.has("wind") && !s.drag.value_or(s.perturbed()))
-    r.fail(r.get("wind"), "wind", "acts through the drag model, which is off in this scenario "
-                                  "(set drag = true)");
-  if (r.has("turbulence") && s.turbulence_w20 > 0.0 && !s.drag.value_or(s.perturbed()))
-    r.fail(r.get("turbulence"), "turbulence",
-           "the gusts act through the drag model, which is off in this scenario (set drag = true)");
-  if (r.has("turbulence_seed") && !(s.turbulence_w20 > 0.0))
-    r.fail(r.get("turbulence_seed"), "turbulence_seed",
-           "seeds the turbulence, which is off in this scenario (set turbulence = W20 > 0)");
-  check_schema(r, sc, s);
+  // Every key with a type of its own, then the keys that would change nothing here (refused,
+  // not dropped: docs/jobs.md#scenarios), then the ranges and the rules across keys.
+  read_fields(r, sc, s);
   const double weight = r.number("weight", 1.0);
   if (!(weight > 0.0)) r.fail(r.get("weight"), "weight", "expected a number > 0");
   std::string label = r.string("label").value_or(std::string(plant_case_name(s.plant)));
 
   std::vector<std::uint64_t> seeds;
-  if (auto one = r.integer("seed")) {
-    if (*one < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
-    seeds.push_back(static_cast<std::uint64_t>(*one));
-  }
+  if (r.has("seed")) seeds.push_back(s.seed);
   if (const toml::array* a = r.array("seeds")) {
     if (a->empty()) r.fail(r.get("seeds"), "seeds", "expected a non-empty array of integers");
     for (const toml::node& n : *a) {
@@ -160,7 +105,12 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   for (std::uint64_t seed : seeds) {
     Scenario si = s;
     si.seed = seed;
-    if (auto e = si.validate()) r.fail(nullptr, "", *e);
+    if (auto e = scenario_violation(si)) {
+      // A key of this entry is named as the entry writes it; one of another table by its table.
+      const schema::Violation& v = e->violation;
+      if (e->section == sc.section) r.fail_at(r.peek(v.key), v.named(r.key(v.key)));
+      r.fail_at(nullptr, v.message);
+    }
     const std::string l = seeds.size() > 1 ? label + " seed " + std::to_string(seed) : label;
     out.push_back({l, si, weight});
   }
@@ -168,11 +118,12 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
 
 void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSpec& job,
                      ControllerOptions& options) {
-  const auto kind = parse_enum(r, "kind", controller_kind_table());
-  if (!kind) r.fail(nullptr, "kind", "missing; expected " + controller_kind_table().expected());
-  job.controller = *kind;
+  const auto& sc = controller_table_schema();
+  ControllerTable table;
+  read_fields(r, sc, table);
+  job.controller = table.kind;
 
-  const std::string base = r.string("base_gains").value_or("paper");
+  const std::string& base = table.base_gains;
   if (base == "paper") {
     job.base_gains = paper_gains(job.controller);
     job.base_gains_source = "paper";
@@ -210,9 +161,8 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
     if (free.empty()) r.fail(r.get("free"), "free", "expected at least one gain name");
   }
 
-  const double factor = r.number("bounds_factor", 10.0);
-  if (!(factor > 1.0)) r.fail(r.get("bounds_factor"), "bounds_factor", "expected a number > 1");
-  const Scale scale = parse_enum(r, "scale", scale_table()).value_or(Scale::Log);
+  const double factor = table.bounds_factor;
+  const Scale scale = table.scale;
 
   Eigen::VectorXd base_values(static_cast<Eigen::Index>(free.size()));
   for (size_t i = 0; i < free.size(); ++i) {
@@ -256,7 +206,7 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
 
   if (const toml::table* ot = r.table("options"))
     read_table(TableReader(*ot, r.key("options"), r.origin()), controller_options_schema(), options);
-  r.reject_unknown();
+  r.reject_unknown(schema_keys(sc));
 }
 
 /// One [uncertainty] entry: `m = { dist = "uniform", rel = 0.2 }` and the like.
@@ -268,8 +218,8 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
   o.key = parent.key(key);
   o.nominal = nominal;
   o.positive = target.positive;
-  const auto kind = parse_enum(r, "dist", parse_distribution_kind, "\"uniform\", \"normal\" or \"list\"");
-  if (!kind) r.fail(r.get("dist"), "dist", "missing; expected \"uniform\", \"normal\" or \"list\"");
+  const auto kind = parse_enum(r, "dist", distribution_kind_table());
+  if (!kind) r.fail(r.get("dist"), "dist", "missing; expected " + distribution_kind_table().expected());
   o.kind = *kind;
   const bool no_nominal = nominal == 0.0;  // wind: a relative spread of 0 is no spread
   auto relative_or_absolute = [&](const char* rel_key, const char* abs_key) {
@@ -311,9 +261,7 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
       o.values = number_list(o.relative ? "rel_values" : "values");
       break;
   }
-  r.reject_unknown(o.kind == DistributionKind::Uniform ? "dist, rel, range"
-                   : o.kind == DistributionKind::Normal ? "dist, rel_sd, sd, truncation"
-                                                        : "dist, rel_values, values");
+  r.reject_unknown(distribution_key_list(o.kind));
   if (auto e = o.validate()) throw JobError(r.where(t) + ": " + *e);
   UncertainParameter p;
   p.target = &target;
@@ -322,69 +270,24 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
 }
 
 void read_uncertainty(TableReader r, const Scenario& base, UncertaintySet& u) {
-  const auto n = r.integer("samples");
-  if (!n) r.fail(nullptr, "samples", "missing; expected the number of scenarios to draw, an integer >= 1");
-  if (*n < 1) r.fail(r.get("samples"), "samples", "= " + std::to_string(*n) + ": expected an integer >= 1");
-  u.samples = static_cast<std::size_t>(*n);
-  if (auto s = r.integer("seed")) {
-    if (*s < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
-    u.seed = static_cast<std::uint64_t>(*s);
-  }
-  if (auto m = r.string("sampling"); m && *m != "lhs")
-    r.fail(r.get("sampling"), "sampling", "\"" + *m + "\" is not offered; expected \"lhs\" (Latin hypercube)");
-  std::string known = "samples, seed, sampling";
+  const auto& sc = uncertainty_schema();
+  read_fields(r, sc, u);
   for (const UncertainTarget& t : uncertain_targets()) {
-    known += std::string(", ") + t.key;
     if (!r.has(t.key)) continue;
     double nominal = 0.0;
     if (t.param) nominal = base.vehicle.*t.param;
     else if (t.sample_field == 0) nominal = base.noise.variance;
     u.parameters.push_back(read_distribution(r, t.key, t, nominal));
   }
-  r.reject_unknown(known);
-}
-
-void read_objective(TableReader r, AggregateOptions& a) {
-  if (auto k = parse_enum(r, "aggregate", parse_aggregate_kind,
-                          "\"mean\", \"worst\", \"cvar\" or \"mean_plus_std\""))
-    a.kind = *k;
-  if (r.has("cvar_level") && a.kind != AggregateKind::CVaR)
-    r.fail(r.get("cvar_level"), "cvar_level", "applies to aggregate = \"cvar\" only");
-  if (r.has("kappa") && a.kind != AggregateKind::MeanPlusStd)
-    r.fail(r.get("kappa"), "kappa", "applies to aggregate = \"mean_plus_std\" only");
-  a.alpha = r.number("cvar_level", a.alpha);
-  a.kappa = r.number("kappa", a.kappa);
-  r.reject_unknown("aggregate, cvar_level, kappa");
-  a.key = "objective";
-  if (auto e = a.validate()) throw JobError(r.where(nullptr) + ": " + *e);
+  r.reject_unknown(schema_keys(sc));
 }
 
 void read_constraints(TableReader r, ControllerKind controller, ConstraintOptions& c) {
-  if (auto b = r.boolean("theorem1")) {
-    if (*b && controller != ControllerKind::PC)
-      r.fail(r.get("theorem1"), "theorem1",
-             "Theorem 1 gives conditions for the PC controller only; this job tunes " +
-                 std::string(controller_kind_name(controller)));
-    c.theorem1 = *b;
-  }
-  c.theorem1_options.epsilon1 = r.number("epsilon1", c.theorem1_options.epsilon1);
-  c.theorem1_options.epsilon2 = r.number("epsilon2", c.theorem1_options.epsilon2);
-  c.theorem1_options.epsilon3 = r.number("epsilon3", c.theorem1_options.epsilon3);
-  if (auto v = r.number("max_infeasible_fraction")) c.max_infeasible_fraction = *v;
-  if (auto v = r.number("max_peak_current")) c.max_peak_current = *v;
-  if (auto v = r.number("max_tilt")) c.max_tilt = *v;
-  r.reject_unknown("theorem1, epsilon1, epsilon2, epsilon3, max_infeasible_fraction, max_peak_current, max_tilt");
-  if (auto e = c.validate()) throw JobError(r.where(nullptr) + ": " + *e);
-}
-
-void read_validation(TableReader r, ValidationOptions& v) {
-  if (auto n = r.integer("runs")) v.runs = *n;
-  if (auto s = r.integer("seed")) {
-    if (*s < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
-    v.seed = static_cast<std::uint64_t>(*s);
-  }
-  r.reject_unknown("runs, seed");
-  if (auto e = v.validate()) throw JobError(r.where(nullptr) + ": " + *e);
+  read_table(r, constraint_options_schema(), c);
+  if (c.theorem1 && controller != ControllerKind::PC)
+    r.fail(r.get("theorem1"), "theorem1",
+           "Theorem 1 gives conditions for the PC controller only; this job tunes " +
+               std::string(controller_kind_name(controller)));
 }
 
 }  // namespace
@@ -412,20 +315,13 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   JobSpec job;
   job.file = origin;
   TableReader r(root, "", origin);
-  job.name = r.string("name").value_or(std::filesystem::path(origin).stem().string());
-  if (auto s = r.integer("seed")) {
-    if (*s < 0) r.fail(r.get("seed"), "seed", "expected an integer >= 0");
-    job.seed = static_cast<std::uint64_t>(*s);
-  }
+  job.name = std::filesystem::path(origin).stem().string();
+  read_fields(r, job_schema(), job);
   if (auto o = r.string("output")) {
     std::filesystem::path p(*o);
     job.output = p;  // relative to the working directory, like --out
   } else {
     job.output = std::filesystem::path("runs") / job.name;
-  }
-  if (auto c = r.integer("checkpoint_every")) {
-    if (*c < 1) r.fail(r.get("checkpoint_every"), "checkpoint_every", "expected an integer >= 1");
-    job.checkpoint_every = *c;
   }
 
   Scenario base;
@@ -441,9 +337,11 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   if (const toml::table* t = r.table("simulation")) read_simulation(TableReader(*t, "simulation", origin), base);
 
   if (const toml::array* a = r.array("scenarios")) {
-    for (const toml::node& n : *a) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& n = (*a)[i];
       if (!n.is_table()) r.fail(&n, "scenarios", "expected [[scenarios]] tables");
-      read_scenario_entry(TableReader(*n.as_table(), "scenarios", origin), base, job.scenarios);
+      read_scenario_entry(TableReader(*n.as_table(), "scenarios[" + std::to_string(i) + "]", origin), base,
+                          job.scenarios);
     }
   }
   if (job.scenarios.empty()) {
@@ -463,10 +361,12 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
       }
     }
   }
-  if (const toml::table* t = r.table("objective")) read_objective(TableReader(*t, "objective", origin), job.aggregate);
+  if (const toml::table* t = r.table("objective"))
+    read_table(TableReader(*t, "objective", origin), aggregate_options_schema(), job.aggregate);
   if (const toml::table* t = r.table("constraints"))
     read_constraints(TableReader(*t, "constraints", origin), job.controller, job.constraints);
-  if (const toml::table* t = r.table("validation")) read_validation(TableReader(*t, "validation", origin), job.validation);
+  if (const toml::table* t = r.table("validation"))
+    read_table(TableReader(*t, "validation", origin), validation_options_schema(), job.validation);
   if (const toml::table* t = r.table("optimizer")) {
     TableReader o(*t, "optimizer", origin);
     job.algorithm = read_optimizer_table(o, job.optimizer);
@@ -474,7 +374,7 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   const toml::table* bt = r.table("budget");
   if (!bt) throw JobError(origin + ": budget: missing table [budget]; expected max_evaluations, max_generations or wall_seconds");
   read_table(TableReader(*bt, "budget", origin), stop_criteria_schema(), job.budget);
-  r.reject_unknown();
+  r.reject_unknown(schema_keys(job_schema()));
   job.optimizer.seed = job.seed;
   if (auto e = find_optimizer(job.algorithm)->check_budget)
     if (auto msg = e(job.optimizer, job.budget)) {

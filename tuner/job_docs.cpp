@@ -8,9 +8,14 @@
 #include "core/params.hpp"
 #include "core/scenario_schema.hpp"
 #include "core/schema.hpp"
+#include "tuner/constraints.hpp"
+#include "tuner/distribution.hpp"
+#include "tuner/job_schema.hpp"
 #include "tuner/optimizer_registry.hpp"
+#include "tuner/robust_aggregate.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/stop_criteria.hpp"
+#include "tuner/uncertainty_set.hpp"
 
 namespace quadtune {
 
@@ -41,6 +46,19 @@ std::string enums_markdown() {
   enum_rows(out, "`simulation.integrator`", integrator_table());
   enum_rows(out, "`scenarios.plant`", plant_case_table());
   enum_rows(out, "`scenarios.actuator`", actuator_table());
+  enum_rows(out, "`uncertainty.sampling`", sampling_table());
+  enum_rows(out, "`uncertainty.<parameter>.dist`", distribution_kind_table());
+  enum_rows(out, "`objective.aggregate`", aggregate_kind_table());
+  return out;
+}
+
+/// The keys of a distribution's inline table, from distribution_keys().
+std::string distribution_markdown() {
+  std::string out = "| key | read by | meaning |\n|---|---|---|\n";
+  for (const DistributionKey& k : distribution_keys())
+    out += "| `" + std::string(k.key) + "` | " +
+           (k.kind ? "`\"" + std::string(distribution_kind_name(*k.kind)) + "\"`" : std::string("every kind")) +
+           " | " + std::string(k.doc) + " |\n";
   return out;
 }
 
@@ -48,6 +66,8 @@ std::string enums_markdown() {
 
 std::vector<std::pair<std::string, std::string>> job_doc_tables() {
   return {
+      {"top-level", schema::markdown_table(job_schema(), JobSpec{})},
+      {"controller", schema::markdown_table(controller_table_schema(), ControllerTable{})},
       {"vehicle", schema::markdown_table(quad_params_schema(), QuadParams{})},
       {"controller.options", schema::markdown_table(controller_options_schema(), ControllerOptions{})},
       {"cost", schema::markdown_table(cost_options_schema(), CostOptions{})},
@@ -56,6 +76,11 @@ std::vector<std::pair<std::string, std::string>> job_doc_tables() {
       {"simulation", schema::markdown_table(simulation_schema(), Scenario{})},
       {"optimizer", optimizer_markdown()},
       {"budget", schema::markdown_table(stop_criteria_schema(), StopCriteria{})},
+      {"uncertainty", schema::markdown_table(uncertainty_schema(), UncertaintySet{})},
+      {"uncertainty.distribution", distribution_markdown()},
+      {"objective", schema::markdown_table(aggregate_options_schema(), AggregateOptions{})},
+      {"constraints", schema::markdown_table(constraint_options_schema(), ConstraintOptions{})},
+      {"validation", schema::markdown_table(validation_options_schema(), ValidationOptions{})},
       {"enums", enums_markdown()},
   };
 }

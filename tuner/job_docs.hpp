@@ -10,8 +10,9 @@
 
 namespace quadtune {
 
-/// (NAME, markdown) for every generated block: vehicle, controller.options, cost, budget,
-/// optimizer, enums.
+/// (NAME, markdown) for every generated block: top-level, controller, vehicle,
+/// controller.options, cost, task, scenarios, simulation, optimizer, budget, uncertainty,
+/// uncertainty.distribution, objective, constraints, validation, enums.
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> job_doc_tables();
 
 /// `text` with every marked block replaced by its generated table; throws

@@ -7,38 +7,44 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/schema.hpp"
+
 namespace quadtune {
 
-const char* aggregate_kind_name(AggregateKind kind) {
-  switch (kind) {
-    case AggregateKind::Mean: return "mean";
-    case AggregateKind::Worst: return "worst";
-    case AggregateKind::CVaR: return "cvar";
-    case AggregateKind::MeanPlusStd: return "mean_plus_std";
-  }
-  return "?";
+const EnumTable<AggregateKind>& aggregate_kind_table() {
+  static const EnumTable<AggregateKind> t({
+      {AggregateKind::Mean, "mean", "the weighted mean of the cases"},
+      {AggregateKind::Worst, "worst", "the worst case"},
+      {AggregateKind::CVaR, "cvar",
+       "CVaR: the weighted mean of the worst `1 - cvar_level` of the cases (Rockafellar-Uryasev)"},
+      {AggregateKind::MeanPlusStd, "mean_plus_std", "mean + kappa x std"},
+  });
+  return t;
 }
 
-std::optional<AggregateKind> parse_aggregate_kind(std::string_view name) {
-  if (name == "mean") return AggregateKind::Mean;
-  if (name == "worst") return AggregateKind::Worst;
-  if (name == "cvar") return AggregateKind::CVaR;
-  if (name == "mean_plus_std") return AggregateKind::MeanPlusStd;
-  return std::nullopt;
+const char* aggregate_kind_name(AggregateKind kind) { return aggregate_kind_table().name(kind).data(); }
+
+const schema::Schema<AggregateOptions>& aggregate_options_schema() {
+  using namespace schema;
+  using A = AggregateOptions;
+  static const Schema<A> s{
+      "objective",
+      {
+          enumeration("aggregate", &A::kind, &aggregate_kind_table,
+                      "how a candidate's case costs become one (docs/robust.md#aggregates)"),
+          number("cvar_level", &A::alpha, in_range({0.0, false}, {1.0, false}), "",
+                 "`\"cvar\"` only: the worst 1 - cvar_level of the probability mass counts")
+              .only_when([](const A& a) { return a.kind == AggregateKind::CVaR; },
+                         "applies to aggregate = \"cvar\" only"),
+          number("kappa", &A::kappa, non_negative(), "", "`\"mean_plus_std\"` only: weight of the std")
+              .only_when([](const A& a) { return a.kind == AggregateKind::MeanPlusStd; },
+                         "applies to aggregate = \"mean_plus_std\" only"),
+      },
+      {}};
+  return s;
 }
 
-std::optional<std::string> AggregateOptions::validate() const {
-  std::ostringstream os;
-  if (kind == AggregateKind::CVaR && !(alpha > 0.0 && alpha < 1.0)) {
-    os << key << ".cvar_level = " << alpha << ": must be in (0, 1)";
-    return os.str();
-  }
-  if (kind == AggregateKind::MeanPlusStd && !(std::isfinite(kappa) && kappa >= 0.0)) {
-    os << key << ".kappa = " << kappa << ": must be finite and >= 0";
-    return os.str();
-  }
-  return std::nullopt;
-}
+std::optional<std::string> AggregateOptions::validate() const { return aggregate_options_schema().validate(*this); }
 
 double aggregate(const AggregateOptions& options, std::span<const double> costs,
                  std::span<const double> weights) {

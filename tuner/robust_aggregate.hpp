@@ -17,23 +17,33 @@
 #include <string>
 #include <string_view>
 
+#include "core/enum_table.hpp"
+
 namespace quadtune {
 
 enum class AggregateKind { Mean, Worst, CVaR, MeanPlusStd };
 
+/// `aggregate = "mean"`, `"worst"`, `"cvar"`, `"mean_plus_std"`.
+[[nodiscard]] const EnumTable<AggregateKind>& aggregate_kind_table();
 /// "mean" / "worst" / "cvar" / "mean_plus_std".
 [[nodiscard]] const char* aggregate_kind_name(AggregateKind kind);
-[[nodiscard]] std::optional<AggregateKind> parse_aggregate_kind(std::string_view name);
 
+/// [objective] in a job file (aggregate_options_schema()).
 struct AggregateOptions {
-  std::string key = "objective";  ///< prefix of validate()'s messages
   AggregateKind kind = AggregateKind::Mean;
   double alpha = 0.9;  ///< cvar level in (0, 1): the worst 1 - alpha of the mass counts
   double kappa = 1.0;  ///< mean_plus_std: weight of the std, >= 0
 
-  /// Empty when usable; otherwise "<key>.<field> = <value>: <what is wanted>".
+  /// Empty when usable; otherwise "objective.<key> = <value>: <what is wanted>".
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+namespace schema {
+template <class S>
+struct Schema;
+}
+/// [objective]: aggregate, cvar_level (cvar only), kappa (mean_plus_std only).
+[[nodiscard]] const schema::Schema<AggregateOptions>& aggregate_options_schema();
 
 /// Throws std::invalid_argument when options are invalid, `costs` is empty, `weights` is
 /// neither empty (equal weights) nor of the same size, or a weight is negative, non-finite,

@@ -1,6 +1,7 @@
 #include "tuner/uncertainty_set.hpp"
 
 #include "core/rng.hpp"
+#include "core/schema.hpp"
 #include "tuner/parameter_draw.hpp"
 
 namespace quadtune {
@@ -33,6 +34,42 @@ constexpr UncertainTarget kTargets[] = {
 }  // namespace
 
 std::span<const UncertainTarget> uncertain_targets() { return kTargets; }
+
+const EnumTable<Sampling>& sampling_table() {
+  static const EnumTable<Sampling> t({
+      {Sampling::LatinHypercube, "lhs", "Latin hypercube: N equally likely strata per parameter, each used once"},
+  });
+  return t;
+}
+
+const schema::Schema<UncertaintySet>& uncertainty_schema() {
+  using namespace schema;
+  using U = UncertaintySet;
+  static const Schema<U> s = [] {
+    Schema<U> sc{"uncertainty",
+                 {
+                     integer("samples", &U::samples, at_least(1), "N, the number of draws").mandatory(),
+                     integer("seed", &U::seed, at_least(0),
+                             "the draws' seed, independent of the optimizer's `seed`"),
+                     enumeration("sampling", &U::sampling, &sampling_table,
+                                 "how the draws cover the ranges (the only method)"),
+                 },
+                 {}};
+    for (const UncertainTarget& t : kTargets) {
+      if (t.param)
+        sc.fields.push_back(custom<U>(t.key, "distribution", "", "support > 0", t.unit,
+                                      "the true vehicle's value of this `[vehicle]` key"));
+      else if (t.sample_field == 0)
+        sc.fields.push_back(custom<U>(t.key, "distribution", "", "", t.unit,
+                                      "measurement noise level (scenarios with noise on only)"));
+      else
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", "", t.unit,
+                                      "constant wind (scenarios with drag on only)"));
+    }
+    return sc;
+  }();
+  return s;
+}
 
 std::vector<std::vector<double>> UncertaintySet::draw(std::uint64_t s) const {
   std::vector<Distribution> d;

@@ -15,10 +15,22 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_table.hpp"
 #include "core/plant_sample.hpp"
 #include "tuner/distribution.hpp"
 
 namespace quadtune {
+
+namespace schema {
+template <class S>
+struct Schema;
+}
+
+/// How the N draws cover the parameters' ranges.
+enum class Sampling {
+  LatinHypercube,  ///< N equally likely strata per parameter, each used once (docs/robust.md#sampling)
+};
+[[nodiscard]] const EnumTable<Sampling>& sampling_table();
 
 /// Where a drawn value goes in a PlantSample.
 struct UncertainTarget {
@@ -37,9 +49,11 @@ struct UncertainParameter {
   Distribution distribution{DistributionOptions{}};
 };
 
+/// [uncertainty] in a job file (uncertainty_schema()).
 struct UncertaintySet {
   std::size_t samples = 0;          ///< N; 0 = no uncertainty set
   std::uint64_t seed = 1;           ///< the draws' seed, independent of the optimizer's
+  Sampling sampling = Sampling::LatinHypercube;
   std::vector<UncertainParameter> parameters;
 
   [[nodiscard]] bool empty() const { return samples == 0; }
@@ -53,5 +67,9 @@ struct UncertaintySet {
                                   std::uint64_t draw_seed, std::uint64_t scenario_seed,
                                   std::size_t i) const;
 };
+
+/// The [uncertainty] table: samples, seed, sampling, and one distribution key (a Custom field,
+/// read by the job reader) per uncertain_targets() entry.
+[[nodiscard]] const schema::Schema<UncertaintySet>& uncertainty_schema();
 
 }  // namespace quadtune

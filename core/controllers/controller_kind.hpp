@@ -13,9 +13,6 @@ enum class ControllerKind { PC, WC, MC, SC };
 inline constexpr std::array<ControllerKind, 4> kAllControllerKinds = {
     ControllerKind::PC, ControllerKind::WC, ControllerKind::MC, ControllerKind::SC};
 
-/// "pc" | "wc" | "mc" | "sc" (case-insensitive); nullopt for anything else.
-std::optional<ControllerKind> parse_controller_kind(std::string_view name);
-
 /// "pc", "wc", "mc", "sc": the form files and the command line use.
 std::string_view controller_kind_name(ControllerKind kind);
 

@@ -76,17 +76,6 @@ const ControllerTraits& controller_traits(ControllerKind kind) {
 
 // The name functions of controller_kind.hpp read kTexts directly: they need no gains.
 
-std::optional<ControllerKind> parse_controller_kind(std::string_view name) {
-  for (const Texts& t : kTexts) {
-    if (name.size() != t.name.size()) continue;
-    bool same = true;
-    for (std::size_t i = 0; i < name.size(); ++i)
-      same = same && std::tolower(static_cast<unsigned char>(name[i])) == t.name[i];
-    if (same) return t.kind;
-  }
-  return std::nullopt;
-}
-
 std::string_view controller_kind_name(ControllerKind kind) {
   return in_enum(kind) ? kTexts[static_cast<std::size_t>(kind)].name : "?";
 }

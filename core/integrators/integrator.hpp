@@ -15,8 +15,7 @@ using StateVec = Eigen::Matrix<double, N, 1>;
 
 enum class IntegratorMethod { BS3, RK4, DP45 };
 
-/// "bs3" | "rk4" | "dp45" (case-insensitive); nullopt for anything else.
-std::optional<IntegratorMethod> parse_integrator(std::string_view name);
+/// "bs3" | "rk4" | "dp45"; integrator_table() (core/enums.hpp) parses them.
 std::string_view integrator_name(IntegratorMethod m);
 
 }  // namespace quadtune

@@ -47,6 +47,26 @@ TEST(SimulateCli, UnknownControllerTaskOrCaseExitWith2AndNameTheValue) {
   }
 }
 
+TEST(SimulateCli, AnOutOfRangeValueNamesTheFlagThatSetIt) {
+  // The scenario's rules are the job-file schemas'; on the command line they name the flags.
+  struct Case { std::string args, message; };
+  const Case cases[] = {
+      {"--step 0", "--step = 0: must be in (0, 0.1]"},
+      {"--delay 0.5", "--delay = 0.5: must be in [0, 0.1]"},
+      {"--rotor-tau 0.0001", "--rotor-tau = 1e-04: must be 0 (instant rotors) or >= the step 0.001"},
+      {"--wind 1 0 0", "--wind = [1, 0, 0]: wind acts through the drag model"},
+      {"--scenario perturbed --initial-attitude-offset 0 2 0",
+       "--initial-attitude-offset = [0, 2, 0]: roll and pitch must be in (-pi/2, pi/2)"},
+      {"--integrator Euler", "--integrator = Euler: expected bs3, rk4 or dp45"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run_quadtune("simulate " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("scenario."), std::string::npos) << r.err;
+  }
+}
+
 TEST(SimulateCli, MalformedIncompleteOrNegativeGainFilesExitWith2) {
   TempDir d("gains");
   write_file(d / "syntax.json", "{\"controller\": \"pc\", \"gains\": {");
@@ -108,6 +128,12 @@ TEST(CheckGainsCli, OtherControllersAreRejectedWithExit2) {
   const auto r = run_quadtune("check-gains --controller sc");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("Theorem 1 gives conditions for the PC controller only"), std::string::npos);
+}
+
+TEST(CheckGainsCli, AnOutOfRangeConstantNamesItsFlag) {
+  const auto r = run_quadtune("check-gains --epsilon2 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--epsilon2 = 0: must be finite and > 0"), std::string::npos) << r.err;
 }
 
 TEST(Cli, EveryCommandHasHelp) {

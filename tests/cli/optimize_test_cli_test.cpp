@@ -62,7 +62,12 @@ TEST(OptimizeTestCli, UnknownFunctionAndBadOptionsAreUsageErrors) {
       << r.err;
   r = run_cli("--nests 3");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("optimizer.nests = 3: must be at least 5"), std::string::npos) << r.err;
+  // The flag set the value, so the message names the flag, not the job-file key.
+  EXPECT_NE(r.err.find("--nests = 3: must be at least 5"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("optimizer.nests"), std::string::npos) << r.err;
+  r = run_cli("--pa 1.5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--pa = 1.5: must be in [0, 1]"), std::string::npos) << r.err;
 }
 
 }  // namespace

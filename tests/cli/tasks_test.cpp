@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/enums.hpp"
+
 // Heap allocations are counted (counting_allocator.hpp) to show the hot paths make none.
 #include "counting_allocator.hpp"
 
@@ -78,24 +80,24 @@ TEST(TaskOptions, ValidateRejectsValuesOutsideTheEnums) {
 
 TEST(TaskNames, ParseAndNameRoundTrip) {
   for (TaskKind k : {TaskKind::P2P, TaskKind::Helix})
-    EXPECT_EQ(parse_task_kind(task_kind_name(k)), k);
+    EXPECT_EQ(task_kind_table().parse(task_kind_name(k)), k);
   for (TrajMode m : {TrajMode::NT, TrajMode::T})
-    EXPECT_EQ(parse_traj_mode(traj_mode_name(m)), m);
+    EXPECT_EQ(traj_mode_table().parse(traj_mode_name(m)), m);
   for (YawMode y : {YawMode::Shaped, YawMode::Steps})
-    EXPECT_EQ(parse_yaw_mode(yaw_mode_name(y)), y);
+    EXPECT_EQ(yaw_mode_table().parse(yaw_mode_name(y)), y);
   EXPECT_EQ(task_kind_name(TaskKind::P2P), "p2p");
   EXPECT_EQ(traj_mode_name(TrajMode::NT), "NT");
   EXPECT_EQ(yaw_mode_name(YawMode::Steps), "steps");
 }
 
 TEST(TaskNames, ParsingIgnoresCaseAndRejectsUnknownNames) {
-  EXPECT_EQ(parse_traj_mode("nt"), TrajMode::NT);
-  EXPECT_EQ(parse_traj_mode("t"), TrajMode::T);
-  EXPECT_EQ(parse_task_kind("Helix"), TaskKind::Helix);
-  EXPECT_EQ(parse_yaw_mode("STEPS"), YawMode::Steps);
-  EXPECT_EQ(parse_task_kind("foo"), std::nullopt);
-  EXPECT_EQ(parse_traj_mode("TT"), std::nullopt);
-  EXPECT_EQ(parse_yaw_mode(""), std::nullopt);
+  EXPECT_EQ(traj_mode_table().parse("nt"), TrajMode::NT);
+  EXPECT_EQ(traj_mode_table().parse("t"), TrajMode::T);
+  EXPECT_EQ(task_kind_table().parse("Helix"), TaskKind::Helix);
+  EXPECT_EQ(yaw_mode_table().parse("STEPS"), YawMode::Steps);
+  EXPECT_EQ(task_kind_table().parse("foo"), std::nullopt);
+  EXPECT_EQ(traj_mode_table().parse("TT"), std::nullopt);
+  EXPECT_EQ(yaw_mode_table().parse(""), std::nullopt);
 }
 
 TEST(TaskReference, DurationIsTheTasksTs) {
@@ -326,6 +328,16 @@ TEST(ReferenceCommand, UnknownTaskExitsWithUsageError) {
   const CliRun r = run_cli("reference --task foo --traj T 2>&1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--task = foo: expected p2p or helix"), std::string::npos) << r.output;
+}
+
+TEST(ReferenceCommand, FlagNamesFollowTheEnumTables) {
+  // One case rule for every name (core/enum_table.hpp), and the table's expected text.
+  const CliRun same = run_cli("reference --task P2P --traj t --yaw Steps --dt 5");
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_EQ(same.output, run_cli("reference --task p2p --traj T --yaw steps --dt 5").output);
+  const CliRun r = run_cli("reference --task p2p --traj T --yaw spin 2>&1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--yaw = spin: expected shaped or steps"), std::string::npos) << r.output;
 }
 
 TEST(ReferenceCommand, NonPositiveStepExitsWithUsageError) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/enums.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -83,18 +85,18 @@ TEST(ControllerTraits, NamesLabelsAndDescriptionsAsBefore) {
     // study.cpp hands label().data() to a printf-style logger.
     EXPECT_EQ(t.label.data()[t.label.size()], '\0');
     EXPECT_EQ(str(t.description).rfind(labels[i] + ": ", 0), 0u) << t.description;
-    EXPECT_EQ(parse_controller_kind(t.name), k);
-    EXPECT_EQ(parse_controller_kind(t.label), k);
+    EXPECT_EQ(controller_kind_table().parse(t.name), k);
+    EXPECT_EQ(controller_kind_table().parse(t.label), k);
   }
   EXPECT_EQ(str(controller_kind_description(ControllerKind::PC)),
             "PC: robust PID, model-based attitude loop (Miranda-Colorado & Aguilar 2019)");
   EXPECT_EQ(str(controller_kind_description(ControllerKind::SC)),
             "SC: sliding mode with a PID-like surface (Sumantri et al.)");
   EXPECT_EQ(controller_kind_name(static_cast<ControllerKind>(7)), "?");
-  EXPECT_EQ(parse_controller_kind("Pc"), ControllerKind::PC);
-  EXPECT_EQ(parse_controller_kind("p"), std::nullopt);
-  EXPECT_EQ(parse_controller_kind("pcx"), std::nullopt);
-  EXPECT_EQ(parse_controller_kind("xc"), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse("Pc"), ControllerKind::PC);
+  EXPECT_EQ(controller_kind_table().parse("p"), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse("pcx"), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse("xc"), std::nullopt);
 }
 
 TEST(ControllerTraits, GainNamesInTheirFormerOrderWithDocs) {

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "core/controller.hpp"
+#include "core/enums.hpp"
 #include "core/controllers/any_controller.hpp"
 #include "core/euler_lagrange.hpp"
 #include "core/gain_set.hpp"
@@ -457,16 +458,16 @@ TEST(ControllerOptions, InvalidValuesAreNamed) {
 }
 
 TEST(ControllerKind, ParsesNamesCaseInsensitively) {
-  EXPECT_EQ(parse_controller_kind("pc"), ControllerKind::PC);
-  EXPECT_EQ(parse_controller_kind("WC"), ControllerKind::WC);
-  EXPECT_EQ(parse_controller_kind("Mc"), ControllerKind::MC);
-  EXPECT_EQ(parse_controller_kind("sC"), ControllerKind::SC);
-  EXPECT_EQ(parse_controller_kind("xc"), std::nullopt);
-  EXPECT_EQ(parse_controller_kind("pcc"), std::nullopt);
-  EXPECT_EQ(parse_controller_kind(""), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse("pc"), ControllerKind::PC);
+  EXPECT_EQ(controller_kind_table().parse("WC"), ControllerKind::WC);
+  EXPECT_EQ(controller_kind_table().parse("Mc"), ControllerKind::MC);
+  EXPECT_EQ(controller_kind_table().parse("sC"), ControllerKind::SC);
+  EXPECT_EQ(controller_kind_table().parse("xc"), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse("pcc"), std::nullopt);
+  EXPECT_EQ(controller_kind_table().parse(""), std::nullopt);
   for (ControllerKind k : kAllControllerKinds) {
-    EXPECT_EQ(parse_controller_kind(controller_kind_name(k)), k);
-    EXPECT_EQ(parse_controller_kind(controller_kind_label(k)), k);
+    EXPECT_EQ(controller_kind_table().parse(controller_kind_name(k)), k);
+    EXPECT_EQ(controller_kind_table().parse(controller_kind_label(k)), k);
   }
 }
 

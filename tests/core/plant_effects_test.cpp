@@ -182,7 +182,7 @@ TEST(RotorLag, ALagFasterThanTheStepIsRefused) {
   s.rotor_time_constant = 5e-4;
   const auto e = s.validate();
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("scenario.rotor_time_constant"), std::string::npos) << *e;
+  EXPECT_NE(e->find("scenarios.rotor_time_constant"), std::string::npos) << *e;
   SimSetup setup = Scenario{}.setup();
   setup.terms.rotor_lag = true;
   PlantSample p;
@@ -262,7 +262,7 @@ TEST(Delay, MoreThanTheMaximumIsRefused) {
   s.measurement_delay = 0.2;
   const auto e = s.validate();
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("scenario.measurement_delay"), std::string::npos) << *e;
+  EXPECT_NE(e->find("scenarios.measurement_delay"), std::string::npos) << *e;
   PlantSample p;
   p.measurement_delay = -1e-3;
   ASSERT_TRUE(p.validate());
@@ -321,7 +321,7 @@ TEST(Turbulence, NeedsDrag) {
   s.turbulence_w20 = 5.0;
   const auto e = s.validate();
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("scenario.turbulence"), std::string::npos) << *e;
+  EXPECT_NE(e->find("scenarios.turbulence"), std::string::npos) << *e;
   EXPECT_NE(e->find("drag"), std::string::npos) << *e;
   s.drag = true;
   EXPECT_FALSE(s.validate()) << *s.validate();

@@ -296,7 +296,7 @@ TEST(Simulation, AnInvalidScenarioIsRejectedBeforeTheLoop) {
   try {
     simulate(s, paper_gains(ControllerKind::PC));
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "scenario.step = -1: must lie in (0, 0.1] s");
+    EXPECT_STREQ(e.what(), "simulation.step = -1: must be in (0, 0.1]");
   }
 }
 

@@ -179,8 +179,8 @@ TEST(Distribution, ValidateRejectsBadParameters) {
 
 TEST(Distribution, KindNames) {
   for (auto k : {DistributionKind::Uniform, DistributionKind::Normal, DistributionKind::List})
-    EXPECT_EQ(parse_distribution_kind(distribution_kind_name(k)), k);
-  EXPECT_FALSE(parse_distribution_kind("gaussian"));
+    EXPECT_EQ(distribution_kind_table().parse(distribution_kind_name(k)), k);
+  EXPECT_FALSE(distribution_kind_table().parse("gaussian"));
 }
 
 }  // namespace

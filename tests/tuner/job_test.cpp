@@ -359,9 +359,9 @@ TEST(JobFileErrors, EveryEnumNamesTheValueAndWhatIsOffered) {
 }
 
 TEST(JobFileErrors, ValuesOutOfRangeAtTheTopLevel) {
-  expect_refused("seed = -1\n" + kController + kBudget, "seed", "seed", "expected an integer >= 0");
-  expect_refused("checkpoint_every = 0\n" + kController + kBudget, "checkpoint_every", "checkpoint_every",
-                 "expected an integer >= 1");
+  expect_refused("seed = -1\n" + kController + kBudget, "seed", "seed = -1", "must be at least 0");
+  expect_refused("checkpoint_every = 0\n" + kController + kBudget, "checkpoint_every",
+                 "checkpoint_every = 0", "must be at least 1");
 }
 
 TEST(JobFileErrors, MissingTablesAreNamed) {
@@ -386,8 +386,8 @@ TEST(JobFileErrors, ControllerKeys) {
                  "is listed twice");
   expect_refused(head + "free = []\n" + kBudget, "free", "controller\\.free", "expected at least one gain name");
   expect_refused(head + "free = [1]\n" + kBudget, "free", "controller\\.free", "expected an array of gain names");
-  expect_refused(head + "bounds_factor = 1\n" + kBudget, "bounds_factor", "controller\\.bounds_factor",
-                 "expected a number > 1");
+  expect_refused(head + "bounds_factor = 1\n" + kBudget, "bounds_factor", "controller\\.bounds_factor = 1",
+                 "must be finite and > 1");
   expect_refused(head + "[controller.bounds]\n" + a + " = [1]\n" + kBudget, a + " = ",
                  "controller\\.bounds\\." + a, "expected [lower, upper], two numbers");
   expect_refused(head + "[controller.bounds]\n" + a + " = [2, 1]\n" + kBudget, a + " = ",
@@ -431,7 +431,7 @@ TEST(JobFileErrors, ScenarioKeysThatWouldChangeNothingOrAreOutOfRange) {
   expect_refused(head + "wind = [1, 0, 0]\n", "wind", s + "wind", "drag = true");
   expect_refused(head + "drag = true\nwind = [1, 0]\n", "wind", s + "wind", "expected an array of three numbers");
   expect_refused(head + "weight = 0\n", "weight", s + "weight", "expected a number > 0");
-  expect_refused(head + "seed = -2\n", "seed", s + "seed", "expected an integer >= 0");
+  expect_refused(head + "seed = -2\n", "seed", s + "seed = -2", "must be at least 0");
   expect_refused(head + "seeds = []\n", "seeds", s + "seeds", "expected a non-empty array of integers");
   expect_refused(head + "seeds = [1, -1]\n", "seeds", s + "seeds", "expected integers >= 0");
 }

@@ -121,8 +121,8 @@ TEST(RobustAggregate, BadInput) {
 TEST(RobustAggregate, KindNames) {
   for (auto k : {AggregateKind::Mean, AggregateKind::Worst, AggregateKind::CVaR,
                  AggregateKind::MeanPlusStd})
-    EXPECT_EQ(parse_aggregate_kind(aggregate_kind_name(k)), k);
-  EXPECT_FALSE(parse_aggregate_kind("max"));
+    EXPECT_EQ(aggregate_kind_table().parse(aggregate_kind_name(k)), k);
+  EXPECT_FALSE(aggregate_kind_table().parse("max"));
 }
 
 }  // namespace

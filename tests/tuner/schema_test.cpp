@@ -51,8 +51,8 @@ TEST(EnumTable, OneCaseRuleAliasesAndExpectedText) {
   EXPECT_EQ(integrator_table().expected(), "\"bs3\", \"rk4\" or \"dp45\"");
   EXPECT_EQ(controller_kind_table().names(), "pc | wc | mc | sc");
   EXPECT_EQ(scale_table().parse("LOG"), Scale::Log);
-  // The old entry points answer from the same tables.
-  EXPECT_EQ(parse_electrical_term("Above_Hover"), ElectricalTerm::AboveHover);
+  EXPECT_EQ(electrical_term_table().parse("Above_Hover"), ElectricalTerm::AboveHover);
+  // The name functions answer from the same tables.
   EXPECT_EQ(std::string(objective_name(Objective::L_rms)), "L_rms");
 }
 
@@ -106,13 +106,78 @@ TEST(JobFile, ScenarioTablesComeFromTheirSchemas) {
             "feedforward, velocity_continuous_join, waypoints");
   EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[[scenarios]]\nplant = \"perturbed\"\n"
                       "noise_variance = -1\n" + kTail),
-            "j.toml:5:18: scenarios.noise_variance = -1: must be finite and >= 0");
+            "j.toml:5:18: scenarios[0].noise_variance = -1: must be finite and >= 0");
   const JobSpec j = parse_job_text("[controller]\nkind = \"pc\"\n[task]\ntraj = \"nt\"\n[[scenarios]]\n"
                                    "plant = \"Perturbed\"\ndrag = false\n" + kTail,
                                    "j.toml", ".");
   EXPECT_EQ(j.scenarios.at(0).scenario.task.traj, TrajMode::NT);
   EXPECT_TRUE(j.scenarios.at(0).scenario.perturbed());
   EXPECT_EQ(j.scenarios.at(0).scenario.drag, false);
+}
+
+TEST(JobFile, TheRemainingTablesComeFromTheirSchemas) {
+  const std::string head = "[controller]\nkind = \"pc\"\n" + kTail;  // lines 1-4
+  // Top level and [controller]: the unknown-key message lists the schema's keys.
+  EXPECT_EQ(job_error("colour = 1\n" + head),
+            "j.toml:1:10: colour: unknown key; expected one of name, seed, output, checkpoint_every, "
+            "vehicle, controller, task, cost, simulation, scenarios, uncertainty, objective, "
+            "constraints, validation, optimizer, budget");
+  EXPECT_EQ(job_error("seed = -1\n" + head), "j.toml:1:8: seed = -1: must be at least 0");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\ncolour = 1\n" + kTail),
+            "j.toml:3:10: controller.colour: unknown key; expected one of kind, base_gains, free, "
+            "bounds_factor, scale, bounds, options");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\nbounds_factor = 0.5\n" + kTail),
+            "j.toml:3:17: controller.bounds_factor = 0.5: must be finite and > 1");
+  EXPECT_EQ(job_error("[controller]\nscale = \"log\"\n" + kTail),
+            "j.toml:1:1: controller.kind: missing; expected \"pc\", \"wc\", \"mc\" or \"sc\"");
+  // [uncertainty]'s scalar keys; its distributions' keys come from one table.
+  EXPECT_EQ(job_error(head + "[uncertainty]\nseed = 3\n"),
+            "j.toml:5:1: uncertainty.samples: missing; expected an integer, at least 1 (N, the number of draws)");
+  EXPECT_EQ(job_error(head + "[uncertainty]\nsamples = 0\n"), "j.toml:6:11: uncertainty.samples = 0: must be at least 1");
+  EXPECT_EQ(job_error(head + "[uncertainty]\nsamples = 4\nsampling = \"sobol\"\n"),
+            "j.toml:7:12: uncertainty.sampling: \"sobol\" is not valid; expected \"lhs\"");
+  EXPECT_NE(job_error(head + "[uncertainty]\nsamples = 4\nmass = 1\n")
+                .find("uncertainty.mass: unknown key; expected one of samples, seed, sampling, m, Ixx"),
+            std::string::npos);
+  EXPECT_EQ(job_error(head + "[uncertainty]\nsamples = 4\nm = { dist = \"normal\", rel_sd = 0.1, rel = 1 }\n"),
+            "j.toml:7:40: uncertainty.m.rel: unknown key; expected one of dist, rel_sd, sd, truncation");
+  // [objective], [constraints], [validation].
+  EXPECT_EQ(job_error(head + "[objective]\naggregate = \"cvar\"\ncvar_level = 1.5\n"),
+            "j.toml:7:14: objective.cvar_level = 1.5: must be in (0, 1)");
+  EXPECT_EQ(job_error(head + "[objective]\nkappa = 2\n"),
+            "j.toml:6:9: objective.kappa: applies to aggregate = \"mean_plus_std\" only");
+  EXPECT_EQ(job_error(head + "[constraints]\nmax_tilt = 2\n"),
+            "j.toml:6:12: constraints.max_tilt = 2: must be in (0, pi/2)");
+  EXPECT_EQ(job_error(head + "[constraints]\nepsilon2 = 0\n"),
+            "j.toml:6:12: constraints.epsilon2 = 0: must be finite and > 0");
+  EXPECT_EQ(job_error(head + "[validation]\nruns = -1\n"),
+            "j.toml:6:8: validation.runs = -1: must be at least 0 (0 = none)");
+  EXPECT_EQ(job_error(head + "[validation]\nseed = -1\n"), "j.toml:6:8: validation.seed = -1: must be at least 0");
+  const JobSpec j = parse_job_text(head + "[validation]\nruns = 0\nseed = 9\n[objective]\naggregate = \"WORST\"\n"
+                                          "[uncertainty]\nsamples = 3\nsampling = \"LHS\"\n",
+                                   "j.toml", ".");
+  EXPECT_EQ(j.validation.runs, 0);
+  EXPECT_EQ(j.validation.seed, 9u);
+  EXPECT_EQ(j.aggregate.kind, AggregateKind::Worst);
+  EXPECT_EQ(j.uncertainty.samples, 3u);
+}
+
+TEST(JobFile, AScenarioEntryIsNamedByItsIndex) {
+  const std::string head = "[controller]\nkind = \"pc\"\n" + kTail;  // lines 1-4
+  const std::string two = "[[scenarios]]\nlabel = \"a\"\n[[scenarios]]\nlabel = \"b\"\n";  // lines 5-8
+  EXPECT_EQ(job_error(head + two + "[[scenarios]]\nplant = \"perturbed\"\nnoise_variance = -1\n"),
+            "j.toml:11:18: scenarios[2].noise_variance = -1: must be finite and >= 0");
+  EXPECT_EQ(job_error(head + two + "[[scenarios]]\ncolour = 1\n").rfind("j.toml:10:10: scenarios[2].colour: unknown key", 0),
+            0u);
+  // A rule across keys, found on a per-seed scenario, names the entry's key.
+  EXPECT_EQ(job_error(head + "[[scenarios]]\nrotor_time_constant = 0.0001\nseeds = [1, 2]\n")
+                .rfind("j.toml:6:23: scenarios[0].rotor_time_constant = 1e-04: must be 0 (instant rotors) or "
+                       ">= the step 0.001",
+                       0),
+            0u);
+  EXPECT_EQ(job_error(head + "[[scenarios]]\nnoise_variance = 1e-4\n"),
+            "j.toml:6:18: scenarios[0].noise_variance: sets the measurement noise, which is off in this "
+            "scenario (set noise = true)");
 }
 
 TEST(JobFile, EnumNamesIgnoreCase) {
