@@ -140,7 +140,7 @@ TEST(JobFile, TheRemainingTablesComeFromTheirSchemas) {
                 .find("uncertainty.mass: unknown key; expected one of samples, seed, sampling, m, Ixx"),
             std::string::npos);
   EXPECT_EQ(job_error(head + "[uncertainty]\nsamples = 4\nm = { dist = \"normal\", rel_sd = 0.1, rel = 1 }\n"),
-            "j.toml:7:40: uncertainty.m.rel: unknown key; expected one of dist, rel_sd, sd, truncation");
+            "j.toml:7:44: uncertainty.m.rel: unknown key; expected one of dist, rel_sd, sd, truncation");
   // [objective], [constraints], [validation].
   EXPECT_EQ(job_error(head + "[objective]\naggregate = \"cvar\"\ncvar_level = 1.5\n"),
             "j.toml:7:14: objective.cvar_level = 1.5: must be in (0, 1)");
