@@ -156,7 +156,7 @@ const schema::Schema<Scenario>& scenario_entry_schema() {
                   "the start attitude instead of level")
               .docs("", "three finite numbers, roll and pitch in (-pi/2, pi/2)", "[dphi, dtheta, dpsi]")
               .in_json(Json::WhenSet),
-          custom<S>("weight", "number", "`1`", "> 0", "", "weight in the mean"),
+          custom<S>("weight", "number", "`1`", "finite and > 0", "", "weight in the mean"),
           integer("seed", &S::seed, at_least(0), "measurement-noise seed").in_json(Json::Always),
           custom<S>("seeds", "array of integers", "", "at least 0 each, non-empty", "",
                     "`seeds = [1, 2, 3]` expands the entry to one scenario per seed"),

@@ -86,8 +86,11 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   // Every key with a type of its own, then the keys that would change nothing here (refused,
   // not dropped: docs/jobs.md#scenarios), then the ranges and the rules across keys.
   read_fields(r, sc, s);
+  // The weight is the JobScenario's, not the Scenario's: a Custom field, checked in the one format.
   const double weight = r.number("weight", 1.0);
-  if (!(weight > 0.0)) r.fail(r.get("weight"), "weight", "expected a number > 0");
+  if (!(weight > 0.0))
+    r.fail_at(r.get("weight"), schema::Violation{"weight", "", format_number(weight),
+                                                 "must be finite and > 0"}.named(r.key("weight")));
   std::string label = r.string("label").value_or(std::string(plant_case_name(s.plant)));
 
   std::vector<std::uint64_t> seeds;

@@ -430,7 +430,7 @@ TEST(JobFileErrors, ScenarioKeysThatWouldChangeNothingOrAreOutOfRange) {
   expect_refused(head + "noise_variance = 1e-4\n", "noise_variance", s + "noise_variance", "noise = true");
   expect_refused(head + "wind = [1, 0, 0]\n", "wind", s + "wind", "drag = true");
   expect_refused(head + "drag = true\nwind = [1, 0]\n", "wind", s + "wind", "expected an array of three numbers");
-  expect_refused(head + "weight = 0\n", "weight", s + "weight", "expected a number > 0");
+  expect_refused(head + "weight = 0\n", "weight", s + "weight = 0", "must be finite and > 0");
   expect_refused(head + "seed = -2\n", "seed", s + "seed = -2", "must be at least 0");
   expect_refused(head + "seeds = []\n", "seeds", s + "seeds", "expected a non-empty array of integers");
   expect_refused(head + "seeds = [1, -1]\n", "seeds", s + "seeds", "expected integers >= 0");
