@@ -59,14 +59,14 @@ TEST(JobEffects, TheGustSeedFollowsEachExpandedSeedUnlessGiven) {
 TEST(JobEffects, TurbulenceWithoutDragIsRefused) {
   const std::string e = error_of("plant = \"nominal\"\nturbulence = 5\n");
   EXPECT_NE(e.find("j.toml:7:"), std::string::npos) << e;
-  EXPECT_NE(e.find("scenarios.turbulence"), std::string::npos) << e;
+  EXPECT_NE(e.find("scenarios[0].turbulence"), std::string::npos) << e;
   EXPECT_NE(e.find("drag = true"), std::string::npos) << e;
   EXPECT_EQ(error_of("plant = \"nominal\"\ndrag = true\nturbulence = 5\n"), "");
 }
 
 TEST(JobEffects, AGustSeedWithoutTurbulenceIsRefused) {
   const std::string e = error_of("plant = \"perturbed\"\nturbulence_seed = 3\n");
-  EXPECT_NE(e.find("scenarios.turbulence_seed"), std::string::npos) << e;
+  EXPECT_NE(e.find("scenarios[0].turbulence_seed"), std::string::npos) << e;
 }
 
 TEST(JobEffects, ImpossibleValuesNameTheKey) {
@@ -76,7 +76,7 @@ TEST(JobEffects, ImpossibleValuesNameTheKey) {
   EXPECT_NE(error_of("measurement_delay = 0.5\n").find("measurement_delay"), std::string::npos);
   EXPECT_NE(error_of("plant = \"perturbed\"\nturbulence = -1\n").find("turbulence"),
             std::string::npos);
-  EXPECT_NE(error_of("initial_position_offset = [1, 2]\n").find("scenarios.initial_position_offset"),
+  EXPECT_NE(error_of("initial_position_offset = [1, 2]\n").find("scenarios[0].initial_position_offset"),
             std::string::npos);
   EXPECT_NE(error_of("initial_attitude_offset = [2, 0, 0]\n").find("initial_attitude_offset"),
             std::string::npos);

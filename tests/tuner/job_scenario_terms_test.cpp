@@ -32,14 +32,14 @@ TEST(JobScenarioTerms, HeavierButNoNoise) {
 TEST(JobScenarioTerms, WindWithoutDragIsRefused) {
   const std::string e = error_of("plant = \"nominal\"\nwind = [1, 0, 0]\n");
   EXPECT_NE(e.find("j.toml:7:"), std::string::npos) << e;
-  EXPECT_NE(e.find("scenarios.wind"), std::string::npos) << e;
+  EXPECT_NE(e.find("scenarios[0].wind"), std::string::npos) << e;
   EXPECT_NE(e.find("drag = true"), std::string::npos) << e;
 }
 
 TEST(JobScenarioTerms, NoiseKeysWithNoiseOffAreRefused) {
-  EXPECT_NE(error_of("plant = \"nominal\"\nnoise_variance = 1e-4\n").find("scenarios.noise_variance"),
+  EXPECT_NE(error_of("plant = \"nominal\"\nnoise_variance = 1e-4\n").find("scenarios[0].noise_variance"),
             std::string::npos);
-  EXPECT_NE(error_of("plant = \"perturbed\"\nnoise = false\nsensor_period = 0.01\n").find("scenarios.sensor_period"),
+  EXPECT_NE(error_of("plant = \"perturbed\"\nnoise = false\nsensor_period = 0.01\n").find("scenarios[0].sensor_period"),
             std::string::npos);
   // Noise switched on for the nominal plant: its level is then meaningful.
   EXPECT_EQ(error_of("plant = \"nominal\"\nnoise = true\nnoise_variance = 1e-4\n"), "");
@@ -47,7 +47,7 @@ TEST(JobScenarioTerms, NoiseKeysWithNoiseOffAreRefused) {
 
 TEST(JobScenarioTerms, APerturbationFactorOnTheNominalPlantIsRefused) {
   const std::string e = error_of("plant = \"nominal\"\nperturbation_factor = 1.5\n");
-  EXPECT_NE(e.find("scenarios.perturbation_factor"), std::string::npos) << e;
+  EXPECT_NE(e.find("scenarios[0].perturbation_factor"), std::string::npos) << e;
 }
 
 }  // namespace
