@@ -97,8 +97,9 @@ class StudyPipeline : public ::testing::Test {
     for (const auto& [rel, text] : a) {
       ASSERT_TRUE(b.count(rel)) << rel;
       if (rel.find(rerun) != std::string::npos) {
-        if (rel.ends_with(".json"))
+        if (rel.ends_with(".json")) {
           EXPECT_EQ(nlohmann::json::parse(text).at("run_list"), nlohmann::json::parse(b.at(rel)).at("run_list"));
+        }
         continue;
       }
       const auto normal = [&](std::string t) {
