@@ -15,6 +15,8 @@
 #include "app/command_registry.hpp"
 #include "core/join.hpp"
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/job_error.hpp"
+#include "tuner/table_reader.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
 
@@ -33,7 +35,28 @@ struct OptimizeTestArgs {
   double shift = 0.0;
   double target = 0.0;
   bool has_target = false;
+  std::vector<std::string> options;  ///< --option KEY=VALUE: [optimizer] keys (docs/jobs.md)
 };
+
+/// The --option pairs as an [optimizer] table: `KEY = VALUE` in TOML, a bare word quoted.
+std::string options_toml(const OptimizeTestArgs& a) {
+  std::string text = "algorithm = \"" + a.algorithm + "\"\n";
+  for (const std::string& kv : a.options) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--option " + kv + ": expected KEY=VALUE, e.g. --option restarts=ipop");
+    const std::string key = kv.substr(0, eq);
+    const std::string value = kv.substr(eq + 1);
+    const std::string line = key + " = " + value + "\n";
+    try {
+      (void)toml::parse(line);
+      text += line;
+    } catch (const toml::parse_error&) {
+      text += key + " = \"" + value + "\"\n";
+    }
+  }
+  return text;
+}
 
 double json_number(double v) { return std::isfinite(v) ? v : (v > 0 ? 1e308 : -1e308); }
 
@@ -50,8 +73,20 @@ int run_optimize_test(const OptimizeTestArgs& a) {
 
   OptimizerOptions options;
   options.seed = a.seed;
+  options.dim = a.dim;
   options.cuckoo.nests = a.nests;
   options.cuckoo.pa = a.pa;
+  if (!a.options.empty()) {
+    try {
+      const toml::table t = toml::parse(options_toml(a));
+      TableReader r(t, "optimizer", "--option");
+      (void)read_optimizer_table(r, options);
+    } catch (const toml::parse_error& e) {
+      throw UsageError(std::string("--option: ") + std::string(e.description()));
+    } catch (const JobError& e) {
+      throw UsageError(e.what());
+    }
+  }
   if (auto err = options.validate()) throw UsageError(*err);
   std::unique_ptr<Optimizer> optimizer;
   try {
@@ -62,6 +97,10 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   if (optimizer->name() == "csa" && a.evals < a.nests) {
     throw UsageError("--evals = " + std::to_string(a.evals) + ": cuckoo search needs at least one population (" +
                      std::to_string(a.nests) + " nests)");
+  }
+  if (optimizer->name() == "cmaes" && a.evals < cmaes_first_lambda(options.cmaes, a.dim)) {
+    throw UsageError("--evals = " + std::to_string(a.evals) + ": CMA-ES needs at least one generation (lambda = " +
+                     std::to_string(cmaes_first_lambda(options.cmaes, a.dim)) + " points)");
   }
 
   // --shift moves the minimiser by that fraction of the half-width in every coordinate.
@@ -95,6 +134,12 @@ int run_optimize_test(const OptimizeTestArgs& a) {
     out["nests"] = a.nests;
     out["pa"] = a.pa;
   }
+  if (optimizer->name() == "cmaes") {
+    out["lambda"] = cmaes_first_lambda(options.cmaes, a.dim);
+    out["sigma0"] = options.cmaes.sigma0;
+    out["restarts"] = std::string(cmaes_restarts_table().name(options.cmaes.restarts));
+    out["runs"] = static_cast<const CmaesSearch&>(*optimizer).runs().size();
+  }
   std::cout << out.dump() << std::endl;
   return r.reason == StopReason::Failed ? 1 : 0;
 }
@@ -102,12 +147,12 @@ int run_optimize_test(const OptimizeTestArgs& a) {
 const CommandRegistrar reg(80, [](CLI::App& root, int& exit_code) {
   auto args = std::make_shared<OptimizeTestArgs>();
   CLI::App* sub = root.add_subcommand(
-      "optimize-test", "Run an optimizer on a benchmark function (sphere, rosenbrock, ackley, "
-                       "rastrigin, griewank) and print one JSON object");
+      "optimize-test", "Run an optimizer on a benchmark function (" + join(test_function_names()) +
+                       ") and print one JSON object");
   sub->add_option("--function", args->function, "benchmark function: " + join(test_function_names()))
       ->capture_default_str();
   sub->add_option("--dim", args->dim, "dimension")->capture_default_str();
-  sub->add_option("--algorithm", args->algorithm, "csa or an NLopt name: " + join(nlopt_algorithm_names()))
+  sub->add_option("--algorithm", args->algorithm, "csa, cmaes or an NLopt name: " + join(nlopt_algorithm_names()))
       ->capture_default_str();
   sub->add_option("--evals", args->evals, "evaluation budget")->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
@@ -117,6 +162,9 @@ const CommandRegistrar reg(80, [](CLI::App& root, int& exit_code) {
   sub->add_option("--shift", args->shift,
                   "move the minimiser by this fraction of the half-width in every coordinate")
       ->capture_default_str();
+  sub->add_option("--option", args->options,
+                  "an [optimizer] key of the algorithm, KEY=VALUE (docs/jobs.md), e.g. "
+                  "--option restarts=none --option lambda=20; repeatable");
   CLI::Option* target =
       sub->add_option("--target", args->target, "stop once the best cost is at or below this");
   sub->callback([args, target, &exit_code] {

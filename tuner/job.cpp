@@ -476,6 +476,7 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   read_table(TableReader(*bt, "budget", origin), stop_criteria_schema(), job.budget);
   r.reject_unknown();
   job.optimizer.seed = job.seed;
+  job.optimizer.dim = job.space.dim();
   if (auto e = find_optimizer(job.algorithm)->check_budget)
     if (auto msg = e(job.optimizer, job.budget)) {
       const toml::node* at = bt->get("max_evaluations");

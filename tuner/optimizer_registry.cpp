@@ -45,6 +45,40 @@ long cuckoo_planned(const OptimizerOptions& o, const StopCriteria& b) {
   return plan;
 }
 
+// ---- CMA-ES ----------------------------------------------------------------------------
+
+void read_cmaes(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : cmaes_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.cmaes);
+}
+
+std::optional<std::pair<std::string, std::string>> check_cmaes(const OptimizerOptions& o) {
+  if (auto v = cmaes_options_schema().first_violation(o.cmaes)) return std::make_pair(v->key, v->message);
+  return std::nullopt;
+}
+
+std::optional<std::string> cmaes_budget(const OptimizerOptions& o, const StopCriteria& b) {
+  const int lambda = cmaes_first_lambda(o.cmaes, o.dim > 0 ? o.dim : 1);
+  if (b.max_evaluations > 0 && b.max_evaluations < lambda)
+    return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
+           ": below one CMA-ES generation of lambda = " + std::to_string(lambda) + " points";
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_cmaes(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<CmaesSearch>(o.cmaes, o.seed);
+}
+
+/// Whole generations: max_evaluations, or unknown (restarts change lambda).
+long cmaes_planned(const OptimizerOptions& o, const StopCriteria& b) {
+  long plan = b.max_evaluations;
+  if (b.max_generations > 0 && o.cmaes.restarts == CmaesRestarts::None) {
+    const long by_gen = static_cast<long>(cmaes_first_lambda(o.cmaes, o.dim > 0 ? o.dim : 1)) * b.max_generations;
+    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
+  }
+  return plan;
+}
+
 // ---- NLopt -----------------------------------------------------------------------------
 
 void read_nlopt(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
@@ -90,6 +124,11 @@ std::vector<OptimizerEntry> build_registry() {
                "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",
                {"nests", "pa", "beta", "alpha"}, &read_cuckoo, &check_cuckoo, &cuckoo_budget,
                &make_cuckoo, &cuckoo_planned});
+  v.push_back({"cmaes", {"cma-es"}, "CMA-ES",
+               "CMA-ES with IPOP/BIPOP restarts and mirrored bounds (Hansen 2016), population-parallel; "
+               "docs/optimizers.md#cma-es",
+               {"sigma0", "lambda", "restarts", "max_restarts", "tol_fun", "tol_x"}, &read_cmaes, &check_cmaes,
+               &cmaes_budget, &make_cmaes, &cmaes_planned});
   for (const std::string& name : nlopt_algorithm_names()) {
     OptimizerEntry e;
     e.name = name;
@@ -138,6 +177,7 @@ bool OptimizerEntry::reads(std::string_view key) const {
 
 std::optional<std::string> OptimizerOptions::validate() const {
   if (auto err = cuckoo.validate()) return err;
+  if (auto err = cmaes.validate()) return err;
   return nlopt.validate();
 }
 
@@ -208,10 +248,16 @@ std::string optimizer_markdown() {
   auto rows = [&](const auto& schema, const auto& values) {
     for (const auto& f : schema.fields) {
       if (!f.in_file) continue;
-      std::string type = f.type == schema::Type::Integer ? "integer"
-                         : f.type == schema::Type::String ? "string"
-                                                          : "number";
+      std::string type = f.type == schema::Type::Integer                                   ? "integer"
+                         : f.type == schema::Type::String || f.type == schema::Type::Enum ? "string"
+                                                                                          : "number";
       std::string allowed = f.type == schema::Type::String ? "" : f.constraint.text(f.type == schema::Type::Integer);
+      if (f.type == schema::Type::Enum) {
+        std::vector<std::string> names;
+        for (auto n : std::get<schema::EnumRef<std::decay_t<decltype(values)>>>(f.access).names())
+          names.push_back("`\"" + std::string(n) + "\"`");
+        allowed = join(names);
+      }
       if (f.key == "local_algorithm") {
         std::vector<std::string> loc;
         for (const auto& n : nlopt_local_algorithm_names()) loc.push_back("`" + n + "`");
@@ -222,6 +268,7 @@ std::string optimizer_markdown() {
     }
   };
   rows(cuckoo_options_schema(), defaults.cuckoo);
+  rows(cmaes_options_schema(), defaults.cmaes);
   rows(nlopt_options_schema(), defaults.nlopt);
   out += "\n| algorithm | meaning |\n|---|---|\n";
   for (const auto& e : optimizer_registry()) out += "| `" + e.name + "` | " + e.doc + " |\n";

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tuner/cma_es.hpp"
 #include "tuner/cuckoo_search.hpp"
 #include "tuner/nlopt_optimizer.hpp"
 #include "tuner/optimizer.hpp"
@@ -27,8 +28,10 @@ class TableReader;
 /// The options of every optimizer; an entry reads and uses its own member.
 struct OptimizerOptions {
   std::uint64_t seed = 1;  ///< the run's seed: the result is a function of it alone
+  int dim = 0;             ///< the problem's dimension when known (the job reader sets it), for budget checks
   CuckooOptions cuckoo;
   NloptOptions nlopt;
+  CmaesOptions cmaes;
 
   /// Validates every option set (whichever algorithm is chosen).
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -55,7 +58,7 @@ struct OptimizerEntry {
   [[nodiscard]] bool reads(std::string_view key) const;
 };
 
-/// csa, then the NLopt algorithms (nlopt_algorithm_names() order).
+/// csa, cmaes, then the NLopt algorithms (nlopt_algorithm_names() order).
 [[nodiscard]] const std::vector<OptimizerEntry>& optimizer_registry();
 
 /// The entry named `name` or one of its aliases, ignoring ASCII case; null when none.

@@ -20,7 +20,7 @@ struct Domain {
 constexpr Domain kDomains[] = {
     {"sphere", -5.12, 5.12, 1},          {"rosenbrock", -5.0, 10.0, 2},
     {"ackley", -32.768, 32.768, 1},      {"rastrigin", -5.12, 5.12, 1},
-    {"griewank", -600.0, 600.0, 1},
+    {"griewank", -600.0, 600.0, 1},      {"ellipsoid", -5.12, 5.12, 1},
 };
 
 double sphere(const Eigen::VectorXd& x) { return x.squaredNorm(); }
@@ -62,6 +62,17 @@ double griewank(const Eigen::VectorXd& x) {
     p *= std::cos(x[i] / std::sqrt(static_cast<double>(i + 1)));
   }
   return 1.0 + s - p;
+}
+
+/// Condition number 1e6: sum 10^(6 (i - 1) / (D - 1)) x_i^2 (D = 1: the sphere).
+double ellipsoid(const Eigen::VectorXd& x) {
+  const Eigen::Index d = x.size();
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < d; ++i) {
+    const double e = d > 1 ? 6.0 * static_cast<double>(i) / static_cast<double>(d - 1) : 0.0;
+    s += std::pow(10.0, e) * x[i] * x[i];
+  }
+  return s;
 }
 
 }  // namespace
@@ -112,6 +123,7 @@ double TestFunction::at(const Eigen::VectorXd& x) const {
   if (name == "rosenbrock") return rosenbrock(y);
   if (name == "ackley") return ackley(y);
   if (name == "rastrigin") return rastrigin(y);
+  if (name == "ellipsoid") return ellipsoid(y);
   return griewank(y);
 }
 

@@ -10,6 +10,7 @@
 //                                                                        [-32.768, 32.768]
 //   rastrigin   10 D + sum x_i^2 - 10 cos 2 pi x_i                       [-5.12, 5.12]
 //   griewank    1 + sum x_i^2 / 4000 - prod cos(x_i / sqrt(i))           [-600, 600]
+//   ellipsoid   sum 10^(6 (i - 1) / (D - 1)) x_i^2, condition 1e6        [-5.12, 5.12]
 //
 // With no shift the minimum of all but Rosenbrock sits at the centre of the domain, the
 // first point DIRECT samples; `shift` moves it (the function is f(x - shift)).
@@ -38,7 +39,7 @@ struct TestFunction {
   [[nodiscard]] Eigen::VectorXd minimizer() const;
 };
 
-/// "sphere", "rosenbrock", "ackley", "rastrigin", "griewank".
+/// "sphere", "rosenbrock", "ackley", "rastrigin", "griewank", "ellipsoid".
 [[nodiscard]] const std::vector<std::string>& test_function_names();
 
 /// Throws std::invalid_argument for an unknown name, dim < 1 (Rosenbrock: < 2) or a shift of
