@@ -68,11 +68,11 @@ class NloptRun {
   double evaluate(const double* x) noexcept {
     if (forced_) {
       opt_.force_stop();
-      return HUGE_VAL;
+      return non_finite_stand_in();
     }
     if (stop_.max_evaluations > 0 && result_.evaluations >= stop_.max_evaluations) {
       force(StopReason::MaxEvaluations);
-      return HUGE_VAL;
+      return non_finite_stand_in();
     }
     try {
       stage_ = "the objective";
@@ -90,6 +90,7 @@ class NloptRun {
         result_.best_cost = c;
         result_.best_unit = points_[0];
       }
+      if (std::isfinite(c)) largest_finite_ = std::max(largest_finite_, std::abs(c));
       group_.push_back(c);
       const bool group_end = static_cast<int>(group_.size()) == record_every_;
       if (group_end) {
@@ -98,13 +99,13 @@ class NloptRun {
       }
       stage_ = "the should_stop hook";
       if (auto r = monitor_.check(result_, group_end, 1)) force(*r);
-      return std::isfinite(c) ? c : HUGE_VAL;
+      return std::isfinite(c) ? c : non_finite_stand_in();
     } catch (const std::exception& e) {
       fail(e.what());
     } catch (...) {
       fail("a non-standard exception");
     }
-    return HUGE_VAL;
+    return non_finite_stand_in();
   }
 
   /// Records the last, partial group once NLopt has returned.
@@ -121,6 +122,10 @@ class NloptRun {
   OptimizerResult& result() { return result_; }
 
  private:
+  /// What NLopt sees for an infinite (or NaN) cost: finite and above every cost seen so far.
+  /// HUGE_VAL itself sends LN_NEWUOA_BOUND into an endless loop that never calls back.
+  [[nodiscard]] double non_finite_stand_in() const { return std::max(1e30, 2.0 * largest_finite_); }
+
   void flush_group(long generation) {
     stage_ = "the on_batch hook";
     std::vector<double> group;
@@ -149,6 +154,7 @@ class NloptRun {
   std::vector<double> group_;
   std::optional<StopReason> forced_;
   std::string stage_ = "the objective";
+  double largest_finite_ = 0.0;
 };
 
 double nlopt_trampoline(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
@@ -260,6 +266,8 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective, int di
     opt.set_upper_bounds(std::vector<double>(udim, 1.0));
     opt.set_min_objective(nlopt_trampoline, &run);
     if (stop.max_evaluations > 0) opt.set_maxeval(static_cast<int>(std::min<long>(stop.max_evaluations, 2147483647L)));
+    // NLopt's own time test also runs inside its iterations, between our callbacks.
+    if (stop.wall_seconds > 0.0) opt.set_maxtime(stop.wall_seconds);
     if (options_.xtol_rel > 0.0) opt.set_xtol_rel(options_.xtol_rel);
     if (options_.ftol_rel > 0.0) opt.set_ftol_rel(options_.ftol_rel);
     if (options_.population > 0) opt.set_population(static_cast<unsigned>(options_.population));

@@ -5,8 +5,20 @@
 // The history gets one record per `record_every` evaluations (best so far, median of the
 // group), and a "generation" here is such a group: max_generations and stagnation count them.
 // The seed goes to nlopt::srand before each run (NLopt's generator is thread-local, so a run
-// is reproducible on its own thread). max_evaluations is passed as maxeval and also enforced
-// in the callback; target, wall clock and should_stop force a stop from inside the callback.
+// is reproducible on its own thread).
+//
+// Safety (docs/optimizers.md#nlopt-safety): the wrapper does not trust NLopt's stops or its
+// returned point.
+//  - The result is the best point ever evaluated (first of the lowest cost), kept by the
+//    callback; NLopt's returned x is ignored (LN_PRAXIS, for one, can return a point worse
+//    than its best).
+//  - max_evaluations is passed as maxeval and enforced in the callback: the evaluation after
+//    the last one allowed is never made (LN_PRAXIS overruns maxeval by a few), NLopt is
+//    stopped with force_stop. Target, stagnation, wall clock and should_stop are checked
+//    after every evaluation and stop it the same way; the wall clock is also NLopt's maxtime.
+//  - NLopt never sees a non-finite cost: +inf and NaN are passed as a finite stand-in above
+//    every cost seen (HUGE_VAL sends LN_NEWUOA_BOUND into an endless loop that never calls
+//    back); the result keeps the true cost.
 // Local methods (LN_*) start from x0 (default: the centre, 0.5 per coordinate); global ones
 // (GN_*) ignore it.
 #include <cstdint>

@@ -42,7 +42,7 @@ TEST(OptimizerBenchmarkOptions, RejectsAnUnknownProblemNamingTheChoices) {
   OptimizerBenchmarkOptions o;
   o.problem = "banana";
   EXPECT_EQ(o.validate().value(),
-            "problem = banana: expected pc-p2p or one of sphere, rosenbrock, ackley, rastrigin, griewank");
+            "problem = banana: expected pc-p2p or one of sphere, rosenbrock, ackley, rastrigin, griewank, ellipsoid");
 }
 
 TEST(OptimizerBenchmarkOptions, RejectsABudgetBelowOneCuckooPopulation) {

@@ -1,9 +1,14 @@
 #include "tuner/nlopt_optimizer.hpp"
 
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlopt.hpp>
 
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
@@ -194,7 +199,7 @@ TEST(OptimizerFactory, UnknownNameListsTheValidOnes) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "algorithm = GN_AGS: expected one of csa, cuckoo, GN_DIRECT, GN_DIRECT_L, "
+                 "algorithm = GN_AGS: expected one of csa, cuckoo, cmaes, cma-es, GN_DIRECT, GN_DIRECT_L, "
                  "GN_DIRECT_L_RAND, GN_CRS2_LM, GN_ISRES, GN_ESCH, GN_MLSL_LDS, LN_SBPLX, "
                  "LN_NELDERMEAD, LN_BOBYQA, LN_COBYLA, LN_PRAXIS, LN_NEWUOA_BOUND");
   }
@@ -205,6 +210,98 @@ TEST(OptimizerFactory, UnknownNameListsTheValidOnes) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "optimizer.nests = 3: must be at least 5");
+  }
+}
+
+
+// --- safety: best point, evaluation cap, wall clock, no hang ------------------------------
+
+/// A sphere around 0.7 in 3-D whose every fifth call costs `penalty` (a failed simulation).
+/// It provokes NLopt (2.7.1, Debian bookworm) on its own: LN_PRAXIS with maxeval 300 and
+/// nlopt::srand(32) makes 317 evaluations and returns a point worse than the best it
+/// evaluated; LN_NEWUOA_BOUND given HUGE_VAL every fifth call loops forever without calling
+/// back (so that case is not run raw here).
+struct SporadicPenalty {
+  double penalty;
+  long calls = 0;
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_x;
+
+  double at(const double* x) {
+    ++calls;
+    double v = 0.0;
+    for (int i = 0; i < 3; ++i) v += (x[i] - 0.7) * (x[i] - 0.7);
+    if (calls % 5 == 0) v = penalty;
+    if (v < best) {
+      best = v;
+      best_x = Eigen::Map<const Eigen::Vector3d>(x);
+    }
+    return v;
+  }
+  BatchObjective objective() {
+    return [this](const Batch& p, std::vector<double>& c) { c[0] = at(p[0].data()); };
+  }
+};
+
+double sporadic_trampoline(unsigned, const double* x, double*, void* d) {
+  return static_cast<SporadicPenalty*>(d)->at(x);
+}
+
+TEST(NloptSafety, TheFunctionProvokesNloptItself) {
+  SporadicPenalty f{1e30};
+  nlopt::opt o(nlopt::LN_PRAXIS, 3);
+  o.set_lower_bounds(std::vector<double>(3, 0.0));
+  o.set_upper_bounds(std::vector<double>(3, 1.0));
+  o.set_min_objective(sporadic_trampoline, &f);
+  o.set_maxeval(300);
+  nlopt::srand(32);
+  std::vector<double> x(3, 0.5);
+  double fx = 0.0;
+  (void)o.optimize(x, fx);
+  EXPECT_GT(f.calls, 300);   // maxeval overrun
+  EXPECT_GT(fx, f.best);     // NLopt's answer is not the best point it evaluated
+}
+
+TEST(NloptSafety, TheWrapperReturnsTheBestPointEverEvaluatedAndHonoursTheCap) {
+  for (const auto& name : nlopt_local_algorithm_names()) {
+    for (const double penalty : {1e30, std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::quiet_NaN()}) {
+      SporadicPenalty f{penalty};
+      const OptimizerResult r =
+          NloptOptimizer(name, {}, 32).minimize(f.objective(), 3, Eigen::Vector3d(0.5, 0.5, 0.5), evals(300), {});
+      EXPECT_NE(r.reason, StopReason::Failed) << name << ": " << r.message;
+      EXPECT_LE(f.calls, 300) << name;
+      EXPECT_EQ(r.evaluations, f.calls) << name;
+      EXPECT_EQ(r.best_cost, f.best) << name << " penalty " << penalty;
+      EXPECT_EQ(r.best_unit, f.best_x) << name;
+    }
+  }
+  // LN_PRAXIS runs to the cap here: exactly 300 evaluations.
+  SporadicPenalty f{1e30};
+  const OptimizerResult r =
+      NloptOptimizer("LN_PRAXIS", {}, 32).minimize(f.objective(), 3, Eigen::Vector3d(0.5, 0.5, 0.5), evals(300), {});
+  EXPECT_EQ(f.calls, 300);
+  EXPECT_EQ(r.reason, StopReason::MaxEvaluations);
+}
+
+TEST(NloptSafety, TheWallClockStopsEveryLocalMethodPromptly) {
+  for (const auto& name : nlopt_local_algorithm_names()) {
+    SporadicPenalty f{std::numeric_limits<double>::infinity()};
+    StopCriteria s;
+    s.wall_seconds = 0.05;
+    const auto t0 = std::chrono::steady_clock::now();
+    const OptimizerResult r = NloptOptimizer(name, {}, 1).minimize(
+        [&](const Batch& p, std::vector<double>& c) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          c[0] = f.at(p[0].data());
+        },
+        3, Eigen::Vector3d(0.5, 0.5, 0.5), s, {});
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Either our rule or NLopt's own convergence ends it; never later than one evaluation
+    // past the limit (plus scheduling slack on a loaded machine).
+    EXPECT_TRUE(r.reason == StopReason::WallClock || r.reason == StopReason::Converged) << name << " " << r.message;
+    EXPECT_LT(took, 1.0) << name;
+    EXPECT_EQ(r.best_cost, f.best) << name;
   }
 }
 
