@@ -1,4 +1,6 @@
 // quadtune tune: run one tuning job in the foreground.
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <iomanip>
@@ -10,7 +12,9 @@
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "tuner/job.hpp"
+#include "tuner/optimizer_registry.hpp"
 #include "tuner/tune_run.hpp"
+#include "tuner/tuning_objective.hpp"
 
 namespace quadtune::app {
 namespace {
@@ -21,11 +25,77 @@ struct TuneFlags {
   bool resume = false;
   std::string out;
   bool quiet = false;
+  bool dry_run = false;
 };
+
+/// Points per batch, which bounds the parallelism: a population, or 1 (NLopt).
+long batch_size(const JobSpec& job) {
+  if (job.algorithm == "csa") return job.optimizer.cuckoo.nests;
+  if (job.algorithm == "cmaes") return cmaes_first_lambda(job.optimizer.cmaes, job.space.dim());
+  return 1;
+}
+
+std::string duration_text(double s) {
+  std::ostringstream os;
+  os << std::setprecision(3);
+  if (s < 120) os << s << " s";
+  else if (s < 7200) os << s / 60 << " min";
+  else os << s / 3600 << " h";
+  return os.str();
+}
+
+/// `tune --dry-run`: what the run would do and roughly how long, from a few timed
+/// simulations at the base gains; writes nothing.
+int run_dry(const TuneFlags& f, const JobSpec& job) {
+  TuningObjective objective(job, f.threads);
+  const long cases = static_cast<long>(objective.case_set().size());
+  const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
+  const long batch = batch_size(job);
+  // Time whole passes over the cases at the base gains, serially, until >= 3 simulations
+  // and >= 0.2 s (or 20 passes).
+  Eigen::VectorXd base(job.space.dim());
+  for (int i = 0; i < job.space.dim(); ++i) {
+    const auto& names = job.base_gains.names;
+    const auto it = std::find(names.begin(), names.end(), job.space.names[static_cast<size_t>(i)]);
+    base[i] = job.base_gains.values[static_cast<Eigen::Index>(it - names.begin())];
+  }
+  const Eigen::VectorXd params = job.space.to_params(job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0));
+  long sims = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  double took = 0.0;
+  for (int pass = 0; pass < 20 && (sims < 3 || took < 0.2); ++pass) {
+    (void)objective.cost_of_params(params);
+    sims += cases;
+    took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double per_sim = took / static_cast<double>(sims);
+  const long parallel = std::max(1L, std::min<long>(objective.threads(), batch * cases));
+  const std::filesystem::path out = f.out.empty() ? job.output : std::filesystem::path(f.out);
+  std::cout << "quadtune tune --dry-run: " << job.name << " (nothing run, nothing written)\n"
+            << "  algorithm    " << job.algorithm << ", seed " << job.seed << ", " << job.space.dim()
+            << " free gains, batches of " << batch << "\n"
+            << "  cases        " << cases << " per evaluation (" << job.scenarios.size() << (job.scenarios.size() == 1 ? " scenario" : " scenarios")
+            << (job.uncertainty.empty() ? "" : " x " + std::to_string(job.uncertainty.samples) + " draws") << ")\n";
+  if (planned > 0) {
+    const double est = static_cast<double>(planned * cases) * per_sim / static_cast<double>(parallel);
+    std::cout << "  evaluations  " << planned << " planned (" << planned * cases << " simulations)\n"
+              << "  estimate     " << duration_text(est) << " on " << objective.threads() << " threads ("
+              << std::setprecision(3) << per_sim * 1e3 << " ms per simulation at the base gains, "
+              << parallel << " at a time); the budget's other rules may end it sooner\n";
+  } else {
+    std::cout << "  evaluations  unknown: the budget is wall-clock only\n";
+  }
+  if (job.budget.wall_seconds > 0)
+    std::cout << "  wall clock   at most " << duration_text(job.budget.wall_seconds) << "\n";
+  std::cout << "  output       " << out.string() << (std::filesystem::exists(out) ? " (exists: tune refuses it unless --resume)" : "")
+            << "\n";
+  return 0;
+}
 
 int run_tune(const TuneFlags& f) {
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
+  if (f.dry_run) return run_dry(f, job);
 
   install_stop_handlers();
   TuneOptions o;
@@ -86,6 +156,8 @@ CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
   cmd->add_flag("--resume", f->resume, "continue an interrupted run from its checkpoint");
   cmd->add_option("--out", f->out, "output directory (default: the job's `output`)");
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
+  cmd->add_flag("--dry-run", f->dry_run,
+                "print the planned evaluations and an estimated time (a few timed simulations); write nothing");
   cmd->callback([f, &exit_code] { exit_code = run_tune(*f); });
 });
 

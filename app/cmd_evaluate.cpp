@@ -1,0 +1,221 @@
+// `quadtune evaluate`: the job's objective for gain vectors someone else's optimizer chose.
+// Reads JSON lines (stdin or --input), writes one JSON line per vector, in input order, the
+// vectors of a chunk evaluated in parallel on the job's cases exactly as a tuning run
+// evaluates its candidates. docs/optimizers.md#quadtune-as-an-objective.
+//
+// Input, one vector per non-blank line:
+//   {"gains": {"kp_x": 1.2, ...}, "id": anything}   every free gain of the job by name
+//   [1.2, 0.8, ...]                                  the free gains in the job's order
+// (`quadtune evaluate --job J --space` prints that order with the bounds). Values are in the
+// gains' units and must lie within the job's bounds. Every line is checked before any is
+// evaluated: a bad one is "<input>:<line>: ...", exit 2, nothing written.
+// Output, per vector: {"line", "id" (when given), "cost", "gains" (as simulated: mapped to the
+// job's unit cube and back, as a tuning run does), "cases": per scenario case its label,
+// scenario, cost, diverged, failed, simulated, infeasible_fraction, peak_current, peak_tilt}.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/command_registry.hpp"
+#include "app/job_loading.hpp"
+#include "core/format.hpp"
+#include "core/join.hpp"
+#include "tuner/thread_backend.hpp"
+#include "tuner/tuning_objective.hpp"
+
+namespace quadtune::app {
+namespace {
+
+struct EvaluateFlags {
+  std::string job_file;
+  std::string input;
+  int threads = 0;
+  int chunk = 256;
+  bool space = false;
+};
+
+/// A ThreadBackend that keeps the outcomes of its last batch (the per-case summary).
+class KeepingBackend final : public SimulationBackend {
+ public:
+  explicit KeepingBackend(int threads) : inner_(threads) {}
+  void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+           std::span<RunOutcome> out) override {
+    inner_.run(candidates, scenarios, out);
+    last_.assign(out.begin(), out.end());
+  }
+  [[nodiscard]] int threads() const override { return inner_.threads(); }
+  [[nodiscard]] const char* name() const override { return inner_.name(); }
+  [[nodiscard]] const std::vector<RunOutcome>& last() const { return last_; }
+
+ private:
+  ThreadBackend inner_;
+  std::vector<RunOutcome> last_;
+};
+
+struct Request {
+  long line = 0;
+  nlohmann::json id;  ///< null when not given
+  Eigen::VectorXd unit;
+};
+
+std::string bounds_text(const SearchSpace& s, int i) {
+  return "[" + format_number(s.lower[i]) + ", " + format_number(s.upper[i]) + "]";
+}
+
+/// One input line to a unit-cube point; throws UsageError naming the line.
+Request parse_line(const std::string& text, long line, const std::string& where, const SearchSpace& space) {
+  auto fail = [&](const std::string& what) -> void {
+    throw UsageError(where + ":" + std::to_string(line) + ": " + what);
+  };
+  Request r;
+  r.line = line;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail(std::string("not JSON (") + e.what() + "); expected {\"gains\": {...}} or an array of " +
+         std::to_string(space.dim()) + " numbers");
+  }
+  Eigen::VectorXd params(space.dim());
+  const std::string order = join(space.names);
+  if (j.is_array()) {
+    if (static_cast<int>(j.size()) != space.dim())
+      fail("an array of " + std::to_string(j.size()) + " values; the job has " + std::to_string(space.dim()) +
+           " free gains: " + order);
+    for (int i = 0; i < space.dim(); ++i) {
+      if (!j[static_cast<size_t>(i)].is_number()) fail("value " + std::to_string(i + 1) + " is not a number");
+      params[i] = j[static_cast<size_t>(i)].get<double>();
+    }
+  } else if (j.is_object()) {
+    for (const auto& [k, v] : j.items())
+      if (k != "gains" && k != "id") fail("unknown key \"" + k + "\"; expected \"gains\" and optionally \"id\"");
+    if (!j.contains("gains") || !j["gains"].is_object()) fail("\"gains\" missing or not an object of name: value");
+    const auto& g = j["gains"];
+    for (const auto& [k, v] : g.items()) {
+      if (std::find(space.names.begin(), space.names.end(), k) == space.names.end())
+        fail("gain \"" + k + "\" is not a free gain of this job; expected " + order);
+      if (!v.is_number()) fail("gain " + k + " is not a number");
+    }
+    for (int i = 0; i < space.dim(); ++i) {
+      const std::string& n = space.names[static_cast<size_t>(i)];
+      if (!g.contains(n)) fail("gain " + n + " missing; every free gain is needed: " + order);
+      params[i] = g[n].get<double>();
+    }
+    if (j.contains("id")) r.id = j["id"];
+  } else {
+    fail("expected {\"gains\": {...}} or an array of " + std::to_string(space.dim()) + " numbers");
+  }
+  for (int i = 0; i < space.dim(); ++i) {
+    const double v = params[i];
+    if (!std::isfinite(v) || v < space.lower[i] || v > space.upper[i])
+      fail("gain " + space.names[static_cast<size_t>(i)] + " = " + format_number(v) + ": outside the job's bounds " +
+           bounds_text(space, i));
+  }
+  r.unit = space.to_unit(params).cwiseMax(0.0).cwiseMin(1.0);
+  return r;
+}
+
+int run_evaluate(const EvaluateFlags& f) {
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  const JobSpec& job = jf.spec;
+  const SearchSpace& space = job.space;
+  if (f.space) {
+    nlohmann::json s = nlohmann::json::array();
+    for (int i = 0; i < space.dim(); ++i)
+      s.push_back({{"name", space.names[static_cast<size_t>(i)]},
+                   {"lower", space.lower[i]},
+                   {"upper", space.upper[i]},
+                   {"scale", scale_name(space.scales[static_cast<size_t>(i)])}});
+    std::cout << s.dump() << std::endl;
+    return 0;
+  }
+  if (f.chunk < 1) throw UsageError("--chunk = " + std::to_string(f.chunk) + ": must be at least 1");
+
+  std::ifstream file;
+  if (!f.input.empty()) {
+    file.open(f.input, std::ios::binary);
+    if (!file) throw UsageError("--input " + f.input + ": cannot read the file");
+  }
+  std::istream& in = f.input.empty() ? std::cin : file;
+  const std::string where = f.input.empty() ? "<stdin>" : f.input;
+  std::vector<Request> requests;
+  std::string text;
+  long line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    requests.push_back(parse_line(text, line, where, space));
+  }
+
+  auto backend = std::make_unique<KeepingBackend>(f.threads);
+  const KeepingBackend* keep = backend.get();
+  TuningObjective objective(job, std::move(backend));
+  const auto& cases = objective.case_set();
+  const size_t S = cases.size();
+  for (size_t first = 0; first < requests.size(); first += static_cast<size_t>(f.chunk)) {
+    const size_t n = std::min(static_cast<size_t>(f.chunk), requests.size() - first);
+    std::vector<Eigen::VectorXd> points;
+    for (size_t i = 0; i < n; ++i) points.push_back(requests[first + i].unit);
+    std::vector<double> costs(n);
+    objective.evaluate(points, costs);
+    const std::vector<RunOutcome>& outcomes = keep->last();
+    for (size_t i = 0; i < n; ++i) {
+      const Request& r = requests[first + i];
+      nlohmann::ordered_json o;  // keys in the documented order
+      o["line"] = r.line;
+      if (!r.id.is_null()) o["id"] = r.id;
+      o["cost"] = costs[i];
+      const Eigen::VectorXd p = space.to_params(r.unit);
+      nlohmann::ordered_json g = nlohmann::ordered_json::object();
+      for (int k = 0; k < space.dim(); ++k) g[space.names[static_cast<size_t>(k)]] = p[k];
+      o["gains"] = g;
+      nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+      for (size_t c = 0; c < S; ++c) {
+        const RunOutcome& ro = outcomes.size() == n * S ? outcomes[i * S + c] : RunOutcome{};
+        cs.push_back({{"label", cases.labels()[c]},
+                      {"scenario", job.scenarios[cases.scenario_of(c)].label},
+                      {"cost", ro.cost},
+                      {"diverged", ro.diverged},
+                      {"failed", ro.failed},
+                      {"simulated", ro.simulated},
+                      {"infeasible_fraction", ro.infeasible_fraction},
+                      {"peak_current", ro.peak_current},
+                      {"peak_tilt", ro.peak_tilt}});
+      }
+      o["cases"] = cs;
+      std::cout << o.dump() << "\n";
+    }
+    std::cout.flush();
+  }
+  return 0;
+}
+
+CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+  auto f = std::make_shared<EvaluateFlags>();
+  CLI::App* cmd = root.add_subcommand(
+      "evaluate",
+      "Evaluate gain vectors (JSON lines) with a job's objective, for an external optimizer; one JSON "
+      "line out per vector, in input order (docs/optimizers.md#quadtune-as-an-objective)");
+  cmd->add_option("--job", f->job_file, "job file whose scenarios, objective and bounds apply")->required();
+  cmd->add_option("--input", f->input, "file of JSON lines (default: stdin)");
+  cmd->add_option("--threads", f->threads, "worker threads (default: all cores); results do not depend on it");
+  cmd->add_option("--chunk", f->chunk, "vectors evaluated (in parallel) per output flush")->capture_default_str();
+  cmd->add_flag("--space", f->space, "print the job's free gains (order, bounds, scale) as JSON and exit");
+  cmd->footer(
+      "Input lines: {\"gains\": {\"kp_x\": 1.2, ...}, \"id\": ...} naming every free gain, or an array of "
+      "the free gains in the job's order (see --space); values in the gains' units, within the job's bounds.\n"
+      "Output lines: {\"line\", \"id\", \"cost\", \"gains\", \"cases\": [{\"label\", \"scenario\", \"cost\", "
+      "\"diverged\", \"failed\", \"simulated\", \"infeasible_fraction\", \"peak_current\", \"peak_tilt\"}]}.\n"
+      "A bad line: \"<input>:<line>: ...\", exit 2, nothing written.");
+  cmd->callback([f, &exit_code] { exit_code = run_evaluate(*f); });
+});
+
+}  // namespace
+}  // namespace quadtune::app
