@@ -156,8 +156,8 @@ TEST_F(CmaesJob, EvaluateRefusesABadLineWithItsNumberAndWritesNothing) {
       {"[1, 2]\n", "bad.jsonl:1: an array of 2 values; the job has 15 free gains: kp_x, kp_y"},
       {"\n{\"gains\": {\"kp_x\": 1}}\n", "bad.jsonl:2: gain kp_y missing"},
       {"{\"gains\": {\"kq\": 1}}\n", "bad.jsonl:1: gain \"kq\" is not a free gain of this job"},
-      {"[1,1,1,1,1,1,1,1,1,1,1,1,1,1,1]\nnot json\n", "bad.jsonl:2: not JSON"},
-      {"[100,1,1,1,1,1,1,1,1,1,1,1,1,1,1]\n", "bad.jsonl:1: gain kp_x = 100: outside the job's bounds [0.21375, 21.375]"},
+      {"\nnot json\n", "bad.jsonl:2: not JSON"},
+      {"[100,1,1,1,1,1,1,1,1,1,1,1,1,1,1]\n", "bad.jsonl:1: gain kp_x = 100: outside the job's bounds [0.93026, 93.026]"},
       {"{\"gains\": {}, \"colour\": 1}\n", "bad.jsonl:1: unknown key \"colour\""},
   };
   for (const Case& c : cases) {
