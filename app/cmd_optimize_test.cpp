@@ -13,8 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/flag_errors.hpp"
+#include "core/schema.hpp"
 #include "core/join.hpp"
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/cuckoo_search.hpp"
 #include "tuner/job_error.hpp"
 #include "tuner/table_reader.hpp"
 #include "tuner/optimizer_registry.hpp"
@@ -76,6 +79,9 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   options.dim = a.dim;
   options.cuckoo.nests = a.nests;
   options.cuckoo.pa = a.pa;
+  // The cuckoo options are [optimizer] keys; here the flags set them, and messages say so.
+  if (auto v = cuckoo_options_schema().first_violation(options.cuckoo))
+    throw UsageError(flag_message(*v, {{"nests", "--nests"}, {"pa", "--pa"}}));
   if (!a.options.empty()) {
     try {
       const toml::table t = toml::parse(options_toml(a));
