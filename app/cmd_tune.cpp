@@ -34,16 +34,26 @@ int run_tune(const TuneFlags& f) {
   o.out = f.out;
   o.should_stop = [] { return stop_requested(); };
   ProgressPrinter progress("tune " + job.name + ":");
-  if (!f.quiet) o.on_progress = [&progress](const TuneProgress& p) { progress(p); };
+  RunsProgressPrinter validation_progress("tune " + job.name + ": validation");
+  if (!f.quiet) {
+    o.on_progress = [&progress](const TuneProgress& p) { progress(p); };
+    // The tuning's bar line ends before the validation's starts.
+    o.on_validation_progress = [&](std::size_t done, std::size_t total) {
+      progress.finish();
+      validation_progress(done, total);
+    };
+  }
 
   TuneResult r;
   try {
     r = run_tuning_job(job, jf.text, o);
   } catch (...) {
     progress.finish();
+    validation_progress.finish();
     throw;  // main maps it to its exit code (app/exit_codes.hpp): a refusal 2, a failure 1
   }
   progress.finish();
+  validation_progress.finish();
   if (r.interrupted) {
     std::cerr << "quadtune tune: interrupted after " << r.optimizer.evaluations
               << " evaluations (best " << r.optimizer.best_cost << "); checkpoint written in "

@@ -1,14 +1,11 @@
 // quadtune validate: Monte-Carlo validation of a gain set on a held-out draw of a job's
 // uncertainty (docs/jobs.md#validation).
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
+#include "app/progress.hpp"
 #include "core/gain_set.hpp"
 #include "tuner/job.hpp"
 #include "tuner/validation.hpp"
@@ -28,35 +25,6 @@ struct ValidateFlags {
   bool quiet = false;
   bool json = false;
   bool runs_given = false, seed_given = false;
-};
-
-/// Runs done on stderr: a counter on a terminal, a line every few seconds otherwise.
-class RunProgress {
- public:
-  explicit RunProgress(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
-  void operator()(std::size_t done, std::size_t total) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (done < total && since < (tty_ ? 0.2 : 5.0)) return;
-    last_ = now;
-    if (tty_) {
-      std::fprintf(stderr, "\r\033[Kvalidate: %zu/%zu runs", done, total);
-      open_ = true;
-    } else {
-      std::fprintf(stderr, "validate: %zu/%zu runs\n", done, total);
-    }
-    std::fflush(stderr);
-  }
-  void finish() {
-    if (open_) std::fprintf(stderr, "\n");
-    open_ = false;
-  }
-
- private:
-  bool enabled_, tty_;
-  bool open_ = false;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 int run_validate(const ValidateFlags& f) {
@@ -86,8 +54,9 @@ int run_validate(const ValidateFlags& f) {
   if (f.seed_given) o.seed = f.seed;
   o.threads = f.threads;
   o.gains_file = f.gains_file;
-  RunProgress progress(!f.quiet);
-  o.on_progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
+  RunsProgressPrinter progress("validate " + job.name + ":");
+  if (!f.quiet)
+    o.on_progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
 
   ValidationResult r;
   try {

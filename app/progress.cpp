@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -58,6 +59,56 @@ void ProgressPrinter::operator()(const TuneProgress& p) {
     std::fprintf(stderr, "%s\n", line);
   }
   std::fflush(stderr);
+}
+
+namespace {
+std::string bar_of(double fraction) {
+  const int width = 20;
+  const int filled = static_cast<int>(width * std::clamp(fraction, 0.0, 1.0));
+  std::string bar;
+  bar.reserve(width + 3);
+  bar.push_back('[');
+  bar.append(static_cast<size_t>(filled), '#');
+  bar.append(static_cast<size_t>(width - filled), '.');
+  bar.append("] ");
+  return bar;
+}
+}  // namespace
+
+RunsProgressPrinter::RunsProgressPrinter(std::string label, double plain_interval_s)
+    : label_(std::move(label)), tty_(::isatty(2) != 0), interval_(plain_interval_s),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+void RunsProgressPrinter::operator()(std::size_t done, std::size_t total) {
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  const bool finished = done >= total;
+  if (tty_) {
+    if (since < 0.1 && !finished) return;
+  } else if (printed_ && since < interval_ && !finished) {
+    return;
+  }
+  last_ = now;
+  printed_ = true;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double eta = rate > 0.0 ? static_cast<double>(total - std::min(done, total)) / rate : -1.0;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %zu/%zu runs | %.1f runs/s | ETA %s", label_.c_str(), done,
+                total, rate, format_duration(eta).c_str());
+  if (tty_) {
+    const std::string bar = bar_of(total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+    std::fprintf(stderr, "\r\033[K%s%s", bar.c_str(), line);
+    open_line_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line);
+  }
+  std::fflush(stderr);
+}
+
+void RunsProgressPrinter::finish() {
+  if (open_line_) std::fprintf(stderr, "\n");
+  open_line_ = false;
 }
 
 void ProgressPrinter::finish() {

@@ -2,6 +2,7 @@
 
 #include "core/rng.hpp"
 #include "tuner/job.hpp"
+#include "tuner/job_error.hpp"
 
 namespace quadtune {
 
@@ -10,9 +11,25 @@ namespace {
 constexpr std::uint64_t kValidationNoiseStream = 0x76616c6964ULL;  // "valid"
 }  // namespace
 
-void CaseSet::add_scenario(const Scenario& s) {
+void CaseSet::add_scenario(const Scenario& s, const UncertaintySet& set) {
   scenarios_.push_back(s);
-  setups_.push_back(std::make_unique<SimSetup>(s.setup()));
+  auto setup = std::make_unique<SimSetup>(s.setup());
+  setup->terms = set.terms_for(setup->terms);
+  setups_.push_back(std::move(setup));
+}
+
+void CaseSet::add_draw(const JobSpec& job, const UncertaintySet& set, std::size_t scenario,
+                       std::size_t i, std::span<const double> row, std::uint64_t seed,
+                       double weight, std::string label) {
+  const Scenario& s = scenarios_[scenario];
+  const PlantSample base = s.sample();
+  PlantSample drawn = set.apply(base, row, seed, s.seed, i);
+  // The job's check of the supports makes this unreachable from a parsed job; a set built by
+  // hand still never simulates a sample its setup cannot run.
+  if (auto e = set.check_draw(*setups_[scenario], s.terms(), base, drawn, row, i))
+    throw JobError(job.file.string() + ": " + *e + " (scenario '" + job.scenarios[scenario].label +
+                   "')");
+  add_case(scenario, i, std::move(drawn), weight, std::move(label));
 }
 
 void CaseSet::add_case(std::size_t scenario, std::size_t draw, PlantSample sample, double weight,
@@ -26,7 +43,7 @@ void CaseSet::add_case(std::size_t scenario, std::size_t draw, PlantSample sampl
 
 CaseSet CaseSet::for_tuning(const JobSpec& job) {
   CaseSet cs;
-  for (const JobScenario& js : job.scenarios) cs.add_scenario(js.scenario);
+  for (const JobScenario& js : job.scenarios) cs.add_scenario(js.scenario, job.uncertainty);
   if (job.uncertainty.empty()) {
     for (std::size_t j = 0; j < job.scenarios.size(); ++j)
       cs.add_case(j, 0, job.scenarios[j].scenario.sample(), job.scenarios[j].weight,
@@ -34,12 +51,10 @@ CaseSet CaseSet::for_tuning(const JobSpec& job) {
     return cs;
   }
   const auto draws = job.uncertainty.draw(job.uncertainty.seed);
-  for (std::size_t j = 0; j < job.scenarios.size(); ++j) {
-    const Scenario& s = job.scenarios[j].scenario;
+  for (std::size_t j = 0; j < job.scenarios.size(); ++j)
     for (std::size_t i = 0; i < draws.size(); ++i)
-      cs.add_case(j, i, job.uncertainty.apply(s.sample(), draws[i], job.uncertainty.seed, s.seed, i),
+      cs.add_draw(job, job.uncertainty, j, i, draws[i], job.uncertainty.seed,
                   job.scenarios[j].weight, job.scenarios[j].label + " draw " + std::to_string(i + 1));
-  }
   return cs;
 }
 
@@ -49,7 +64,7 @@ CaseSet CaseSet::for_validation(const JobSpec& job, std::size_t runs, std::uint6
   for (const JobScenario& js : job.scenarios) {
     Scenario s = js.scenario;
     if (job.uncertainty.empty() && s.plant == PlantCase::Nominal) s.plant = PlantCase::Perturbed;
-    cs.add_scenario(s);
+    cs.add_scenario(s, job.uncertainty);
   }
   if (job.uncertainty.empty()) {
     for (std::size_t i = 0; i < runs; ++i) {
@@ -62,11 +77,9 @@ CaseSet CaseSet::for_validation(const JobSpec& job, std::size_t runs, std::uint6
   UncertaintySet set = job.uncertainty;
   set.samples = runs;
   const auto draws = set.draw(seed);
-  for (std::size_t i = 0; i < runs; ++i) {
-    const Scenario& s = cs.scenarios_[i % S];
-    cs.add_case(i % S, i, set.apply(s.sample(), draws[i], seed, s.seed, i), 1.0,
+  for (std::size_t i = 0; i < runs; ++i)
+    cs.add_draw(job, set, i % S, i, draws[i], seed, 1.0,
                 job.scenarios[i % S].label + " run " + std::to_string(i + 1));
-  }
   return cs;
 }
 

@@ -4,11 +4,13 @@
 // [[scenarios]] entry with the uncertainty set's N draws (or takes it alone without a set);
 // validation draws a held-out set (docs/jobs.md#uncertainty, #validation).
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/scenario.hpp"
 #include "tuner/simulation_backend.hpp"
+#include "tuner/uncertainty_set.hpp"
 
 namespace quadtune {
 
@@ -42,7 +44,13 @@ class CaseSet {
   static CaseSet for_validation(const JobSpec& job, std::size_t runs, std::uint64_t seed);
 
  private:
-  void add_scenario(const Scenario& s);
+  /// The scenario's setup, with the switches the set's draws need (UncertaintySet::terms_for).
+  void add_scenario(const Scenario& s, const UncertaintySet& set);
+  /// Draw i of the set (values `row`, from `seed`) on scenario `scenario`, checked against its
+  /// setup: a sample the setup cannot run throws JobError naming the key.
+  void add_draw(const JobSpec& job, const UncertaintySet& set, std::size_t scenario,
+                std::size_t i, std::span<const double> row, std::uint64_t seed, double weight,
+                std::string label);
   void add_case(std::size_t scenario, std::size_t draw, PlantSample sample, double weight,
                 std::string label);
 

@@ -305,6 +305,10 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
       o.relative = relative_or_absolute("rel_sd", "sd");
       o.sd = *r.number(o.relative ? "rel_sd" : "sd");
       o.truncation = r.number("truncation", o.truncation);
+      // An absolute normal may name its mean (the keys whose nominal is 0 need one).
+      if (r.has("mean") && o.relative)
+        r.fail(r.get("mean"), "mean", "goes with sd (absolute); rel_sd is relative to the [vehicle] value");
+      o.nominal = r.number("mean", o.nominal);
       break;
     case DistributionKind::List:
       o.relative = relative_or_absolute("rel_values", "values");
@@ -312,7 +316,7 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
       break;
   }
   r.reject_unknown(o.kind == DistributionKind::Uniform ? "dist, rel, range"
-                   : o.kind == DistributionKind::Normal ? "dist, rel_sd, sd, truncation"
+                   : o.kind == DistributionKind::Normal ? "dist, rel_sd, sd, mean, truncation"
                                                         : "dist, rel_values, values");
   if (auto e = o.validate()) throw JobError(r.where(t) + ": " + *e);
   UncertainParameter p;
@@ -338,7 +342,7 @@ void read_uncertainty(TableReader r, const Scenario& base, UncertaintySet& u) {
     if (!r.has(t.key)) continue;
     double nominal = 0.0;
     if (t.param) nominal = base.vehicle.*t.param;
-    else if (t.sample_field == 0) nominal = base.noise.variance;
+    else if (t.field == SampleField::NoiseVariance) nominal = base.noise.variance;
     u.parameters.push_back(read_distribution(r, t.key, t, nominal));
   }
   r.reject_unknown(known);
@@ -460,7 +464,16 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
           throw JobError(origin + ": uncertainty." + k + ": wind acts through the drag model, which is off in scenario '" + js.label + "' (set drag = true there)");
         if (k == "noise_variance" && !terms.noise)
           throw JobError(origin + ": uncertainty." + k + ": measurement noise is off in scenario '" + js.label + "' (set noise = true there)");
+        if (k == "turbulence" && !terms.drag)
+          throw JobError(origin + ": uncertainty." + k + ": the gusts act through the drag model, which is off in scenario '" + js.label + "' (set drag = true there)");
       }
+      // Every value the set can draw must run in this scenario (nothing is written before a
+      // bad draw is found). The check needs only the setup's step and switches.
+      SimSetup check;
+      check.step = js.scenario.step;
+      check.terms = job.uncertainty.terms_for(terms);
+      if (auto e = job.uncertainty.check_support(check, terms, js.scenario.sample()))
+        throw JobError(origin + ": " + *e + " (scenario '" + js.label + "')");
     }
   }
   if (const toml::table* t = r.table("objective")) read_objective(TableReader(*t, "objective", origin), job.aggregate);

@@ -22,25 +22,33 @@ std::optional<std::string> LatinHypercubeOptions::validate() const {
   return std::nullopt;
 }
 
+std::vector<double> latin_hypercube_column(std::uint64_t seed, std::size_t samples,
+                                           std::uint64_t d) {
+  std::vector<double> column(samples);
+  std::vector<std::size_t> perm(samples);
+  const double n = static_cast<double>(samples);
+  Rng rng(derive_seed(seed, {kLatinHypercubeStream, d}));
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  for (std::size_t i = samples; i > 1; --i) std::swap(perm[i - 1], perm[rng.below(i)]);
+  for (std::size_t i = 0; i < samples; ++i) {
+    const std::size_t k = perm[i];
+    double x = (static_cast<double>(k) + rng.uniform()) / n;
+    // The division can round onto the next stratum's edge (or onto 1.0); step back so that
+    // floor(x N), evaluated in doubles, is k.
+    while (x > 0.0 && static_cast<std::size_t>(x * n) > k) x = std::nextafter(x, 0.0);
+    while (static_cast<std::size_t>(x * n) < k) x = std::nextafter(x, 1.0);
+    column[i] = x;
+  }
+  return column;
+}
+
 LatinHypercube::LatinHypercube(const LatinHypercubeOptions& options)
     : n_(options.samples), d_(options.dimensions) {
   if (auto err = options.validate()) throw std::invalid_argument(*err);
   x_.resize(n_ * d_);
-  std::vector<std::size_t> perm(n_);
-  const double n = static_cast<double>(n_);
   for (std::size_t d = 0; d < d_; ++d) {
-    Rng rng(derive_seed(options.seed, {kLatinHypercubeStream, d}));
-    std::iota(perm.begin(), perm.end(), std::size_t{0});
-    for (std::size_t i = n_; i > 1; --i) std::swap(perm[i - 1], perm[rng.below(i)]);
-    for (std::size_t i = 0; i < n_; ++i) {
-      const std::size_t k = perm[i];
-      double x = (static_cast<double>(k) + rng.uniform()) / n;
-      // The division can round onto the next stratum's edge (or onto 1.0); step back so that
-      // floor(x N), evaluated in doubles, is k.
-      while (x > 0.0 && static_cast<std::size_t>(x * n) > k) x = std::nextafter(x, 0.0);
-      while (static_cast<std::size_t>(x * n) < k) x = std::nextafter(x, 1.0);
-      x_[i * d_ + d] = x;
-    }
+    const std::vector<double> column = latin_hypercube_column(options.seed, n_, d);
+    for (std::size_t i = 0; i < n_; ++i) x_[i * d_ + d] = column[i];
   }
 }
 

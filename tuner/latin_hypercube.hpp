@@ -23,6 +23,12 @@ struct LatinHypercubeOptions {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
+/// Column d of an N-point design from `seed`: the constructor's column d, which depends on
+/// (seed, N, d) alone, not on how many columns there are. Any d is allowed, so a caller may
+/// give a dimension a fixed column of its own (tuner/uncertainty_set.cpp).
+[[nodiscard]] std::vector<double> latin_hypercube_column(std::uint64_t seed, std::size_t samples,
+                                                         std::uint64_t d);
+
 class LatinHypercube {
  public:
   /// Throws std::invalid_argument with validate()'s message.

@@ -25,4 +25,27 @@ std::vector<std::vector<double>> draw_parameters(std::span<const Distribution> p
   return draws;
 }
 
+std::vector<std::vector<double>> draw_parameters(std::span<const Distribution> parameters,
+                                                 std::span<const std::uint64_t> columns,
+                                                 std::size_t samples, std::uint64_t seed) {
+  if (columns.size() != parameters.size())
+    throw std::invalid_argument("draw_parameters: one column per parameter");
+  // Validates samples (and, through the design's options, the seed's use) as above.
+  std::vector<std::vector<double>> draws = draw_parameters({}, samples, seed);
+  LatinHypercubeOptions o;
+  o.samples = samples;
+  o.seed = seed;
+  if (auto err = o.validate()) throw std::invalid_argument(*err);
+  for (auto& row : draws) row.resize(parameters.size());
+  for (std::size_t j = 0; j < parameters.size(); ++j) {
+    for (std::size_t k = 0; k < j; ++k)
+      if (columns[k] == columns[j])
+        throw std::invalid_argument("draw_parameters: column " + std::to_string(columns[j]) +
+                                    " given twice");
+    const std::vector<double> column = latin_hypercube_column(seed, samples, columns[j]);
+    for (std::size_t i = 0; i < samples; ++i) draws[i][j] = parameters[j].sample(column[i]);
+  }
+  return draws;
+}
+
 }  // namespace quadtune

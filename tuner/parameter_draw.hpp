@@ -16,4 +16,10 @@ namespace quadtune {
 [[nodiscard]] std::vector<std::vector<double>> draw_parameters(
     std::span<const Distribution> parameters, std::size_t samples, std::uint64_t seed);
 
+/// The same with parameter j on design column columns[j] (latin_hypercube_column) instead of
+/// column j; columns must be distinct. columns = {0, 1, ..., D - 1} is the overload above.
+[[nodiscard]] std::vector<std::vector<double>> draw_parameters(
+    std::span<const Distribution> parameters, std::span<const std::uint64_t> columns,
+    std::size_t samples, std::uint64_t seed);
+
 }  // namespace quadtune

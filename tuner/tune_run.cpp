@@ -276,6 +276,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     ValidationRunOptions vo;
     vo.threads = o.threads;
     vo.gains_file = dir.best_file().string();
+    vo.on_progress = o.on_validation_progress;
     try {
       const ValidationResult v = validate_gains(job, res.best_gains, vo);
       write_validation(dir.path(), v);

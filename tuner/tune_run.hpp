@@ -44,6 +44,8 @@ struct TuneOptions {
   std::filesystem::path out;             ///< empty: the job's output
   std::function<bool()> should_stop;     ///< polled between batches (SIGINT/SIGTERM)
   std::function<void(const TuneProgress&)> on_progress;
+  /// The closing validation's runs done of total (ValidationRunOptions::on_progress).
+  std::function<void(std::size_t, std::size_t)> on_validation_progress;
   bool log_to_file = true;
 };
 

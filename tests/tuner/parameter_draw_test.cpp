@@ -71,6 +71,24 @@ TEST(ParameterDraw, DeterministicAndStableUnderAddedParameters) {
   }
 }
 
+TEST(ParameterDraw, GivenColumnsAreTheDesignsColumnsWhateverTheOthers) {
+  const std::vector<Distribution> three = {mass(), drag_normal(), inertia_list()};
+  const std::uint64_t in_order[] = {0, 1, 2};
+  EXPECT_EQ(draw_parameters(three, in_order, 16, 7), draw_parameters(three, 16, 7));
+  // Parameter 2 on a column of its own: the same values with or without the others.
+  const std::uint64_t own[] = {0, 1, 1021};
+  const std::uint64_t own_alone[] = {1021};
+  const auto a = draw_parameters(three, own, 16, 7);
+  const auto b = draw_parameters(std::vector<Distribution>{inertia_list()}, own_alone, 16, 7);
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_EQ(a[i][0], draw_parameters(three, 16, 7)[i][0]);
+    EXPECT_EQ(a[i][2], b[i][0]);
+  }
+  const std::uint64_t twice[] = {4, 4};
+  EXPECT_THROW((void)draw_parameters(std::vector<Distribution>{mass(), mass()}, twice, 4, 1),
+               std::invalid_argument);
+}
+
 TEST(ParameterDraw, EdgeCases) {
   EXPECT_THROW((void)draw_parameters(std::vector<Distribution>{mass()}, 0, 1),
                std::invalid_argument);
