@@ -81,6 +81,7 @@ RunsProgressPrinter::RunsProgressPrinter(std::string label, double plain_interva
 
 void RunsProgressPrinter::operator()(std::size_t done, std::size_t total) {
   const auto now = std::chrono::steady_clock::now();
+  if (done == 0) start_ = now;  // the runs start now (a tune reaches them after its search)
   const double since = std::chrono::duration<double>(now - last_).count();
   const bool finished = done >= total;
   if (tty_) {

@@ -153,6 +153,7 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
   std::vector<long> samples(runs, 0), infeasible(runs, 0);
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
+  if (o.on_progress) o.on_progress(0, runs);  // the start: a printer's clock and first line
   ThreadPool pool(o.threads);
   pool.for_each(runs, [&](std::size_t i) {
     const ScenarioCase& c = cs.cases()[i];

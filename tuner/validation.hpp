@@ -39,8 +39,8 @@ struct ValidationRunOptions {
   bool record_envelope = true;        ///< keep ||e_pos|| on a decimated grid
   double envelope_dt = 0.1;           ///< [s] between envelope points (a multiple of the step)
   std::string gains_file;             ///< for the reproduction commands (empty: "GAINS")
-  /// Called with (runs done, runs in all) as runs finish, from the worker threads, one call
-  /// at a time.
+  /// Called with (0, runs in all) before the first run, then with (runs done, runs in all) as
+  /// runs finish, from the worker threads, one call at a time.
   std::function<void(std::size_t, std::size_t)> on_progress;
 };
 
