@@ -69,8 +69,21 @@ std::vector<std::string> run_row(const ValidationResult& r, std::size_t i) {
           num(v.L, 6),
           num(v.peak_current),
           percent(v.infeasible_fraction),
-          num(v.t_end),
-          reproduce_command(r.job_file, r.gains_file, v.run, r.runs, r.seed)};
+          num(v.t_end)};
+}
+
+/// The command of each listed run, one per line, as preformatted text: a table cell wraps a
+/// command at its hyphens ("--" at a line's end, "validation-run" on the next), a <pre> keeps
+/// each command on one line (scrolling when it is wider than the page) and copies as it is.
+std::string commands_of(const ValidationResult& r, const std::vector<std::size_t>& runs) {
+  std::string text;
+  for (std::size_t i : runs) {
+    const ValidationRun& v = r.run[i];
+    if (!text.empty()) text += '\n';
+    text += "# run " + std::to_string(v.run) + "\n" +
+            reproduce_command(r.job_file, r.gains_file, v.run, r.runs, r.seed);
+  }
+  return text;
 }
 
 }  // namespace
@@ -116,11 +129,13 @@ std::string validation_html(const ValidationResult& r) {
   else html.add_paragraph("The envelope was not recorded.");
 
   const std::vector<std::string> header = {"run", "label", "status", "L", "peak current [A]",
-                                           "infeasible", "t_end [s]", "reproduce"};
+                                           "infeasible", "t_end [s]"};
   html.add_heading(2, "Worst runs");
   std::vector<std::vector<std::string>> worst;
   for (std::size_t i : r.worst) worst.push_back(run_row(r, i));
   html.add_table(header, worst, "The runs with the highest objective (failures first).");
+  html.add_paragraph("Each of them alone, rebuilt exactly:");
+  html.add_preformatted(commands_of(r, r.worst));
 
   html.add_heading(2, "Failures");
   if (r.failures.empty()) {
@@ -132,7 +147,9 @@ std::string validation_html(const ValidationResult& r) {
       row[2] += ": " + r.run[i].sentence;
       rows.push_back(std::move(row));
     }
-    html.add_table(header, rows, "Every failed run, with the command that reproduces it.");
+    html.add_table(header, rows, "Every failed run.");
+    html.add_paragraph("The command that reproduces each failed run:");
+    html.add_preformatted(commands_of(r, r.failures));
   }
   return html.render("Validation of " + r.controller + " gains: " + r.job);
 }
