@@ -6,6 +6,7 @@
 #include "app/job_loading.hpp"
 #include "app/scenario_flags.hpp"
 #include "core/controllers/controller_kind.hpp"
+#include "core/format.hpp"
 #include "core/gain_set.hpp"
 #include "core/run_summary.hpp"
 #include "core/simulation.hpp"
@@ -96,6 +97,14 @@ int run_validation_case(const SimulateFlags& f) {
     j["validation_runs"] = runs;
     j["validation_seed"] = seed;
     j["noise_seed"] = c.sample.noise_seed;
+    // What this run drew from [uncertainty] (the scenario above is the one it was drawn on).
+    if (!job.uncertainty.empty()) {
+      nlohmann::json drawn = nlohmann::json::object();
+      for (const UncertainParameter& p : job.uncertainty.parameters)
+        drawn[p.target->key] = sample_field(c.sample, *p.target);
+      if (job.uncertainty.draws(SampleField::Turbulence)) drawn["turbulence_seed"] = c.sample.turbulence_seed;
+      j["drawn"] = drawn;
+    }
     j.update(summary_to_json(r));
     std::cout << j.dump(2) << "\n";
   } else {
@@ -105,8 +114,19 @@ int run_validation_case(const SimulateFlags& f) {
               << traj_mode_name(s.task.traj) << ", " << plant_case_name(s.plant) << " (yaw "
               << yaw_mode_name(s.task.yaw) << ", feed-forward " << feedforward_name(s.feedforward)
               << ", actuator " << actuator_name(s.actuator) << ", noise seed " << c.sample.noise_seed
-              << ")\n"
-              << summary_to_text(r);
+              << ")\n";
+    if (!job.uncertainty.empty()) {
+      std::cout << "  drawn";
+      const char* sep = " ";
+      for (const UncertainParameter& p : job.uncertainty.parameters) {
+        std::cout << sep << p.target->key << " = " << format_number(sample_field(c.sample, *p.target));
+        sep = ", ";
+      }
+      if (job.uncertainty.draws(SampleField::Turbulence))
+        std::cout << ", turbulence_seed = " << c.sample.turbulence_seed;
+      std::cout << "\n";
+    }
+    std::cout << summary_to_text(r);
     if (!f.csv_file.empty()) std::cout << "time series   " << f.csv_file << "\n";
   }
   return 0;

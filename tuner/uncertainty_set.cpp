@@ -77,6 +77,26 @@ void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
   }
 }
 
+double sample_field(const PlantSample& s, const UncertainTarget& t) {
+  switch (t.field) {
+    case SampleField::Vehicle: return s.truth.*t.param;
+    case SampleField::NoiseVariance: return s.noise_variance;
+    case SampleField::WindX: return s.wind_I[0];
+    case SampleField::WindY: return s.wind_I[1];
+    case SampleField::WindZ: return s.wind_I[2];
+    case SampleField::RotorTimeConstant: return s.rotor_time_constant;
+    case SampleField::MeasurementDelay: return s.measurement_delay;
+    case SampleField::Turbulence: return s.turbulence_w20;
+    case SampleField::InitialX: return s.initial_position_offset[0];
+    case SampleField::InitialY: return s.initial_position_offset[1];
+    case SampleField::InitialZ: return s.initial_position_offset[2];
+    case SampleField::InitialPhi: return s.initial_attitude_offset[0];
+    case SampleField::InitialTheta: return s.initial_attitude_offset[1];
+    case SampleField::InitialPsi: return s.initial_attitude_offset[2];
+  }
+  return 0.0;
+}
+
 std::vector<std::vector<double>> UncertaintySet::draw(std::uint64_t s) const {
   std::vector<Distribution> d;
   std::vector<std::uint64_t> columns;

@@ -47,6 +47,8 @@ struct UncertainTarget {
 
 /// Puts `value` where `target` says in `sample`.
 void set_sample_field(PlantSample& sample, const UncertainTarget& target, double value);
+/// The value at `target` in `sample` (what set_sample_field put there).
+[[nodiscard]] double sample_field(const PlantSample& sample, const UncertainTarget& target);
 
 /// Every key [uncertainty] accepts, in a fixed order.
 [[nodiscard]] std::span<const UncertainTarget> uncertain_targets();

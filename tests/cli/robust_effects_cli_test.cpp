@@ -53,7 +53,15 @@ TEST(RobustEffectsCli, ADrawnRunIsRebuiltByItsListedCommandAndProgressIsShown) {
   const std::string cmd = w["reproduce"].get<std::string>();
   const auto again = run_quadtune(cmd.substr(std::string("quadtune ").size()) + " --json");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(nlohmann::json::parse(again.out)["L"].get<double>(), w["L"].get<double>()) << cmd;
+  const nlohmann::json sim = nlohmann::json::parse(again.out);
+  EXPECT_EQ(sim["L"].get<double>(), w["L"].get<double>()) << cmd;
+  // It says what it drew.
+  const nlohmann::json& drawn = sim["drawn"];
+  EXPECT_GE(drawn["rotor_time_constant"].get<double>(), 0.002);
+  EXPECT_LE(drawn["rotor_time_constant"].get<double>(), 0.004);
+  EXPECT_TRUE(drawn["measurement_delay"] == 0.001 || drawn["measurement_delay"] == 0.002);
+  EXPECT_TRUE(drawn.contains("turbulence_seed"));
+  EXPECT_TRUE(drawn.contains("initial_phi"));
 }
 
 TEST(RobustEffectsCli, TuneShowsTheValidationsProgressUnlessQuiet) {
