@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/rng.hpp"
+#include "core/schema.hpp"
 #include "tuner/parameter_draw.hpp"
 
 namespace quadtune {
@@ -95,6 +96,64 @@ double sample_field(const PlantSample& s, const UncertainTarget& t) {
     case SampleField::InitialPsi: return s.initial_attitude_offset[2];
   }
   return 0.0;
+}
+
+const EnumTable<Sampling>& sampling_table() {
+  static const EnumTable<Sampling> t({
+      {Sampling::LatinHypercube, "lhs", "Latin hypercube: N equally likely strata per parameter, each used once"},
+  });
+  return t;
+}
+
+const schema::Schema<UncertaintySet>& uncertainty_schema() {
+  using namespace schema;
+  using U = UncertaintySet;
+  static const Schema<U> s = [] {
+    Schema<U> sc{"uncertainty",
+                 {
+                     integer("samples", &U::samples, at_least(1), "N, the number of draws").mandatory(),
+                     integer("seed", &U::seed, at_least(0),
+                             "the draws' seed, independent of the optimizer's `seed`"),
+                     enumeration("sampling", &U::sampling, &sampling_table,
+                                 "how the draws cover the ranges (the only method)"),
+                 },
+                 {}};
+    for (const UncertainTarget& t : kTargets) {
+      if (t.param)
+        sc.fields.push_back(custom<U>(t.key, "distribution", "", "support > 0", t.unit,
+                                      "the true vehicle's value of this `[vehicle]` key"));
+      else if (t.field == SampleField::NoiseVariance)
+        sc.fields.push_back(custom<U>(t.key, "distribution", "", "", t.unit,
+                                      "measurement noise level (scenarios with noise on only)"));
+      else if (t.field == SampleField::WindX || t.field == SampleField::WindY ||
+               t.field == SampleField::WindZ)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", "", t.unit,
+                                      "constant wind (scenarios with drag on only)"));
+      else if (t.field == SampleField::RotorTimeConstant)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", ">= `[simulation] step`",
+                                      t.unit, "rotor lag time constant; switches the lag on "
+                                              "(docs/model.md#rotor-lag)"));
+      else if (t.field == SampleField::MeasurementDelay)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", "in [0, 0.1]", t.unit,
+                                      "measurement delay; switches the delay on, so a drawn 0 is "
+                                      "a held measurement (docs/model.md#measurement-delay)"));
+      else if (t.field == SampleField::Turbulence)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", ">= 0", t.unit,
+                                      "Dryden W20, a gust stream per draw; scenarios with drag on "
+                                      "only (docs/model.md#dryden-turbulence)"));
+      else if (t.field == SampleField::InitialX || t.field == SampleField::InitialY ||
+               t.field == SampleField::InitialZ)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", "", t.unit,
+                                      "offset of the start position (`initial_position_offset`)"));
+      else
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "",
+                                      t.field == SampleField::InitialPsi ? "" : "in (-pi/2, pi/2)",
+                                      t.unit,
+                                      "offset of the start attitude (`initial_attitude_offset`)"));
+    }
+    return sc;
+  }();
+  return s;
 }
 
 std::vector<std::vector<double>> UncertaintySet::draw(std::uint64_t s) const {
