@@ -39,6 +39,7 @@ std::span<const DistributionKey> distribution_keys() {
       {"range", K::Uniform, "`[lo, hi]`, absolute"},
       {"rel_sd", K::Normal, "sd as a fraction of the nominal (the mean)"},
       {"sd", K::Normal, "sd, absolute"},
+      {"mean", K::Normal, "the mean, with sd only (default: the nominal)"},
       {"truncation", K::Normal, "truncated at mean +- truncation sd (default 3)"},
       {"rel_values", K::List, "multiples of the nominal"},
       {"values", K::List, "the values, absolute"},
