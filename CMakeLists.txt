@@ -28,6 +28,10 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Results must not depend on the instruction set (docs/model.md#simulations-in-lanes): no
+# multiply-add is ever fused (the lane path is compiled for targets that have FMA), and sqrt
+# is the plain instruction (errno is never read).
+add_compile_options(-ffp-contract=off -fno-math-errno)
 # GCC 12 reports false -Wrestrict positives inside std::string assignment at -O2/-O3
 # (GCC bug 105329, fixed in GCC 13); they point into libstdc++, not at this code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -45,7 +49,8 @@ target_link_libraries(quadtune_trajgen PUBLIC Eigen3::Eigen)
 file(GLOB_RECURSE QUADTUNE_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(quadtune_core STATIC ${QUADTUNE_CORE_SOURCES})
 target_include_directories(quadtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohmann_json::nlohmann_json
+)
 target_compile_definitions(quadtune_core PUBLIC QUADTUNE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)

@@ -8,6 +8,7 @@
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
+#include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
 #include "tuner/job.hpp"
 #include "tuner/tune_run.hpp"
@@ -21,9 +22,11 @@ struct TuneFlags {
   bool resume = false;
   std::string out;
   bool quiet = false;
+  std::string simd;
 };
 
 int run_tune(const TuneFlags& f) {
+  apply_simd_flag(f.simd);
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
 
@@ -86,6 +89,7 @@ CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
   cmd->add_flag("--resume", f->resume, "continue an interrupted run from its checkpoint");
   cmd->add_option("--out", f->out, "output directory (default: the job's `output`)");
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
+  add_simd_flag(cmd, &f->simd);
   cmd->callback([f, &exit_code] { exit_code = run_tune(*f); });
 });
 

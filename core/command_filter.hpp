@@ -14,6 +14,7 @@
 //
 // All three run at every solver stage of every controller, so they are inline here.
 #include <algorithm>
+#include <type_traits>
 
 #include "core/controller.hpp"
 #include "core/types.hpp"
@@ -21,41 +22,48 @@
 
 namespace quadtune {
 
+template <class T>
 struct TiltLimited {
-  Vec2 att_cmd = Vec2::Zero();  ///< (phi_cmd, theta_cmd) after the limit [rad]
-  bool active = false;          ///< at least one angle was saturated
+  Vec2Of<T> att_cmd = Vec2Of<T>::Zero();  ///< (phi_cmd, theta_cmd) after the limit [rad]
+  MaskOf<T> active{};                     ///< at least one angle was saturated
 };
 
 /// Saturates each angle at +-tilt_max when options.tilt_limit is on.
-inline TiltLimited limit_tilt(const Vec2& att_raw, const ControllerOptions& options) {
-  TiltLimited out;
+template <class T>
+inline TiltLimited<T> limit_tilt(const Vec2Of<T>& att_raw, const ControllerOptions& options) {
+  TiltLimited<T> out;
   out.att_cmd = att_raw;
   if (!options.tilt_limit) return out;
   for (int i = 0; i < 2; ++i) {
-    const double a = std::clamp(att_raw[i], -options.tilt_max, options.tilt_max);
-    if (a != att_raw[i]) out.active = true;
+    const T a = clamp_of(att_raw[i], T(-options.tilt_max), T(options.tilt_max));
+    out.active = out.active || a != att_raw[i];
     out.att_cmd[i] = a;
   }
   return out;
 }
 
 /// att_d_ddot = wn^2 (att_cmd - att_d) - 2 wn att_d_dot.
-inline Vec2 command_filter_acceleration(const Vec2& att_cmd, const Vec2& att_d,
-                                        const Vec2& att_d_dot, double wn) {
+template <class T>
+inline Vec2Of<T> command_filter_acceleration(const Vec2Of<T>& att_cmd,
+                                             const std::type_identity_t<Vec2Of<T>>& att_d,
+                                             const std::type_identity_t<Vec2Of<T>>& att_d_dot,
+                                             double wn) {
   return wn * wn * (att_cmd - att_d) - 2.0 * wn * att_d_dot;
 }
 
+template <class T>
 struct DesiredAttitude {
-  Vec3 eta = Vec3::Zero();       ///< eta_d [rad]
-  Vec3 eta_dot = Vec3::Zero();   ///< [rad/s]
-  Vec3 eta_ddot = Vec3::Zero();  ///< [rad/s^2]
+  Vec3Of<T> eta = Vec3Of<T>::Zero();       ///< eta_d [rad]
+  Vec3Of<T> eta_dot = Vec3Of<T>::Zero();   ///< [rad/s]
+  Vec3Of<T> eta_ddot = Vec3Of<T>::Zero();  ///< [rad/s^2]
 };
 
 /// eta_d and its derivatives from the filter state, the filter acceleration and the yaw
 /// reference (step 3 above).
-inline DesiredAttitude desired_attitude(const ControllerState& s, const Vec2& att_d_ddot,
-                                        const Reference& ref) {
-  DesiredAttitude d;
+template <class T>
+inline DesiredAttitude<T> desired_attitude(const ControllerStateOf<T>& s,
+                                           const Vec2Of<T>& att_d_ddot, const Reference& ref) {
+  DesiredAttitude<T> d;
   d.eta << s.att_d[0], s.att_d[1], ref.psi;
   d.eta_dot << s.att_d_dot[0], s.att_d_dot[1], ref.psi_dot;
   d.eta_ddot << att_d_ddot[0], att_d_ddot[1], ref.psi_ddot;

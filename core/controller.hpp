@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/params.hpp"
+#include "core/simd/lanes.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -25,21 +26,26 @@ struct Schema;
 
 /// What the controller sees (SPEC §6): noisy pose, true velocity and body rates;
 /// eta_dot = W(eta_true)^-1 zeta computed by the simulation from the true attitude.
-struct Measurement {
-  Vec3 r_I = Vec3::Zero();
-  Vec3 v_I = Vec3::Zero();
-  Vec3 eta = Vec3::Zero();
-  Vec3 zeta_B = Vec3::Zero();
-  Vec3 eta_dot = Vec3::Zero();
+/// T is double for one simulation, Lanes<W> for W in lockstep (core/simd/lanes.hpp).
+template <class T>
+struct MeasurementOf {
+  Vec3Of<T> r_I = Vec3Of<T>::Zero();
+  Vec3Of<T> v_I = Vec3Of<T>::Zero();
+  Vec3Of<T> eta = Vec3Of<T>::Zero();
+  Vec3Of<T> zeta_B = Vec3Of<T>::Zero();
+  Vec3Of<T> eta_dot = Vec3Of<T>::Zero();
 };
+using Measurement = MeasurementOf<double>;
 
 /// Controller states that live in the ODE state vector.
-struct ControllerState {
-  Vec3 xi = Vec3::Zero();       ///< position integrators, dxi/dt = r_d - r [m s]
-  Vec3 xi_eta = Vec3::Zero();   ///< attitude integrators, d/dt = eta_d - eta [rad s] (MC, SC)
-  Vec2 att_d = Vec2::Zero();    ///< command-filter outputs (phi_d, theta_d) [rad]
-  Vec2 att_d_dot = Vec2::Zero();///< their rates [rad/s]
+template <class T>
+struct ControllerStateOf {
+  Vec3Of<T> xi = Vec3Of<T>::Zero();        ///< position integrators, dxi/dt = r_d - r [m s]
+  Vec3Of<T> xi_eta = Vec3Of<T>::Zero();    ///< attitude integrators, d/dt = eta_d - eta [rad s] (MC, SC)
+  Vec2Of<T> att_d = Vec2Of<T>::Zero();     ///< command-filter outputs (phi_d, theta_d) [rad]
+  Vec2Of<T> att_d_dot = Vec2Of<T>::Zero(); ///< their rates [rad/s]
 };
+using ControllerState = ControllerStateOf<double>;
 
 /// Options shared by all controllers [assumption: SPEC §4].
 struct ControllerOptions {
@@ -63,14 +69,16 @@ struct ControllerContext {
   ControllerOptions options;
 };
 
-struct ControllerOutput {
-  Wrench command;                   ///< commanded thrust and body torques
-  Vec2 att_cmd = Vec2::Zero();      ///< outer-loop (phi_d, theta_d) after the tilt limit
-  Vec2 att_d_ddot = Vec2::Zero();   ///< command-filter accelerations (ODE derivative)
-  Vec3 xi_dot = Vec3::Zero();       ///< derivative of ControllerState::xi
-  Vec3 xi_eta_dot = Vec3::Zero();   ///< derivative of ControllerState::xi_eta
-  bool thrust_floor_active = false; ///< the vertical-command floor acted
-  bool tilt_limit_active = false;   ///< the tilt limit acted
+template <class T>
+struct ControllerOutputOf {
+  WrenchOf<T> command;                        ///< commanded thrust and body torques
+  Vec2Of<T> att_cmd = Vec2Of<T>::Zero();      ///< outer-loop (phi_d, theta_d) after the tilt limit
+  Vec2Of<T> att_d_ddot = Vec2Of<T>::Zero();   ///< command-filter accelerations (ODE derivative)
+  Vec3Of<T> xi_dot = Vec3Of<T>::Zero();       ///< derivative of ControllerState::xi
+  Vec3Of<T> xi_eta_dot = Vec3Of<T>::Zero();   ///< derivative of ControllerState::xi_eta
+  MaskOf<T> thrust_floor_active{};            ///< the vertical-command floor acted
+  MaskOf<T> tilt_limit_active{};              ///< the tilt limit acted
 };
+using ControllerOutput = ControllerOutputOf<double>;
 
 }  // namespace quadtune

@@ -32,16 +32,6 @@ const schema::Schema<CostOptions>& cost_options_schema() {
 
 std::optional<std::string> CostOptions::validate() const { return cost_options_schema().validate(*this); }
 
-CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, double Ts,
-                     double pe_hover) {
-  CostTerms c;
-  c.tracking = I.tracking / Ts;
-  c.mechanical = std::sqrt(std::max(I.pm_sq, 0.0) / Ts);
-  c.electrical = I.pe / Ts;
-  if (o.electrical == ElectricalTerm::AboveHover) c.electrical -= pe_hover * t / Ts;
-  c.L = o.w_tracking * c.tracking + o.w_mechanical * c.mechanical + o.w_electrical * c.electrical;
-  return c;
-}
 
 std::string_view electrical_term_name(ElectricalTerm e) { return electrical_term_table().name(e); }
 

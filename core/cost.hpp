@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/simd/lanes.hpp"
+
 namespace quadtune {
 
 namespace schema {
@@ -36,22 +38,37 @@ struct CostOptions {
 [[nodiscard]] const schema::Schema<CostOptions>& cost_options_schema();
 
 /// The running integrals at some time t (all from 0 to t).
-struct CostIntegrals {
-  double tracking = 0.0;  ///< int t ||r~|| dt [m s^2]
-  double pm_sq = 0.0;     ///< int Pm^2 dt [W^2 s]
-  double pe = 0.0;        ///< int Pe dt [J]
+/// T is double, or Lanes<W> for W runs (core/simd/lanes.hpp).
+template <class T>
+struct CostIntegralsOf {
+  T tracking = 0.0;  ///< int t ||r~|| dt [m s^2]
+  T pm_sq = 0.0;     ///< int Pm^2 dt [W^2 s]
+  T pe = 0.0;        ///< int Pe dt [J]
 };
+using CostIntegrals = CostIntegralsOf<double>;
 
-struct CostTerms {
-  double tracking = 0.0;    ///< (1/Ts) int t ||r~|| dt, unweighted
-  double mechanical = 0.0;  ///< sqrt((1/Ts) int Pm^2 dt) [W], unweighted
-  double electrical = 0.0;  ///< (1/Ts) int Pe dt or its above-hover form [W], unweighted
-  double L = 0.0;           ///< weighted sum
+template <class T>
+struct CostTermsOf {
+  T tracking = 0.0;    ///< (1/Ts) int t ||r~|| dt, unweighted
+  T mechanical = 0.0;  ///< sqrt((1/Ts) int Pm^2 dt) [W], unweighted
+  T electrical = 0.0;  ///< (1/Ts) int Pe dt or its above-hover form [W], unweighted
+  T L = 0.0;           ///< weighted sum
 };
+using CostTerms = CostTermsOf<double>;
 
 /// The running index L(t): integrals up to t, still divided by Ts, so L(Ts) = L.
-CostTerms cost_terms(const CostOptions& o, const CostIntegrals& I, double t, double Ts,
-                     double pe_hover);
+/// Inline: the simulation scores every grid sample with it.
+template <class T>
+inline CostTermsOf<T> cost_terms(const CostOptions& o, const CostIntegralsOf<T>& I, double t,
+                                 double Ts, double pe_hover) {
+  CostTermsOf<T> c;
+  c.tracking = I.tracking / Ts;
+  c.mechanical = sqrt_of(max_of(I.pm_sq, T(0.0)) / Ts);
+  c.electrical = I.pe / Ts;
+  if (o.electrical == ElectricalTerm::AboveHover) c.electrical -= pe_hover * t / Ts;
+  c.L = o.w_tracking * c.tracking + o.w_mechanical * c.mechanical + o.w_electrical * c.electrical;
+  return c;
+}
 
 std::string_view electrical_term_name(ElectricalTerm e);
 std::optional<ElectricalTerm> parse_electrical_term(std::string_view s);

@@ -9,6 +9,8 @@
 // controllers and the reference forms below cannot drift apart. The plant's own W^-1 zeta
 // (core/plant.hpp) is a different summation of the same rows and gives other bits; it stays
 // there because the results are pinned to it.
+#include <type_traits>
+
 #include "core/sin_cos.hpp"
 #include "core/types.hpp"
 
@@ -18,19 +20,20 @@ namespace quadtune {
 /// by the measurement (W^-1 zeta), the plant, the power (thrust axis) and the controllers:
 /// sin/cos are the largest single cost of a simulation step. From sin_cos() (within 1 ulp of
 /// std::sin/cos).
-struct EulerTrig {
-  double sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
+template <class T>
+struct EulerTrigOf {
+  T sf, cf, st, ct, ss, cs;  ///< sin/cos of phi, theta, psi
 
-  explicit EulerTrig(const Vec3& eta) {
-    SinCos f, t;
+  explicit EulerTrigOf(const Vec3Of<T>& eta) {
+    SinCosOf<T> f, t;
     sin_cos2(eta[0], eta[1], f, t);
-    const SinCos p = sin_cos(eta[2]);
+    const SinCosOf<T> p = sin_cos(eta[2]);
     sf = f.s, cf = f.c, st = t.s, ct = t.c, ss = p.s, cs = p.c;
   }
 
   /// W(eta); it does not depend on psi, and det W = c_phi.
-  Mat3 W() const {
-    Mat3 m;
+  Mat3Of<T> W() const {
+    Mat3Of<T> m;
     m << ct, 0.0, -cf * st,
          0.0, 1.0, sf,
          st, 0.0, cf * ct;
@@ -38,19 +41,21 @@ struct EulerTrig {
   }
 
   /// dW/dt along eta_dot.
-  Mat3 W_dot(const Vec3& eta_dot) const {
-    const double fd = eta_dot[0], td = eta_dot[1];
-    Mat3 m;
+  Mat3Of<T> W_dot(const Vec3Of<T>& eta_dot) const {
+    const T fd = eta_dot[0], td = eta_dot[1];
+    Mat3Of<T> m;
     m << -st * td, 0.0, sf * st * fd - cf * ct * td,
          0.0, 0.0, cf * fd,
          ct * td, 0.0, -sf * ct * fd - cf * st * td;
     return m;
   }
 };
+using EulerTrig = EulerTrigOf<double>;
 
 /// Third column of R_IB: the thrust direction b3 in {I}.
-inline Vec3 thrust_axis_I(const EulerTrig& tr) {
-  return Vec3(tr.cs * tr.st + tr.ct * tr.sf * tr.ss, tr.ss * tr.st - tr.ct * tr.sf * tr.cs,
+template <class T>
+inline Vec3Of<T> thrust_axis_I(const EulerTrigOf<T>& tr) {
+  return Vec3Of<T>(tr.cs * tr.st + tr.ct * tr.sf * tr.ss, tr.ss * tr.st - tr.ct * tr.sf * tr.cs,
               tr.cf * tr.ct);
 }
 
@@ -58,9 +63,11 @@ inline Vec3 thrust_axis_I(const EulerTrig& tr) {
 /// zero entries dropped). Singular at |phi| = pi/2, which the tilt limit and the divergence
 /// check keep away. Always inlined: the simulation calls it at every stage from several
 /// instantiations of its loop.
-[[gnu::always_inline]] inline Vec3 euler_rates(const EulerTrig& tr, const Vec3& zeta_B) {
-  const double z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
-  return Vec3(tr.ct * z0 + tr.st * z2,
+template <class T>
+[[gnu::always_inline]] inline Vec3Of<T> euler_rates(
+    const EulerTrigOf<T>& tr, const std::type_identity_t<Vec3Of<T>>& zeta_B) {
+  const T z0 = zeta_B[0], z1 = zeta_B[1], z2 = zeta_B[2];
+  return Vec3Of<T>(tr.ct * z0 + tr.st * z2,
               tr.sf * tr.st / tr.cf * z0 + z1 + -tr.sf * tr.ct / tr.cf * z2,
               -tr.st / tr.cf * z0 + tr.ct / tr.cf * z2);
 }

@@ -40,8 +40,10 @@ const schema::Schema<QuadParams>& quad_params_schema() {
   return s;
 }
 
+template <>
 std::optional<std::string> QuadParams::validate() const { return quad_params_schema().validate(*this); }
 
+template <>
 QuadParams QuadParams::scaled_mass_inertia(double factor) const {
   QuadParams p = *this;
   p.m *= factor;

@@ -9,68 +9,82 @@
 #include "core/disturbance.hpp"
 #include "core/kinematics.hpp"
 #include "core/params.hpp"
+#include "core/reductions.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
 
-struct PlantOptions {
-  bool aero_drag = false;       ///< f_aero, tau_aero on (perturbed cases)
-  bool gyroscopic = false;      ///< rotor gyroscopic torque on (perturbed cases)
-  Vec3 wind_I = Vec3::Zero();   ///< constant wind velocity [m/s]
+/// T is double for one simulation, Lanes<W> for W in lockstep (core/simd/lanes.hpp).
+template <class T>
+struct PlantOptionsOf {
+  bool aero_drag = false;                 ///< f_aero, tau_aero on (perturbed cases)
+  bool gyroscopic = false;                ///< rotor gyroscopic torque on (perturbed cases)
+  Vec3Of<T> wind_I = Vec3Of<T>::Zero();   ///< constant wind velocity [m/s]
 };
+using PlantOptions = PlantOptionsOf<double>;
 
-struct RigidStateDerivative {
-  Vec3 r_dot = Vec3::Zero();
-  Vec3 v_dot = Vec3::Zero();
-  Vec3 eta_dot = Vec3::Zero();
-  Vec3 zeta_dot = Vec3::Zero();
+template <class T>
+struct RigidStateDerivativeOf {
+  Vec3Of<T> r_dot = Vec3Of<T>::Zero();
+  Vec3Of<T> v_dot = Vec3Of<T>::Zero();
+  Vec3Of<T> eta_dot = Vec3Of<T>::Zero();
+  Vec3Of<T> zeta_dot = Vec3Of<T>::Zero();
 };
+using RigidStateDerivative = RigidStateDerivativeOf<double>;
 
-class Plant {
+template <class T>
+class PlantOf {
  public:
-  Plant(const QuadParams& params, const PlantOptions& options) : p_(params), o_(options) {}
+  PlantOf(const QuadParamsOf<T>& params, const PlantOptionsOf<T>& options)
+      : p_(params), o_(options) {}
 
   /// State derivative under the applied wrench `u`, rotor speeds `w` [rad/s] (for the
   /// gyroscopic torque).
-  RigidStateDerivative derivative(const RigidState& x, const Wrench& u, const Vec4& w) const;
+  RigidStateDerivativeOf<T> derivative(const RigidStateOf<T>& x, const WrenchOf<T>& u,
+                                       const Vec4Of<T>& w) const {
+    return derivative(x, u, w, EulerTrigOf<T>(x.eta));
+  }
 
   /// The same with the sin/cos of x.eta already taken (the simulation shares them).
-  RigidStateDerivative derivative(const RigidState& x, const Wrench& u, const Vec4& w,
-                                  const EulerTrig& trig) const;
+  RigidStateDerivativeOf<T> derivative(const RigidStateOf<T>& x, const WrenchOf<T>& u,
+                                       const Vec4Of<T>& w, const EulerTrigOf<T>& trig) const;
 
-  const QuadParams& params() const { return p_; }
-  const PlantOptions& options() const { return o_; }
+  const QuadParamsOf<T>& params() const { return p_; }
+  const PlantOptionsOf<T>& options() const { return o_; }
   /// The wind the drag model sees from now on (turbulence changes it once per grid step).
-  void set_wind(const Vec3& wind_I) { o_.wind_I = wind_I; }
+  void set_wind(const Vec3Of<T>& wind_I) { o_.wind_I = wind_I; }
 
  private:
-  QuadParams p_;
-  PlantOptions o_;
+  QuadParamsOf<T> p_;
+  PlantOptionsOf<T> o_;
 };
+using Plant = PlantOf<double>;
 
 // Inline: the simulation calls it at every solver stage with trigonometry it already has.
-inline RigidStateDerivative Plant::derivative(const RigidState& x, const Wrench& u,
-                                              const Vec4& w, const EulerTrig& trig) const {
+template <class T>
+inline RigidStateDerivativeOf<T> PlantOf<T>::derivative(const RigidStateOf<T>& x,
+                                                        const WrenchOf<T>& u, const Vec4Of<T>& w,
+                                                        const EulerTrigOf<T>& trig) const {
   // One sin/cos per angle for both the thrust axis (third column of R_IB) and W^-1.
-  const double sf = trig.sf, cf = trig.cf;
-  const double st = trig.st, ct = trig.ct;
+  const T sf = trig.sf, cf = trig.cf;
+  const T st = trig.st, ct = trig.ct;
 
-  RigidStateDerivative dx;
+  RigidStateDerivativeOf<T> dx;
   dx.r_dot = x.v_I;
 
-  Vec3 force_I = u.F * thrust_axis_I(trig);
+  Vec3Of<T> force_I = u.F * thrust_axis_I(trig);
   force_I[2] -= p_.m * p_.g;
   if (o_.aero_drag) force_I += aero_force_I(p_, x.v_I, o_.wind_I);
   dx.v_dot = force_I / p_.m;
 
   // eta_dot = W^-1 zeta, rows of W^-1 written out: psi_dot = (c_th r - s_th p) / c_phi and
   // theta_dot = q - s_phi psi_dot follow from zeta = W eta_dot.
-  const Vec3& z = x.zeta_B;
-  const double psi_dot = (ct * z[2] - st * z[0]) / cf;
-  dx.eta_dot = Vec3(ct * z[0] + st * z[2], z[1] - sf * psi_dot, psi_dot);
+  const Vec3Of<T>& z = x.zeta_B;
+  const T psi_dot = (ct * z[2] - st * z[0]) / cf;
+  dx.eta_dot = Vec3Of<T>(ct * z[0] + st * z[2], z[1] - sf * psi_dot, psi_dot);
 
-  const Vec3 I_diag(p_.Ixx, p_.Iyy, p_.Izz);
-  Vec3 torque_B = u.tau_B - z.cross(I_diag.cwiseProduct(z));
+  const Vec3Of<T> I_diag(p_.Ixx, p_.Iyy, p_.Izz);
+  Vec3Of<T> torque_B = u.tau_B - cross3(z, Vec3Of<T>(I_diag.cwiseProduct(z)));
   if (o_.gyroscopic) torque_B += gyro_torque_B(p_, z, w);
   if (o_.aero_drag) torque_B += aero_torque_B(p_, z);
   dx.zeta_dot = torque_B.cwiseQuotient(I_diag);

@@ -18,13 +18,16 @@ namespace quadtune {
 /// The w^2 the rotors are driven toward: in the ideal mode the unclipped inverse mix of the
 /// command (which may be negative or above w_max^2, as the ideal mode applies any command), in
 /// the clipped mode what the rotors can turn, `act.w_sq` of actuate().
-inline Vec4 rotor_lag_target(const QuadParams& p, ActuatorMode mode, const Wrench& command,
-                             const ActuatorOutput& act) {
+template <class T>
+inline Vec4Of<T> rotor_lag_target(const QuadParamsOf<T>& p, ActuatorMode mode,
+                                  const WrenchOf<T>& command, const ActuatorOutputOf<T>& act) {
   return mode == ActuatorMode::Ideal ? inverse_mix(p, command) : act.w_sq;
 }
 
 /// d(w^2)/dt of the lag, with 1 / tau_m given.
-inline Vec4 rotor_lag_rate(const Vec4& target, const Vec4& w_sq_lagged, double inv_tau) {
+template <class T>
+inline Vec4Of<T> rotor_lag_rate(const Vec4Of<T>& target, const Vec4Of<T>& w_sq_lagged,
+                                const T& inv_tau) {
   return (target - w_sq_lagged) * inv_tau;
 }
 
@@ -32,13 +35,15 @@ inline Vec4 rotor_lag_rate(const Vec4& target, const Vec4& w_sq_lagged, double i
 /// [0, w_max^2] and w for the power model and the gyroscopic torque, and the applied wrench
 /// (of the lagged w^2 itself in the ideal mode, of the clipped one in the clipped mode).
 /// `out_of_range` keeps judging the command.
-inline void apply_rotor_lag(const QuadParams& p, ActuatorMode mode, const Vec4& w_sq_lagged,
-                            ActuatorOutput& act) {
-  const double w_sq_max = p.w_max * p.w_max;
+template <class T>
+inline void apply_rotor_lag(const QuadParamsOf<T>& p, ActuatorMode mode,
+                            const Vec4Of<T>& w_sq_lagged, ActuatorOutputOf<T>& act) {
+  const T w_sq_max = p.w_max * p.w_max;
+  const T zero(0.0);
   for (int k = 0; k < 4; ++k) {
-    const double v = w_sq_lagged[k];
-    act.w_sq[k] = v >= 0.0 ? (v <= w_sq_max ? v : w_sq_max) : 0.0;
-    act.w[k] = std::sqrt(act.w_sq[k]);
+    const T v = w_sq_lagged[k];
+    act.w_sq[k] = select(v >= zero, select(v <= w_sq_max, v, w_sq_max), zero);
+    act.w[k] = sqrt_of(act.w_sq[k]);
   }
   act.applied = mix(p, mode == ActuatorMode::Ideal ? w_sq_lagged : act.w_sq);
 }

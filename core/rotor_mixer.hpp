@@ -7,7 +7,11 @@
 //   tau_4 = d (w2^2 + w4^2 - w1^2 - w3^2)   (yaw,   about b3)
 #include <cmath>
 
+#include <type_traits>
+
 #include "core/params.hpp"
+#include "core/reductions.hpp"
+#include "core/simd/lanes.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
@@ -21,48 +25,55 @@ enum class ActuatorMode {
 // right-hand side compiles into one piece.
 
 /// Squared rotor speeds [rad^2/s^2] -> wrench.
-inline Wrench mix(const QuadParams& p, const Vec4& w_sq) {
-  Wrench u;
-  u.F = p.b * w_sq.sum();
-  u.tau_B = Vec3(p.b * p.L * (w_sq[3] - w_sq[1]),
+template <class T>
+inline WrenchOf<T> mix(const QuadParamsOf<T>& p, const std::type_identity_t<Vec4Of<T>>& w_sq) {
+  WrenchOf<T> u;
+  u.F = p.b * sum4(w_sq);
+  u.tau_B = Vec3Of<T>(p.b * p.L * (w_sq[3] - w_sq[1]),
                  p.b * p.L * (w_sq[2] - w_sq[0]),
                  p.d * (w_sq[1] + w_sq[3] - w_sq[0] - w_sq[2]));
   return u;
 }
 
 /// Wrench -> squared rotor speeds, unclipped (may be negative or above w_max^2).
-inline Vec4 inverse_mix(const QuadParams& p, const Wrench& u) {
+template <class T>
+inline Vec4Of<T> inverse_mix(const QuadParamsOf<T>& p, const WrenchOf<T>& u) {
   // With s = F/b, a = tau_2/(bL), c = tau_3/(bL), e = tau_4/d the pair sums are
   // w1^2 + w3^2 = (s - e)/2 and w2^2 + w4^2 = (s + e)/2; the differences are c and a.
-  const double s = u.F / p.b;
-  const double a = u.tau_B[0] / (p.b * p.L);
-  const double c = u.tau_B[1] / (p.b * p.L);
-  const double e = u.tau_B[2] / p.d;
-  const double odd = 0.25 * (s - e);   // (w1^2 + w3^2) / 2
-  const double even = 0.25 * (s + e);  // (w2^2 + w4^2) / 2
-  return Vec4(odd - 0.5 * c, even - 0.5 * a, odd + 0.5 * c, even + 0.5 * a);
+  const T s = u.F / p.b;
+  const T a = u.tau_B[0] / (p.b * p.L);
+  const T c = u.tau_B[1] / (p.b * p.L);
+  const T e = u.tau_B[2] / p.d;
+  const T odd = 0.25 * (s - e);   // (w1^2 + w3^2) / 2
+  const T even = 0.25 * (s + e);  // (w2^2 + w4^2) / 2
+  return Vec4Of<T>(odd - 0.5 * c, even - 0.5 * a, odd + 0.5 * c, even + 0.5 * a);
 }
 
 /// What the actuators make of a commanded wrench (SPEC §2).
-struct ActuatorOutput {
-  Wrench applied;              ///< the wrench the plant receives
-  Vec4 w_sq = Vec4::Zero();    ///< squared rotor speeds, clipped to [0, w_max^2]
-  Vec4 w = Vec4::Zero();       ///< rotor speeds [rad/s], sqrt of w_sq
-  bool out_of_range = false;   ///< some unclipped w_k^2 lay outside [0, w_max^2]
+template <class T>
+struct ActuatorOutputOf {
+  WrenchOf<T> applied;                    ///< the wrench the plant receives
+  Vec4Of<T> w_sq = Vec4Of<T>::Zero();     ///< squared rotor speeds, clipped to [0, w_max^2]
+  Vec4Of<T> w = Vec4Of<T>::Zero();        ///< rotor speeds [rad/s], sqrt of w_sq
+  MaskOf<T> out_of_range{};               ///< some unclipped w_k^2 lay outside [0, w_max^2]
 };
+using ActuatorOutput = ActuatorOutputOf<double>;
 
 /// Ideal: applied = command, w_sq clipped for the power model and gyroscopic torque
 /// (out_of_range marks the sample infeasible). Clipped: applied = mix(clipped w_sq).
-inline ActuatorOutput actuate(const QuadParams& p, ActuatorMode mode, const Wrench& command) {
-  const double w_sq_max = p.w_max * p.w_max;
-  const Vec4 raw = inverse_mix(p, command);
-  ActuatorOutput out;
+template <class T>
+inline ActuatorOutputOf<T> actuate(const QuadParamsOf<T>& p, ActuatorMode mode,
+                                   const WrenchOf<T>& command) {
+  const T w_sq_max = p.w_max * p.w_max;
+  const Vec4Of<T> raw = inverse_mix(p, command);
+  const T zero(0.0);
+  ActuatorOutputOf<T> out;
   for (int k = 0; k < 4; ++k) {
     // Written so that a NaN command counts as out of range and clips to 0.
-    const bool in_range = raw[k] >= 0.0 && raw[k] <= w_sq_max;
-    if (!in_range) out.out_of_range = true;
-    out.w_sq[k] = in_range ? raw[k] : (raw[k] > w_sq_max ? w_sq_max : 0.0);
-    out.w[k] = std::sqrt(out.w_sq[k]);
+    const MaskOf<T> in_range = raw[k] >= zero && raw[k] <= w_sq_max;
+    out.out_of_range = out.out_of_range || !in_range;
+    out.w_sq[k] = select(in_range, raw[k], select(raw[k] > w_sq_max, w_sq_max, zero));
+    out.w[k] = sqrt_of(out.w_sq[k]);
   }
   out.applied = mode == ActuatorMode::Ideal ? command : mix(p, out.w_sq);
   return out;

@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/closed_loop.hpp"
 #include "core/controllers/any_controller.hpp"
 #include "core/dryden_turbulence.hpp"
 #include "core/gain_set.hpp"
@@ -28,184 +29,6 @@ namespace ix = sim_index;
 
 // A fixed key so the noise stream of a scenario seed never coincides with other streams.
 constexpr std::uint64_t kNoiseStream = 0x6E6F697365ull;  // "noise"
-
-/// What one right-hand-side evaluation knows besides the derivative; filled only when the
-/// caller records or scores the sample.
-struct StageInfo {
-  Measurement y;
-  Reference ref;
-  ControllerOutput out;
-  ActuatorOutput act;
-  Vec4 currents = Vec4::Zero();
-  double Pm = 0.0, Pe = 0.0;
-  Vec4 rotor_target = Vec4::Zero();  ///< rotor lag: the w^2 the rotors are driven toward
-};
-
-/// kLag: the rotor lag's four states are part of the ODE (a different state size, so a
-/// different instantiation: the run without them is today's code, unchanged).
-template <class Controller, bool kLag>
-class ClosedLoop {
- public:
-  using SimState = StateVec<kLag ? ix::size_rotor_lag : ix::size>;
-
-  ClosedLoop(const SimSetup& s, const PlantSample& sample, const Controller& c)
-      : s_(s),
-        c_(c),
-        truth_(sample.truth),
-        plant_(truth_, PlantOptions{s.terms.drag, s.terms.gyroscopic,
-                                    s.terms.drag ? sample.wind_I : Vec3::Zero()}),
-        task_(*s.reference),
-        feedforward_(s.feedforward == FeedForward::Full),
-        delayed_(s.terms.delay),
-        inv_tau_(kLag ? 1.0 / sample.rotor_time_constant : 0.0) {}
-
-  double duration() const { return task_.duration(); }
-
-  Reference reference(double t) const {
-    Reference r = task_.at(t);
-    if (!feedforward_) {
-      r.vel.setZero();
-      r.acc.setZero();
-      r.jerk.setZero();
-      r.psi_dot = r.psi_ddot = r.psi_dddot = 0.0;
-    }
-    return r;
-  }
-
-  /// Measurement noise held for the current sensor period (zero in the nominal case).
-  void set_noise(const Vec3& r, const Vec3& eta) {
-    noise_r_ = r;
-    noise_eta_ = eta;
-    noisy_attitude_ = !eta.isZero(0.0);
-  }
-
-  /// Measurement delay: the controller sees this past grid state (with the noise held now)
-  /// at every stage of the coming step (docs/model.md#measurement-delay).
-  void hold_measurement(const RigidState& past) {
-    const EulerTrig trig(past.eta);
-    held_y_.r_I = past.r_I + noise_r_;
-    held_y_.v_I = past.v_I;
-    held_y_.eta = past.eta + noise_eta_;
-    held_y_.zeta_B = past.zeta_B;
-    held_y_.eta_dot = euler_rates(trig, past.zeta_B);
-    held_trig_ = EulerTrig(held_y_.eta);
-  }
-
-  /// Turbulence: the wind the drag model sees over the coming step.
-  void set_wind(const Vec3& wind_I) { plant_.set_wind(wind_I); }
-
-  SimState derivative(double t, const SimState& x, StageInfo* info) const {
-    return derivative(t, reference(t), x, info);
-  }
-
-  /// The same with the reference at t already sampled (the grid stage shares it with the
-  /// divergence check).
-  SimState derivative(double t, const Reference& ref, const SimState& x, StageInfo* info) const {
-    RigidState rs;
-    rs.r_I = x.template segment<3>(ix::r);
-    rs.v_I = x.template segment<3>(ix::v);
-    rs.eta = x.template segment<3>(ix::eta);
-    rs.zeta_B = x.template segment<3>(ix::zeta);
-
-    ControllerState cs;
-    cs.xi = x.template segment<3>(ix::xi);
-    cs.xi_eta = x.template segment<3>(ix::xi_eta);
-    cs.att_d = x.template segment<2>(ix::att_d);
-    cs.att_d_dot = x.template segment<2>(ix::att_d_dot);
-
-    // sin/cos of the true attitude once, for W^-1 zeta, the plant and the thrust axis.
-    const EulerTrig trig(rs.eta);
-    // Built whole (no default-initialised fields to overwrite); with a delay the controller
-    // reads the held measurement instead.
-    const Measurement y_now{rs.r_I + noise_r_, rs.v_I, rs.eta + noise_eta_, rs.zeta_B,
-                            euler_rates(trig, rs.zeta_B)};
-    const Measurement& y = delayed_ ? held_y_ : y_now;
-
-    // Without noise the controller's sin/cos of y.eta are the truth's, already taken; with a
-    // delay they were taken once for the step.
-    const ControllerOutput out = delayed_          ? c_.compute(y, ref, cs, held_trig_)
-                                 : noisy_attitude_ ? c_.compute(y, ref, cs)
-                                                   : c_.compute(y, ref, cs, trig);
-    ActuatorOutput act = actuate(truth_, s_.actuator, out.command);
-    [[maybe_unused]] Vec4 rotor_target;
-    [[maybe_unused]] Vec4 rotor_dot;
-    if constexpr (kLag) {
-      // The rotors are driven toward the commanded w^2 (unclipped in the ideal mode, as the
-      // ideal mode applies the command itself; clipped in the clipped mode) and the plant
-      // receives the wrench of the lagged w^2. Feasibility still judges the command.
-      const Vec4 lag = x.template segment<4>(ix::rotor_w_sq);
-      rotor_target = rotor_lag_target(truth_, s_.actuator, out.command, act);
-      rotor_dot = rotor_lag_rate(rotor_target, lag, inv_tau_);
-      apply_rotor_lag(truth_, s_.actuator, lag, act);
-    }
-    const RigidStateDerivative d = plant_.derivative(rs, act.applied, act.w, trig);
-
-    const Vec3 thrust_I = thrust_axis_I(trig) * act.applied.F;
-    const double Pm = thrust_I.dot(rs.v_I) + act.applied.tau_B.dot(rs.zeta_B);
-    const Vec4 currents = motor_currents(truth_, act.w, act.w_sq);
-    const double Pe = electrical_power(truth_, currents);
-
-    SimState dx;
-    dx.template segment<3>(ix::r) = d.r_dot;
-    dx.template segment<3>(ix::v) = d.v_dot;
-    dx.template segment<3>(ix::eta) = d.eta_dot;
-    dx.template segment<3>(ix::zeta) = d.zeta_dot;
-    dx.template segment<3>(ix::xi) = out.xi_dot;
-    dx.template segment<3>(ix::xi_eta) = out.xi_eta_dot;
-    dx.template segment<2>(ix::att_d) = cs.att_d_dot;
-    dx.template segment<2>(ix::att_d_dot) = out.att_d_ddot;
-    dx[ix::cost_tracking] = t * (ref.pos - rs.r_I).norm();
-    dx[ix::cost_pm_sq] = Pm * Pm;
-    dx[ix::cost_pe] = Pe;
-    if constexpr (kLag) dx.template segment<4>(ix::rotor_w_sq) = rotor_dot;
-
-    if (info) {
-      info->y = y;
-      info->ref = ref;
-      info->out = out;
-      info->act = act;
-      info->currents = currents;
-      info->Pm = Pm;
-      info->Pe = Pe;
-      if constexpr (kLag) info->rotor_target = rotor_target;
-    }
-    return dx;
-  }
-
-  /// The filter starts at the first command (docs/model.md, an assumption); the outer loop does not
-  /// read the filter state, so one evaluation with a zero filter gives that command.
-  void initialise_filter(SimState& x) const {
-    StageInfo info;
-    derivative(0.0, x, &info);
-    x.template segment<2>(ix::att_d) = info.out.att_cmd;
-    x.template segment<2>(ix::att_d_dot).setZero();
-  }
-
-  /// Rotor lag: the rotors start at the first command, like the filter (after it, so that
-  /// the command is the one the filtered attitude gives).
-  void initialise_rotors(SimState& x) const {
-    if constexpr (kLag) {
-      StageInfo info;
-      derivative(0.0, x, &info);
-      x.template segment<4>(ix::rotor_w_sq) = info.rotor_target;
-    }
-  }
-
- private:
-  const SimSetup& s_;
-  const Controller& c_;
-  QuadParams truth_;
-  Plant plant_;
-  const TaskReference& task_;
-  bool feedforward_;
-  Vec3 noise_r_ = Vec3::Zero();
-  Vec3 noise_eta_ = Vec3::Zero();
-  bool noisy_attitude_ = false;
-  bool delayed_ = false;
-  double inv_tau_ = 0.0;
-  Measurement held_y_;
-  EulerTrig held_trig_{Vec3::Zero()};
-};
 
 std::string sentence_for(RunStatus s, double t) {
   char buf[160];
@@ -235,7 +58,8 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   const auto wall0 = std::chrono::steady_clock::now();
   using Loop = ClosedLoop<Controller, kLag>;
   using SimState = typename Loop::SimState;
-  Loop loop(s, sample, controller);
+  Loop loop(s, sample.truth, sample.wind_I,
+            kLag ? 1.0 / sample.rotor_time_constant : 0.0, controller);
   const double Ts = loop.duration();
   const double h = s.step;
   const long N = std::lround(Ts / h);
@@ -244,9 +68,6 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   const double noise_sd = std::sqrt(sample.noise_variance);
   Rng rng(derive_seed(sample.noise_seed, {kNoiseStream}));
 
-  RunSummary sum;
-  sum.Ts = Ts;
-  sum.pe_hover = pe_hover;
   if (sink) sink->begin(N + 1);
 
   SimState x = SimState::Zero();
@@ -295,13 +116,12 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
 
   auto f = [&loop](double t, const SimState& xs) { return loop.derivative(t, xs, nullptr); };
 
-  Vec3 sq_pos = Vec3::Zero(), sq_att = Vec3::Zero();
-  double sum_L_sq = 0.0, sum_i_sq = 0.0;
+  RunScore<double> score;
   double dp45_h = h;
   long dp45_evals = 0;
-  RunStatus status = RunStatus::Completed;
-  double t_end = Ts;
-  StageInfo info;
+  RunEnd end;
+  end.t_end = Ts;
+  typename Loop::StageInfo info;
 
   for (long k = 0; k <= N; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -313,18 +133,14 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
 
     // Divergence is judged on the grid, before the step.
     const Reference ref_k = loop.reference(t);
-    const Vec3 eta = x.template segment<3>(ix::eta);
-    // A sum is finite only if every term is: one reduction instead of a check per element,
-    // with the full check only when the sum is not finite (it may have overflowed).
-    if (!std::isfinite(x.sum()) && !x.allFinite()) {
-      status = RunStatus::DivergedNonFinite;
-    } else if (std::abs(eta[0]) > s.divergence.max_tilt || std::abs(eta[1]) > s.divergence.max_tilt) {
-      status = RunStatus::DivergedTilt;
-    } else if ((ref_k.pos - x.template segment<3>(ix::r)).norm() > s.divergence.max_position_error) {
-      status = RunStatus::DivergedPosition;
-    }
-    if (status != RunStatus::Completed) {
-      t_end = t;
+    bool nonfinite = false, tilt = false, position = false;
+    divergence_status<double>(s, x, ref_k, nonfinite, tilt, position);
+    end.status = nonfinite  ? RunStatus::DivergedNonFinite
+                 : tilt     ? RunStatus::DivergedTilt
+                 : position ? RunStatus::DivergedPosition
+                            : RunStatus::Completed;
+    if (end.status != RunStatus::Completed) {
+      end.t_end = t;
       break;
     }
     hold_measurement(k);
@@ -334,24 +150,10 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     // Score the sample at t_k.
     const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
     const CostTerms Lt = cost_terms(s.cost, I, t, Ts, pe_hover);
-    const Vec3 eta_d(x[ix::att_d], x[ix::att_d + 1], info.ref.psi);
-    const Vec3 e_pos = info.ref.pos - x.template segment<3>(ix::r);
-    const Vec3 e_att = eta_d - eta;
-    sq_pos += e_pos.cwiseAbs2();
-    sq_att += e_att.cwiseAbs2();
-    sum_L_sq += Lt.L * Lt.L;
-    sum_i_sq += info.currents.squaredNorm();
-    sum.peak_current = std::max(sum.peak_current, info.currents.maxCoeff());
-    sum.peak_tilt = std::max(sum.peak_tilt, std::max(std::abs(eta[0]), std::abs(eta[1])));
-    if (info.act.out_of_range) {
-      ++sum.infeasible_samples;
-      if (s.actuator == ActuatorMode::Clipped) ++sum.clipped_samples;
-    }
-    if (info.out.thrust_floor_active) ++sum.thrust_floor_samples;
-    if (info.out.tilt_limit_active) ++sum.tilt_limit_samples;
-    ++sum.samples;
+    score.add(s, x, info, Lt, true);
 
     if (sink) {
+      const Vec3 eta = x.template segment<3>(ix::eta);
       Sample smp;
       smp.t = t;
       smp.x.r_I = x.template segment<3>(ix::r);
@@ -360,9 +162,9 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
       smp.x.zeta_B = x.template segment<3>(ix::zeta);
       smp.y = info.y;
       smp.ref = info.ref;
-      smp.eta_d = eta_d;
-      smp.e_pos = e_pos;
-      smp.e_att = e_att;
+      smp.eta_d = Vec3(x[ix::att_d], x[ix::att_d + 1], info.ref.psi);
+      smp.e_pos = info.ref.pos - x.template segment<3>(ix::r);
+      smp.e_att = smp.eta_d - eta;
       smp.command = info.out.command;
       smp.applied = info.act.applied;
       smp.w = info.act.w;
@@ -393,31 +195,51 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
         Dp45Stats st;
         const bool ok = dp45_advance(f, t, t + h, x, dp45_h, o, st);
         dp45_evals += st.evaluations;
-        if (!ok) status = RunStatus::SolverFailed;
+        if (!ok) end.status = RunStatus::SolverFailed;
         break;
       }
     }
-    ++sum.steps;
-    if (status != RunStatus::Completed) {
-      t_end = t + h;
+    ++end.steps;
+    if (end.status != RunStatus::Completed) {
+      end.t_end = t + h;
       break;
     }
   }
 
+  end.integrals = CostIntegrals{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
+  RunSummary sum = finish_run(s, score, end, Ts, pe_hover, dp45_evals);
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return sum;
+}
+
+}  // namespace
+
+RunSummary finish_run(const SimSetup& s, const RunScore<double>& score, const RunEnd& end,
+                      double Ts, double pe_hover, long dp45_evals) {
+  RunSummary sum;
+  sum.Ts = Ts;
+  sum.pe_hover = pe_hover;
+  sum.steps = end.steps;
+  sum.samples = score.samples;
+  sum.peak_current = score.peak_current;
+  sum.peak_tilt = score.peak_tilt;
+  sum.infeasible_samples = score.infeasible;
+  sum.clipped_samples = score.clipped;
+  sum.thrust_floor_samples = score.thrust_floor;
+  sum.tilt_limit_samples = score.tilt_limit;
   const double n = static_cast<double>(std::max(sum.samples, 1L));
-  sum.status = status;
-  sum.diverged = status != RunStatus::Completed;
-  sum.t_end = t_end;
-  sum.sentence = sentence_for(status, t_end);
-  sum.rms_pos = (sq_pos / n).cwiseSqrt();
-  sum.rms_att = (sq_att / n).cwiseSqrt();
-  sum.rms_current = std::sqrt(sum_i_sq / (4.0 * n));
-  sum.energy_J = x[ix::cost_pe];
-  const CostIntegrals I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
-  sum.terms = cost_terms(s.cost, I, t_end, Ts, pe_hover);
-  sum.L_rms = std::sqrt(sum_L_sq / n);
+  sum.status = end.status;
+  sum.diverged = end.status != RunStatus::Completed;
+  sum.t_end = end.t_end;
+  sum.sentence = sentence_for(end.status, end.t_end);
+  sum.rms_pos = (score.sq_pos / n).cwiseSqrt();
+  sum.rms_att = (score.sq_att / n).cwiseSqrt();
+  sum.rms_current = std::sqrt(score.sum_i_sq / (4.0 * n));
+  sum.energy_J = end.integrals.pe;
+  sum.terms = cost_terms(s.cost, end.integrals, end.t_end, Ts, pe_hover);
+  sum.L_rms = std::sqrt(score.sum_L_sq / n);
   if (sum.diverged) {
-    const double p = divergence_penalty(s.divergence, t_end, Ts);
+    const double p = divergence_penalty(s.divergence, end.t_end, Ts);
     sum.terms.L = p;
     sum.L_rms = p;
     sum.objective = p;
@@ -427,11 +249,8 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   const long stage_evals = s.method == IntegratorMethod::BS3 ? 3 : 4;
   sum.solver_evaluations =
       s.method == IntegratorMethod::DP45 ? dp45_evals + sum.samples : stage_evals * sum.steps + 1;
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }
-
-}  // namespace
 
 std::string_view run_status_name(RunStatus s) {
   switch (s) {

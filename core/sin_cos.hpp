@@ -16,12 +16,16 @@
 // rounding mode for every call.
 #include <cmath>
 
+#include "core/simd/lanes.hpp"
+
 namespace quadtune {
 
-struct SinCos {
-  double s;  ///< sin x
-  double c;  ///< cos x
+template <class T>
+struct SinCosOf {
+  T s;  ///< sin x
+  T c;  ///< cos x
 };
+using SinCos = SinCosOf<double>;
 
 namespace detail {
 
@@ -71,6 +75,31 @@ inline void sin_cos2(double x0, double x1, SinCos& r0, SinCos& r1) {
   detail::sin_cos_kernel(V2{x0, x1}, s, c);
   r0 = {s[0], c[0]};
   r1 = {s[1], c[1]};
+}
+
+/// sin_cos lane by lane: the kernel for every lane, then the scalar form for the lanes outside
+/// its range (so each lane is sin_cos of its own angle, bit for bit).
+template <int W>
+inline SinCosOf<Lanes<W>> sin_cos(Lanes<W> x) {
+  const Lanes<W> ax = abs_of(x);
+  const LaneMask<W> in = (ax <= Lanes<W>(detail::kQuarterPi)) & (ax >= Lanes<W>(0x1p-27));
+  SinCosOf<Lanes<W>> r;
+  detail::sin_cos_kernel(x, r.s, r.c);
+  if (!all(in)) {
+    for (int i = 0; i < W; ++i) {
+      if (in[i]) continue;
+      const SinCos one = sin_cos(x[i]);
+      r.s.set(i, one.s);
+      r.c.set(i, one.c);
+    }
+  }
+  return r;
+}
+
+template <int W>
+inline void sin_cos2(Lanes<W> x0, Lanes<W> x1, SinCosOf<Lanes<W>>& r0, SinCosOf<Lanes<W>>& r1) {
+  r0 = sin_cos(x0);
+  r1 = sin_cos(x1);
 }
 
 }  // namespace quadtune

@@ -1,15 +1,106 @@
 #include "tuner/thread_backend.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
+
+#include "core/simd/lane_batch.hpp"
+#include "tuner/guarded.hpp"
 
 namespace quadtune {
+
+namespace {
+
+/// The outcome of a run the lanes simulated, as run_pair would make it of the same summary.
+RunOutcome outcome_of(const RunSummary& r, const SimSetup& setup) {
+  RunOutcome o;
+  const Guarded g = guarded(
+      [&] {
+        o.diverged = r.diverged;
+        o.simulated = true;
+        o.infeasible_fraction =
+            r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
+        o.peak_current = r.peak_current;
+        o.peak_tilt = r.peak_tilt;
+        return r.objective;
+      },
+      failure_penalty(setup.divergence));
+  o.cost = g.cost;
+  o.failed = g.failure != Guarded::None;
+  return o;
+}
+
+/// Up to kLaneWidth (candidate, case) pairs of one setup and one controller kind.
+struct LaneTask {
+  std::vector<std::size_t> pairs;  // indices k = candidate * S + case
+};
+
+}  // namespace
 
 void ThreadBackend::run(std::span<const Candidate> candidates,
                         std::span<const ScenarioCase> scenarios, std::span<RunOutcome> out) {
   const std::size_t S = scenarios.size();
   if (out.size() != candidates.size() * S)
     throw std::invalid_argument("ThreadBackend::run: out has the wrong size");
-  pool_.for_each(out.size(), [&](std::size_t k) { out[k] = run_pair(candidates[k / S], scenarios[k % S]); });
+  if (!lanes_enabled()) {
+    pool_.for_each(out.size(), [&](std::size_t k) { out[k] = run_pair(candidates[k / S], scenarios[k % S]); });
+    return;
+  }
+
+  // Pairs the lanes can take, grouped by setup and controller kind, in index order, eight to a
+  // task; the rest run one by one. Which pairs share a batch does not change any result (each
+  // lane is its scalar run, bit for bit), so the grouping is free to favour full batches.
+  std::vector<LaneTask> tasks;
+  std::vector<std::size_t> single;
+  struct Group {
+    const SimSetup* setup;
+    ControllerKind kind;
+    std::size_t task;  // the task being filled
+  };
+  std::vector<Group> groups;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const Candidate& c = candidates[k / S];
+    const ScenarioCase& sc = scenarios[k % S];
+    if (c.fixed_cost || !c.controller || lanes_unsupported(*sc.setup)) {
+      single.push_back(k);
+      continue;
+    }
+    const ControllerKind kind = kind_of(*c.controller);
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const Group& x) { return x.setup == sc.setup && x.kind == kind; });
+    if (g == groups.end() || tasks[g->task].pairs.size() == static_cast<std::size_t>(kLaneWidth)) {
+      tasks.emplace_back();
+      if (g == groups.end())
+        groups.push_back({sc.setup, kind, tasks.size() - 1});
+      else
+        g->task = tasks.size() - 1;
+    }
+    const auto& gg = g == groups.end() ? groups.back() : *g;
+    tasks[gg.task].pairs.push_back(k);
+  }
+
+  pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {
+    if (t >= tasks.size()) {
+      const std::size_t k = single[t - tasks.size()];
+      out[k] = run_pair(candidates[k / S], scenarios[k % S]);
+      return;
+    }
+    const std::vector<std::size_t>& pairs = tasks[t].pairs;
+    LaneRun runs[kLaneWidth];
+    RunSummary sums[kLaneWidth];
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      runs[i] = {&*candidates[pairs[i] / S].controller, &scenarios[pairs[i] % S].sample};
+    const SimSetup& setup = *scenarios[pairs[0] % S].setup;
+    try {
+      simulate_lanes(setup, std::span<const LaneRun>(runs, pairs.size()),
+                     std::span<RunSummary>(sums, pairs.size()));
+    } catch (...) {
+      // The scalar path, with its guard, says what went wrong run by run.
+      for (std::size_t k : pairs) out[k] = run_pair(candidates[k / S], scenarios[k % S]);
+      return;
+    }
+    for (std::size_t i = 0; i < pairs.size(); ++i) out[pairs[i]] = outcome_of(sums[i], setup);
+  });
 }
 
 }  // namespace quadtune

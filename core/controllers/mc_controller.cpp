@@ -41,37 +41,17 @@ constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
+template <>
 const std::array<std::string_view, McGains::size>& McGains::names() { return kNames; }
+template <>
 const std::array<std::string_view, McGains::size>& McGains::docs() { return kDocs; }
+template <>
 Eigen::VectorXd McGains::to_vector() const { return kTable.to_vector(*this); }
+template <>
 McGains McGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+template <>
 std::optional<std::string> McGains::validate() const { return kTable.validate(*this); }
 
-McController::McController(const McGains& gains, const ControllerContext& context)
-    : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-  check_controller_inputs(g_.validate(), ctx_);
-}
 
-ControllerOutput McController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s, const EulerTrig& /*trig_y*/) const {
-  const QuadParams& p = ctx_.nominal;
-  const ControllerOptions& o = ctx_.options;
-  ControllerOutput out;
-
-  const PositionErrors e = position_errors(y, ref);
-  const Vec3 a_c = ref.acc + g_.kd.cwiseProduct(e.e_v) + g_.kp.cwiseProduct(e.e_r) +
-                   g_.ki.cwiseProduct(s.xi);
-  finish_outer_loop(yaw_frame(a_c.x(), a_c.y(), sin_cos(ref.psi)) / p.g, e.e_r, s, o, out);
-  out.command.F = apply_thrust_floor(p.m * (p.g + a_c.z()), thrust_floor_force(ctx_), o, out);
-
-  const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
-  const Vec3 e_o = d.eta - y.eta;
-  // The nominal inertia is diagonal (QuadParams::inertia()): a product per axis.
-  out.command.tau_B = I_hat_.diagonal().cwiseProduct(d.eta_ddot + g_.kpo.cwiseProduct(e_o) +
-                                g_.kio.cwiseProduct(s.xi_eta) +
-                                g_.kdo.cwiseProduct(d.eta_dot - y.eta_dot));
-  out.xi_eta_dot = e_o;
-  return out;
-}
 
 }  // namespace quadtune

@@ -13,10 +13,14 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/reductions.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
@@ -25,13 +29,14 @@
 namespace quadtune {
 
 /// Diagonal gains of MC; the defaults are the paper's tuned values.
-struct McGains {
-  Vec3 kp = Vec3(19.7999, 9.4806, 28.5796);      ///< KpM [1/s^2]
-  Vec3 ki = Vec3(0.1024, 0.095, 0.0921);         ///< KiM [1/s^3]
-  Vec3 kd = Vec3(10.7832, 10.1723, 32.632);      ///< KdM [1/s]
-  Vec3 kpo = Vec3(2018.5, 4733.5, 282.335);      ///< KpoM [1/s^2]
-  Vec3 kio = Vec3(0.1038, 0.1013, 5.0128);       ///< KioM [1/s^3]
-  Vec3 kdo = Vec3(88.9676, 195.9768, 108.8706);  ///< KdoM [1/s]
+template <class T>
+struct McGainsOf {
+  Vec3Of<T> kp = Vec3Of<T>(19.7999, 9.4806, 28.5796);      ///< KpM [1/s^2]
+  Vec3Of<T> ki = Vec3Of<T>(0.1024, 0.095, 0.0921);         ///< KiM [1/s^3]
+  Vec3Of<T> kd = Vec3Of<T>(10.7832, 10.1723, 32.632);      ///< KdM [1/s]
+  Vec3Of<T> kpo = Vec3Of<T>(2018.5, 4733.5, 282.335);      ///< KpoM [1/s^2]
+  Vec3Of<T> kio = Vec3Of<T>(0.1038, 0.1013, 5.0128);       ///< KioM [1/s^3]
+  Vec3Of<T> kdo = Vec3Of<T>(88.9676, 195.9768, 108.8706);  ///< KdoM [1/s]
 
   static constexpr std::size_t size = 18;
   /// kp_x kp_y kp_z ki_x ki_y ki_z kd_x kd_y kd_z kpo_phi kpo_theta kpo_psi
@@ -39,38 +44,74 @@ struct McGains {
   static const std::array<std::string_view, size>& names();
   /// What each gain is, with its unit; same order.
   static const std::array<std::string_view, size>& docs();
-  static McGains paper() { return McGains{}; }
+  static McGainsOf paper() { return McGainsOf{}; }
 
   Eigen::VectorXd to_vector() const;
   /// Throws std::invalid_argument when v.size() != 18.
-  static McGains from_vector(const Eigen::VectorXd& v);
+  static McGainsOf from_vector(const Eigen::VectorXd& v);
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+using McGains = McGainsOf<double>;
+template <> const std::array<std::string_view, McGains::size>& McGains::names();
+template <> const std::array<std::string_view, McGains::size>& McGains::docs();
+template <> Eigen::VectorXd McGains::to_vector() const;
+template <> McGains McGains::from_vector(const Eigen::VectorXd& v);
+template <> std::optional<std::string> McGains::validate() const;
 
-class McController {
+template <class T>
+class McControllerOf {
  public:
-  using Gains = McGains;
+  using Gains = McGainsOf<T>;
+  using Number = T;
   static constexpr ControllerKind kind = ControllerKind::MC;
 
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
-  McController(const McGains& gains, const ControllerContext& context);
+  McControllerOf(const Gains& gains, const ControllerContext& context)
+      : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
+    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
+  }
 
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s) const {
-    return compute(y, ref, s, EulerTrig(y.eta));
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s) const {
+    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
   }
   /// The same with sin/cos of y.eta already taken (core/controller.hpp).
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s, const EulerTrig& trig_y) const;
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const McGains& gains() const { return g_; }
+  const Gains& gains() const { return g_; }
   const ControllerContext& context() const { return ctx_; }
 
  private:
-  McGains g_;
+  Gains g_;
   ControllerContext ctx_;
   Mat3 I_hat_;
 };
+
+using McController = McControllerOf<double>;
+
+template <class T>
+ControllerOutputOf<T> McControllerOf<T>::compute(const MeasurementOf<T>& y, const Reference& ref,
+                                       const ControllerStateOf<T>& s, const EulerTrigOf<T>& /*trig_y*/) const {
+  const QuadParams& p = ctx_.nominal;
+  const ControllerOptions& o = ctx_.options;
+  ControllerOutputOf<T> out;
+
+  const PositionErrors<T> e = position_errors(y, ref);
+  const Vec3Of<T> a_c = ref.acc.template cast<T>() + g_.kd.cwiseProduct(e.e_v) + g_.kp.cwiseProduct(e.e_r) +
+                   g_.ki.cwiseProduct(s.xi);
+  finish_outer_loop(Vec2Of<T>(yaw_frame(a_c.x(), a_c.y(), sin_cos(ref.psi)) / T(p.g)), e.e_r, s, o, out);
+  out.command.F = apply_thrust_floor(p.m * (p.g + a_c.z()), thrust_floor_force(ctx_), o, out);
+
+  const DesiredAttitude<T> d = desired_attitude(s, out.att_d_ddot, ref);
+  const Vec3Of<T> e_o = d.eta - y.eta;
+  // The nominal inertia is diagonal (QuadParams::inertia()): a product per axis.
+  out.command.tau_B = I_hat_.diagonal().template cast<T>().cwiseProduct(d.eta_ddot + g_.kpo.cwiseProduct(e_o) +
+                                g_.kio.cwiseProduct(s.xi_eta) +
+                                g_.kdo.cwiseProduct(d.eta_dot - y.eta_dot));
+  out.xi_eta_dot = e_o;
+  return out;
+}
 
 }  // namespace quadtune

@@ -9,19 +9,22 @@
 
 #include "core/command_filter.hpp"
 #include "core/controller.hpp"
+#include "core/atan.hpp"
 #include "core/sin_cos.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
 namespace quadtune {
 
+template <class T>
 struct PositionErrors {
-  Vec3 e_r;  ///< r_d - r [m]
-  Vec3 e_v;  ///< r_d_dot - r_dot [m/s]
+  Vec3Of<T> e_r;  ///< r_d - r [m]
+  Vec3Of<T> e_v;  ///< r_d_dot - r_dot [m/s]
 };
 
-inline PositionErrors position_errors(const Measurement& y, const Reference& ref) {
-  return {ref.pos - y.r_I, ref.vel - y.v_I};
+template <class T>
+inline PositionErrors<T> position_errors(const MeasurementOf<T>& y, const Reference& ref) {
+  return {ref.pos.cast<T>() - y.r_I, ref.vel.cast<T>() - y.v_I};
 }
 
 /// f_min = thrust_floor_factor m^ g [N].
@@ -36,34 +39,39 @@ inline double thrust_floor_acceleration(const ControllerContext& c) {
 }
 
 /// max(v, v_min) when the floor is on; sets out.thrust_floor_active when it acts.
-inline double apply_thrust_floor(double v, double v_min, const ControllerOptions& o,
-                                 ControllerOutput& out) {
-  if (o.thrust_floor && v < v_min) {
-    out.thrust_floor_active = true;
-    return v_min;
-  }
-  return v;
+template <class T>
+inline T apply_thrust_floor(T v, double v_min, const ControllerOptions& o,
+                            ControllerOutputOf<T>& out) {
+  if (!o.thrust_floor) return v;
+  const MaskOf<T> below = v < T(v_min);
+  out.thrust_floor_active = out.thrust_floor_active || below;
+  return select(below, T(v_min), v);
 }
 
 /// The horizontal vector u turned into the yaw frame of psi, in the (roll, pitch) order of an
 /// attitude command: (u_x s_psi - u_y c_psi, u_x c_psi + u_y s_psi). WC and MC command it
 /// directly (the small-angle form of attitude_from_force).
-inline Vec2 yaw_frame(double ux, double uy, const SinCos& psi) {
-  return Vec2(ux * psi.s - uy * psi.c, ux * psi.c + uy * psi.s);
+template <class T, class Y>
+inline Vec2Of<T> yaw_frame(T ux, T uy, const SinCosOf<Y>& psi) {
+  return Vec2Of<T>(ux * psi.s - uy * psi.c, ux * psi.c + uy * psi.s);
 }
 
 /// (phi, theta) at yaw psi whose thrust axis R(phi, theta, psi) e_z is parallel to f
 /// (f_z > 0): phi = atan(a / f_z), theta = atan(b / sqrt(a^2 + f_z^2)), (a, b) = yaw_frame(f).
-inline Vec2 attitude_from_force(const Vec3& f, const SinCos& psi) {
-  const Vec2 h = yaw_frame(f.x(), f.y(), psi);
-  return Vec2(std::atan(h[0] / f.z()), std::atan(h[1] / std::sqrt(h[0] * h[0] + f.z() * f.z())));
+template <class T, class Y>
+inline Vec2Of<T> attitude_from_force(const Vec3Of<T>& f, const SinCosOf<Y>& psi) {
+  const Vec2Of<T> h = yaw_frame(f.x(), f.y(), psi);
+  return Vec2Of<T>(atan_of(h[0] / f.z()),
+                   atan_of(h[1] / sqrt_of(h[0] * h[0] + f.z() * f.z())));
 }
 
 /// The end of every outer loop: the tilt limit on the raw command, the command filter's
 /// acceleration and the position integrator's derivative.
-inline void finish_outer_loop(const Vec2& att_raw, const Vec3& e_r, const ControllerState& s,
-                              const ControllerOptions& o, ControllerOutput& out) {
-  const TiltLimited tilt = limit_tilt(att_raw, o);
+template <class T>
+inline void finish_outer_loop(const Vec2Of<T>& att_raw, const Vec3Of<T>& e_r,
+                              const ControllerStateOf<T>& s, const ControllerOptions& o,
+                              ControllerOutputOf<T>& out) {
+  const TiltLimited<T> tilt = limit_tilt(att_raw, o);
   out.att_cmd = tilt.att_cmd;
   out.tilt_limit_active = tilt.active;
   out.att_d_ddot = command_filter_acceleration(out.att_cmd, s.att_d, s.att_d_dot, o.filter_wn);

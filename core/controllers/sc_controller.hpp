@@ -19,10 +19,14 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/reductions.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
@@ -31,13 +35,16 @@
 namespace quadtune {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+template <class T>
+using Vec6Of = Eigen::Matrix<T, 6, 1>;
 
 /// Gains of SC per channel (x, y, z, phi, theta, psi); the defaults are the paper's values.
-struct ScGains {
-  Vec6 k3 = (Vec6() << 3.3354, 1.7149, 1.4739, 23.7404, 48.6369, 47.6822).finished();  ///< [1/s]
-  Vec6 q = (Vec6() << 0.2891, 0.3232, 0.4972, 52.6812, 51.2313, 10.5882).finished();   ///< [m/s^2 | rad/s^2]
-  Vec6 lbar = (Vec6() << 2.795, 3.8763, 8.5806, 87.8798, 78.4185, 28.87).finished();   ///< [1/s]
-  Vec6 abar = (Vec6() << 0.0009, 0.0011, 0.0011, 0.0368, 0.02, 0.0583).finished();     ///< [1/s^2]
+template <class T>
+struct ScGainsOf {
+  Vec6Of<T> k3 = (Vec6Of<T>() << 3.3354, 1.7149, 1.4739, 23.7404, 48.6369, 47.6822).finished();  ///< [1/s]
+  Vec6Of<T> q = (Vec6Of<T>() << 0.2891, 0.3232, 0.4972, 52.6812, 51.2313, 10.5882).finished();   ///< [m/s^2 | rad/s^2]
+  Vec6Of<T> lbar = (Vec6Of<T>() << 2.795, 3.8763, 8.5806, 87.8798, 78.4185, 28.87).finished();   ///< [1/s]
+  Vec6Of<T> abar = (Vec6Of<T>() << 0.0009, 0.0011, 0.0011, 0.0368, 0.02, 0.0583).finished();     ///< [1/s^2]
 
   static constexpr std::size_t size = 24;
   /// k3_x k3_y k3_z k3_phi k3_theta k3_psi, then q_*, lbar_*, abar_* with the same suffixes —
@@ -45,40 +52,98 @@ struct ScGains {
   static const std::array<std::string_view, size>& names();
   /// What each gain is, with its unit; same order.
   static const std::array<std::string_view, size>& docs();
-  static ScGains paper() { return ScGains{}; }
+  static ScGainsOf paper() { return ScGainsOf{}; }
 
   Eigen::VectorXd to_vector() const;
   /// Throws std::invalid_argument when v.size() != 24.
-  static ScGains from_vector(const Eigen::VectorXd& v);
+  static ScGainsOf from_vector(const Eigen::VectorXd& v);
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+using ScGains = ScGainsOf<double>;
+template <> const std::array<std::string_view, ScGains::size>& ScGains::names();
+template <> const std::array<std::string_view, ScGains::size>& ScGains::docs();
+template <> Eigen::VectorXd ScGains::to_vector() const;
+template <> ScGains ScGains::from_vector(const Eigen::VectorXd& v);
+template <> std::optional<std::string> ScGains::validate() const;
 
-class ScController {
+template <class T>
+class ScControllerOf {
  public:
-  using Gains = ScGains;
+  using Gains = ScGainsOf<T>;
+  using Number = T;
   static constexpr ControllerKind kind = ControllerKind::SC;
 
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
-  ScController(const ScGains& gains, const ControllerContext& context);
+  ScControllerOf(const Gains& gains, const ControllerContext& context)
+      : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
+    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
+  }
 
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s) const {
-    return compute(y, ref, s, EulerTrig(y.eta));
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s) const {
+    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
   }
   /// The same with sin/cos of y.eta already taken (core/controller.hpp).
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s, const EulerTrig& trig_y) const;
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const ScGains& gains() const { return g_; }
+  const Gains& gains() const { return g_; }
   const ControllerContext& context() const { return ctx_; }
 
  private:
-  double sgn(double s) const;
+  // sgn or the boundary layer sat(s / w) (docs/controllers.md).
+  T sgn(T s) const {
+    const double w = ctx_.options.sign_boundary;
+    if (w > 0.0) return clamp_of(T(s / w), T(-1.0), T(1.0));
+    return select(s > T(0.0), T(1.0), select(s < T(0.0), T(-1.0), T(0.0)));
+  }
 
-  ScGains g_;
+  Gains g_;
   ControllerContext ctx_;
   Mat3 I_hat_;
 };
+
+using ScController = ScControllerOf<double>;
+
+template <class T>
+ControllerOutputOf<T> ScControllerOf<T>::compute(const MeasurementOf<T>& y, const Reference& ref,
+                                       const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const {
+  const QuadParams& p = ctx_.nominal;
+  const ControllerOptions& o = ctx_.options;
+  ControllerOutputOf<T> out;
+
+  // Position channels j = 0..2: they set the attitude command, so they come first.
+  const PositionErrors<T> e = position_errors(y, ref);
+  Vec3Of<T> v_r;
+  for (int j = 0; j < 3; ++j) {
+    const T sj = e.e_v[j] + g_.lbar[j] * e.e_r[j] + g_.abar[j] * s.xi[j];
+    v_r[j] = ref.acc[j] + g_.lbar[j] * e.e_v[j] + g_.abar[j] * e.e_r[j] + g_.k3[j] * sj +
+             g_.q[j] * sgn(sj);
+  }
+  const T w = apply_thrust_floor(v_r.z() + p.g, thrust_floor_acceleration(ctx_), o, out);
+  out.command.F = p.m * sqrt_of(v_r.x() * v_r.x() + v_r.y() * v_r.y() + w * w);
+  // SC uses the measured yaw where the others use psi_d (docs/controllers.md).
+  const SinCosOf<T> yaw{trig_y.ss, trig_y.cs};
+  finish_outer_loop(attitude_from_force(Vec3Of<T>(v_r.x(), v_r.y(), w), yaw), e.e_r, s, o, out);
+
+  // Attitude channels j = 3..5.
+  const DesiredAttitude<T> d = desired_attitude(s, out.att_d_ddot, ref);
+  const Vec3Of<T> e_o = d.eta - y.eta;
+  const Vec3Of<T> e_o_dot = d.eta_dot - y.eta_dot;
+  Vec3Of<T> v_o;
+  for (int j = 0; j < 3; ++j) {
+    const int c = 3 + j;
+    const T sj = e_o_dot[j] + g_.lbar[c] * e_o[j] + g_.abar[c] * s.xi_eta[j];
+    v_o[j] = d.eta_ddot[j] + g_.lbar[c] * e_o_dot[j] + g_.abar[c] * e_o[j] + g_.k3[c] * sj +
+             g_.q[c] * sgn(sj);
+  }
+  const Mat3Of<T> I_hat = I_hat_.template cast<T>();
+  const Vec3Of<T> Iz = I_hat * y.zeta_B;
+  out.command.tau_B =
+      I_hat * (trig_y.W() * v_o + trig_y.W_dot(y.eta_dot) * y.eta_dot) + cross3(y.zeta_B, Iz);
+  out.xi_eta_dot = e_o;
+  return out;
+}
 
 }  // namespace quadtune

@@ -41,36 +41,17 @@ constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
+template <>
 const std::array<std::string_view, WcGains::size>& WcGains::names() { return kNames; }
+template <>
 const std::array<std::string_view, WcGains::size>& WcGains::docs() { return kDocs; }
+template <>
 Eigen::VectorXd WcGains::to_vector() const { return kTable.to_vector(*this); }
+template <>
 WcGains WcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
+template <>
 std::optional<std::string> WcGains::validate() const { return kTable.validate(*this); }
 
-WcController::WcController(const WcGains& gains, const ControllerContext& context)
-    : g_(gains), ctx_(context) {
-  check_controller_inputs(g_.validate(), ctx_);
-}
 
-ControllerOutput WcController::compute(const Measurement& y, const Reference& ref,
-                                       const ControllerState& s, const EulerTrig& trig_y) const {
-  const QuadParams& p = ctx_.nominal;
-  const ControllerOptions& o = ctx_.options;
-  ControllerOutput out;
-
-  const PositionErrors e = position_errors(y, ref);
-  const Vec3 u = g_.kp.cwiseProduct(e.e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e.e_v);
-  finish_outer_loop(yaw_frame(u.x(), u.y(), sin_cos(ref.psi)), e.e_r, s, o, out);
-
-  const double cf = trig_y.cf, ct = trig_y.ct;
-  out.command.F =
-      apply_thrust_floor(p.m * p.g / (cf * ct) + u.z(), thrust_floor_force(ctx_), o, out);
-
-  const DesiredAttitude d = desired_attitude(s, out.att_d_ddot, ref);
-  out.command.tau_B = g_.kp_att.cwiseProduct(d.eta - y.eta) - g_.kd_att.cwiseProduct(y.eta_dot);
-  // WC has no attitude integrator; its state stays at zero.
-  out.xi_eta_dot.setZero();
-  return out;
-}
 
 }  // namespace quadtune

@@ -12,10 +12,14 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/gain_vector.hpp"
+#include "core/controllers/outer_loop.hpp"
+#include "core/reductions.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
 #include "core/types.hpp"
@@ -24,12 +28,13 @@
 namespace quadtune {
 
 /// Gains of WC; the defaults are the paper's tuned values.
-struct WcGains {
-  Vec3 kp = Vec3(0.8493, 0.8358, 5.4532);         ///< kpx kpy [rad/m], kpz [N/m]
-  Vec3 ki = Vec3(0.0104, 0.0082, 0.079);          ///< kix kiy [rad/(m s)], kiz [N/(m s)]
-  Vec3 kd = Vec3(0.8577, 1.1615, 3.1281);         ///< kdx kdy [rad s/m], kdz [N s/m]
-  Vec3 kp_att = Vec3(37.862, 37.5587, 88.3806);   ///< kp_phi kp_theta kp_psi [N m/rad]
-  Vec3 kd_att = Vec3(4.4508, 5.1839, 6.5328);     ///< kd_phi kd_theta kd_psi [N m s/rad]
+template <class T>
+struct WcGainsOf {
+  Vec3Of<T> kp = Vec3Of<T>(0.8493, 0.8358, 5.4532);         ///< kpx kpy [rad/m], kpz [N/m]
+  Vec3Of<T> ki = Vec3Of<T>(0.0104, 0.0082, 0.079);          ///< kix kiy [rad/(m s)], kiz [N/(m s)]
+  Vec3Of<T> kd = Vec3Of<T>(0.8577, 1.1615, 3.1281);         ///< kdx kdy [rad s/m], kdz [N s/m]
+  Vec3Of<T> kp_att = Vec3Of<T>(37.862, 37.5587, 88.3806);   ///< kp_phi kp_theta kp_psi [N m/rad]
+  Vec3Of<T> kd_att = Vec3Of<T>(4.4508, 5.1839, 6.5328);     ///< kd_phi kd_theta kd_psi [N m s/rad]
 
   static constexpr std::size_t size = 15;
   /// kpx kix kdx kpy kiy kdy kpz kiz kdz kp_phi kd_phi kp_theta kd_theta kp_psi kd_psi —
@@ -37,37 +42,72 @@ struct WcGains {
   static const std::array<std::string_view, size>& names();
   /// What each gain is, with its unit; same order.
   static const std::array<std::string_view, size>& docs();
-  static WcGains paper() { return WcGains{}; }
+  static WcGainsOf paper() { return WcGainsOf{}; }
 
   Eigen::VectorXd to_vector() const;
   /// Throws std::invalid_argument when v.size() != 15.
-  static WcGains from_vector(const Eigen::VectorXd& v);
+  static WcGainsOf from_vector(const Eigen::VectorXd& v);
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
+using WcGains = WcGainsOf<double>;
+template <> const std::array<std::string_view, WcGains::size>& WcGains::names();
+template <> const std::array<std::string_view, WcGains::size>& WcGains::docs();
+template <> Eigen::VectorXd WcGains::to_vector() const;
+template <> WcGains WcGains::from_vector(const Eigen::VectorXd& v);
+template <> std::optional<std::string> WcGains::validate() const;
 
-class WcController {
+template <class T>
+class WcControllerOf {
  public:
-  using Gains = WcGains;
+  using Gains = WcGainsOf<T>;
+  using Number = T;
   static constexpr ControllerKind kind = ControllerKind::WC;
 
   /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
-  WcController(const WcGains& gains, const ControllerContext& context);
+  WcControllerOf(const Gains& gains, const ControllerContext& context)
+      : g_(gains), ctx_(context) {
+    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
+  }
 
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s) const {
-    return compute(y, ref, s, EulerTrig(y.eta));
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s) const {
+    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
   }
   /// The same with sin/cos of y.eta already taken (core/controller.hpp).
-  ControllerOutput compute(const Measurement& y, const Reference& ref,
-                           const ControllerState& s, const EulerTrig& trig_y) const;
+  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
+                                const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const WcGains& gains() const { return g_; }
+  const Gains& gains() const { return g_; }
   const ControllerContext& context() const { return ctx_; }
 
  private:
-  WcGains g_;
+  Gains g_;
   ControllerContext ctx_;
 };
+
+using WcController = WcControllerOf<double>;
+
+template <class T>
+ControllerOutputOf<T> WcControllerOf<T>::compute(const MeasurementOf<T>& y, const Reference& ref,
+                                       const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const {
+  const QuadParams& p = ctx_.nominal;
+  const ControllerOptions& o = ctx_.options;
+  ControllerOutputOf<T> out;
+
+  const PositionErrors<T> e = position_errors(y, ref);
+  const Vec3Of<T> u = g_.kp.cwiseProduct(e.e_r) + g_.ki.cwiseProduct(s.xi) + g_.kd.cwiseProduct(e.e_v);
+  finish_outer_loop(yaw_frame(u.x(), u.y(), sin_cos(ref.psi)), e.e_r, s, o, out);
+
+  const T cf = trig_y.cf, ct = trig_y.ct;
+  out.command.F =
+      apply_thrust_floor(p.m * p.g / (cf * ct) + u.z(), thrust_floor_force(ctx_), o, out);
+
+  const DesiredAttitude<T> d = desired_attitude(s, out.att_d_ddot, ref);
+  out.command.tau_B = g_.kp_att.cwiseProduct(d.eta - y.eta) - g_.kd_att.cwiseProduct(y.eta_dot);
+  // WC has no attitude integrator; its state stays at zero.
+  out.xi_eta_dot.setZero();
+  return out;
+}
 
 }  // namespace quadtune

@@ -15,25 +15,24 @@
 // The embedded second-order solution (and the FSAL stage f(t + h, x(t + h))) are not used:
 // the step is fixed. The simulation evaluates stage 1 itself, because it records its outputs
 // there, and passes it in as k1; the overload without k1 computes it.
-// F is called as f(double t, const StateVec<N>& x) -> StateVec<N>.
+// F is called as f(double t, const X& x) -> StateVec<N>.
 #include "core/integrators/integrator.hpp"
 
 namespace quadtune {
 
-template <int N, class F>
-StateVec<N> bs3_step(const F& f, double t, double h, const StateVec<N>& x,
-                     const StateVec<N>& k1) {
-  const StateVec<N> x2 = x + (0.5 * h) * k1;
-  const StateVec<N> k2 = f(t + 0.5 * h, x2);
-  const StateVec<N> x3 = x + (0.75 * h) * k2;
-  const StateVec<N> k3 = f(t + 0.75 * h, x3);
+template <class X, class F>
+X bs3_step(const F& f, double t, double h, const X& x, const X& k1) {
+  const X x2 = x + (0.5 * h) * k1;
+  const X k2 = f(t + 0.5 * h, x2);
+  const X x3 = x + (0.75 * h) * k2;
+  const X k3 = f(t + 0.75 * h, x3);
   return x + h * ((2.0 / 9.0) * k1 + (1.0 / 3.0) * k2 + (4.0 / 9.0) * k3);
 }
 
-template <int N, class F>
-StateVec<N> bs3_step(const F& f, double t, double h, const StateVec<N>& x) {
-  const StateVec<N> k1 = f(t, x);
-  return bs3_step<N>(f, t, h, x, k1);
+template <class X, class F>
+X bs3_step(const F& f, double t, double h, const X& x) {
+  const X k1 = f(t, x);
+  return bs3_step(f, t, h, x, k1);
 }
 
 }  // namespace quadtune

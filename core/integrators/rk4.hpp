@@ -15,28 +15,27 @@
 //                           | 1/6  1/3  1/3  1/6
 //
 // As for bs3_step, the caller may supply k1 = f(t, x) (the simulation records outputs at
-// stage 1). F is called as f(double t, const StateVec<N>& x) -> StateVec<N>.
+// stage 1). F is called as f(double t, const X& x) -> StateVec<N>.
 #include "core/integrators/integrator.hpp"
 
 namespace quadtune {
 
-template <int N, class F>
-StateVec<N> rk4_step(const F& f, double t, double h, const StateVec<N>& x,
-                     const StateVec<N>& k1) {
+template <class X, class F>
+X rk4_step(const F& f, double t, double h, const X& x, const X& k1) {
   const double half = 0.5 * h;
-  const StateVec<N> x2 = x + half * k1;
-  const StateVec<N> k2 = f(t + half, x2);
-  const StateVec<N> x3 = x + half * k2;
-  const StateVec<N> k3 = f(t + half, x3);
-  const StateVec<N> x4 = x + h * k3;
-  const StateVec<N> k4 = f(t + h, x4);
+  const X x2 = x + half * k1;
+  const X k2 = f(t + half, x2);
+  const X x3 = x + half * k2;
+  const X k3 = f(t + half, x3);
+  const X x4 = x + h * k3;
+  const X k4 = f(t + h, x4);
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
-template <int N, class F>
-StateVec<N> rk4_step(const F& f, double t, double h, const StateVec<N>& x) {
-  const StateVec<N> k1 = f(t, x);
-  return rk4_step<N>(f, t, h, x, k1);
+template <class X, class F>
+X rk4_step(const F& f, double t, double h, const X& x) {
+  const X k1 = f(t, x);
+  return rk4_step(f, t, h, x, k1);
 }
 
 }  // namespace quadtune

@@ -143,6 +143,27 @@ TEST_F(TuneJob, OneAndTwoThreadsGiveIdenticalGainsAndHistory) {
   EXPECT_EQ(history_without_time(*dir_ / "quick1"), history_without_time(*dir_ / "quick2"));
 }
 
+TEST_F(TuneJob, TheLanesGiveTheScalarPathsGainsAndHistory) {
+  // One simulation at a time is the default; --simd auto batches eight per thread
+  // (docs/model.md#simulations-in-lanes).
+  const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                              (*dir_ / "quick-scalar").string() + " --threads 1 --simd auto --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(*dir_ / "quick-scalar" / "best.json")["gains"],
+            read_json(*dir_ / "quick2" / "best.json")["gains"]);
+  EXPECT_EQ(read_json(*dir_ / "quick-scalar" / "best.json")["cost"],
+            read_json(*dir_ / "quick2" / "best.json")["cost"]);
+  EXPECT_EQ(history_without_time(*dir_ / "quick-scalar"), history_without_time(*dir_ / "quick2"));
+}
+
+TEST_F(TuneJob, AnUnknownSimdTargetExitsWith2AndWritesNothing) {
+  const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
+                              (*dir_ / "simd-bad").string() + " --simd avx1024 --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--simd = avx1024: expected one of auto"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(*dir_ / "simd-bad"));
+}
+
 TEST_F(TuneJob, ARunStoppedBySigintResumesToTheUninterruptedResult) {
   const auto out = *dir_ / "sigint";
   const int status = interrupt_run((*dir_ / "killable.toml").string(), out, SIGINT, 3);

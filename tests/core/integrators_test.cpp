@@ -42,12 +42,12 @@ double global_error(Step step, double T, int n) {
 
 struct Bs3 {
   template <class F> V2 operator()(const F& f, double t, double h, const V2& x) const {
-    return bs3_step<2>(f, t, h, x);
+    return bs3_step(f, t, h, x);
   }
 };
 struct Rk4 {
   template <class F> V2 operator()(const F& f, double t, double h, const V2& x) const {
-    return rk4_step<2>(f, t, h, x);
+    return rk4_step(f, t, h, x);
   }
 };
 
@@ -79,7 +79,7 @@ TEST(Bs3, EvaluatesStagesAtSpecTimes) {
     times[calls++] = t;
     return x;
   };
-  (void)bs3_step<2>(f, 1.0, 0.1, V2(1.0, 2.0));
+  (void)bs3_step(f, 1.0, 0.1, V2(1.0, 2.0));
   ASSERT_EQ(calls, 3);
   EXPECT_EQ(times[0], 1.0);
   EXPECT_EQ(times[1], 1.0 + 0.05);
@@ -91,8 +91,8 @@ TEST(Bs3, SuppliedFirstStageGivesBitIdenticalStep) {
   const V2 x(0.7, -0.3);
   const double t = 0.37, h = 1e-3;
   const V2 k1 = f(t, x);
-  const V2 plain = bs3_step<2>(f, t, h, x);
-  const V2 supplied = bs3_step<2>(f, t, h, x, k1);
+  const V2 plain = bs3_step(f, t, h, x);
+  const V2 supplied = bs3_step(f, t, h, x, k1);
   EXPECT_EQ(plain[0], supplied[0]);
   EXPECT_EQ(plain[1], supplied[1]);
 }
@@ -102,8 +102,8 @@ TEST(Rk4, SuppliedFirstStageGivesBitIdenticalStep) {
   const V2 x(0.7, -0.3);
   const double t = 0.37, h = 1e-3;
   const V2 k1 = f(t, x);
-  const V2 plain = rk4_step<2>(f, t, h, x);
-  const V2 supplied = rk4_step<2>(f, t, h, x, k1);
+  const V2 plain = rk4_step(f, t, h, x);
+  const V2 supplied = rk4_step(f, t, h, x, k1);
   EXPECT_EQ(plain[0], supplied[0]);
   EXPECT_EQ(plain[1], supplied[1]);
 }
@@ -275,8 +275,8 @@ TEST(Integrators, StepsAllocateNothing) {
   double h = -1.0;
   const long before = g_allocations;
   for (int k = 0; k < 10; ++k) {
-    x = bs3_step<12>(f, k * 1e-3, 1e-3, x);
-    x = rk4_step<12>(f, k * 1e-3, 1e-3, x, f(k * 1e-3, x));
+    x = bs3_step(f, k * 1e-3, 1e-3, x);
+    x = rk4_step(f, k * 1e-3, 1e-3, x, f(k * 1e-3, x));
   }
   const bool ok = dp45_advance<12>(f, 0.0, 1.0, x, h, Dp45Options{}, stats);
   EXPECT_EQ(g_allocations - before, 0);

@@ -56,7 +56,7 @@ TEST(Plant, FreeFallFollowsParabola) {
   const ConstantInputOde f{plant, Wrench{}};
   X12 x = pack(RigidState{});
   const double h = 0.01;
-  for (int k = 0; k < 200; ++k) x = rk4_step<12>(f, k * h, h, x);
+  for (int k = 0; k < 200; ++k) x = rk4_step(f, k * h, h, x);
   const double t = 2.0;
   EXPECT_NEAR(x[2], -0.5 * p.g * t * t, 1e-10);
   EXPECT_NEAR(x[5], -p.g * t, 1e-11);
@@ -73,7 +73,7 @@ TEST(Plant, HoverThrustHoldsLevelVehicleStill) {
   const ConstantInputOde f{plant, u};
   X12 x = pack(RigidState{});
   const double h = 1e-3;
-  for (int k = 0; k < 10000; ++k) x = bs3_step<12>(f, k * h, h, x);
+  for (int k = 0; k < 10000; ++k) x = bs3_step(f, k * h, h, x);
   EXPECT_LE(x.cwiseAbs().maxCoeff(), 1e-12) << x.transpose();
 }
 
@@ -94,7 +94,7 @@ TEST(Plant, PureRollTorqueSpinsAboutB1) {
   const ConstantInputOde f{plant, u};
   X12 x = pack(RigidState{});
   const double h = 1e-3;
-  for (int k = 0; k < 500; ++k) x = rk4_step<12>(f, k * h, h, x);
+  for (int k = 0; k < 500; ++k) x = rk4_step(f, k * h, h, x);
   const double t = 0.5, alpha = u.tau_B[0] / p.Ixx;
   const RigidState s = unpack(x);
   EXPECT_NEAR(s.zeta_B[0], alpha * t, 1e-12);

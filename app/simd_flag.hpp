@@ -1,0 +1,19 @@
+#pragma once
+// `--simd TARGET` of the commands that evaluate many runs (tune, validate, reproduce, serve):
+// which instruction set the lane path uses (docs/model.md#simulations-in-lanes), or `off` for
+// the scalar path. Results are the same bit for bit whatever it says; only the speed changes.
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace quadtune::app {
+
+/// Adds --simd to `cmd`, storing its value in *value (default "off").
+void add_simd_flag(CLI::App* cmd, std::string* value);
+
+/// Applies a --simd value; UsageError (exit 2) for an unknown name or a target the machine
+/// lacks.
+void apply_simd_flag(const std::string& value);
+
+}  // namespace quadtune::app

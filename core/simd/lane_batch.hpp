@@ -1,0 +1,56 @@
+#pragma once
+// Many simulations per core (docs/model.md#simulations-in-lanes): up to kLaneWidth runs of one
+// setup in the SIMD lanes of one thread, each run's RunSummary equal bit for bit to what
+// simulate() returns for it. Highway picks the widest instruction set the machine has at run
+// time (AVX-512, AVX2, SSE4, or plain code); set_lane_target() narrows that choice for
+// comparisons.
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/controllers/any_controller.hpp"
+#include "core/plant_sample.hpp"
+#include "core/sim_setup.hpp"
+#include "core/simulation.hpp"
+
+namespace quadtune {
+
+/// Runs per batch: one AVX-512 register of doubles (two AVX2, four SSE4 registers).
+inline constexpr int kLaneWidth = 8;
+
+/// One run of a lane batch.
+struct LaneRun {
+  const AnyController* controller = nullptr;
+  const PlantSample* sample = nullptr;
+};
+
+/// Why a setup cannot run in lanes (the scalar path runs it), or nullopt when it can: lanes
+/// integrate with BS3 or RK4, without rotor lag, measurement delay or turbulence.
+[[nodiscard]] std::optional<std::string> lanes_unsupported(const SimSetup& setup);
+
+/// Runs runs[i] into out[i]: 1 <= runs.size() <= kLaneWidth, every controller of one kind and
+/// one context (the setup's), every sample valid for the setup (SimSetup::validate_sample),
+/// and lanes_unsupported(setup) empty. Nothing is validated here, as in simulate().
+void simulate_lanes(const SimSetup& setup, std::span<const LaneRun> runs,
+                    std::span<RunSummary> out);
+
+/// The instruction sets the lane path can use; Auto is the best the machine has, Off keeps
+/// every run on the scalar path (`--simd off`, for comparison).
+enum class LaneTarget { Off, Auto, Avx512, Avx2, Sse4, Baseline };
+
+std::string_view lane_target_name(LaneTarget t);
+std::optional<LaneTarget> parse_lane_target(std::string_view name);
+/// Empty when the machine has `t`; otherwise what it lacks.
+[[nodiscard]] std::optional<std::string> lane_target_unavailable(LaneTarget t);
+/// From now on simulate_lanes() uses `t` (Auto: the best), and the evaluators use the lanes
+/// unless `t` is Off. Call before any batch runs (not thread-safe); throws
+/// std::invalid_argument when the machine lacks `t`.
+void set_lane_target(LaneTarget t);
+/// Whether the evaluators batch runs into lanes: after set_lane_target() with anything but
+/// Off. Off by default for now (docs/model.md#simulations-in-lanes says why).
+[[nodiscard]] bool lanes_enabled();
+/// The instruction set simulate_lanes() dispatches to now, by Highway's name ("AVX3", "AVX2", ...).
+std::string lane_target_in_use();
+
+}  // namespace quadtune

@@ -1,0 +1,189 @@
+// The lane path (core/simd/lane_batch.hpp) is the scalar path run several at a time: every
+// lane's RunSummary equals simulate()'s for the same run, every field bit for bit, at every
+// instruction set this machine has — on the study grid's nominal and perturbed cases, on
+// random gain sets, on candidates that diverge at different times, and on batches that are not
+// full.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/gain_set.hpp"
+#include "core/scenario.hpp"
+#include "core/simd/lane_batch.hpp"
+#include "core/simulation.hpp"
+#include "tests/support/same_run.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace quadtune {
+namespace {
+
+using quadtune::testing::expect_same_run;
+
+std::vector<LaneTarget> targets_here() {
+  std::vector<LaneTarget> out;
+  for (LaneTarget t :
+       {LaneTarget::Avx512, LaneTarget::Avx2, LaneTarget::Sse4, LaneTarget::Baseline})
+    if (!lane_target_unavailable(t)) out.push_back(t);
+  return out;
+}
+
+struct Batch {
+  std::vector<AnyController> controllers;
+  std::vector<PlantSample> samples;
+};
+
+/// Lanes against the scalar path, at each target; `label` names the case in failures.
+void expect_lanes_equal_scalar(const SimSetup& setup, const Batch& b, const std::string& label) {
+  std::vector<RunSummary> scalar;
+  for (std::size_t i = 0; i < b.controllers.size(); ++i)
+    scalar.push_back(simulate(setup, b.samples[i], b.controllers[i]));
+  std::vector<LaneRun> runs;
+  for (std::size_t i = 0; i < b.controllers.size(); ++i)
+    runs.push_back({&b.controllers[i], &b.samples[i]});
+  for (LaneTarget t : targets_here()) {
+    set_lane_target(t);
+    std::vector<RunSummary> lanes(runs.size());
+    simulate_lanes(setup, runs, lanes);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      SCOPED_TRACE(label + ", lane " + std::to_string(i) + ", target " +
+                   std::string(lane_target_name(t)) + " (" + lane_target_in_use() + ")");
+      expect_same_run(lanes[i], scalar[i]);
+    }
+  }
+  set_lane_target(LaneTarget::Auto);
+}
+
+GainSet untuned(ControllerKind k) {
+  return read_gain_set(
+      testing::source_path("data/gains/untuned/" + std::string(controller_kind_name(k)) + ".json"));
+}
+
+/// The paper's and the untuned gains, and six random sets around the paper's (each gain times
+/// a factor in [1/4, 4], log-uniform): some of those diverge.
+Batch grid_batch(const Scenario& s, ControllerKind k, std::uint64_t seed) {
+  const SimSetup setup = s.setup();
+  const ControllerContext ctx{setup.nominal, setup.controller};
+  Batch b;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-std::log(4.0), std::log(4.0));
+  const GainSet paper = paper_gains(k);
+  for (int i = 0; i < kLaneWidth; ++i) {
+    Eigen::VectorXd v = i == 1 ? untuned(k).values : paper.values;
+    if (i >= 2)
+      for (Eigen::Index j = 0; j < v.size(); ++j) v[j] *= std::exp(u(rng));
+    b.controllers.push_back(make_controller(k, v, ctx));
+    PlantSample smp = s.sample();
+    smp.noise_seed = seed + static_cast<std::uint64_t>(i);  // a stream per lane
+    b.samples.push_back(smp);
+  }
+  return b;
+}
+
+std::string name_of(ControllerKind k, const Scenario& s, Profile p) {
+  return std::string(controller_kind_name(k)) + " " + std::string(task_kind_name(s.task.kind)) +
+         " " + (s.task.traj == TrajMode::T ? "T" : "NT") + " " +
+         std::string(plant_case_name(s.plant)) + " " + std::string(profile_name(p));
+}
+
+void study_grid(PlantCase plant) {
+  std::uint64_t seed = 1;
+  for (ControllerKind k : kAllControllerKinds)
+    for (TaskKind task : {TaskKind::P2P, TaskKind::Helix})
+      for (TrajMode traj : {TrajMode::NT, TrajMode::T})
+        for (Profile p : {Profile::Default, Profile::Paper}) {
+          Scenario s;
+          s.task.kind = task;
+          s.task.traj = traj;
+          s.plant = plant;
+          apply_profile(s, p);
+          expect_lanes_equal_scalar(s.setup(), grid_batch(s, k, seed++), name_of(k, s, p));
+        }
+}
+
+TEST(Lanes, EqualTheScalarPathOnTheStudyGridNominal) { study_grid(PlantCase::Nominal); }
+
+TEST(Lanes, EqualTheScalarPathOnTheStudyGridPerturbed) { study_grid(PlantCase::Perturbed); }
+
+TEST(Lanes, EqualTheScalarPathWithClippedActuatorsRk4AndTheRmsObjective) {
+  for (ControllerKind k : kAllControllerKinds) {
+    Scenario s;
+    s.plant = PlantCase::Perturbed;
+    s.actuator = ActuatorMode::Clipped;
+    s.method = IntegratorMethod::RK4;
+    s.cost.objective = Objective::L_rms;
+    s.cost.electrical = ElectricalTerm::AboveHover;
+    expect_lanes_equal_scalar(s.setup(), grid_batch(s, k, 100), "clipped rk4 " +
+                              std::string(controller_kind_name(k)));
+  }
+}
+
+TEST(Lanes, EachLaneKeepsItsOwnVehicleWindNoiseAndStartAndPartialBatchesWork) {
+  for (ControllerKind k : kAllControllerKinds) {
+    Scenario s;
+    s.plant = PlantCase::Perturbed;
+    const SimSetup setup = s.setup();
+    Batch b = grid_batch(s, k, 7);
+    for (int i = 0; i < kLaneWidth; ++i) {
+      PlantSample& smp = b.samples[static_cast<std::size_t>(i)];
+      smp.truth = setup.nominal.scaled_mass_inertia(0.9 + 0.05 * i);
+      smp.truth.k1e *= 1.0 + 0.1 * i;
+      smp.wind_I = Vec3(0.3 * i, -0.2 * i, 0.0);
+      smp.noise_variance = i % 3 == 0 ? 0.0 : 1e-6 * i;  // lanes without noise beside noisy ones
+      smp.initial_position_offset = Vec3(0.01 * i, 0.0, -0.02 * i);
+      smp.initial_attitude_offset = Vec3(0.0, 0.01 * i, 0.02);
+    }
+    expect_lanes_equal_scalar(setup, b, "own samples " + std::string(controller_kind_name(k)));
+    for (int n : {1, 3, 7}) {
+      Batch part;
+      part.controllers.assign(b.controllers.begin(), b.controllers.begin() + n);
+      part.samples.assign(b.samples.begin(), b.samples.begin() + n);
+      expect_lanes_equal_scalar(setup, part, "partial " + std::to_string(n));
+    }
+  }
+}
+
+TEST(Lanes, LanesThatDivergeStopWithTheScalarStatusTimeAndCounts) {
+  for (ControllerKind k : kAllControllerKinds) {
+    Scenario s;
+    const SimSetup setup = s.setup();
+    const ControllerContext ctx{setup.nominal, setup.controller};
+    Batch b;
+    const Eigen::VectorXd paper = paper_gains(k).values;
+    for (double f : {1.0, 30.0, 0.02, 8.0, 1.0, 100.0, 0.1, 3.0}) {
+      b.controllers.push_back(make_controller(k, paper * f, ctx));
+      b.samples.push_back(s.sample());
+    }
+    int diverged = 0;
+    for (std::size_t i = 0; i < b.controllers.size(); ++i)
+      diverged += simulate(setup, b.samples[i], b.controllers[i]).diverged ? 1 : 0;
+    EXPECT_GE(diverged, 1) << "the case must contain diverging lanes";
+    expect_lanes_equal_scalar(setup, b, "diverging " + std::string(controller_kind_name(k)));
+  }
+}
+
+TEST(Lanes, RefuseWhatTheLanePathDoesNotModel) {
+  Scenario s;
+  EXPECT_FALSE(lanes_unsupported(s.setup()));
+  s.method = IntegratorMethod::DP45;
+  EXPECT_TRUE(lanes_unsupported(s.setup()));
+  s = Scenario{};
+  s.rotor_time_constant = 0.02;
+  EXPECT_TRUE(lanes_unsupported(s.setup()));
+  s = Scenario{};
+  s.measurement_delay = 0.005;
+  EXPECT_TRUE(lanes_unsupported(s.setup()));
+}
+
+TEST(Lanes, TargetsParseAndAnUnknownOneIsRefused) {
+  EXPECT_EQ(parse_lane_target("avx2"), LaneTarget::Avx2);
+  EXPECT_EQ(parse_lane_target("auto"), LaneTarget::Auto);
+  EXPECT_FALSE(parse_lane_target("avx1024"));
+  EXPECT_FALSE(lane_target_unavailable(LaneTarget::Auto));
+  EXPECT_FALSE(lane_target_unavailable(LaneTarget::Baseline));
+}
+
+}  // namespace
+}  // namespace quadtune
