@@ -10,6 +10,7 @@
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
+#include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
 #include "tuner/job.hpp"
 #include "tuner/optimizer_registry.hpp"
@@ -26,6 +27,7 @@ struct TuneFlags {
   std::string out;
   bool quiet = false;
   bool dry_run = false;
+  std::string simd;
 };
 
 /// Points per batch, which bounds the parallelism: a population, or 1 (NLopt).
@@ -93,6 +95,7 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
 }
 
 int run_tune(const TuneFlags& f) {
+  apply_simd_flag(f.simd);
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
   if (f.dry_run) return run_dry(f, job);
@@ -168,6 +171,7 @@ CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->add_flag("--dry-run", f->dry_run,
                 "print the planned evaluations and an estimated time (a few timed simulations); write nothing");
+  add_simd_flag(cmd, &f->simd);
   cmd->callback([f, &exit_code] { exit_code = run_tune(*f); });
 });
 
