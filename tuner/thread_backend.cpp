@@ -1,6 +1,5 @@
 #include "tuner/thread_backend.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -66,17 +65,16 @@ void ThreadBackend::run(std::span<const Candidate> candidates,
       continue;
     }
     const ControllerKind kind = kind_of(*c.controller);
-    auto g = std::find_if(groups.begin(), groups.end(),
-                          [&](const Group& x) { return x.setup == sc.setup && x.kind == kind; });
-    if (g == groups.end() || tasks[g->task].pairs.size() == static_cast<std::size_t>(kLaneWidth)) {
+    std::size_t g = 0;
+    while (g < groups.size() && !(groups[g].setup == sc.setup && groups[g].kind == kind)) ++g;
+    if (g == groups.size()) {
+      groups.push_back({sc.setup, kind, tasks.size()});
       tasks.emplace_back();
-      if (g == groups.end())
-        groups.push_back({sc.setup, kind, tasks.size() - 1});
-      else
-        g->task = tasks.size() - 1;
+    } else if (tasks[groups[g].task].pairs.size() == static_cast<std::size_t>(kLaneWidth)) {
+      groups[g].task = tasks.size();
+      tasks.emplace_back();
     }
-    const auto& gg = g == groups.end() ? groups.back() : *g;
-    tasks[gg.task].pairs.push_back(k);
+    tasks[groups[g].task].pairs.push_back(k);
   }
 
   pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {

@@ -152,8 +152,10 @@ TEST_F(Reproduce, AResumedStudyWritesTheSameTablesAsAnUninterruptedOne) {
     const int devnull = open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
-    execl(QUADTUNE_BINARY, QUADTUNE_BINARY, "reproduce", "--quick", "--quiet", "--threads", "2", "--out",
-          out.c_str(), static_cast<char*>(nullptr));
+    // Without the robust part (tests/study/study_robust_test.cpp resumes that): the tables
+    // it shares with the full run are the same either way.
+    execl(QUADTUNE_BINARY, QUADTUNE_BINARY, "reproduce", "--quick", "--no-robust", "--quiet", "--threads",
+          "2", "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Interrupt inside the third tuning run.
@@ -168,10 +170,13 @@ TEST_F(Reproduce, AResumedStudyWritesTheSameTablesAsAnUninterruptedOne) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_FALSE(fs::exists(out / "report.html"));
 
-  const auto r = run_quadtune("reproduce --quick --quiet --threads 1 --resume --out " + out.string());
+  const auto r =
+      run_quadtune("reproduce --quick --no-robust --quiet --threads 1 --resume --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const auto& e : fs::directory_iterator(full() / "tables")) {
     if (e.path().extension() != ".csv") continue;
+    const std::string stem = e.path().stem().string();
+    if (stem == "fragility" || stem == "robust_tuning") continue;  // the robust part's own
     EXPECT_EQ(read_file(out / "tables" / e.path().filename()), read_file(e.path())) << e.path().filename();
   }
   EXPECT_EQ(read_file(out / "findings.md").size() > 0, true);

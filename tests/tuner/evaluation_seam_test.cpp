@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "core/simd/lane_batch.hpp"
 #include "test_support.hpp"
 #include "tuner/checkpoint.hpp"
 #include "tuner/job.hpp"
@@ -99,6 +100,21 @@ TEST(TuningObjective, GivesTheSameBitsOnOneAndTwoThreads) {
   one.evaluate(points(4, 2), a);
   two.evaluate(points(4, 2), b);
   EXPECT_EQ(a, b);
+}
+
+TEST(TuningObjective, TheLanesGiveTheScalarBitsForMoreCandidatesThanALaneBatchHolds) {
+  // 19 points x 2 scenarios: two setups, several lane batches per setup and a partial one
+  // each (docs/model.md#simulations-in-lanes). Wide points make some candidates diverge.
+  const JobSpec job = two_scenario_job();
+  std::vector<Eigen::VectorXd> p;
+  for (int i = 0; i < 19; ++i) p.push_back(Eigen::VectorXd::Constant(2, 0.05 * i));
+  std::vector<double> scalar, lanes;
+  set_lane_target(LaneTarget::Off);
+  TuningObjective(job, 2).evaluate(p, scalar);
+  set_lane_target(LaneTarget::Auto);
+  TuningObjective(job, 2).evaluate(p, lanes);
+  set_lane_target(LaneTarget::Off);
+  EXPECT_EQ(lanes, scalar);
 }
 
 TEST(RunPair, ACandidateWithoutAControllerGetsTheFailurePenalty) {
