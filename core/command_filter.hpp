@@ -1,5 +1,5 @@
 #pragma once
-// The attitude-command pipeline of SPEC §4 between a controller's outer and inner loops.
+// The attitude-command pipeline of docs/controllers.md between a controller's outer and inner loops.
 //
 // 1. Tilt limit on the outer-loop command: |phi_cmd|, |theta_cmd| <= tilt_max.
 // 2. Critically damped second-order filter per angle, natural frequency wn:

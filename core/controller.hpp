@@ -1,7 +1,7 @@
 #pragma once
 // What every controller shares: the measurement it reads, the states it owns inside the
 // simulation's ODE state, the options of the command filter and of the two guards of
-// SPEC §4, and the output it returns. A controller is a plain type, built from its Gains
+// docs/controllers.md, and the output it returns. A controller is a plain type, built from its Gains
 // struct and a ControllerContext (nominal model + options), with
 //   ControllerOutput compute(const Measurement&, const Reference&, const ControllerState&) const;
 //   ControllerOutput compute(const Measurement&, const Reference&, const ControllerState&,
@@ -24,7 +24,7 @@ template <class S>
 struct Schema;
 }
 
-/// What the controller sees (SPEC §6): noisy pose, true velocity and body rates;
+/// What the controller sees (docs/model.md#4-simulation): noisy pose, true velocity and body rates;
 /// eta_dot = W(eta_true)^-1 zeta computed by the simulation from the true attitude.
 /// T is double for one simulation, Lanes<W> for W in lockstep (core/simd/lanes.hpp).
 template <class T>
@@ -47,7 +47,7 @@ struct ControllerStateOf {
 };
 using ControllerState = ControllerStateOf<double>;
 
-/// Options shared by all controllers [assumption: SPEC §4].
+/// Options shared by all controllers [assumption: docs/controllers.md].
 struct ControllerOptions {
   double filter_wn = 100.0;          ///< command-filter natural frequency [rad/s]
   bool thrust_floor = true;          ///< clamp the vertical command at f_min

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's cost index (eq. 54, SPEC §7):
+// The paper's cost index (eq. 54, docs/model.md#5-cost):
 //   L = (1/Ts) int_0^Ts t ||r~|| dt + sqrt((1/Ts) int_0^Ts Pm^2 dt) + (1/Ts) int_0^Ts Pe dt
 // with Pm = (R e_z F) . v + tau . zeta and Pe = sum_k R_a i_k^2. The three integrals are
 // states of the simulation's ODE; this file turns them into the index and its terms.

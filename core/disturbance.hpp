@@ -1,5 +1,5 @@
 #pragma once
-// Disturbances of the perturbed cases (SPEC §2) [assumption: linear drag, the paper's
+// Disturbances of the perturbed cases (docs/model.md#2-plant) [assumption: linear drag, the paper's
 // referenced model is not available]:
 //   f_aero   = -k1e (v - v_wind)
 //   tau_aero = -diag(k2e, k3e, k4e) zeta

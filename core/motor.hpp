@@ -1,5 +1,5 @@
 #pragma once
-// Quasi-static DC motor model of SPEC §2, per rotor:
+// Quasi-static DC motor model of docs/model.md#2-plant, per rotor:
 //   i_k = (d w_k^2 + c_v w_k) / k_m,   Pe = sum_k R_a i_k^2.
 // The rotor-inertia current I_r dw_k/dt / k_m is left out while rotors are instantaneous.
 #include <type_traits>

@@ -1,6 +1,6 @@
 #pragma once
 // Vehicle parameters: Table 1 of Miranda-Colorado & Aguilar (2019) plus the assumptions
-// SPEC §2 adds (b, L, w_max; c_v read as viscous friction). See docs/model.md.
+// docs/model.md#2-plant adds (b, L, w_max; c_v read as viscous friction). See docs/model.md.
 #include <optional>
 #include <string>
 
@@ -40,7 +40,7 @@ struct QuadParamsOf {
   /// wanted>" (quad_params_schema()).
   [[nodiscard]] std::optional<std::string> validate() const;
 
-  /// The perturbed vehicle of SPEC §3: m and the three inertias scaled by `factor`.
+  /// The perturbed vehicle of docs/model.md#3-scenarios: m and the three inertias scaled by `factor`.
   [[nodiscard]] QuadParamsOf scaled_mass_inertia(double factor) const;
 };
 using QuadParams = QuadParamsOf<double>;

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body quadrotor (SPEC §2), Newton–Euler form:
+// Rigid-body quadrotor (docs/model.md#2-plant), Newton–Euler form:
 //   m dv/dt = R_IB(eta) e_z F - m g e_z + f_aero
 //   I dzeta/dt = tau - zeta x (I zeta) + tau_gyro + tau_aero,   deta/dt = W(eta)^-1 zeta
 // The plant holds only parameters; derivative() is const and reads only its arguments, so a

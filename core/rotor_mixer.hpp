@@ -1,5 +1,5 @@
 #pragma once
-// "+" configuration mixer of SPEC §2. Rotors 1 and 3 spin counter-clockwise (about -b3),
+// "+" configuration mixer of docs/model.md#2-plant. Rotors 1 and 3 spin counter-clockwise (about -b3),
 // rotors 2 and 4 clockwise; thrust f_k = b w_k^2, drag torque q_k = d w_k^2:
 //   F     = b (w1^2 + w2^2 + w3^2 + w4^2)
 //   tau_2 = b L (w4^2 - w2^2)               (roll,  about b1)
@@ -49,7 +49,7 @@ inline Vec4Of<T> inverse_mix(const QuadParamsOf<T>& p, const WrenchOf<T>& u) {
   return Vec4Of<T>(odd - 0.5 * c, even - 0.5 * a, odd + 0.5 * c, even + 0.5 * a);
 }
 
-/// What the actuators make of a commanded wrench (SPEC §2).
+/// What the actuators make of a commanded wrench (docs/model.md#2-plant).
 template <class T>
 struct ActuatorOutputOf {
   WrenchOf<T> applied;                    ///< the wrench the plant receives

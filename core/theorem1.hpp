@@ -1,6 +1,6 @@
 #pragma once
 // Theorem 1 of Miranda-Colorado & Aguilar (2019): sufficient gain conditions for PC, the
-// legible ones (SPEC §4). With e1, e2, e3 > 0 and m the vehicle mass:
+// legible ones (docs/controllers.md). With e1, e2, e3 > 0 and m the vehicle mass:
 //   (41) min(Kp) > max{ m (e1 + e2^2) - e2 min(Kd),  (e1 max(Kd) + max(Ki)) / e2,
 //                       m e1 - e2 min(Ki) / e1 }
 //   (42) min(Kd) > max{ m e1 / e2 - min(Kp) / e2 + n_num / n_den + m e2,  m e2 }

@@ -24,7 +24,7 @@ using Mat3Of = Eigen::Matrix<T, 3, 3>;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// Rigid-body state of the vehicle (SPEC §1). Frames in the names: `_I` inertial, `_B` body.
+/// Rigid-body state of the vehicle (docs/model.md#1-frames-and-kinematics). Frames in the names: `_I` inertial, `_B` body.
 template <class T>
 struct RigidStateOf {
   Vec3Of<T> r_I = Vec3Of<T>::Zero();     ///< position [m]

@@ -3,7 +3,7 @@
 // own closed-form piece. Plans and the paper's tasks are both stored this way, so one
 // evaluation routine (allocation-free, called at every solver stage) serves them all.
 //
-// Segment convention (SPEC §6): segment k covers (t_start_k, t_end_k]; the first one is closed
+// Segment convention (docs/trajectories.md): segment k covers (t_start_k, t_end_k]; the first one is closed
 // on both sides, [t_start_0, t_end_0]. A set point therefore holds up to and including the
 // time at which it ends, and the next one starts just after.
 // Outside [t_start_0, t_end_last] the reference holds its value at the nearer end with zero

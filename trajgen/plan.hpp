@@ -1,12 +1,12 @@
 #pragma once
-// A multi-segment, multi-axis trajectory through waypoints, as a job file gives it (SPEC §5).
+// A multi-segment, multi-axis trajectory through waypoints, as a job file gives it (docs/trajectories.md).
 //
 // Between waypoints k and k+1 every axis (x, y, z, psi) follows its own quintic
 // (trajgen/quintic.hpp) over T_k = t_{k+1} - t_k, from (pos_k, vel_k, acc_k) to
 // (pos_{k+1}, vel_{k+1}, acc_{k+1}). Adjacent segments share the state of their common
 // waypoint, so the plan is C^2 at every joint (jerk may jump there). Velocities and
 // accelerations left unset are zero: rest-to-rest minimum-jerk moves, as in the paper.
-// Segments are closed on the right (SPEC §6); before the first and after the last waypoint
+// Segments are closed on the right (docs/trajectories.md); before the first and after the last waypoint
 // the plan holds that waypoint at rest.
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Minimum-jerk quintic on local time [0, T] (SPEC §5).
+// Minimum-jerk quintic on local time [0, T] (docs/trajectories.md).
 //
 // With tau = t / T, h = q1 - q0 and the end rates scaled to tau
 // (V0 = v0 T, A0 = a0 T^2, V1 = v1 T, A1 = a1 T^2):

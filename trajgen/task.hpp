@@ -1,8 +1,8 @@
 #pragma once
-// The paper's reference tasks (SPEC §5, eqs. 52-53) and job-file waypoint tasks, behind one
+// The paper's reference tasks (docs/trajectories.md, eqs. 52-53) and job-file waypoint tasks, behind one
 // type the simulation samples.
 //
-// p2p, Ts = 25 s, set points [x, y, z, psi] on right-closed segments (SPEC §6):
+// p2p, Ts = 25 s, set points [x, y, z, psi] on right-closed segments (docs/trajectories.md):
 //   [1, 1, 1,  pi/10] on [0, 5]     [0, 1, 1,  pi/10] on (5, 10]   [0, 0, 1, -pi/10] on (10, 15]
 //   [1, 0, 1, -pi/10] on (15, 20]   [1, 0, 0,  0    ] on (20, 25]
 //   NT: the set points as steps. T: per axis a rest-to-rest quintic spanning each segment, from
@@ -22,7 +22,7 @@
 // with quintics like the positions (helix: 0 -> pi/10 over [0, 8 pi], pi/10 -> -pi/10 over
 // (27, 30]); `Steps` keeps the task's psi steps. Under steps the value at t = 0 belongs to the
 // first segment, so psi_d(0) = pi/10 although the vehicle starts at psi = 0 (the jump is at
-// t = 0, as SPEC says "it jumps at t = 0").
+// t = 0: the paper's reference "jumps at t = 0", docs/trajectories.md).
 #include <optional>
 #include <string>
 #include <string_view>

@@ -1,13 +1,13 @@
 #pragma once
 // MC: the controller of Mellinger et al., as the paper restates it (eqs. C.6–C.10), in this
-// model's axes (SPEC §4). e = r_d - r, xi = int e; e_o = eta_d - eta, xi_eta = int e_o.
+// model's axes (docs/controllers.md). e = r_d - r, xi = int e; e_o = eta_d - eta, xi_eta = int e_o.
 //
 //   r_c_ddot = r_d_ddot + KdM (r_d_dot - r_dot) + KpM e + KiM xi
 //   phi_d    = (x_c_ddot s_psid - y_c_ddot c_psid) / g
 //   theta_d  = (x_c_ddot c_psid + y_c_ddot s_psid) / g
 //   F        = m^ (g + z_c_ddot),   F >= f_min (guard)
 //   tau_bar  = I^ (eta_d_ddot + KpoM e_o + KioM xi_eta + KdoM e_o_dot)
-// The attitude law is scaled by I^ [assumption, SPEC §4: read without it, the published
+// The attitude law is scaled by I^ [assumption, docs/controllers.md: read without it, the published
 // gains put a pole near -38000 rad/s].
 #include <array>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // PC: the proposed robust PID controller of Miranda-Colorado & Aguilar (2019), eqs. 35–40
-// (SPEC §4). Errors are desired minus actual: r~ = r_d - r, eta~ = eta_d - eta.
+// (docs/controllers.md). Errors are desired minus actual: r~ = r_d - r, eta~ = eta_d - eta.
 //
 // Outer loop (position PID with gravity and acceleration feed-forward):
 //   f_p   = m^ g e_z + m^ r_d_ddot + Kp r~ + Kd r~_dot + Ki xi,        dxi/dt = r~

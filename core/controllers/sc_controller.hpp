@@ -1,6 +1,6 @@
 #pragma once
 // SC: sliding-mode control with a PID-like surface, after Sumantri et al. as the paper
-// restates it (eqs. C.11–C.15), in this model's axes (SPEC §4). Six channels j over
+// restates it (eqs. C.11–C.15), in this model's axes (docs/controllers.md). Six channels j over
 //   e = [r_d - r ; eta_d - eta],   int e = [xi ; xi_eta]:
 //
 //   s_j   = e_j_dot + lbar_j e_j + abar_j int(e_j)
@@ -11,7 +11,7 @@
 //   phi_d = atan( (v_x s_psi - v_y c_psi) / w )
 //   th_d  = atan( (v_x c_psi + v_y s_psi) / sqrt((v_x s_psi - v_y c_psi)^2 + w^2) )
 //   tau_bar = I^ W(eta) [v_phi, v_th, v_psi] + I^ dW/dt eta_dot + zeta x (I^ zeta)
-// (the inverse of Newton–Euler for eta_ddot = v_eta). psi is the measured yaw, as SPEC
+// (the inverse of Newton–Euler for eta_ddot = v_eta). psi is the measured yaw, as docs/controllers.md
 // writes it (PC, WC and MC use psi_d).
 // sgn is the true sign (sgn(0) = 0) by default; options.sign_boundary = w > 0 replaces it by
 // the boundary layer sat(s / w).

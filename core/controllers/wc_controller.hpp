@@ -1,6 +1,6 @@
 #pragma once
 // WC: the PID/PD controller of Wang et al., as the paper restates it (eqs. C.2–C.5), in this
-// model's axes (SPEC §4). e = r_d - r, xi = int e.
+// model's axes (docs/controllers.md). e = r_d - r, xi = int e.
 //
 //   u_x     = kpx e_x + kix xi_x + kdx e_x_dot
 //   u_y     = kpy e_y + kiy xi_y + kdy e_y_dot

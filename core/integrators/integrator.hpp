@@ -1,5 +1,5 @@
 #pragma once
-// The integration methods a simulation may choose (SPEC §6). Each method lives in its own
+// The integration methods a simulation may choose (docs/model.md#4-simulation). Each method lives in its own
 // header (bs3.hpp, rk4.hpp, dp45.hpp) as a template over a fixed-size state, so that a
 // step allocates nothing.
 #include <optional>

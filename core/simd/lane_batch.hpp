@@ -1,9 +1,9 @@
 #pragma once
 // Many simulations per core (docs/model.md#simulations-in-lanes): up to kLaneWidth runs of one
 // setup in the SIMD lanes of one thread, each run's RunSummary equal bit for bit to what
-// simulate() returns for it. Highway picks the widest instruction set the machine has at run
-// time (AVX-512, AVX2, SSE4, or plain code); set_lane_target() narrows that choice for
-// comparisons.
+// simulate() returns for it. Compiled for the build's baseline instruction set for now
+// (docs/model.md#simulations-in-lanes); set_lane_target() switches the evaluators between the
+// lanes and one run at a time.
 #include <optional>
 #include <span>
 #include <string>

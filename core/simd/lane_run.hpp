@@ -8,7 +8,7 @@
 // so it can neither produce NaNs nor slow the others; when every lane has stopped the batch
 // ends.
 //
-// Only core/simd/lane_kernel.cpp includes this: it compiles the driver once per SIMD target.
+// Only core/simd/lane_kernel.cpp includes this (it instantiates the driver per controller).
 #include <array>
 #include <chrono>
 #include <cmath>

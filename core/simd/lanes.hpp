@@ -10,11 +10,11 @@
 // Why a compiler vector type and not Highway's Vec: Highway's ops may only be called from
 // functions compiled inside its per-target namespace, and the closed loop is Eigen code
 // generic over its scalar, whose templates live outside it. GCC's vector extension has no
-// such limit: the kernel that Highway compiles for each target (core/simd/lane_kernel.cpp)
-// inlines the whole loop, and the compiler lowers each Lanes operation to that target's
-// instructions (one AVX-512 register, two AVX2 or four SSE4 registers for W = 8). Highway
-// chooses the target at run time. Plain +, -, *, / and sqrt are correctly rounded on every
-// target, and the core is built with -ffp-contract=off, so no target fuses a multiply-add.
+// such limit: the compiler lowers each Lanes operation to the instructions of the code it is
+// compiled into (today the build's baseline, four SSE2 instructions for W = 8; per-target
+// copies are the next step, docs/model.md#simulations-in-lanes). Plain +, -, *, / and sqrt
+// are correctly rounded on every target, and the build uses -ffp-contract=off, so no target
+// fuses a multiply-add.
 #include <cmath>
 #include <cstdint>
 #include <algorithm>
