@@ -32,6 +32,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # multiply-add is ever fused (the lane path is compiled for targets that have FMA), and sqrt
 # is the plain instruction (errno is never read).
 add_compile_options(-ffp-contract=off -fno-math-errno)
+# Eigen aligns its fixed-size types to the widest vector the compiler may use, so a file built
+# for AVX would lay out a struct holding a Vector4d differently from one built for SSE2: the
+# lane kernels (compiled per instruction set) share such structs with the rest. One alignment
+# for every file keeps one layout.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 # GCC 12 reports false -Wrestrict positives inside std::string assignment at -O2/-O3
 # (GCC bug 105329, fixed in GCC 13); they point into libstdc++, not at this code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -47,10 +52,37 @@ target_link_libraries(quadtune_trajgen PUBLIC Eigen3::Eigen)
 # core/ holds the vehicle, the controllers and the closed-loop simulation; the simulation
 # reads its references from trajgen.
 file(GLOB_RECURSE QUADTUNE_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+# The lane kernels per instruction set (docs/model.md#simulations-in-lanes): one object per
+# target, each compiled with that target's flags; Highway tells at run time which the machine
+# can run. Only the baseline kernel exists off x86-64.
+find_package(hwy CONFIG REQUIRED)
+set(QUADTUNE_LANE_KERNELS_X86 sse4 avx2 avx512)
+foreach(isa ${QUADTUNE_LANE_KERNELS_X86})
+  list(REMOVE_ITEM QUADTUNE_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/core/simd/lane_kernel_${isa}.cpp)
+endforeach()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(QUADTUNE_LANE_TARGETS_X86 1)
+  add_library(quadtune_lane_kernels OBJECT
+    core/simd/lane_kernel_sse4.cpp core/simd/lane_kernel_avx2.cpp core/simd/lane_kernel_avx512.cpp)
+  target_include_directories(quadtune_lane_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(quadtune_lane_kernels PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_compile_definitions(quadtune_lane_kernels PRIVATE QUADTUNE_LANE_TARGETS_X86=1)
+  # Each a subset of what Highway requires of its target of the same name, so a kernel runs
+  # wherever Highway reports its target. Eigen insists on FMA beside AVX-512; nothing is fused
+  # all the same (-ffp-contract=off above).
+  set_source_files_properties(core/simd/lane_kernel_sse4.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
+  set_source_files_properties(core/simd/lane_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(core/simd/lane_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mfma")
+  list(APPEND QUADTUNE_CORE_SOURCES $<TARGET_OBJECTS:quadtune_lane_kernels>)
+else()
+  set(QUADTUNE_LANE_TARGETS_X86 0)
+endif()
 add_library(quadtune_core STATIC ${QUADTUNE_CORE_SOURCES})
 target_include_directories(quadtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohmann_json::nlohmann_json
-)
+  PRIVATE hwy::hwy)
+target_compile_definitions(quadtune_core PRIVATE QUADTUNE_LANE_TARGETS_X86=${QUADTUNE_LANE_TARGETS_X86})
 target_compile_definitions(quadtune_core PUBLIC QUADTUNE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
@@ -98,6 +130,6 @@ if(QUADTUNE_BUILD_BENCH)
   foreach(bench_src ${QUADTUNE_BENCHES})
     get_filename_component(bench_name ${bench_src} NAME_WE)
     add_executable(${bench_name} ${bench_src})
-    target_link_libraries(${bench_name} PRIVATE quadtune_tuner benchmark::benchmark)
+    target_link_libraries(${bench_name} PRIVATE quadtune_tuner benchmark::benchmark hwy::hwy)
   endforeach()
 endif()

@@ -25,6 +25,7 @@
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
+#include "app/simd_flag.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
 #include "tuner/thread_backend.hpp"
@@ -39,6 +40,7 @@ struct EvaluateFlags {
   int threads = 0;
   int chunk = 256;
   bool space = false;
+  std::string simd;
 };
 
 /// A ThreadBackend that keeps the outcomes of its last batch (the per-case summary).
@@ -123,6 +125,7 @@ Request parse_line(const std::string& text, long line, const std::string& where,
 }
 
 int run_evaluate(const EvaluateFlags& f) {
+  apply_simd_flag(f.simd);
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
   const SearchSpace& space = job.space;
@@ -206,6 +209,7 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   cmd->add_option("--job", f->job_file, "job file whose scenarios, objective and bounds apply")->required();
   cmd->add_option("--input", f->input, "file of JSON lines (default: stdin)");
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores); results do not depend on it");
+  add_simd_flag(cmd, &f->simd);
   cmd->add_option("--chunk", f->chunk, "vectors evaluated (in parallel) per output flush")->capture_default_str();
   cmd->add_flag("--space", f->space, "print the job's free gains (order, bounds, scale) as JSON and exit");
   cmd->footer(

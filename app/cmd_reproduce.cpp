@@ -4,6 +4,7 @@
 #include "app/command_registry.hpp"
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
+#include "app/simd_flag.hpp"
 #include "study/study.hpp"
 
 namespace quadtune::app {
@@ -24,6 +25,7 @@ struct ReproduceFlags {
   long robust_evaluations = 3015;
   std::size_t robust_draws = 8;
   std::vector<std::string> robust_profiles = {"paper"};
+  std::string simd;
 };
 
 // The flags a --resume must repeat (the study refuses job files that differ).
@@ -44,6 +46,7 @@ std::string budget_flags(const ReproduceFlags& f) {
 }
 
 int run_reproduce(const ReproduceFlags& f) {
+  apply_simd_flag(f.simd);
   StudyOptions o;
   o.quick = f.quick;
   o.out = f.out;
@@ -121,6 +124,7 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
   cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning; TG-R 15 evaluations, 30 held-out runs): minutes, not a night");
   cmd->add_option("--out", f->out, "output directory")->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores)");
+  add_simd_flag(cmd, &f->simd);
   cmd->add_option("--seed", f->seed, "seed of the optimizers and of the perturbed cases' noise")->capture_default_str();
   cmd->add_flag("--resume", f->resume, "continue an interrupted study from its checkpoints");
   cmd->add_option("--generations", f->generations, "cuckoo-search generations per tuning (full study)")

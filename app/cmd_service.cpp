@@ -21,6 +21,7 @@
 #include "app/flag_errors.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
+#include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
 #include "service/job_store.hpp"
 #include "service/state_dir.hpp"
@@ -281,9 +282,11 @@ struct WorkerFlags {
   double lease = 30.0;
   double poll = 5.0;
   int max_attempts = 3;
+  std::string simd;
 };
 
 int run_worker_command(const WorkerFlags& f) {
+  apply_simd_flag(f.simd);
   return with_store_errors([&] {
     WorkerOptions o;
     o.state_dir = resolve_state_dir(f.state);
@@ -424,6 +427,7 @@ CommandRegistrar worker_reg(53, [](CLI::App& root, int& exit_code) {
       "Run queued jobs (priority, then age) until the queue is empty; resumes a dead worker's "
       "job from its checkpoint; SIGINT/SIGTERM checkpoint and re-queue the running job");
   cmd->add_option("--threads", f->threads, "evaluation threads per job (default: all cores)");
+  add_simd_flag(cmd, &f->simd);
   auto* once = cmd->add_flag("--once", f->once, "run one job, then exit");
   auto* watch = cmd->add_flag("--watch", f->watch, "never exit: wait for new jobs (see --poll)");
   once->excludes(watch);

@@ -6,6 +6,7 @@
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
 #include "app/progress.hpp"
+#include "app/simd_flag.hpp"
 #include "core/gain_set.hpp"
 #include "tuner/job.hpp"
 #include "tuner/validation.hpp"
@@ -25,9 +26,11 @@ struct ValidateFlags {
   bool quiet = false;
   bool json = false;
   bool runs_given = false, seed_given = false;
+  std::string simd;
 };
 
 int run_validate(const ValidateFlags& f) {
+  apply_simd_flag(f.simd);
   const JobFile jf = load_job_or_usage_error(f.job_file);
   const JobSpec& job = jf.spec;
   GainSet gains;
@@ -111,6 +114,7 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   cmd->add_option("--out", f->out, "output directory (created)")->capture_default_str();
   cmd->add_option("--threads", f->threads,
                   "worker threads (default: all cores); results do not depend on it");
+  add_simd_flag(cmd, &f->simd);
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->add_flag("--json", f->json, "print the summary as one JSON object");
   cmd->callback([f, cmd, &exit_code] {

@@ -6,10 +6,11 @@
 namespace quadtune::app {
 
 void add_simd_flag(CLI::App* cmd, std::string* value) {
-  *value = "off";
+  *value = "auto";
   cmd->add_option("--simd", *value,
-                  "simulations in SIMD lanes: off (one run at a time), auto or baseline (eight "
-                  "runs per batch); results are identical, only speed differs "
+                  "simulations in SIMD lanes, eight runs per batch: auto (the best instruction "
+                  "set this machine has), avx512, avx2, sse4, baseline, or off (one run at a "
+                  "time); results are identical bit for bit, only speed differs "
                   "(docs/model.md#simulations-in-lanes)")
       ->capture_default_str();
 }

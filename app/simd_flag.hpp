@@ -9,7 +9,7 @@
 
 namespace quadtune::app {
 
-/// Adds --simd to `cmd`, storing its value in *value (default "off").
+/// Adds --simd to `cmd`, storing its value in *value (default "auto").
 void add_simd_flag(CLI::App* cmd, std::string* value);
 
 /// Applies a --simd value; UsageError (exit 2) for an unknown name or a target the machine

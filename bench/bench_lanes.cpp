@@ -1,10 +1,15 @@
 // Simulations per second, scalar path against the lane path (docs/model.md#simulations-in-
 // lanes), side by side in one process: eight runs of p2p-T (25 s, BS3, h = 1 ms) at the paper's
-// gains with eight noise seeds, one at a time (simulate) or as one batch (simulate_lanes).
-// Counter sims_per_s: simulations per second of wall time on one thread.
+// gains with eight noise seeds, one at a time (simulate) or as one batch (simulate_lanes) at
+// each instruction set, forced through Highway's own switch (hwy::SetSupportedTargetsForTest:
+// the process then sees a machine with that target as its best). A target this machine lacks
+// is skipped. Counter sims_per_s: simulations per second of wall time on one thread.
 #include <benchmark/benchmark.h>
 
+#include <string>
 #include <vector>
+
+#include <hwy/targets.h>
 
 #include "bench/bench_common.hpp"
 #include "core/controllers/any_controller.hpp"
@@ -47,7 +52,28 @@ void BM_Scalar(benchmark::State& state, ControllerKind kind, PlantCase plant) {
       benchmark::Counter(kLaneWidth, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_Lanes(benchmark::State& state, ControllerKind kind, PlantCase plant) {
+/// Highway's targets for a machine whose best is `t` (Baseline: none of the x86 ones).
+std::int64_t machine_with_best(LaneTarget t) {
+  switch (t) {
+    case LaneTarget::Avx512: return HWY_AVX3 | HWY_AVX2 | HWY_SSE4 | HWY_SSSE3;
+    case LaneTarget::Avx2: return HWY_AVX2 | HWY_SSE4 | HWY_SSSE3;
+    case LaneTarget::Sse4: return HWY_SSE4 | HWY_SSSE3;
+    default: return HWY_EMU128;
+  }
+}
+
+void BM_Lanes(benchmark::State& state, ControllerKind kind, PlantCase plant, LaneTarget target) {
+  hwy::SetSupportedTargetsForTest(0);  // the real machine
+  if (lane_target_unavailable(target)) {
+    state.SkipWithError("this machine lacks the target");
+    return;
+  }
+  hwy::SetSupportedTargetsForTest(machine_with_best(target));
+  set_lane_target(LaneTarget::Auto);
+  if (lane_target_in_use() != lane_target_name(target)) {
+    state.SkipWithError(("Auto chose " + lane_target_in_use()).c_str());
+    return;
+  }
   const Eight e = eight(kind, plant);
   std::vector<RunSummary> out(kLaneWidth);
   for (auto _ : state) {
@@ -56,18 +82,30 @@ void BM_Lanes(benchmark::State& state, ControllerKind kind, PlantCase plant) {
   }
   state.counters["sims_per_s"] =
       benchmark::Counter(kLaneWidth, benchmark::Counter::kIsIterationInvariantRate);
+  hwy::SetSupportedTargetsForTest(0);
+  set_lane_target(LaneTarget::Auto);
 }
 
-#define QT_LANES_PAIR(K, P, NAME)                                                  \
+#define QT_LANES_CASE(K, P, NAME)                                                               \
   BENCHMARK_CAPTURE(BM_Scalar, NAME, ControllerKind::K, PlantCase::P)->Unit(benchmark::kMillisecond); \
-  BENCHMARK_CAPTURE(BM_Lanes, NAME, ControllerKind::K, PlantCase::P)->Unit(benchmark::kMillisecond)
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx512, ControllerKind::K, PlantCase::P, LaneTarget::Avx512)     \
+      ->Unit(benchmark::kMillisecond);                                                          \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx2, ControllerKind::K, PlantCase::P, LaneTarget::Avx2)         \
+      ->Unit(benchmark::kMillisecond);                                                          \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_sse4, ControllerKind::K, PlantCase::P, LaneTarget::Sse4)         \
+      ->Unit(benchmark::kMillisecond);                                                          \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_baseline, ControllerKind::K, PlantCase::P,                       \
+                    LaneTarget::Baseline)                                                       \
+      ->Unit(benchmark::kMillisecond)
 
-QT_LANES_PAIR(PC, Nominal, PC_nominal);
-QT_LANES_PAIR(WC, Nominal, WC_nominal);
-QT_LANES_PAIR(MC, Nominal, MC_nominal);
-QT_LANES_PAIR(SC, Nominal, SC_nominal);
-QT_LANES_PAIR(PC, Perturbed, PC_perturbed);
-QT_LANES_PAIR(SC, Perturbed, SC_perturbed);
+QT_LANES_CASE(PC, Nominal, PC_nominal);
+QT_LANES_CASE(WC, Nominal, WC_nominal);
+QT_LANES_CASE(MC, Nominal, MC_nominal);
+QT_LANES_CASE(SC, Nominal, SC_nominal);
+QT_LANES_CASE(PC, Perturbed, PC_perturbed);
+QT_LANES_CASE(WC, Perturbed, WC_perturbed);
+QT_LANES_CASE(MC, Perturbed, MC_perturbed);
+QT_LANES_CASE(SC, Perturbed, SC_perturbed);
 
 }  // namespace
 }  // namespace quadtune::bench

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "core/rng.hpp"
+#include "core/simd/lane_batch.hpp"
 #include "tuner/job.hpp"
 #include "tuner/tuning_objective.hpp"
 
@@ -70,6 +71,35 @@ void BM_Population30(benchmark::State& state) {
 
 // Wall time, not the main thread's CPU time: the work runs on TBB's workers.
 BENCHMARK(BM_Population30)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+/// 64 candidates (a CMA-ES or cuckoo generation of a robust job is that size or more) on
+/// range(0) threads, one run at a time (range(1) = 0) or in lanes (1): parallel efficiency
+/// with lanes = time(1 thread) / (2 x time(2 threads)) of the lane rows.
+void BM_Population64(benchmark::State& state) {
+  static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
+  const int threads = static_cast<int>(state.range(0));
+  set_lane_target(state.range(1) ? LaneTarget::Auto : LaneTarget::Off);
+  TuningObjective objective(job, threads);
+  Rng rng(derive_seed(7, {64}));
+  std::vector<Eigen::VectorXd> points;
+  for (int i = 0; i < 64; ++i) {
+    Eigen::VectorXd u(job.space.dim());
+    for (Eigen::Index j = 0; j < u.size(); ++j) u[j] = 0.45 + 0.1 * rng.uniform();
+    points.push_back(u);
+  }
+  std::vector<double> costs;
+  for (auto _ : state) {
+    objective.evaluate(points, costs);
+    benchmark::DoNotOptimize(costs.data());
+  }
+  if (objective.diverged() > 0) state.SkipWithError("a benchmark candidate diverged");
+  state.counters["sims_per_s"] =
+      benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate);
+  set_lane_target(LaneTarget::Auto);
+}
+BENCHMARK(BM_Population64)
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadtune::bench

@@ -15,7 +15,7 @@
 // and adds through the same formula with atan_hi = atan_lo = 0, which rounds as fdlibm's
 // x - x (s1 + s2) does, and odd symmetry is applied by negation (exact). It is to replace
 // std::atan, whose result depends on the C library; the two differ in the last bit for a
-// fraction of arguments (tests/core/atan_test.cpp). Not yet used by the closed loop (below).
+// fraction of arguments (tests/core/atan_test.cpp).
 #include <cmath>
 
 #include "core/simd/lanes.hpp"
@@ -64,15 +64,13 @@ inline T atan_kernel(T x) {
   return select(a < T(0x1p-27), x, select(x < zero, T(-r), r));
 }
 
-// The closed loop still calls the C library's atan (lane by lane on lanes): atan_kernel
-// replaces it together with the per-target lane kernels, the one change allowed to move
-// results in the last bits (docs/model.md#simulations-in-lanes).
-inline double atan_of(double x) { return std::atan(x); }
+/// The closed loop's atan: the kernel above for double and for lanes alike (the C library's
+/// atan picks its code by the CPU at run time, and differs from this in the last bit for a
+/// fraction of arguments, tests/core/atan_test.cpp).
+inline double atan_of(double x) { return atan_kernel(x); }
 template <int W>
 inline Lanes<W> atan_of(Lanes<W> x) {
-  Lanes<W> r;
-  for (int i = 0; i < W; ++i) r.set(i, std::atan(x[i]));
-  return r;
+  return atan_kernel(x);
 }
 
 }  // namespace quadtune

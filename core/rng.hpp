@@ -67,12 +67,9 @@ class Rng {
   }
 
   /// Standard normal by Box–Muller; each call consumes two uniforms and uses one, so the
-  /// stream position never depends on a cached value.
-  double normal() {
-    const double u1 = uniform_open0();
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
-  }
+  /// stream position never depends on a cached value. Out of line (core/rng.cpp): the lane
+  /// kernels, compiled per instruction set, call it and must not emit their own copy.
+  double normal();
 
   const State& state() const { return s_; }
   void set_state(const State& s) { s_ = s; }

@@ -53,8 +53,14 @@ struct DivergenceOptions {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
+class StageReferences;
+
 struct SimSetup {
   std::shared_ptr<const TaskReference> reference;  ///< never null in a valid setup
+  /// Optional: `reference` sampled at every solver stage, shared by every run of this setup
+  /// (core/stage_references.hpp; a tuning job's cases have one). Runs read the same values
+  /// from it as they would compute.
+  std::shared_ptr<const StageReferences> stage_references;
   FeedForward feedforward = FeedForward::Full;
   ActuatorMode actuator = ActuatorMode::Ideal;
   QuadParams nominal;                  ///< the controllers' model of the vehicle

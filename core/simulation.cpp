@@ -20,6 +20,7 @@
 #include "core/plant.hpp"
 #include "core/rng.hpp"
 #include "core/rotor_lag.hpp"
+#include "core/stage_references.hpp"
 
 namespace quadtune {
 
@@ -114,7 +115,18 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
   loop.initialise_filter(x);
   loop.initialise_rotors(x);
 
-  auto f = [&loop](double t, const SimState& xs) { return loop.derivative(t, xs, nullptr); };
+  // The reference at the stage times: from the setup's shared table when it has one (a
+  // tuning job's cases, core/stage_references.hpp), else evaluated here; the same values.
+  const StageReferences* table =
+      s.method != IntegratorMethod::DP45 && s.stage_references && s.stage_references->fits(s)
+          ? s.stage_references.get()
+          : nullptr;
+  long table_step = 0;
+  int table_stage = 0;
+  auto f = [&](double t, const SimState& xs) {
+    if (table) return loop.derivative(t, table->stage(table_step, table_stage++), xs, nullptr);
+    return loop.derivative(t, xs, nullptr);
+  };
 
   RunScore<double> score;
   double dp45_h = h;
@@ -132,7 +144,9 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
     }
 
     // Divergence is judged on the grid, before the step.
-    const Reference ref_k = loop.reference(t);
+    const Reference ref_k = table ? table->grid(k) : loop.reference(t);
+    table_step = k;
+    table_stage = 0;
     bool nonfinite = false, tilt = false, position = false;
     divergence_status<double>(s, x, ref_k, nonfinite, tilt, position);
     end.status = nonfinite  ? RunStatus::DivergedNonFinite
@@ -262,6 +276,8 @@ std::string_view run_status_name(RunStatus s) {
   }
   return "?";
 }
+
+void SampleSink::begin(long samples) { (void)samples; }
 
 RunSummary simulate(const SimSetup& setup, const PlantSample& sample,
                     const AnyController& controller, SampleSink* sink) {

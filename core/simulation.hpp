@@ -69,7 +69,9 @@ struct Sample {
 class SampleSink {
  public:
   virtual ~SampleSink() = default;
-  virtual void begin(long samples) { (void)samples; }
+  /// Before the first sample: how many the run will record at most. Defined out of line (the
+  /// lane kernels, compiled per instruction set, must not emit their own copy).
+  virtual void begin(long samples);
   virtual void record(const Sample& s) = 0;
 };
 

@@ -36,7 +36,14 @@ function(quadtune_add_tests folder)
 endfunction()
 
 quadtune_add_tests(trajgen LIBS quadtune_trajgen)
-quadtune_add_tests(core    LIBS quadtune_core)
+quadtune_add_tests(core    LIBS quadtune_core hwy::hwy)
+# The per-target lane kernels share no symbol with the rest of the program (the script says why).
+if(TARGET quadtune_lane_kernels)
+  add_test(NAME LaneKernels.ShareNoSymbolCompiledForTheirInstructionSet
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-lane-symbols $<TARGET_OBJECTS:quadtune_lane_kernels>
+    COMMAND_EXPAND_LISTS)
+  set_tests_properties(LaneKernels.ShareNoSymbolCompiledForTheirInstructionSet PROPERTIES LABELS core)
+endif()
 quadtune_add_tests(report  LIBS quadtune_report)
 quadtune_add_tests(tuner   LIBS quadtune_tuner)
 quadtune_add_tests(service LIBS quadtune_service)

@@ -1,6 +1,7 @@
 #include "tuner/case_set.hpp"
 
 #include "core/rng.hpp"
+#include "core/stage_references.hpp"
 #include "tuner/job.hpp"
 #include "tuner/job_error.hpp"
 
@@ -15,6 +16,8 @@ void CaseSet::add_scenario(const Scenario& s, const UncertaintySet& set) {
   scenarios_.push_back(s);
   auto setup = std::make_unique<SimSetup>(s.setup());
   setup->terms = set.terms_for(setup->terms);
+  // Sampled once here, read by every run of the scenario (every candidate, draw and batch).
+  setup->stage_references = StageReferences::sample(*setup);
   setups_.push_back(std::move(setup));
 }
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/controllers/any_controller.hpp"
+#include "core/simd/lane_batch.hpp"
 #include "tuner/case_set.hpp"
 #include "tuner/checkpoint.hpp"
 #include "tuner/job.hpp"
@@ -154,40 +155,89 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   if (o.on_progress) o.on_progress(0, runs);  // the start: a printer's clock and first line
-  ThreadPool pool(o.threads);
-  pool.for_each(runs, [&](std::size_t i) {
+  // Runs of one scenario share a setup: eight at a time go through the lanes (bit-identical
+  // to one at a time, docs/model.md#simulations-in-lanes), in index order.
+  std::vector<std::vector<std::size_t>> batches;
+  {
+    std::vector<std::pair<const SimSetup*, std::size_t>> open;  // setup, its batch not yet full
+    for (std::size_t i = 0; i < runs; ++i) {
+      const SimSetup* setup = cs.cases()[i].setup;
+      if (!lanes_enabled() || lanes_unsupported(*setup)) {
+        batches.push_back({i});
+        continue;
+      }
+      auto it = std::find_if(open.begin(), open.end(), [&](const auto& p) { return p.first == setup; });
+      if (it == open.end()) {
+        open.emplace_back(setup, batches.size());
+        batches.push_back({i});
+        continue;
+      }
+      batches[it->second].push_back(i);
+      if (batches[it->second].size() == static_cast<std::size_t>(kLaneWidth)) open.erase(it);
+    }
+  }
+  auto record = [&](std::size_t i, const RunSummary& s) {
+    ValidationRun& v = r.run[i];
+    v.status = s.status;
+    v.failed = s.diverged || !std::isfinite(s.objective);
+    v.sentence = s.sentence;
+    v.L = s.terms.L;
+    v.L_rms = s.L_rms;
+    v.objective = s.objective;
+    v.peak_current = s.peak_current;
+    v.t_end = s.t_end;
+    samples[i] = s.samples;
+    infeasible[i] = s.infeasible_samples;
+    v.infeasible_fraction =
+        s.samples > 0 ? static_cast<double>(s.infeasible_samples) / static_cast<double>(s.samples) : 0.0;
+  };
+  auto run_one = [&](std::size_t i) {
     const ScenarioCase& c = cs.cases()[i];
     ValidationRun& v = r.run[i];
-    v.run = i + 1;
-    v.label = cs.labels()[i];
-    v.scenario = cs.scenario_of(i);
     try {
       std::optional<PositionErrorSink> sink;
       if (o.record_envelope) sink.emplace(strides[v.scenario], traces[i]);
-      const RunSummary s =
-          simulate(*c.setup, c.sample, controllers[v.scenario], sink ? &*sink : nullptr);
-      v.status = s.status;
-      v.failed = s.diverged || !std::isfinite(s.objective);
-      v.sentence = s.sentence;
-      v.L = s.terms.L;
-      v.L_rms = s.L_rms;
-      v.objective = s.objective;
-      v.peak_current = s.peak_current;
-      v.t_end = s.t_end;
-      samples[i] = s.samples;
-      infeasible[i] = s.infeasible_samples;
-      v.infeasible_fraction =
-          s.samples > 0 ? static_cast<double>(s.infeasible_samples) / static_cast<double>(s.samples) : 0.0;
+      record(i, simulate(*c.setup, c.sample, controllers[v.scenario], sink ? &*sink : nullptr));
     } catch (const std::exception& e) {
       v.failed = true;
       v.error = e.what();
       v.sentence = std::string("the run threw: ") + e.what();
       v.L = v.L_rms = v.objective = failure_penalty(c.setup->divergence);
     }
+  };
+  ThreadPool pool(o.threads);
+  pool.for_each(batches.size(), [&](std::size_t b) {
+    const std::vector<std::size_t>& batch = batches[b];
+    for (std::size_t i : batch) {
+      ValidationRun& v = r.run[i];
+      v.run = i + 1;
+      v.label = cs.labels()[i];
+      v.scenario = cs.scenario_of(i);
+    }
+    bool done_in_lanes = false;
+    if (batch.size() > 1) {
+      std::vector<std::optional<PositionErrorSink>> sinks(batch.size());
+      std::vector<LaneRun> lane_runs;
+      for (std::size_t j = 0; j < batch.size(); ++j) {
+        const std::size_t i = batch[j];
+        if (o.record_envelope) sinks[j].emplace(strides[r.run[i].scenario], traces[i]);
+        lane_runs.push_back({&controllers[r.run[i].scenario], &cs.cases()[i].sample,
+                             sinks[j] ? &*sinks[j] : nullptr});
+      }
+      std::vector<RunSummary> out(batch.size());
+      try {
+        simulate_lanes(*cs.cases()[batch[0]].setup, lane_runs, out);
+        for (std::size_t j = 0; j < batch.size(); ++j) record(batch[j], out[j]);
+        done_in_lanes = true;
+      } catch (const std::exception&) {
+        // One at a time instead: each run then reports its own error.
+      }
+    }
+    if (!done_in_lanes)
+      for (std::size_t i : batch) run_one(i);
     if (o.on_progress) {
-      const std::size_t n = ++done;
       const std::lock_guard<std::mutex> lock(progress_mutex);
-      o.on_progress(n, runs);
+      for (std::size_t j = 0; j < batch.size(); ++j) o.on_progress(++done, runs);
     }
   });
 

@@ -1,9 +1,7 @@
 #pragma once
 // Many simulations per core (docs/model.md#simulations-in-lanes): up to kLaneWidth runs of one
 // setup in the SIMD lanes of one thread, each run's RunSummary equal bit for bit to what
-// simulate() returns for it. Compiled for the build's baseline instruction set for now
-// (docs/model.md#simulations-in-lanes); set_lane_target() switches the evaluators between the
-// lanes and one run at a time.
+// simulate() returns for it, on every instruction set the kernels are built for.
 #include <optional>
 #include <span>
 #include <string>
@@ -23,6 +21,7 @@ inline constexpr int kLaneWidth = 8;
 struct LaneRun {
   const AnyController* controller = nullptr;
   const PlantSample* sample = nullptr;
+  SampleSink* sink = nullptr;  ///< optional: receives the run's samples, as simulate()'s sink
 };
 
 /// Why a setup cannot run in lanes (the scalar path runs it), or nullopt when it can: lanes
@@ -41,16 +40,17 @@ enum class LaneTarget { Off, Auto, Avx512, Avx2, Sse4, Baseline };
 
 std::string_view lane_target_name(LaneTarget t);
 std::optional<LaneTarget> parse_lane_target(std::string_view name);
-/// Empty when the machine has `t`; otherwise what it lacks.
+/// Empty when this build and this machine have `t`; otherwise what is missing.
 [[nodiscard]] std::optional<std::string> lane_target_unavailable(LaneTarget t);
-/// From now on simulate_lanes() uses `t` (Auto: the best), and the evaluators use the lanes
-/// unless `t` is Off. Call before any batch runs (not thread-safe); throws
-/// std::invalid_argument when the machine lacks `t`.
+/// The targets this machine can run, best first ("avx512, avx2, sse4, baseline").
+std::string lane_targets_available();
+/// From now on simulate_lanes() uses `t` (Auto: the best the machine has, as Highway detects
+/// it), and the evaluators use the lanes unless `t` is Off. Call before any batch runs (not
+/// thread-safe); throws std::invalid_argument when the build or the machine lacks `t`.
 void set_lane_target(LaneTarget t);
-/// Whether the evaluators batch runs into lanes: after set_lane_target() with anything but
-/// Off. Off by default for now (docs/model.md#simulations-in-lanes says why).
+/// Whether the evaluators batch runs into lanes: yes, unless set_lane_target(Off).
 [[nodiscard]] bool lanes_enabled();
-/// The instruction set simulate_lanes() dispatches to now, by Highway's name ("AVX3", "AVX2", ...).
+/// The target simulate_lanes() dispatches to now ("avx512", "avx2", "sse4" or "baseline").
 std::string lane_target_in_use();
 
 }  // namespace quadtune

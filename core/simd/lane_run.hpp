@@ -21,17 +21,64 @@
 #include "core/rng.hpp"
 #include "core/simd/lanes.hpp"
 #include "core/simulation.hpp"
+#include "core/stage_references.hpp"
 
 namespace quadtune::lanes_detail {
+
+/// Lane i of a fixed-size vector of lanes, as the scalar path's vector.
+template <class T, int N>
+Eigen::Matrix<double, N, 1> lane_of(const Eigen::Matrix<T, N, 1>& v, int i) {
+  Eigen::Matrix<double, N, 1> r;
+  for (int k = 0; k < N; ++k) r[k] = v[k][i];
+  return r;
+}
+template <class T>
+Wrench lane_of(const WrenchOf<T>& w, int i) {
+  return Wrench{w.F[i], lane_of(w.tau_B, i)};
+}
+
+/// The sample simulate() hands its sink at this step, for lane i (the same expressions on
+/// that lane's numbers, so the same bits).
+template <class State, class Info, class Terms>
+Sample lane_sample(double t, const State& x, const Info& info, const Terms& Lt, int i) {
+  namespace ix = sim_index;
+  Sample smp;
+  smp.t = t;
+  const Vec3 r = lane_of(Vec3Of<typename State::Scalar>(x.template segment<3>(ix::r)), i);
+  const Vec3 eta = lane_of(Vec3Of<typename State::Scalar>(x.template segment<3>(ix::eta)), i);
+  smp.x.r_I = r;
+  smp.x.v_I = lane_of(Vec3Of<typename State::Scalar>(x.template segment<3>(ix::v)), i);
+  smp.x.eta = eta;
+  smp.x.zeta_B = lane_of(Vec3Of<typename State::Scalar>(x.template segment<3>(ix::zeta)), i);
+  smp.y = Measurement{lane_of(info.y.r_I, i), lane_of(info.y.v_I, i), lane_of(info.y.eta, i),
+                      lane_of(info.y.zeta_B, i), lane_of(info.y.eta_dot, i)};
+  smp.ref = info.ref;
+  smp.eta_d = Vec3(x[ix::att_d][i], x[ix::att_d + 1][i], info.ref.psi);
+  smp.e_pos = info.ref.pos - r;
+  smp.e_att = smp.eta_d - eta;
+  smp.command = lane_of(info.out.command, i);
+  smp.applied = lane_of(info.act.applied, i);
+  smp.w = lane_of(info.act.w, i);
+  smp.currents = lane_of(info.currents, i);
+  smp.Pm = info.Pm[i];
+  smp.Pe = info.Pe[i];
+  smp.L = CostTerms{Lt.tracking[i], Lt.mechanical[i], Lt.electrical[i], Lt.L[i]};
+  smp.out_of_range = info.act.out_of_range[i];
+  smp.thrust_floor = info.out.thrust_floor_active[i];
+  smp.tilt_limit = info.out.tilt_limit_active[i];
+  return smp;
+}
 
 // The scalar path's noise stream key (core/simulation.cpp): each lane draws its run's stream.
 inline constexpr std::uint64_t kNoiseStream = 0x6E6F697365ull;  // "noise"
 
-/// samples[i] and out[i] for i < n; lanes n..W-1 repeat lane 0 and are discarded.
+/// samples[i], sinks[i] and out[i] for i < n; lanes n..W-1 repeat lane 0 and are discarded.
+/// sinks[i] (may be null) receives lane i's samples as simulate() would hand them.
 template <class LaneController>
 void run_lanes(const SimSetup& s, const LaneController& controller,
                const QuadParamsOf<typename LaneController::Number>& truth,
-               const PlantSample* const* samples, int n, RunSummary* out) {
+               const PlantSample* const* samples, SampleSink* const* sinks, int n,
+               RunSummary* out) {
   using T = typename LaneController::Number;
   constexpr int W = T::width;
   using Mask = MaskOf<T>;
@@ -82,12 +129,27 @@ void run_lanes(const SimSetup& s, const LaneController& controller,
       x[ix::eta + c].set(i, samples[i]->initial_attitude_offset[c]);
     }
   }
+  bool any_sink = false;
+  for (int i = 0; i < n; ++i) {
+    if (!sinks[i]) continue;
+    any_sink = true;
+    sinks[i]->begin(N + 1);
+  }
   update_noise(0);
   loop.initialise_filter(x);
   // The rest state a stopped lane runs on from.
   const SimState rest = SimState::Zero();
 
-  auto f = [&loop](double t, const SimState& xs) { return loop.derivative(t, xs, nullptr); };
+  // The reference at the stage times: shared by the lanes, and from the setup's table when it
+  // has one (core/stage_references.hpp), as in the scalar driver.
+  const StageReferences* table =
+      s.stage_references && s.stage_references->fits(s) ? s.stage_references.get() : nullptr;
+  long table_step = 0;
+  int table_stage = 0;
+  auto f = [&](double t, const SimState& xs) {
+    if (table) return loop.derivative(t, table->stage(table_step, table_stage++), xs, nullptr);
+    return loop.derivative(t, xs, nullptr);
+  };
 
   RunScore<T> score;
   std::array<RunEnd, W> end{};
@@ -109,7 +171,9 @@ void run_lanes(const SimSetup& s, const LaneController& controller,
     const double t = static_cast<double>(k) * h;
     update_noise(k);
 
-    const Reference ref_k = loop.reference(t);
+    const Reference ref_k = table ? table->grid(k) : loop.reference(t);
+    table_step = k;
+    table_stage = 0;
     Mask nonfinite{}, tilt{}, position{};
     divergence_status<T>(s, x, ref_k, nonfinite, tilt, position);
     const Mask stop = active && (nonfinite || tilt || position);
@@ -131,6 +195,10 @@ void run_lanes(const SimSetup& s, const LaneController& controller,
     const CostIntegralsOf<T> I{x[ix::cost_tracking], x[ix::cost_pm_sq], x[ix::cost_pe]};
     const CostTermsOf<T> Lt = cost_terms(s.cost, I, t, Ts, pe_hover);
     score.add(s, x, info, Lt, active);
+    if (any_sink) {
+      for (int i = 0; i < n; ++i)
+        if (sinks[i] && active[i]) sinks[i]->record(lane_sample(t, x, info, Lt, i));
+    }
 
     if (k == N) break;
     x = s.method == IntegratorMethod::RK4 ? rk4_step(f, t, h, x, k1) : bs3_step(f, t, h, x, k1);

@@ -10,11 +10,11 @@
 // Why a compiler vector type and not Highway's Vec: Highway's ops may only be called from
 // functions compiled inside its per-target namespace, and the closed loop is Eigen code
 // generic over its scalar, whose templates live outside it. GCC's vector extension has no
-// such limit: the compiler lowers each Lanes operation to the instructions of the code it is
-// compiled into (today the build's baseline, four SSE2 instructions for W = 8; per-target
-// copies are the next step, docs/model.md#simulations-in-lanes). Plain +, -, *, / and sqrt
-// are correctly rounded on every target, and the build uses -ffp-contract=off, so no target
-// fuses a multiply-add.
+// such limit: the compiler lowers each Lanes operation to the instructions of the file it is
+// compiled in (one AVX-512 instruction for W = 8 in core/simd/lane_kernel_avx512.cpp, two AVX2,
+// four SSE). Plain +, -, *, / and sqrt are correctly rounded on every target, and the build
+// uses -ffp-contract=off, so no target fuses a multiply-add. Highway chooses the kernel at run
+// time (core/simd/lane_dispatch.cpp).
 #include <cmath>
 #include <cstdint>
 #include <algorithm>
@@ -22,7 +22,17 @@
 
 #include <Eigen/Core>
 
+// Every lane type and function sits in an inline namespace named after the instruction set
+// the including file is compiled for (QUADTUNE_LANE_ISA, set by the per-target kernels,
+// core/simd/lane_kernel_*.cpp). So Lanes<8> of the AVX-512 kernel and Lanes<8> of the baseline
+// are different types, and every template instantiated with them (the whole closed loop) gets
+// its own symbol: the linker can never put one target's copy where another's is called.
+#ifndef QUADTUNE_LANE_ISA
+#define QUADTUNE_LANE_ISA isa_baseline
+#endif
+
 namespace quadtune {
+inline namespace QUADTUNE_LANE_ISA {
 
 /// The compiler vector types of W doubles and W 64-bit masks. Spelt per width: GCC does not
 /// apply vector_size with a size that depends on a template parameter.
@@ -234,6 +244,7 @@ inline Lanes<W> abs(Lanes<W> x) {
   return abs_of(x);
 }
 
+}  // namespace QUADTUNE_LANE_ISA
 }  // namespace quadtune
 
 namespace Eigen {

@@ -462,7 +462,8 @@ TEST_F(ServiceTest, CancelledQueuedJobNeverRuns) {
 }
 
 TEST_F(ServiceTest, CancelledRunningJobStopsAfterItsBatchWithACheckpoint) {
-  const std::int64_t id = submit(write_job("running", 20));
+  // Far more generations than run before the cancel lands (lanes make a batch fast).
+  const std::int64_t id = submit(write_job("running", 200));
   const Child w = start_worker("cancel");
   ASSERT_TRUE(wait_for_progress(id)) << read_file(w.err);
   const CliResult r = cli({"cancel", std::to_string(id)});
@@ -476,7 +477,7 @@ TEST_F(ServiceTest, CancelledRunningJobStopsAfterItsBatchWithACheckpoint) {
   const fs::path out = j.result_dir;
   EXPECT_TRUE(fs::exists(out / "checkpoint.json"));
   EXPECT_FALSE(fs::exists(out / "best.json"));
-  EXPECT_LT(read_json(out / "summary.json").at("evaluations").get<long>(), 5 + 10 * 20);
+  EXPECT_LT(read_json(out / "summary.json").at("evaluations").get<long>(), 5 + 10 * 200);
 
   const CliResult detail = cli({"status", std::to_string(id)});
   EXPECT_EQ(detail.code, 0);

@@ -144,10 +144,10 @@ TEST_F(TuneJob, OneAndTwoThreadsGiveIdenticalGainsAndHistory) {
 }
 
 TEST_F(TuneJob, TheLanesGiveTheScalarPathsGainsAndHistory) {
-  // One simulation at a time is the default; --simd auto batches eight per thread
-  // (docs/model.md#simulations-in-lanes).
+  // The lanes are the default (--simd auto, eight runs per batch on each thread); --simd off
+  // runs one simulation at a time (docs/model.md#simulations-in-lanes).
   const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
-                              (*dir_ / "quick-scalar").string() + " --threads 1 --simd auto --quiet");
+                              (*dir_ / "quick-scalar").string() + " --threads 1 --simd off --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_json(*dir_ / "quick-scalar" / "best.json")["gains"],
             read_json(*dir_ / "quick2" / "best.json")["gains"]);

@@ -6,9 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <hwy/targets.h>
 
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
@@ -164,6 +168,68 @@ TEST(Lanes, LanesThatDivergeStopWithTheScalarStatusTimeAndCounts) {
   }
 }
 
+/// Counts the samples it is handed and keeps every 10th and the last.
+class KeepSamples final : public SampleSink {
+ public:
+  void begin(long n) override { announced = n; }
+  void record(const Sample& s) override {
+    if (count++ % 10 == 0) samples.push_back(s);
+    last = s;
+  }
+  long announced = -1;
+  long count = 0;
+  std::vector<Sample> samples;
+  Sample last;
+};
+
+void expect_same_sample(const Sample& a, const Sample& b) {
+  auto same = [](const auto& x, const auto& y) {
+    return std::memcmp(&x, &y, sizeof x) == 0;  // bit for bit, -0 and NaN included
+  };
+  EXPECT_TRUE(same(a.t, b.t));
+  EXPECT_TRUE(same(a.x.r_I, b.x.r_I) && same(a.x.v_I, b.x.v_I) && same(a.x.eta, b.x.eta) &&
+              same(a.x.zeta_B, b.x.zeta_B));
+  EXPECT_TRUE(same(a.y.r_I, b.y.r_I) && same(a.y.eta, b.y.eta) && same(a.y.eta_dot, b.y.eta_dot));
+  EXPECT_TRUE(same(a.eta_d, b.eta_d) && same(a.e_pos, b.e_pos) && same(a.e_att, b.e_att));
+  EXPECT_TRUE(same(a.command.F, b.command.F) && same(a.command.tau_B, b.command.tau_B));
+  EXPECT_TRUE(same(a.applied.F, b.applied.F) && same(a.w, b.w) && same(a.currents, b.currents));
+  EXPECT_TRUE(same(a.Pm, b.Pm) && same(a.Pe, b.Pe) && same(a.L.L, b.L.L));
+  EXPECT_EQ(a.out_of_range, b.out_of_range);
+  EXPECT_EQ(a.thrust_floor, b.thrust_floor);
+  EXPECT_EQ(a.tilt_limit, b.tilt_limit);
+}
+
+TEST(Lanes, EachLanesSinkReceivesTheScalarRunsSamples) {
+  // Perturbed PC with random gains: noise in every lane, some lanes diverge (their samples
+  // stop where the scalar run's do). At every target: the samples are structs the kernels
+  // share with the rest of the program, so this also checks that their layout is one.
+  Scenario s;
+  s.plant = PlantCase::Perturbed;
+  const SimSetup setup = s.setup();
+  const Batch b = grid_batch(s, ControllerKind::PC, 11);
+  std::vector<KeepSamples> scalar(b.controllers.size());
+  for (std::size_t i = 0; i < b.controllers.size(); ++i)
+    simulate(setup, b.samples[i], b.controllers[i], &scalar[i]);
+  for (LaneTarget t : targets_here()) {
+    set_lane_target(t);
+    std::vector<KeepSamples> lanes(b.controllers.size());
+    std::vector<LaneRun> runs;
+    for (std::size_t i = 0; i < b.controllers.size(); ++i)
+      runs.push_back({&b.controllers[i], &b.samples[i], &lanes[i]});
+    std::vector<RunSummary> out(runs.size());
+    simulate_lanes(setup, runs, out);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      SCOPED_TRACE("lane " + std::to_string(i) + ", target " + lane_target_in_use());
+      EXPECT_EQ(lanes[i].announced, scalar[i].announced);
+      ASSERT_EQ(lanes[i].count, scalar[i].count);
+      for (std::size_t k = 0; k < scalar[i].samples.size(); ++k)
+        expect_same_sample(lanes[i].samples[k], scalar[i].samples[k]);
+      expect_same_sample(lanes[i].last, scalar[i].last);
+    }
+  }
+  set_lane_target(LaneTarget::Auto);
+}
+
 TEST(Lanes, RefuseWhatTheLanePathDoesNotModel) {
   Scenario s;
   EXPECT_FALSE(lanes_unsupported(s.setup()));
@@ -175,6 +241,26 @@ TEST(Lanes, RefuseWhatTheLanePathDoesNotModel) {
   s = Scenario{};
   s.measurement_delay = 0.005;
   EXPECT_TRUE(lanes_unsupported(s.setup()));
+}
+
+TEST(Lanes, AutoIsTheBestTargetHighwayReportsAndAMissingOneIsRefused) {
+  // Highway's own switch stands in for a machine with SSE4 only.
+  hwy::SetSupportedTargetsForTest(HWY_SSE4 | HWY_SSSE3);
+  set_lane_target(LaneTarget::Auto);
+  EXPECT_EQ(lane_target_in_use(), "sse4");
+  EXPECT_EQ(lane_targets_available(), "sse4, baseline");
+  const auto why = lane_target_unavailable(LaneTarget::Avx512);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "this machine has no avx512 (it has: sse4, baseline)");
+  EXPECT_THROW(set_lane_target(LaneTarget::Avx2), std::invalid_argument);
+  EXPECT_EQ(lane_target_in_use(), "sse4") << "a refused target changes nothing";
+  hwy::SetSupportedTargetsForTest(0);  // back to what the machine has
+  set_lane_target(LaneTarget::Auto);
+  if ((hwy::SupportedTargets() & HWY_AVX3) != 0) EXPECT_EQ(lane_target_in_use(), "avx512");
+  set_lane_target(LaneTarget::Off);
+  EXPECT_FALSE(lanes_enabled());
+  set_lane_target(LaneTarget::Auto);
+  EXPECT_TRUE(lanes_enabled());
 }
 
 TEST(Lanes, TargetsParseAndAnUnknownOneIsRefused) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "core/atan.hpp"
 #include "core/kinematics.hpp"
 #include "core/rng.hpp"
 
@@ -45,6 +46,7 @@ TEST(OuterLoop, ThrustFloorClampsOnlyWhenOnAndBelow) {
   EXPECT_FALSE(off.thrust_floor_active);
 }
 
+// With the closed loop's atan (core/atan.hpp), the same for one run and for lanes.
 TEST(OuterLoop, AttitudeFromForceIsBitIdenticalToThePcAndScFormulas) {
   Rng rng(derive_seed(11, {4}));
   for (int n = 0; n < 200; ++n) {
@@ -53,12 +55,12 @@ TEST(OuterLoop, AttitudeFromForceIsBitIdenticalToThePcAndScFormulas) {
     const double spd = psi.s, cpd = psi.c;
     // PC's form, with psi_d.
     const double a = spd * f.x() - cpd * f.y();
-    const Vec2 pc(std::atan(a / f.z()),
-                  std::atan((cpd * f.x() + spd * f.y()) / std::sqrt(a * a + f.z() * f.z())));
+    const Vec2 pc(atan_of(a / f.z()),
+                  atan_of((cpd * f.x() + spd * f.y()) / std::sqrt(a * a + f.z() * f.z())));
     // SC's form, with the measured yaw.
     const double a2 = f.x() * spd - f.y() * cpd;
-    const Vec2 sc(std::atan(a2 / f.z()),
-                  std::atan((f.x() * cpd + f.y() * spd) / std::sqrt(a2 * a2 + f.z() * f.z())));
+    const Vec2 sc(atan_of(a2 / f.z()),
+                  atan_of((f.x() * cpd + f.y() * spd) / std::sqrt(a2 * a2 + f.z() * f.z())));
     const Vec2 got = attitude_from_force(f, psi);
     EXPECT_EQ(got, pc);
     EXPECT_EQ(got, sc);

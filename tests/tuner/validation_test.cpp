@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/gain_set.hpp"
+#include "core/simd/lane_batch.hpp"
 #include "tuner/clopper_pearson.hpp"
 #include "tuner/job.hpp"
 #include "tuner/validation.hpp"
@@ -114,6 +115,20 @@ TEST(Validation, ResultsAreTheSameAtOneAndTwoThreads) {
   const ValidationResult b = validate_gains(job, untuned_pc(), options(9, 2));
   EXPECT_EQ(validation_json(a).dump(), validation_json(b).dump());
   EXPECT_EQ(validation_html(a), validation_html(b));
+}
+
+TEST(Validation, ResultsAreTheSameInLanesAndOneRunAtATime) {
+  // 20 runs over three scenarios: batches of 7, 7 and 6 (each scenario's runs together),
+  // a third of them diverging, the envelope recorded through each lane's sink.
+  const JobSpec job = known_failures_job();
+  set_lane_target(LaneTarget::Off);
+  const ValidationResult one = validate_gains(job, untuned_pc(), options(20, 2));
+  set_lane_target(LaneTarget::Auto);
+  const ValidationResult lanes = validate_gains(job, untuned_pc(), options(20, 2));
+  EXPECT_EQ(validation_json(one).dump(), validation_json(lanes).dump());
+  EXPECT_EQ(validation_html(one), validation_html(lanes));
+  ASSERT_FALSE(lanes.envelope.t.empty());
+  EXPECT_EQ(lanes.failures.size(), 6u);
 }
 
 TEST(Validation, EnvelopeAndHistogramDescribeTheRuns) {

@@ -1,0 +1,19 @@
+#pragma once
+// The lane kernels, one per instruction set (core/simd/lane_kernel.hpp, compiled by
+// core/simd/lane_kernel_*.cpp with that set's compiler flags). simulate_lanes()
+// (core/simd/lane_dispatch.cpp) calls the one set_lane_target() chose; only it includes this.
+#include <span>
+
+#include "core/simd/lane_batch.hpp"
+
+namespace quadtune::lane_kernels {
+
+// Same contract as simulate_lanes(), which has checked the batch's size.
+void simulate_baseline(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+#if QUADTUNE_LANE_TARGETS_X86
+void simulate_sse4(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+void simulate_avx2(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+void simulate_avx512(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+#endif
+
+}  // namespace quadtune::lane_kernels
