@@ -8,7 +8,8 @@
 // so it can neither produce NaNs nor slow the others; when every lane has stopped the batch
 // ends.
 //
-// Only core/simd/lane_kernel.cpp includes this (it instantiates the driver per controller).
+// Only core/simd/lane_kernel.hpp includes this (each per-target kernel instantiates the driver
+// per controller).
 #include <array>
 #include <chrono>
 #include <cmath>
