@@ -1,4 +1,5 @@
-// quadtune export: a gain set (best.json or any gain-set file) as JSON, CSV, YAML or C++.
+// quadtune export: a gain set (best.json or any gain-set file) as JSON, CSV, YAML, C++, a ROS 2
+// parameters file or a MATLAB script (docs/gains.md#exports).
 #include <fstream>
 #include <iostream>
 
@@ -14,17 +15,21 @@ struct ExportFlags {
   std::string file;
   std::string format = "json";
   std::string out;
+  std::string node = ExportOptions{}.node;
 };
 
 int run_export(const ExportFlags& f) {
   const std::optional<ExportFormat> fmt = parse_flag("--format", f.format, export_format_table());
+  ExportOptions o;
+  o.node = f.node;
+  if (auto e = o.validate()) throw UsageError(*e);
   GainSet g;
   try {
     g = read_gain_set(f.file);
   } catch (const GainSetError& e) {
     throw UsageError(e.what());
   }
-  const std::string text = export_gain_set(g, *fmt);
+  const std::string text = export_gain_set(g, *fmt, o);
   if (f.out.empty()) {
     std::cout << text;
   } else {
@@ -37,9 +42,13 @@ int run_export(const ExportFlags& f) {
 CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   auto f = std::make_shared<ExportFlags>();
   CLI::App* cmd = root.add_subcommand(
-      "export", "Export a gain set (e.g. a run's best.json) as json, csv, yaml or a C++ header");
+      "export",
+      "Export a gain set (e.g. a run's best.json) as json, csv, yaml, a C++ header, a ROS 2 "
+      "parameters file or a MATLAB script (docs/gains.md#exports)");
   cmd->add_option("file", f->file, "gain-set file: best.json or data/gains/...")->required();
-  cmd->add_option("--format", f->format, "json | csv | yaml | cpp")->capture_default_str();
+  cmd->add_option("--format", f->format, "json | csv | yaml | cpp | ros2 | matlab")->capture_default_str();
+  cmd->add_option("--node", f->node, "ros2: the node whose parameters the file sets (may carry a namespace, /uav1/name)")
+      ->capture_default_str();
   cmd->add_option("--out", f->out, "write to this file instead of stdout");
   cmd->callback([f, &exit_code] { exit_code = run_export(*f); });
 });

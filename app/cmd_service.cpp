@@ -449,7 +449,8 @@ CommandRegistrar results_reg(54, [](CLI::App& root, int& exit_code) {
   CLI::App* cmd = root.add_subcommand(
       "results", "Where a job's outputs are and its best cost L; --export prints the tuned gains");
   cmd->add_option("id", f->id, "job id")->required()->check(CLI::PositiveNumber);
-  cmd->add_option("--export", f->format, "print the tuned gain set as json | csv | yaml | cpp");
+  cmd->add_option("--export", f->format,
+                  "print the tuned gain set as json | csv | yaml | cpp | ros2 | matlab (ros2: node quadtune_controller)");
   cmd->add_option("--state", f->state, kStateHelp);
   cmd->callback([f, &exit_code] { exit_code = run_results(*f); });
 });

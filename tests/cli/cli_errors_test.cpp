@@ -149,3 +149,25 @@ TEST(Cli, EveryCommandHasHelp) {
 
 }  // namespace
 }  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+TEST(ExportCli, Ros2AndMatlabExportsAndABadNodeNameExitsWith2) {
+  const std::string gains = testing::source_path("data/gains/untuned/pc.json");
+  const auto ros = testing::run_quadtune("export " + gains + " --format ros2 --node /uav1/pid");
+  EXPECT_EQ(ros.exit_code, 0) << ros.err;
+  EXPECT_NE(ros.out.find("\n/uav1/pid:\n  ros__parameters:\n    controller: \"pc\"\n    gains:\n"),
+            std::string::npos)
+      << ros.out;
+  const auto m = testing::run_quadtune("export " + gains + " --format matlab");
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("\npc_gains = struct();\n"), std::string::npos) << m.out;
+  const auto bad = testing::run_quadtune("export " + gains + " --format ros2 --node 1pid");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--node = 1pid: expected a ROS 2 node name"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty());
+}
+
+}  // namespace
+}  // namespace quadtune
