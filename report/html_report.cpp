@@ -35,6 +35,12 @@ th, td { border: 1px solid #d0d7de; padding: 4px 10px; text-align: left; }
 th { background: #f6f8fa; font-weight: 600; }
 tbody tr:nth-child(even) td { background: #fafbfc; }
 td.num, th.num { text-align: right; }
+.scroll { overflow-x: auto; max-width: 100%; }
+p, li, figcaption, summary { overflow-wrap: anywhere; }
+.glance { display: flex; flex-wrap: wrap; gap: 0 16px; align-items: flex-start; }
+.glance figure { flex: 1 1 440px; min-width: 0; margin: 0.6em 0; }
+details { margin: 0.8em 0; }
+summary { cursor: pointer; color: #0969da; }
 pre { background: #f6f8fa; border: 1px solid #eaeef2; border-radius: 6px; padding: 10px 14px;
   overflow-x: auto; font: 0.88em/1.45 ui-monospace, SFMono-Regular, Menlo, Consolas, monospace; }
 @media print { body { background: #ffffff; } main { padding: 0; } figure { break-inside: avoid; } }
@@ -129,7 +135,8 @@ void HtmlReport::add_table(const Table& table, std::string_view caption) {
     }
     numeric[c] = any && all;
   }
-  std::string s = "<table>";
+  // In a scrolling box: a table wider than the page scrolls by itself, the page never sideways.
+  std::string s = "<div class=\"scroll\"><table>";
   if (!caption.empty()) s += "<caption>" + xml_escape(caption) + "</caption>";
   s += "<thead><tr>";
   for (std::size_t c = 0; c < n; ++c)
@@ -143,7 +150,7 @@ void HtmlReport::add_table(const Table& table, std::string_view caption) {
            (c < row.size() ? xml_escape(row[c]) : std::string()) + "</td>";
     s += "</tr>";
   }
-  s += "</tbody></table>";
+  s += "</tbody></table></div>";
   blocks_.push_back(std::move(s));
 }
 

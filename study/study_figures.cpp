@@ -163,6 +163,48 @@ StudyFigure cost_over_time_figure(const StudyIndex& ix, const std::string& profi
   return f;
 }
 
+StudyFigure glance_figure(const StudyIndex& ix, const std::string& profile, TaskKind task) {
+  StudyFigure f{"glance_" + profile + "_" + task_name(task), {}, {}};
+  report::PlotOptions o;
+  o.title = "L_rms per case, " + profile + " profile, " + task_name(task);
+  o.x.label = "case (numbered in the caption)";
+  o.x.min = 0.5;
+  o.x.max = static_cast<double>(ix.cases().size()) + 0.5;
+  o.y.label = "L_rms [W]";
+  o.y.log = true;
+  o.width = 500;
+  o.height = 340;
+  o.legend_position = report::LegendPosition::top_right;
+  std::vector<Series> series;
+  for (ControllerKind k : ix.controllers()) {
+    std::vector<double> x, y;
+    bool any = false;
+    for (std::size_t c = 0; c < ix.cases().size(); ++c) {
+      const CaseRecord* rec = ix.find(profile, k, task, ix.cases()[c]);
+      const bool shown = rec && !rec->summary.diverged && std::isfinite(rec->summary.L_rms) &&
+                         rec->summary.L_rms > 0.0;
+      x.push_back(static_cast<double>(c + 1));
+      y.push_back(shown ? rec->summary.L_rms : std::numeric_limits<double>::quiet_NaN());
+      any = any || shown;
+    }
+    if (!any) continue;
+    Series s = make_series(std::string(controller_kind_label(k)), std::move(x), std::move(y),
+                           controller_color(k));
+    s.markers = true;
+    series.push_back(std::move(s));
+  }
+  if (series.empty()) return f;
+  f.svg = report::render_svg(o, series);
+  std::string numbered;
+  for (std::size_t c = 0; c < ix.cases().size(); ++c)
+    numbered += (c ? ", " : "") + std::to_string(c + 1) + " = " + ix.cases()[c];
+  f.caption = "The cost index L_rms of each controller in each case (" + numbered +
+              "), task " + task_name(task) + ", " + profile +
+              " profile; a missing point is a run that diverged. The tables below give the "
+              "numbers.";
+  return f;
+}
+
 StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, TaskKind task) {
   StudyFigure f{"errors_" + profile + "_" + task_name(task), {}, {}};
   struct Channel {

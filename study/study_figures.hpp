@@ -24,6 +24,9 @@ struct StudyFigure {
 StudyFigure reference_figure(const StudyIndex& ix);
 StudyFigure convergence_figure(const StudyIndex& ix);
 StudyFigure cost_over_time_figure(const StudyIndex& ix, const std::string& profile, TaskKind task);
+/// The report's first figure for a task: L_rms per controller (one line each) across the
+/// cases in table order, log scale; a diverged run leaves its point out.
+StudyFigure glance_figure(const StudyIndex& ix, const std::string& profile, TaskKind task);
 StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, TaskKind task);
 StudyFigure pc_current_figure(const StudyIndex& ix);
 

@@ -24,6 +24,8 @@ void write_text(const fs::path& file, const std::string& text) {
 std::vector<StudyFigure> all_figures(const StudyIndex& ix) {
   std::vector<StudyFigure> out = {reference_figure(ix), convergence_figure(ix)};
   for (const auto& p : ix.profiles())
+    for (TaskKind task : ix.tasks()) out.push_back(glance_figure(ix, p, task));
+  for (const auto& p : ix.profiles())
     for (TaskKind task : ix.tasks()) out.push_back(cost_over_time_figure(ix, p, task));
   for (const auto& p : ix.profiles())
     for (TaskKind task : ix.tasks()) out.push_back(tgp_error_figure(ix, p, task));
@@ -108,11 +110,24 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
       "proper (yaw steps, no feed-forward on p2p); profile \"default\" shows what modern "
       "feed-forward changes.");
 
+  // At a glance, before any text: L_rms per controller and case for each task (the first
+  // profile, the paper's), and the verdicts beside them.
+  html.add_heading(2, "At a glance");
+  html.add_html("<div class=\"glance\">");
+  const std::string first_profile = ix.profiles().empty() ? "paper" : ix.profiles().front();
+  for (TaskKind task : ix.tasks())
+    add_figures(html, figures, "glance_" + first_profile + "_" + std::string(task_kind_name(task)));
+  html.add_html("</div>");
+  html.add_table(findings_verdict_table(findings), "Summary of the verdicts");
+  if (!robust.empty())
+    html.add_table(robust_verdict_table(robust), "Summary of the robustness verdicts");
+
   html.add_heading(2, "Findings");
   html.add_paragraph("Each claim of the paper checked against this model's runs, per profile "
                      "and task. Whether a claim holds is a finding, not a target.");
-  html.add_table(findings_verdict_table(findings), "Summary of the verdicts");
+  html.add_html("<details><summary>The evidence for each verdict</summary>");
   html.add_html(findings_html(findings));
+  html.add_html("</details>");
   html.add_heading(3, "Reduction of the index from NTNG to TG");
   html.add_table(findings_reduction_table(findings),
                  "L_rms in NTNG and TG, and 100 (NTNG - TG) / NTNG in percent");
@@ -145,8 +160,9 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
         std::to_string(r.options.effective_validation_runs()) +
         " held-out runs, drawn from the same set with a seed no tuning saw.");
     if (!robust.empty()) {
-      html.add_table(robust_verdict_table(robust), "Summary of the robustness verdicts");
+      html.add_html("<details><summary>The evidence for each robustness verdict</summary>");
       html.add_html(robust_findings_html(robust));
+      html.add_html("</details>");
     }
     add_table(html, table(tables, "fragility"));
     add_table(html, table(tables, "robust_tuning"));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -425,16 +426,77 @@ TEST(StudyOutputs, ReportIsWellFormedXmlAndReferencesNoExternalResource) {
     for (std::size_t p = rest.find(ns); p != std::string::npos; p = rest.find(ns)) rest.erase(p, ns.size());
   for (const char* bad : {"http://", "https://", "<script", "<link", "<img", "<iframe", "url("})
     EXPECT_EQ(rest.find(bad), std::string::npos) << bad;
-  // references, convergence, L(t) x 4, errors x 4, currents
+  // at a glance x 2 (the paper profile's tasks), references, convergence, L(t) x 4,
+  // errors x 4, currents
   std::size_t svgs = 0;
   for (std::size_t p = html.find("<svg "); p != std::string::npos; p = html.find("<svg ", p + 1)) ++svgs;
-  EXPECT_EQ(svgs, 11u);
+  EXPECT_EQ(svgs, 13u);
+  // It shows before it tells: the first figure comes before the first verdict's evidence,
+  // which is folded.
+  EXPECT_LT(html.find("<svg "), html.find("Summary of the verdicts"));
+  EXPECT_LT(html.find("At a glance"), html.find("<svg "));
+  EXPECT_NE(html.find("<details><summary>The evidence for each verdict</summary>"), std::string::npos);
   for (const char* text : {"Findings", "Cost index", "Tracking errors", "Motor currents", "Tuning",
                            "References", "paper NTNG", "errors_helix", "<strong>does not hold</strong>",
                            "<strong>holds</strong>", "seed 7"})
     EXPECT_NE(html.find(text), std::string::npos) << text;
-  for (const char* fig : {"references", "convergence", "cost_paper_p2p", "errors_default_helix", "currents"})
+  for (const char* fig : {"glance_paper_p2p", "glance_default_helix", "references", "convergence",
+                          "cost_paper_p2p", "errors_default_helix", "currents"})
     EXPECT_EQ(xml_problem(read_file(dir.path() / "figures" / (std::string(fig) + ".svg"))), "") << fig;
+}
+
+/// The report as headless Chromium lays it out at `width` px: the document's scroll and client
+/// widths and the top of the first <svg>, measured by a script appended to a copy of the page
+/// (the report itself carries no script).
+struct BrowserLayout {
+  long scroll_width = -1, client_width = -1;
+  double first_svg_top = -1;
+};
+
+BrowserLayout lay_out_in_chromium(const fs::path& html_file, int width, const fs::path& dir) {
+  std::string page = read_file(html_file);
+  const std::string probe =
+      "<script>(function(){var d=document.documentElement;var s=document.querySelector('svg');"
+      "var p=document.createElement('pre');p.id='qt-layout';p.textContent='qt-layout-'+'probe '+d.scrollWidth+"
+      "' '+d.clientWidth+' '+(s?s.getBoundingClientRect().top+window.scrollY:-1)+' end';"
+      "document.body.appendChild(p);})();</script>";
+  const std::size_t body_end = page.rfind("</body>");
+  EXPECT_NE(body_end, std::string::npos);
+  page.insert(body_end, probe);
+  const fs::path probed = dir / "probed.html";
+  testing::write_file(probed, page);
+  const fs::path dump = dir / "dom.html";
+  // As root (CI) Chromium needs --no-sandbox; a fresh profile directory keeps runs apart.
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+                          "--user-data-dir=" + (dir / "profile").string() +
+                          " --window-size=" + std::to_string(width) + ",900 --dump-dom 'file://" +
+                          probed.string() + "' > '" + dump.string() + "' 2> '" +
+                          (dir / "chromium.err").string() + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "chromium.err");
+  const std::string dom = read_file(dump);
+  BrowserLayout l;
+  const std::string marker = "qt-layout-probe ";
+  const std::size_t at = dom.find(marker);
+  EXPECT_NE(at, std::string::npos) << "the probe did not run; chromium said: "
+                                   << read_file(dir / "chromium.err");
+  if (at != std::string::npos) {
+    std::istringstream in(dom.substr(at + marker.size()));
+    in >> l.scroll_width >> l.client_width >> l.first_svg_top;
+  }
+  return l;
+}
+
+TEST(StudyOutputs, InABrowserAt1280PxTheReportNeverScrollsSidewaysAndShowsAFigureFirst) {
+  TempDir dir("study-browser");
+  write_study_outputs(synthetic_study(dir.path() / "out"));
+  for (int width : {1280, 1400}) {
+    const BrowserLayout l = lay_out_in_chromium(dir.path() / "out" / "report.html", width, dir.path());
+    SCOPED_TRACE("window " + std::to_string(width) + " px");
+    ASSERT_GT(l.client_width, 0);
+    EXPECT_LE(l.scroll_width, l.client_width) << "the page scrolls sideways";
+    EXPECT_GE(l.first_svg_top, 0.0);
+    EXPECT_LT(l.first_svg_top, 800.0) << "no figure within the first 800 px";
+  }
 }
 
 TEST(StudyOutputs, AQuickRunSaysSoInTheReportAndTheFindings) {
