@@ -387,9 +387,10 @@ std::string run_description(const StudyResult& r) {
 
 std::string findings_markdown(const StudyFindings& f, const StudyResult& r) {
   std::string s = "# Findings: the paper's claims in this model\n\n" + run_description(r) + "\n\n";
-  s += "Each claim of the paper (SPEC §9) is checked per profile and task against this "
-       "program's runs: \"paper\" is the reproduction proper, \"default\" shows what modern "
-       "feed-forward changes. Whether a claim holds is a finding, not a target.\n\n";
+  s += "Each claim of the paper (docs/reproduce.md#reading-the-findings) is checked per "
+       "profile and task against this program's runs: \"paper\" is the reproduction proper, "
+       "\"default\" shows what modern feed-forward changes. Whether a claim holds is a finding, "
+       "not a target.\n\n";
   s += "## Summary\n\n" + report::to_markdown(findings_verdict_table(f)) + "\n";
   for (StudyClaim c : kAllStudyClaims) {
     s += "## (" + std::string(claim_letter(c)) + ") " + std::string(claim_statement(c)) + "\n\n";

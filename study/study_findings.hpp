@@ -1,6 +1,6 @@
 #pragma once
-// The claims of SPEC §9 (the paper's conclusions) checked against the study's own runs, per
-// profile and task. Whether a claim holds is a finding, not a target.
+// The claims of docs/reproduce.md#reading-the-findings (the paper's conclusions) checked against
+// the study's own runs, per profile and task. Whether a claim holds is a finding, not a target.
 //
 //   (a) PC has the lowest index in every case: L_rms of PC <= L_rms of every other controller,
 //       in each of NTNG, TG, NTNG-P, TG-P.

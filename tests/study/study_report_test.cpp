@@ -41,9 +41,9 @@ double case_offset(const std::string& c) {
   return 2.5;  // PG-P
 }
 
-// Made-up but plausible numbers. Under "paper" every claim of SPEC §9 is supported, except
-// (d) on the helix (infeasible samples with a peak under the limit); under "default" every
-// claim is contradicted:
+// Made-up but plausible numbers. Under "paper" every claim of
+// docs/reproduce.md#reading-the-findings is supported, except (d) on the helix (infeasible samples
+// with a peak under the limit); under "default" every claim is contradicted:
 //   (a) WC has a lower index than PC in TG; (b) MC's TG position error exceeds NTNG's;
 //   (c) MC has the smallest attitude error in NTNG-P; (d) PC's peak current is 25 A > 20.16 A;
 // and SC diverges in TG-P.
