@@ -1,5 +1,5 @@
-// The plant's right-hand side alone (SPEC §2): nominal (no disturbances) and perturbed
-// (drag and gyroscopic torque on).
+// The plant's right-hand side alone (docs/model.md#2-plant): nominal (no disturbances) and
+// perturbed (drag and gyroscopic torque on).
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_common.hpp"

@@ -52,7 +52,7 @@ double position_error_norm(const RunSummary& s);
 double attitude_error_norm(const RunSummary& s);
 
 /// The current a motor draws at the speed limit, i(w_max) = (d w_max^2 + c_v w_max) / k_m [A]
-/// (SPEC §2): the largest current a feasible command asks for.
+/// (docs/model.md#rotors-motors-disturbances): the largest current a feasible command asks for.
 double max_feasible_current(const QuadParams& p);
 
 }  // namespace quadtune

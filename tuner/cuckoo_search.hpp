@@ -1,6 +1,6 @@
 #pragma once
 // Cuckoo search (Yang & Deb 2009) with the semantics of Yang's reference implementation
-// cuckoo_search.m (2009), on the unit cube. SPEC §8; docs/optimizers.md has the full account.
+// cuckoo_search.m (2009), on the unit cube. docs/optimizers.md#cuckoo-search has the full account.
 //
 // Initial nests: uniform in [0, 1]^d (nest 0 = x0 when a start point is given); evaluate.
 // Each generation:

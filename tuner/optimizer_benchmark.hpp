@@ -5,10 +5,10 @@
 // target is exact (not rounded to a history record).
 //
 // Problems: "pc-p2p" (the PC controller on p2p-T, nominal plant, under the paper profile of
-// SPEC §3 — under the default profile L is nearly flat in the gains and every algorithm
-// ties — 15 gains in log bounds [g0 / 10, 10 g0] around a base set g0, every algorithm
-// started from g0 where it takes a start point), or a test function of
-// tuner/test_functions.hpp in `dim` dimensions with its minimiser shifted off the centre.
+// docs/model.md#3-scenarios — under the default profile L is nearly flat in the gains and every
+// algorithm ties — 15 gains in log bounds [g0 / 10, 10 g0] around a base set g0, every algorithm
+// started from g0 where it takes a start point), or a test function of tuner/test_functions.hpp in
+// `dim` dimensions with its minimiser shifted off the centre.
 //
 // Targets: for pc-p2p, relative to f_best, the best value any run found:
 //   target_j = f_best + tol_j |f_best|,   tol = 1e-1, 1e-2, 1e-3, 1e-4

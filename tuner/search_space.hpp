@@ -4,9 +4,9 @@
 //   linear:  p = lower + u (upper - lower)
 //   log:     p = lower (upper / lower)^u          (needs lower > 0)
 //
-// so u = 0 gives lower and u = 1 gives upper exactly. The default space (SPEC §8) is
-// log-scaled [g0 / 10, 10 g0] around a base gain set g0: equal unit steps are equal factors,
-// which suits gains that may be off by an order of magnitude.
+// so u = 0 gives lower and u = 1 gives upper exactly. The default space
+// (docs/optimizers.md#search-space) is log-scaled [g0 / 10, 10 g0] around a base gain set g0: equal
+// unit steps are equal factors, which suits gains that may be off by an order of magnitude.
 #include <optional>
 #include <string>
 #include <vector>

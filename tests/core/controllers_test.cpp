@@ -1,4 +1,4 @@
-// The four control laws of SPEC §4, evaluated directly (no simulation loop): hover
+// The four control laws of docs/controllers.md, evaluated directly (no simulation loop): hover
 // equilibrium, sign conventions, the model-based inner loops against Newton–Euler, guards,
 // SC's sign function, gains as vectors.
 #include <gmock/gmock.h>

@@ -1,6 +1,6 @@
-// The Euler–Lagrange attitude model (SPEC §2): structural properties of M_o and C_o, and
-// agreement with the Newton–Euler plant. Unequal inertias are used next to the paper's
-// equal ones, because equal inertias make zeta x I zeta vanish and hide errors.
+// The Euler–Lagrange attitude model (docs/model.md#2-plant): structural properties of M_o and C_o,
+// and agreement with the Newton–Euler plant. Unequal inertias are used next to the paper's equal
+// ones, because equal inertias make zeta x I zeta vanish and hide errors.
 #include "core/euler_lagrange.hpp"
 
 #include <Eigen/Cholesky>

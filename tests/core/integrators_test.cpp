@@ -1,5 +1,5 @@
-// Integrators of SPEC §6 against closed-form solutions: orders of convergence of the
-// fixed-step methods, tolerance and landing of the adaptive one.
+// Integrators of docs/model.md#7-integrators against closed-form solutions: orders of convergence
+// of the fixed-step methods, tolerance and landing of the adaptive one.
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -72,7 +72,7 @@ TEST(Rk4, IsFourthOrder) {
   expect_order<Gaussian, Rk4>(2.0, 40, 14.0, 18.0);
 }
 
-TEST(Bs3, EvaluatesStagesAtSpecTimes) {
+TEST(Bs3, EvaluatesStagesAtItsNodes) {
   double times[3] = {0, 0, 0};
   int calls = 0;
   auto f = [&](double t, const V2& x) -> V2 {

@@ -1,5 +1,5 @@
-// Kinematics of SPEC §1: R_IB = Rz(psi) Rx(phi) Ry(theta), zeta = W eta_dot and W's
-// derivatives, checked against independent constructions.
+// Kinematics of docs/model.md#1-frames-and-kinematics: R_IB = Rz(psi) Rx(phi) Ry(theta),
+// zeta = W eta_dot and W's derivatives, checked against independent constructions.
 #include "core/kinematics.hpp"
 
 #include <cmath>

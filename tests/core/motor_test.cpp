@@ -1,4 +1,5 @@
-// Motor electrical model of SPEC §2 at hover, recomputed by hand from SPEC's formulas.
+// Motor electrical model of docs/model.md#rotors-motors-disturbances at hover, recomputed by hand
+// from its formulas.
 #include "core/motor.hpp"
 
 #include <cmath>
@@ -10,7 +11,7 @@
 namespace quadtune {
 namespace {
 
-TEST(Motor, HoverCurrentAndPowerMatchSpecFormulas) {
+TEST(Motor, HoverCurrentAndPowerMatchTheModelsFormulas) {
   const QuadParams p;
   // w^2 = m g / (4 b) = 0.285 * 9.807 / (4 * 3.13e-5) = 22324.2 rad^2/s^2, w = 149.41 rad/s.
   const double w_sq = 0.285 * 9.807 / (4.0 * 3.13e-5);
@@ -38,7 +39,8 @@ TEST(Motor, CurrentsArePerRotor) {
   EXPECT_EQ(i[0], 0.0);
   for (int k = 1; k < 4; ++k) EXPECT_NEAR(i[k], (p.d * w[k] * w[k] + p.c_v * w[k]) / p.k_m, 1e-12);
   EXPECT_NEAR(electrical_power(p, i), p.R_a * i.squaredNorm(), 1e-12);
-  EXPECT_GT(i[3], 20.0);  // SPEC: about 20 A per motor at w_max
+  // docs/model.md#parameters-table-1-and-assumptions: about 20 A per motor at w_max
+  EXPECT_GT(i[3], 20.0);
 }
 
 TEST(Motor, HeavierVehicleNeedsMoreHoverPower) {

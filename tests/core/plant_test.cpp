@@ -1,5 +1,6 @@
-// The Newton–Euler plant (SPEC §2) against closed-form motions and the SPEC §1 sign
-// conventions, and the disturbance terms of the perturbed cases.
+// The Newton–Euler plant (docs/model.md#2-plant) against closed-form motions and the sign
+// conventions of docs/model.md#1-frames-and-kinematics, and the disturbance terms of the perturbed
+// cases.
 #include "core/plant.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The "+" mixer of SPEC §2 and the two actuator modes.
+// The "+" mixer of docs/model.md#rotors-motors-disturbances and the two actuator modes.
 #include "core/rotor_mixer.hpp"
 
 #include <cmath>
@@ -16,7 +16,7 @@ void expect_wrench_near(const Wrench& a, const Wrench& b, double tol_F, double t
       << a.tau_B.transpose() << " vs " << b.tau_B.transpose();
 }
 
-TEST(RotorMixer, MixFollowsSpecFormulas) {
+TEST(RotorMixer, MixFollowsTheModelsFormulas) {
   const QuadParams p;
   const Vec4 w_sq(10000.0, 20000.0, 30000.0, 45000.0);
   const Wrench u = mix(p, w_sq);

@@ -1,4 +1,5 @@
-// The closed-loop simulation as SPEC §3, §6 and §7 define it.
+// The closed-loop simulation as docs/model.md defines it: #3-scenarios, #4-simulation and
+// #5-cost.
 #include <gtest/gtest.h>
 
 #include <cmath>

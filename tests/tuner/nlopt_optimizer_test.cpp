@@ -61,7 +61,8 @@ TEST(NloptOptions, ValidateGivesTheFieldValueAndRange) {
   EXPECT_EQ(o.validate().value_or(""), "optimizer.record_every = 0: must be at least 1");
 }
 
-TEST(NloptOptimizer, OffersTheAlgorithmsSpecSection8Requires) {
+// NLopt algorithms named in the table of docs/optimizers.md#optimizers.
+TEST(NloptOptimizer, OffersTheDocumentedAlgorithms) {
   const auto& names = nlopt_algorithm_names();
   for (const char* need : {"GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "GN_ESCH", "GN_MLSL_LDS",
                            "LN_SBPLX", "LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA"})
