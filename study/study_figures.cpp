@@ -174,7 +174,8 @@ StudyFigure glance_figure(const StudyIndex& ix, const std::string& profile, Task
   o.y.log = true;
   o.width = 500;
   o.height = 340;
-  o.legend_position = report::LegendPosition::top_right;
+  // The perturbed and published-gain cases (right) cost most: the legend sits top left.
+  o.legend_position = report::LegendPosition::top_left;
   std::vector<Series> series;
   for (ControllerKind k : ix.controllers()) {
     std::vector<double> x, y;
