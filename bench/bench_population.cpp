@@ -41,32 +41,35 @@ algorithm = "csa"
 max_evaluations = 30
 )";
 
-constexpr int kCandidates = 30;
-
-std::vector<Eigen::VectorXd> candidates(int dim) {
-  Rng rng(derive_seed(7, {kCandidates}));
+/// n points near the centre of the cube (factors within about +-12 % of the paper gains), so
+/// that every run completes and the load is even; the seed depends on n only.
+std::vector<Eigen::VectorXd> candidates(int n, Eigen::Index dim) {
+  Rng rng(derive_seed(7, {static_cast<std::uint64_t>(n)}));
   std::vector<Eigen::VectorXd> points;
-  for (int i = 0; i < kCandidates; ++i) {
+  for (int i = 0; i < n; ++i) {
     Eigen::VectorXd u(dim);
-    for (int j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
+    for (Eigen::Index j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
     points.push_back(u);
   }
   return points;
 }
 
-void BM_Population30(benchmark::State& state) {
+/// One population of n candidates per iteration on `threads` threads.
+void evaluate_population(benchmark::State& state, int n, int threads) {
   static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
-  const int threads = static_cast<int>(state.range(0));
   TuningObjective objective(job, threads);
-  const std::vector<Eigen::VectorXd> points = candidates(job.space.dim());
+  const std::vector<Eigen::VectorXd> points = candidates(n, job.space.dim());
   std::vector<double> costs;
   for (auto _ : state) {
     objective.evaluate(points, costs);
     benchmark::DoNotOptimize(costs.data());
   }
   if (objective.diverged() > 0) state.SkipWithError("a benchmark candidate diverged");
-  state.counters["sims_per_s"] =
-      benchmark::Counter(kCandidates, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["sims_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Population30(benchmark::State& state) {
+  evaluate_population(state, 30, static_cast<int>(state.range(0)));
 }
 
 // Wall time, not the main thread's CPU time: the work runs on TBB's workers.
@@ -76,25 +79,8 @@ BENCHMARK(BM_Population30)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMill
 /// range(0) threads, one run at a time (range(1) = 0) or in lanes (1): parallel efficiency
 /// with lanes = time(1 thread) / (2 x time(2 threads)) of the lane rows.
 void BM_Population64(benchmark::State& state) {
-  static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
-  const int threads = static_cast<int>(state.range(0));
   set_lane_target(state.range(1) ? LaneTarget::Auto : LaneTarget::Off);
-  TuningObjective objective(job, threads);
-  Rng rng(derive_seed(7, {64}));
-  std::vector<Eigen::VectorXd> points;
-  for (int i = 0; i < 64; ++i) {
-    Eigen::VectorXd u(job.space.dim());
-    for (Eigen::Index j = 0; j < u.size(); ++j) u[j] = 0.45 + 0.1 * rng.uniform();
-    points.push_back(u);
-  }
-  std::vector<double> costs;
-  for (auto _ : state) {
-    objective.evaluate(points, costs);
-    benchmark::DoNotOptimize(costs.data());
-  }
-  if (objective.diverged() > 0) state.SkipWithError("a benchmark candidate diverged");
-  state.counters["sims_per_s"] =
-      benchmark::Counter(64, benchmark::Counter::kIsIterationInvariantRate);
+  evaluate_population(state, 64, static_cast<int>(state.range(0)));
   set_lane_target(LaneTarget::Auto);
 }
 BENCHMARK(BM_Population64)
