@@ -262,7 +262,7 @@ TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
   EXPECT_FALSE(csv.out.empty());
   const CliResult bad = cli({"results", "2", "--export", "xml"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml or cpp"));
+  EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml, cpp, ros2 or matlab"));
 }
 
 // --- 2: SIGKILL and recovery -------------------------------------------------------------

@@ -237,9 +237,17 @@ TEST_F(TuneJob, ExportWritesEveryFormat) {
   const auto cpp = run_quadtune("export " + best + " --format cpp");
   EXPECT_NE(cpp.out.find("struct PCGains {"), std::string::npos);
   EXPECT_NE(cpp.out.find("inline constexpr PCGains kPCTuned{};"), std::string::npos);
+  const auto ros2 = run_quadtune("export " + best + " --format ros2");
+  EXPECT_NE(ros2.out.find("\nquadtune_controller:\n  ros__parameters:\n"), std::string::npos) << ros2.out;
+  EXPECT_NE(ros2.out.find("\n      k_psi: "), std::string::npos) << ros2.out;
+  const auto matlab = run_quadtune("export " + best + " --format matlab");
+  EXPECT_NE(matlab.out.find("\nk_psi = "), std::string::npos) << matlab.out;
+  EXPECT_NE(matlab.out.find("\npc_gains.k_psi = k_psi;\n"), std::string::npos) << matlab.out;
   const auto bad = run_quadtune("export " + best + " --format xml");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("--format = xml: expected json, csv, yaml or cpp"), std::string::npos);
+  EXPECT_NE(bad.err.find("--format = xml: expected json, csv, yaml, cpp, ros2 or matlab"),
+            std::string::npos)
+      << bad.err;
 }
 
 TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
