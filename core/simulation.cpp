@@ -117,10 +117,7 @@ RunSummary run(const SimSetup& s, const PlantSample& sample, const Controller& c
 
   // The reference at the stage times: from the setup's shared table when it has one (a
   // tuning job's cases, core/stage_references.hpp), else evaluated here; the same values.
-  const StageReferences* table =
-      s.method != IntegratorMethod::DP45 && s.stage_references && s.stage_references->fits(s)
-          ? s.stage_references.get()
-          : nullptr;
+  const StageReferences* table = StageReferences::for_run(s);
   long table_step = 0;
   int table_stage = 0;
   auto f = [&](double t, const SimState& xs) {

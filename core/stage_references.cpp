@@ -51,6 +51,12 @@ std::shared_ptr<const StageReferences> StageReferences::sample(const SimSetup& s
   return table;
 }
 
+const StageReferences* StageReferences::for_run(const SimSetup& s) noexcept {
+  return s.method != IntegratorMethod::DP45 && s.stage_references && s.stage_references->fits(s)
+             ? s.stage_references.get()
+             : nullptr;
+}
+
 bool StageReferences::fits(const SimSetup& s) const noexcept {
   return s.reference.get() == reference_ && s.step == step_ &&
          static_cast<int>(s.method) == method_ && static_cast<int>(s.feedforward) == feedforward_;

@@ -34,6 +34,10 @@ class StageReferences {
   /// feed-forward); a run whose setup it does not fit evaluates the reference itself.
   [[nodiscard]] bool fits(const SimSetup& setup) const noexcept;
 
+  /// The table a run of `setup` reads: the setup's own when it has one that fits (a
+  /// fixed-step method), else null (the run evaluates the reference at each stage).
+  [[nodiscard]] static const StageReferences* for_run(const SimSetup& setup) noexcept;
+
  private:
   StageReferences() = default;
   std::vector<Reference> refs_;  // per step: the grid stage, then the integrator's stages

@@ -387,14 +387,9 @@ OptimizerResult CmaesSearch::minimize(const BatchObjective& objective, int dim,
       for (int j = 0; j < dim; ++j) start[j] = rng.uniform();
       info = next;
     }
-  } catch (const std::exception& e) {
-    reason = StopReason::Failed;
-    result.message = std::string(stage) + " threw after " + std::to_string(result.evaluations) +
-                     " evaluations: " + e.what();
   } catch (...) {
+    fail_with_current_exception(result, stage);
     reason = StopReason::Failed;
-    result.message = std::string(stage) + " threw a non-standard exception after " +
-                     std::to_string(result.evaluations) + " evaluations";
   }
   result.reason = *reason;
   result.elapsed_s = monitor.elapsed_s();

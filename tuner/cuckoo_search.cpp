@@ -177,14 +177,9 @@ OptimizerResult CuckooSearch::minimize(const BatchObjective& objective, int dim,
       record(generation, trial_cost);
       reason = monitor.check(result, true, batch);
     }
-  } catch (const std::exception& e) {
-    reason = StopReason::Failed;
-    result.message = std::string(stage) + " threw after " + std::to_string(result.evaluations) +
-                     " evaluations: " + e.what();
   } catch (...) {
+    fail_with_current_exception(result, stage);
     reason = StopReason::Failed;
-    result.message = std::string(stage) + " threw a non-standard exception after " +
-                     std::to_string(result.evaluations) + " evaluations";
   }
   result.reason = *reason;
   result.elapsed_s = monitor.elapsed_s();

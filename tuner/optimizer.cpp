@@ -55,6 +55,19 @@ std::string stop_reason_sentence(const OptimizerResult& r, const StopCriteria& s
   return os.str();
 }
 
+void fail_with_current_exception(OptimizerResult& result, const char* stage) {
+  result.reason = StopReason::Failed;
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    result.message = std::string(stage) + " threw after " + std::to_string(result.evaluations) +
+                     " evaluations: " + e.what();
+  } catch (...) {
+    result.message = std::string(stage) + " threw a non-standard exception after " +
+                     std::to_string(result.evaluations) + " evaluations";
+  }
+}
+
 double median_of(std::span<const double> values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::vector<double> v(values.begin(), values.end());

@@ -51,6 +51,11 @@ struct OptimizerResult {
 [[nodiscard]] std::string stop_reason_sentence(const OptimizerResult& result,
                                                const StopCriteria& stop);
 
+/// Call only inside a catch block: marks `result` failed, with the exception being handled
+/// named as thrown by `stage` ("the objective", "the on_batch hook") after the evaluations so
+/// far. The one wording of a failed run for the optimizers that run their own loop.
+void fail_with_current_exception(OptimizerResult& result, const char* stage);
+
 struct RunHooks {
   /// After each history record (progress, history file, checkpoint). `so_far` holds the
   /// best, counts and history up to now; its reason and message are not set yet. Throwing

@@ -143,8 +143,7 @@ void run_lanes(const SimSetup& s, const LaneController& controller,
 
   // The reference at the stage times: shared by the lanes, and from the setup's table when it
   // has one (core/stage_references.hpp), as in the scalar driver.
-  const StageReferences* table =
-      s.stage_references && s.stage_references->fits(s) ? s.stage_references.get() : nullptr;
+  const StageReferences* table = StageReferences::for_run(s);
   long table_step = 0;
   int table_stage = 0;
   auto f = [&](double t, const SimState& xs) {
