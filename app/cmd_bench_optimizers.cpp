@@ -2,7 +2,9 @@
 // problem (tuner/optimizer_benchmark.hpp); writes DIR/optimizers.md (the table),
 // DIR/ecdf.svg (fraction of (run, target) pairs reached against evaluations) and
 // DIR/optimizers.json (every run's trace, for scripts and the test).
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -16,9 +18,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "core/join.hpp"
 #include "report/markdown_table.hpp"
 #include "report/svg_plot.hpp"
 #include "tuner/optimizer_benchmark.hpp"
+#include "tuner/optimizer_suite.hpp"
 #include "tuner/test_functions.hpp"
 
 namespace quadtune::app {
@@ -29,8 +33,11 @@ namespace fs = std::filesystem;
 struct BenchOptimizersArgs {
   OptimizerBenchmarkOptions options;
   std::string algorithms;  ///< comma-separated; empty: the default list
-  std::string gains;       ///< pc-p2p base gains; empty: the shipped untuned PC set, else paper
+  std::string gains;       ///< base gains of a tuning problem; empty: the shipped untuned set, else paper
   std::string out = "bench-optimizers";
+  std::string suite;       ///< "paper": the plan of paper_suite_plan()
+  std::string problems;    ///< comma-separated: a suite of these problems ...
+  std::string budgets;     ///< ... at these budgets (--seeds each)
 };
 
 std::vector<std::string> split_commas(const std::string& s) {
@@ -173,20 +180,261 @@ void write_file(const fs::path& file, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-std::string default_gains() {
+std::string gains_dir() {
 #ifdef QUADTUNE_DATA_DIR
-  const fs::path untuned = fs::path(QUADTUNE_DATA_DIR) / "gains" / "untuned" / "pc.json";
-  if (fs::exists(untuned)) return untuned.string();
+  return (fs::path(QUADTUNE_DATA_DIR) / "gains" / "untuned").string();
+#else
+  return "";
 #endif
-  return "paper";
+}
+
+std::string fmt(double v, int digits = 3) { return report::format_significant(v, digits); }
+
+std::string gap_cell(const std::optional<GapSummary>& g) {
+  if (!g) return "";
+  return fmt(g->median) + " [" + fmt(g->q25) + " .. " + fmt(g->q75) + "]";
+}
+
+/// The suite's targets (docs/optimizers.md#the-benchmark-across-problems), each a verdict line.
+std::vector<std::string> suite_verdicts(const SuiteResult& s) {
+  std::vector<std::string> out;
+  const bool has_auto = std::find(s.algorithms.begin(), s.algorithms.end(), "auto") != s.algorithms.end();
+  if (!has_auto) return out;
+  for (long b : s.budgets) {
+    std::string best_alg;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& a : s.algorithms)
+      if (a != "auto" && s.median_gap(b, a) < best) best = s.median_gap(b, a), best_alg = a;
+    const double mine = s.median_gap(b, "auto");
+    std::vector<std::string> outside;
+    for (const std::string& p : s.problems_at(b)) {
+      // The best single algorithm on this problem by median gap, and its seed-to-seed spread.
+      std::optional<GapSummary> top;
+      for (const auto& a : s.algorithms) {
+        if (a == "auto") continue;
+        const auto g = s.gap(p, b, a);
+        if (g && (!top || g->median < top->median)) top = g;
+      }
+      const auto g = s.gap(p, b, "auto");
+      if (top && g && g->median > top->q75) outside.push_back(p);
+    }
+    const bool ok = mine <= best || outside.empty();
+    out.push_back(std::string(ok ? "MET" : "NOT MET") + " at " + std::to_string(b) +
+                  " evaluations: auto's median gap over the problems " + fmt(mine) + " W, the best other (" +
+                  best_alg + ") " + fmt(best) + " W; auto outside the best single algorithm's spread (its q75) on " +
+                  (outside.empty() ? std::string("no problem") : join(outside)));
+    if (b == 300 || b == 1500) {
+      const double csa = s.median_gap(b, "csa");
+      if (std::isfinite(csa))
+        out.push_back(std::string(mine <= 0.1 * csa ? "MET" : "NOT MET") + " at " + std::to_string(b) +
+                      " evaluations: auto's median gap " + fmt(mine) + " W against cuckoo search's " + fmt(csa) +
+                      " W (target: at most a tenth)");
+    }
+  }
+  return out;
+}
+
+std::string suite_markdown(const SuiteResult& s, const std::string& command, double wall_s) {
+  std::ostringstream md;
+  md << "# Optimizer benchmark across the paper's problems\n\n"
+     << "- command: `" << command << "` (rerun it to resume: finished runs are read back)\n"
+     << "- problems: ";
+  std::vector<std::string> descr;
+  for (const auto& b : s.blocks)
+    if (b.options.budget == s.budgets.front()) descr.push_back("`" + b.options.problem + "` (" + b.problem_description + ")");
+  md << join(descr, "; ") << "\n"
+     << "- plan: ";
+  std::vector<std::string> plan;
+  for (long b : s.budgets) {
+    const auto ps = s.problems_at(b);
+    plan.push_back(std::to_string(b) + " evaluations on " + std::to_string(ps.size()) + " problems, " +
+                   std::to_string(s.block(ps.front(), b)->options.seeds) + " seeds");
+  }
+  md << join(plan, "; ") << "; deterministic methods (" << join(deterministic_algorithms())
+     << ") run once per problem and budget\n"
+     << "- gap: a run's best L minus f*, the best L any run found on that problem at any budget [W]\n"
+     << "- equal wall time: per problem and budget, T = the smallest median wall time of a whole run "
+        "over the algorithms; the gap of each run's best after T seconds (runs evaluate on one "
+        "thread each, population methods in SIMD lanes, two runs side by side)\n"
+     << "- this run: " << fmt(wall_s, 3) << " s (runs read back from the cache cost nothing)\n\n";
+
+  md << "## Targets\n\n";
+  for (const auto& v : suite_verdicts(s)) md << "- " << v << "\n";
+  md << "\n## Median gap over the problems [W]\n\n";
+  for (bool equal : {false, true}) {
+    report::Table t;
+    t.header = {"algorithm"};
+    for (long b : s.budgets) t.header.push_back(std::to_string(b) + (equal ? " (equal time)" : " evaluations"));
+    for (const auto& a : s.algorithms) {
+      std::vector<std::string> row{a};
+      for (long b : s.budgets) row.push_back(fmt(s.median_gap(b, a, equal)));
+      t.rows.push_back(std::move(row));
+    }
+    md << (equal ? "At equal wall time:\n\n" : "At equal evaluations:\n\n") << report::to_markdown(t) << "\n";
+  }
+  for (long b : s.budgets) {
+    md << "## " << b << " evaluations: gap per problem, median [q25 .. q75] over the seeds [W]\n\n";
+    report::Table t;
+    t.header = {"algorithm"};
+    const auto ps = s.problems_at(b);
+    for (const auto& p : ps) t.header.push_back(p);
+    for (const auto& a : s.algorithms) {
+      std::vector<std::string> row{a};
+      for (const auto& p : ps) row.push_back(gap_cell(s.gap(p, b, a)));
+      t.rows.push_back(std::move(row));
+    }
+    std::vector<std::string> frow{"f* [W]"}, trow{"T [s]"};
+    for (const auto& p : ps) {
+      frow.push_back(fmt(s.f_star.at(p), 8));
+      trow.push_back(fmt(*s.equal_time(p, b)));
+    }
+    t.rows.push_back(frow);
+    t.rows.push_back(trow);
+    md << report::to_markdown(t) << "\n![ECDF at " << b << " evaluations](ecdf-b" << b << ".svg)\n\n";
+  }
+  return md.str();
+}
+
+std::string suite_csv(const SuiteResult& s) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "problem,budget,algorithm,seed,best,gap,evaluations,wall_s,stop_reason\n";
+  for (const auto& b : s.blocks)
+    for (const BenchmarkRun& r : b.runs)
+      csv << b.options.problem << "," << b.options.budget << "," << r.algorithm << "," << r.seed << "," << r.best << ","
+          << r.best - s.f_star.at(b.options.problem) << "," << r.evaluations << "," << r.wall_s << ","
+          << r.stop_reason << "\n";
+  return csv.str();
+}
+
+std::string suite_ecdf_svg(const SuiteResult& s, long budget) {
+  report::PlotOptions p;
+  p.title = "ECDF over (run, problem, target): " + std::to_string(budget) + " evaluations, " +
+            std::to_string(s.problems_at(budget).size()) + " problems";
+  p.x = report::Axis{"evaluations", true, 1.0, static_cast<double>(budget)};
+  p.y = report::Axis{"fraction of (run, problem, target) reached", false, 0.0, 1.0};
+  p.width = 960;
+  p.height = 480;
+  p.legend_position = report::LegendPosition::outside_right;
+  std::vector<report::Series> series;
+  const std::size_t colours = report::palette().size();
+  for (std::size_t a = 0; a < s.algorithms.size(); ++a) {
+    report::Series line;
+    line.label = s.algorithms[a];
+    line.dashed = a >= colours;
+    const std::vector<EcdfPoint> pts = s.ecdf(budget, s.algorithms[a]);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i > 0) {
+        line.x.push_back(static_cast<double>(pts[i].evaluations));
+        line.y.push_back(pts[i - 1].fraction);
+      }
+      line.x.push_back(static_cast<double>(pts[i].evaluations));
+      line.y.push_back(pts[i].fraction);
+    }
+    series.push_back(std::move(line));
+  }
+  return report::render_svg(p, series);
+}
+
+std::vector<long> parse_budgets(const std::string& text) {
+  std::vector<long> out;
+  for (const std::string& item : split_commas(text)) {
+    try {
+      std::size_t used = 0;
+      const long b = std::stol(item, &used);
+      if (used != item.size() || b < 1) throw std::invalid_argument(item);
+      out.push_back(b);
+    } catch (const std::exception&) {
+      throw UsageError("--budgets: " + item + ": expected a positive whole number of evaluations");
+    }
+  }
+  return out;
+}
+
+void write_block(const fs::path& dir, const OptimizerBenchmarkResult& r, const std::string& command);
+
+int run_suite(BenchOptimizersArgs& a, const std::string& command) {
+  std::vector<SuiteBlock> plan;
+  if (!a.suite.empty()) {
+    if (a.suite != "paper") throw UsageError("--suite = " + a.suite + ": expected paper");
+    if (!a.problems.empty() || !a.budgets.empty())
+      throw UsageError("--suite paper sets the problems and budgets: drop --problems and --budgets");
+    plan = paper_suite_plan();
+  } else {
+    if (a.problems.empty() || a.budgets.empty())
+      throw UsageError("--problems and --budgets go together (or --suite paper)");
+    SuiteBlock b;
+    b.problems = split_commas(a.problems);
+    b.seeds = a.options.seeds;
+    for (long budget : parse_budgets(a.budgets)) {
+      b.budget = budget;
+      plan.push_back(b);
+    }
+  }
+  const std::vector<std::string> algorithms =
+      a.algorithms.empty() ? suite_algorithms() : split_commas(a.algorithms);
+  // Every block is checked before any runs.
+  std::vector<OptimizerBenchmarkOptions> blocks;
+  for (const SuiteBlock& b : plan)
+    for (const std::string& p : b.problems) {
+      OptimizerBenchmarkOptions o = a.options;
+      o.problem = p;
+      o.budget = b.budget;
+      o.seeds = b.seeds;
+      o.algorithms = algorithms;
+      o.base_gains = a.gains;
+      o.gains_dir = gains_dir();
+      o.cache_dir = (fs::path(a.out) / "runs" / (p + "-b" + std::to_string(b.budget))).string();
+      if (!tuning_problem(p)) throw UsageError("--problems: " + p + ": expected one of " + join(tuning_problem_names()));
+      if (auto err = o.validate()) throw UsageError("--" + *err);
+      blocks.push_back(std::move(o));
+    }
+  long total = 0, done = 0;
+  for (const auto& o : blocks) total += static_cast<long>(o.algorithms.size()) * o.seeds;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<OptimizerBenchmarkResult> results;
+  for (auto& o : blocks) {
+    const std::string where = o.problem + " at " + std::to_string(o.budget);
+    o.on_run = [&, where](const BenchmarkRun& r) {
+      ++done;
+      std::cerr << "bench-optimizers: [" << done << "/" << total << "] " << where << ": " << r.algorithm << " seed "
+                << r.seed << ": best " << fmt(r.best, 8)
+                << (r.from_cache ? " (read back)" : " in " + fmt(r.wall_s) + " s") << std::endl;
+    };
+    OptimizerBenchmarkResult r = run_optimizer_benchmark(o);
+    // Deterministic methods' copies (seeds 2..K) never pass on_run.
+    done = 0;
+    for (const auto& x : results) done += static_cast<long>(x.runs.size());
+    done += static_cast<long>(r.runs.size());
+    write_block(fs::path(a.out) / (o.problem + "-b" + std::to_string(o.budget)), r, command);
+    results.push_back(std::move(r));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const SuiteResult s = combine_suite(std::move(results));
+  const fs::path dir(a.out);
+  write_file(dir / "suite.md", suite_markdown(s, command, wall));
+  write_file(dir / "suite.csv", suite_csv(s));
+  for (long b : s.budgets) write_file(dir / ("ecdf-b" + std::to_string(b) + ".svg"), suite_ecdf_svg(s, b));
+  std::cout << "wrote " << (dir / "suite.md").string() << ", suite.csv and ecdf-b*.svg\n";
+  for (const auto& v : suite_verdicts(s)) std::cout << "  " << v << "\n";
+  return 0;
+}
+
+void write_block(const fs::path& dir, const OptimizerBenchmarkResult& r, const std::string& command) {
+  fs::create_directories(dir);
+  write_file(dir / "optimizers.md", markdown(r, command));
+  write_file(dir / "ecdf.svg", ecdf_svg(r));
+  write_file(dir / "optimizers.json", to_json(r).dump(1) + "\n");
 }
 
 int run_bench_optimizers(BenchOptimizersArgs& a, const std::string& command) {
+  if (!a.suite.empty() || !a.problems.empty() || !a.budgets.empty()) return run_suite(a, command);
   a.options.algorithms = split_commas(a.algorithms);
-  a.options.base_gains = a.gains.empty() ? default_gains() : a.gains;
+  a.options.base_gains = a.gains;
+  a.options.gains_dir = gains_dir();
   if (auto err = a.options.validate()) throw UsageError("--" + *err);
-  if (!a.gains.empty() && a.options.problem != "pc-p2p")
-    throw UsageError("--gains = " + a.gains + ": only the pc-p2p problem has gains");
+  if (!a.gains.empty() && !tuning_problem(a.options.problem))
+    throw UsageError("--gains = " + a.gains + ": only the tuning problems have gains");
   const OptimizerBenchmarkResult r = run_optimizer_benchmark(a.options);
   const fs::path dir(a.out);
   fs::create_directories(dir);
@@ -203,10 +451,10 @@ const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
   auto args = std::make_shared<BenchOptimizersArgs>();
   CLI::App* sub = root.add_subcommand(
       "bench-optimizers",
-      "Compare cuckoo search and the NLopt algorithms at equal evaluation budget over several "
-      "seeds; writes a Markdown table and an ECDF plot");
+      "Compare the optimizers at equal evaluation budget over several seeds, on one problem or a "
+      "suite of the paper's problems (--suite paper, resumable); writes Markdown, CSV and ECDF plots");
   OptimizerBenchmarkOptions& o = args->options;
-  std::string problems = "pc-p2p";
+  std::string problems = join(tuning_problem_names(), " | ");
   for (const auto& f : test_function_names()) problems += " | " + f;
   sub->add_option("--problem", o.problem, problems)->capture_default_str();
   sub->add_option("--dim", o.dim, "dimension (test functions)")->capture_default_str();
@@ -219,7 +467,13 @@ const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
                   "comma-separated (default: csa and every NLopt algorithm but LN_NEWUOA_BOUND, "
                   "which can hang in NLopt)");
   sub->add_option("--gains", args->gains,
-                  "pc-p2p base gain set g0 (default: data/gains/untuned/pc.json, else paper)");
+                  "base gain set g0 of a tuning problem (default: data/gains/untuned/<controller>.json, else paper)");
+  sub->add_option("--suite", args->suite,
+                  "paper: every tuning problem at 300 and 1500 evaluations (5 seeds) and PC, SC on both tasks at "
+                  "6000 (3 seeds), the suite's algorithms; writes DIR/suite.md, suite.csv, ecdf-b*.svg; "
+                  "finished runs are kept in DIR/runs, so running the same command again resumes");
+  sub->add_option("--problems", args->problems, "a suite of these tuning problems (comma-separated) ...");
+  sub->add_option("--budgets", args->budgets, "... at these budgets (comma-separated), --seeds each");
   sub->add_option("--threads", o.threads, "runs side by side (0 = all cores)")->capture_default_str();
   sub->add_option("--out", args->out, "output directory")->capture_default_str();
   sub->callback([args, sub, &exit_code] {

@@ -12,6 +12,7 @@
 #include "app/progress.hpp"
 #include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
+#include "core/join.hpp"
 #include "tuner/job.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/tune_run.hpp"
@@ -34,7 +35,7 @@ struct TuneFlags {
 long batch_size(const JobSpec& job) {
   if (job.algorithm == "csa") return job.optimizer.cuckoo.nests;
   if (job.algorithm == "cmaes") return cmaes_first_lambda(job.optimizer.cmaes, job.space.dim());
-  return 1;
+  return 1;  // NLopt; auto's local phase (its CMA-ES phase is shown in the plan)
 }
 
 std::string duration_text(double s) {
@@ -71,15 +72,42 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
     took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const double per_sim = took / static_cast<double>(sims);
+  // The phases of the run, each with the batch size that bounds its parallelism: one for every
+  // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
+  struct Phase {
+    std::string what;
+    long evaluations;
+    long batch;
+  };
+  std::vector<Phase> phases;
+  if (job.algorithm == "auto") {
+    for (const AutoPhase& p : auto_plan(job.optimizer.portfolio, job.space.dim(), job.budget.max_evaluations))
+      phases.push_back({p.algorithm, p.evaluations,
+                        p.algorithm == "cmaes" ? cmaes_default_lambda(job.space.dim()) : 1L});
+  } else {
+    phases.push_back({job.algorithm, planned, batch});
+  }
   const long parallel = std::max(1L, std::min<long>(objective.threads(), batch * cases));
   const std::filesystem::path out = f.out.empty() ? job.output : std::filesystem::path(f.out);
   std::cout << "quadtune tune --dry-run: " << job.name << " (nothing run, nothing written)\n"
             << "  algorithm    " << job.algorithm << ", seed " << job.seed << ", " << job.space.dim()
-            << " free gains, batches of " << batch << "\n"
-            << "  cases        " << cases << " per evaluation (" << job.scenarios.size() << (job.scenarios.size() == 1 ? " scenario" : " scenarios")
+            << " free gains, batches of " << batch << "\n";
+  if (phases.size() > 1 || job.algorithm == "auto") {
+    std::vector<std::string> parts;
+    for (const Phase& p : phases)
+      parts.push_back(p.what + (p.evaluations > 0 ? " for " + std::to_string(p.evaluations) + " evaluations"
+                                                  : " until it ends") +
+                      " (batches of " + std::to_string(p.batch) + ")");
+    std::cout << "  phases       " << join(parts, ", then ") << "\n";
+  }
+  std::cout << "  cases        " << cases << " per evaluation (" << job.scenarios.size() << (job.scenarios.size() == 1 ? " scenario" : " scenarios")
             << (job.uncertainty.empty() ? "" : " x " + std::to_string(job.uncertainty.samples) + " draws") << ")\n";
   if (planned > 0) {
-    const double est = static_cast<double>(planned * cases) * per_sim / static_cast<double>(parallel);
+    double est = 0.0;
+    for (const Phase& p : phases) {
+      const long par = std::max(1L, std::min<long>(objective.threads(), p.batch * cases));
+      est += static_cast<double>(p.evaluations * cases) * per_sim / static_cast<double>(par);
+    }
     std::cout << "  evaluations  " << planned << " planned (" << planned * cases << " simulations)\n"
               << "  estimate     " << duration_text(est) << " on " << objective.threads() << " threads ("
               << std::setprecision(3) << per_sim * 1e3 << " ms per simulation at the base gains, "

@@ -47,7 +47,7 @@ struct JobSpec {
   ConstraintOptions constraints;  ///< [constraints]
   ValidationOptions validation;   ///< [validation]: the held-out check after tuning
 
-  std::string algorithm = "csa";   ///< canonical name of an optimizer_registry() entry
+  std::string algorithm = "auto";  ///< canonical name of an optimizer_registry() entry
   OptimizerOptions optimizer;      ///< its options as [optimizer] set them (seed: see `seed`)
   StopCriteria budget;
   long checkpoint_every = 1;      ///< batches between checkpoints (a stop always checkpoints)

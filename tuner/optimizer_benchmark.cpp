@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -14,6 +16,7 @@
 #include <thread>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "core/join.hpp"
 #include "tuner/job.hpp"
@@ -32,19 +35,82 @@ bool is_test_function(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+bool is_deterministic(const std::string& algorithm) {
+  const auto& d = deterministic_algorithms();
+  return std::find(d.begin(), d.end(), algorithm) != d.end();
+}
+
+double finite_or_max(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::max(); }
+double from_finite(double v) { return v == std::numeric_limits<double>::max() ? kInf : v; }
+
+/// The cache's identity of a run: a cached file answers only the run it was written for.
+nlohmann::json run_key(const OptimizerBenchmarkOptions& o, const std::string& description,
+                       const std::string& algorithm, std::uint64_t seed) {
+  return {{"problem", o.problem}, {"description", description}, {"algorithm", algorithm},
+          {"seed", seed},         {"budget", o.budget},          {"dim", o.dim},
+          {"shift", o.shift}};
+}
+
+nlohmann::json run_to_json(const BenchmarkRun& r, const nlohmann::json& key) {
+  nlohmann::json trace = nlohmann::json::array();
+  for (const TracePoint& p : r.trace) trace.push_back({p.evaluations, p.best, p.seconds});
+  return {{"key", key},
+          {"best", finite_or_max(r.best)},
+          {"evaluations", r.evaluations},
+          {"stop_reason", r.stop_reason},
+          {"message", r.message},
+          {"wall_s", r.wall_s},
+          {"trace", trace}};
+}
+
+std::optional<BenchmarkRun> cached_run(const std::filesystem::path& file, const nlohmann::json& key) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("key") != key) return std::nullopt;
+    BenchmarkRun r;
+    r.algorithm = key.at("algorithm").get<std::string>();
+    r.seed = key.at("seed").get<std::uint64_t>();
+    r.best = from_finite(j.at("best").get<double>());
+    r.evaluations = j.at("evaluations").get<long>();
+    r.stop_reason = j.at("stop_reason").get<std::string>();
+    r.message = j.at("message").get<std::string>();
+    r.wall_s = j.at("wall_s").get<double>();
+    for (const auto& p : j.at("trace"))
+      r.trace.push_back({p.at(0).get<long>(), from_finite(p.at(1).get<double>()), p.at(2).get<double>()});
+    r.from_cache = true;
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable (cut short by a kill before the rename could not be): run again
+  }
+}
+
+/// Written to a temporary file and renamed, so the cache never holds half a run.
+void save_run(const std::filesystem::path& file, const nlohmann::json& j) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << j.dump() << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
+}
+
 /// The problem one run minimises: a fresh batch objective per run (TuningObjective keeps
 /// scratch space, so runs on different workers must not share one).
 class Problem {
  public:
   explicit Problem(const OptimizerBenchmarkOptions& o) {
-    if (o.problem == "pc-p2p") {
-      job_ = std::make_unique<JobSpec>(parse_job_text(job_text(o.base_gains), "bench-optimizers pc-p2p", "."));
+    if (const auto tp = tuning_problem(o.problem)) {
+      const std::string gains = o.base_gains.empty() ? default_base_gains(tp->controller, o.gains_dir) : o.base_gains;
+      job_ = std::make_unique<JobSpec>(parse_job_text(job_text(*tp, gains), "bench-optimizers " + o.problem, "."));
       dim_ = job_->space.dim();
       // Log bounds [g0/10, 10 g0]: the centre of the cube is g0.
       x0_ = Eigen::VectorXd::Constant(dim_, 0.5);
-      description_ = "PC on p2p-T, nominal plant, paper profile (yaw steps, no feed-forward); " +
-                     std::to_string(dim_) + " gains in log bounds [g0/10, 10 g0] around g0 = " +
-                     job_->base_gains_source + "; cost L; start point g0";
+      description_ = tp->description + "; " + std::to_string(dim_) +
+                     " gains in log bounds [g0/10, 10 g0] around g0 = " + job_->base_gains_source +
+                     "; start point g0";
     } else {
       f_ = make_test_function(o.problem, o.dim);
       f_.shift = Eigen::VectorXd::Constant(o.dim, o.shift * 0.5 * (f_.upper - f_.lower));
@@ -78,16 +144,34 @@ class Problem {
   }
 
  private:
-  static std::string job_text(const std::string& base_gains) {
+  static std::string job_text(const TuningProblem& p, const std::string& base_gains) {
     // A TOML literal string: the path is taken as written (no escapes).
-    return "name = \"bench-optimizers-pc-p2p\"\n"
-           "seed = 1\n"
-           "output = \"bench-optimizers\"\n"
-           "[controller]\nkind = \"pc\"\nbase_gains = '" + base_gains + "'\n"
-           "bounds_factor = 10\nscale = \"log\"\n"
-           "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
-           "[[scenarios]]\nplant = \"nominal\"\n"
-           "[budget]\nmax_evaluations = 1000\n";  // unused: the benchmark sets its own budget
+    std::string t = "name = \"bench-optimizers-" + p.name + "\"\nseed = 1\noutput = \"bench-optimizers\"\n"
+                    "[controller]\nkind = \"" + p.controller + "\"\nbase_gains = '" + base_gains + "'\n"
+                    "bounds_factor = 10\nscale = \"log\"\n"
+                    "[task]\nkind = \"" + p.task + "\"\ntraj = \"T\"\nprofile = \"paper\"\n";
+    if (!p.robust) {
+      t += "[[scenarios]]\nplant = \"nominal\"\n";
+    } else {
+      // data/jobs/robust-uncertain-pc-p2p.toml's problem.
+      t += "[[scenarios]]\nlabel = \"perturbed\"\nplant = \"perturbed\"\n"
+           "[uncertainty]\nsamples = 8\nseed = 7\n"
+           "m = { dist = \"uniform\", rel = 0.25 }\nIxx = { dist = \"uniform\", rel = 0.25 }\n"
+           "Iyy = { dist = \"uniform\", rel = 0.25 }\nIzz = { dist = \"uniform\", rel = 0.25 }\n"
+           "b = { dist = \"normal\", rel_sd = 0.05 }\nk1e = { dist = \"uniform\", rel = 0.5 }\n"
+           "wind_x = { dist = \"uniform\", range = [-1.5, 1.5] }\nwind_y = { dist = \"uniform\", range = [-1.5, 1.5] }\n"
+           "[objective]\naggregate = \"cvar\"\ncvar_level = 0.75\n"
+           "[constraints]\ntheorem1 = true\n";
+    }
+    return t + "[budget]\nmax_evaluations = 1000\n";  // unused: the benchmark sets its own budget
+  }
+
+  static std::string default_base_gains(const std::string& controller, const std::string& gains_dir) {
+    if (!gains_dir.empty()) {
+      const std::filesystem::path f = std::filesystem::path(gains_dir) / (controller + ".json");
+      if (std::filesystem::exists(f)) return f.string();
+    }
+    return "paper";
   }
 
   std::unique_ptr<JobSpec> job_;
@@ -109,21 +193,23 @@ BenchmarkRun run_one(const Problem& problem, const std::string& algorithm, std::
   StopCriteria stop;
   stop.max_evaluations = budget;
   problem.with_objective([&](const BatchObjective& inner) {
+    const auto t0 = std::chrono::steady_clock::now();
     long n = 0;
     double best = kInf;
     // Traces every evaluation in batch order (NaN counts as +inf, as for the optimizers).
     const BatchObjective traced = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
       inner(pts, costs);
+      // A batch's points share its end time: that is when their costs were known.
+      const double at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (double c : costs) {
         ++n;
         const double v = std::isnan(c) ? kInf : c;
         if (v < best) {
           best = v;
-          run.trace.push_back({n, v});
+          run.trace.push_back({n, v, at});
         }
       }
     };
-    const auto t0 = std::chrono::steady_clock::now();
     const OptimizerResult r = optimizer->minimize(traced, problem.dim(), problem.x0(), stop, {});
     run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     run.best = best;
@@ -138,9 +224,50 @@ double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 }  // namespace
 
+const std::vector<std::string>& tuning_problem_names() {
+  static const std::vector<std::string> names{"pc-p2p",   "wc-p2p",   "mc-p2p",   "sc-p2p",       "pc-helix",
+                                              "wc-helix", "mc-helix", "sc-helix", "robust-pc-p2p"};
+  return names;
+}
+
+std::optional<TuningProblem> tuning_problem(const std::string& name) {
+  const auto& names = tuning_problem_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) return std::nullopt;
+  TuningProblem p;
+  p.name = name;
+  p.robust = name.rfind("robust-", 0) == 0;
+  const std::string rest = p.robust ? name.substr(7) : name;
+  const auto dash = rest.find('-');
+  p.controller = rest.substr(0, dash);
+  p.task = rest.substr(dash + 1);
+  std::string upper = p.controller;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  p.description = upper + " on " + p.task + "-T, paper profile (yaw steps, no feed-forward), " +
+                  (p.robust ? "8 drawn vehicles and winds (perturbed plant), CVaR 0.75, Theorem 1 enforced; cost "
+                              "the CVaR of L"
+                            : "nominal plant; cost L");
+  return p;
+}
+
+const std::vector<std::string>& deterministic_algorithms() {
+  static const std::vector<std::string> names{"GN_DIRECT", "GN_DIRECT_L", "LN_SBPLX", "LN_NELDERMEAD",
+                                              "LN_BOBYQA", "LN_COBYLA",   "LN_NEWUOA_BOUND"};
+  return names;
+}
+
+double best_at_time(const BenchmarkRun& run, double seconds) {
+  double best = kInf;
+  for (const TracePoint& p : run.trace) {
+    if (p.seconds > seconds) break;
+    best = p.best;
+  }
+  return best;
+}
+
 std::optional<std::string> OptimizerBenchmarkOptions::validate() const {
-  if (problem != "pc-p2p" && !is_test_function(problem))
-    return "problem = " + problem + ": expected pc-p2p or one of " + join(test_function_names());
+  if (!tuning_problem(problem) && !is_test_function(problem))
+    return "problem = " + problem + ": expected one of " + join(tuning_problem_names()) + ", " +
+           join(test_function_names());
   if (is_test_function(problem)) {
     if (dim < 1) return "dim = " + std::to_string(dim) + ": must be at least 1";
     if (problem == "rosenbrock" && dim < 2)
@@ -240,10 +367,24 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  if (!o.cache_dir.empty()) std::filesystem::create_directories(o.cache_dir);
   auto work = [&] {
     for (std::size_t k = next++; k < A * K; k = next++) {
+      const std::string& algorithm = o.algorithms[k / K];
+      const auto seed = static_cast<std::uint64_t>(k % K + 1);
+      if (seed > 1 && is_deterministic(algorithm)) continue;  // seed 1's run, copied below
       try {
-        res.runs[k] = run_one(problem, o.algorithms[k / K], static_cast<std::uint64_t>(k % K + 1), o.budget);
+        const nlohmann::json key = run_key(o, problem.description(), algorithm, seed);
+        const std::filesystem::path file =
+            o.cache_dir.empty() ? std::filesystem::path()
+                                : std::filesystem::path(o.cache_dir) / (algorithm + "-s" + std::to_string(seed) + ".json");
+        std::optional<BenchmarkRun> cached = file.empty() ? std::nullopt : cached_run(file, key);
+        res.runs[k] = cached ? std::move(*cached) : run_one(problem, algorithm, seed, o.budget);
+        if (!file.empty() && !res.runs[k].from_cache) save_run(file, run_to_json(res.runs[k], key));
+        if (o.on_run) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          o.on_run(res.runs[k]);
+        }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -256,6 +397,11 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
     work();
   }
   if (failure) std::rethrow_exception(failure);
+  for (std::size_t k = 0; k < A * K; ++k)
+    if (k % K != 0 && is_deterministic(o.algorithms[k / K])) {
+      res.runs[k] = res.runs[k - k % K];
+      res.runs[k].seed = k % K + 1;
+    }
 
   res.f_best = kInf;
   for (const BenchmarkRun& r : res.runs) res.f_best = std::min(res.f_best, r.best);

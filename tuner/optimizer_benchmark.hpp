@@ -4,11 +4,14 @@
 // every evaluation's cost is traced, so the number of evaluations a run needed to reach a
 // target is exact (not rounded to a history record).
 //
-// Problems: "pc-p2p" (the PC controller on p2p-T, nominal plant, under the paper profile of
-// docs/model.md#3-scenarios — under the default profile L is nearly flat in the gains and every
-// algorithm ties — 15 gains in log bounds [g0 / 10, 10 g0] around a base set g0, every algorithm
-// started from g0 where it takes a start point), or a test function of tuner/test_functions.hpp in
-// `dim` dimensions with its minimiser shifted off the centre.
+// Problems (tuning_problem_names()): "<controller>-<task>" for PC, WC, MC, SC on p2p-T and
+// helix-T, nominal plant, under the paper profile of docs/model.md#3-scenarios (under the
+// default profile L is nearly flat in the gains and every algorithm ties), the controller's
+// gains in log bounds [g0 / 10, 10 g0] around a base set g0, every algorithm started from g0
+// where it takes a start point; "robust-pc-p2p", the robust problem of
+// data/jobs/robust-uncertain-pc-p2p.toml (8 drawn vehicles and winds, CVaR of the worst
+// quarter, Theorem 1 enforced); or a test function of tuner/test_functions.hpp in `dim`
+// dimensions with its minimiser shifted off the centre.
 //
 // Targets: for pc-p2p, relative to f_best, the best value any run found:
 //   target_j = f_best + tol_j |f_best|,   tol = 1e-1, 1e-2, 1e-3, 1e-4
@@ -17,24 +20,55 @@
 // within e evaluations, as a step function of e.
 //
 // Determinism: each run is a function of (problem, algorithm, seed, budget); runs are spread
-// over `threads` workers, each run evaluating serially on its worker, and results are stored
-// by run index, so the thread count changes only the wall times.
+// over `threads` workers, each run evaluating on one thread of its worker (population
+// methods in SIMD lanes), and results are stored by run index, so the thread count changes
+// only the wall times. A deterministic algorithm (deterministic_algorithms()) runs once, for
+// seed 1, and that run stands for every seed.
+//
+// Resume: with a cache folder every finished run is written there (one JSON file, written
+// whole or not at all) and a later benchmark with the same options reads it instead of
+// running it again, so an interrupted benchmark loses at most the runs in flight.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace quadtune {
 
+/// A tuning problem of the benchmark.
+struct TuningProblem {
+  std::string name;         ///< "pc-p2p", "robust-pc-p2p"
+  std::string controller;   ///< "pc"
+  std::string task;         ///< "p2p", "helix"
+  bool robust = false;
+  std::string description;  ///< one line for reports
+};
+
+/// pc-p2p, wc-p2p, mc-p2p, sc-p2p, pc-helix, wc-helix, mc-helix, sc-helix, robust-pc-p2p.
+[[nodiscard]] const std::vector<std::string>& tuning_problem_names();
+/// The problem named `name`; nullopt for a test function or an unknown name.
+[[nodiscard]] std::optional<TuningProblem> tuning_problem(const std::string& name);
+
+/// The algorithms whose runs do not depend on the seed (NLopt's DIRECT and DIRECT-L and its
+/// local methods but PRAXIS, which draws random numbers); the benchmark runs them once.
+[[nodiscard]] const std::vector<std::string>& deterministic_algorithms();
+
+struct BenchmarkRun;
+
 struct OptimizerBenchmarkOptions {
-  std::string problem = "pc-p2p";   ///< "pc-p2p" or a test_function_names() entry
+  std::string problem = "pc-p2p";   ///< a tuning_problem_names() or test_function_names() entry
   int dim = 10;                     ///< test functions only
   double shift = 0.3;               ///< test functions: minimiser moved by this fraction of the half-width
-  std::string base_gains = "paper"; ///< pc-p2p: "paper" or a PC gain-set file
+  std::string base_gains;           ///< tuning problems: "paper" or a gain-set file; empty: gains_dir
+  std::string gains_dir;            ///< empty base_gains: <gains_dir>/<controller>.json if it exists, else "paper"
+  std::string cache_dir;            ///< finished runs are kept here and read back (resume); empty: none
   long budget = 500;                ///< evaluations per run (the same for every algorithm)
   int seeds = 5;                    ///< K runs per algorithm, seeds 1..K
   std::vector<std::string> algorithms;  ///< empty: default_benchmark_algorithms()
   int threads = 0;                  ///< workers running runs side by side; 0 = all cores
+  /// Called after each run (run now or read from the cache), one call at a time: progress.
+  std::function<void(const BenchmarkRun&)> on_run;
 
   /// e.g. "budget = 10: cuckoo search needs at least one population (15 nests)".
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -50,6 +84,7 @@ struct OptimizerBenchmarkOptions {
 struct TracePoint {
   long evaluations = 0;
   double best = 0.0;
+  double seconds = 0.0;  ///< wall time since the run started [s] (equal-time comparisons)
 };
 
 struct BenchmarkRun {
@@ -61,7 +96,11 @@ struct BenchmarkRun {
   std::string message;              ///< the optimizer's message (the error when it failed)
   double wall_s = 0.0;              ///< [s], the one non-reproducible field
   std::vector<TracePoint> trace;    ///< one point per improvement, evaluations increasing
+  bool from_cache = false;          ///< read back from the cache folder, not run now
 };
+
+/// The best cost a run had found after `seconds` of wall time (+inf before its first point).
+[[nodiscard]] double best_at_time(const BenchmarkRun& run, double seconds);
 
 /// Evaluations the run needed to reach `target` (best <= target), nullopt if it never did.
 [[nodiscard]] std::optional<long> evaluations_to_reach(const BenchmarkRun& run, double target);

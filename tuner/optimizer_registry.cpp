@@ -79,6 +79,22 @@ long cmaes_planned(const OptimizerOptions& o, const StopCriteria& b) {
   return plan;
 }
 
+// ---- auto ------------------------------------------------------------------------------
+
+void read_nothing(const OptimizerEntry&, TableReader&, OptimizerOptions&) {}
+
+std::optional<std::pair<std::string, std::string>> check_auto(const OptimizerOptions& o) {
+  if (auto err = o.portfolio.validate()) return std::make_pair(std::string("algorithm"), *err);
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<AutoSearch>(o.portfolio, o.seed);
+}
+
+/// max_evaluations, or unknown (wall clock only).
+long auto_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
+
 // ---- NLopt -----------------------------------------------------------------------------
 
 void read_nlopt(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
@@ -120,6 +136,10 @@ constexpr NloptDoc kNloptDocs[] = {
 
 std::vector<OptimizerEntry> build_registry() {
   std::vector<OptimizerEntry> v;
+  v.push_back({"auto", {}, "auto",
+               "a portfolio: LN_SBPLX from the base gains, then BIPOP-CMA-ES from its best, the budget split "
+               "by dimension and size; docs/optimizers.md#auto",
+               {}, &read_nothing, &check_auto, nullptr, &make_auto, &auto_planned});
   v.push_back({"csa", {"cuckoo"}, "cuckoo search",
                "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",
                {"nests", "pa", "beta", "alpha"}, &read_cuckoo, &check_cuckoo, &cuckoo_budget,
@@ -178,6 +198,7 @@ bool OptimizerEntry::reads(std::string_view key) const {
 std::optional<std::string> OptimizerOptions::validate() const {
   if (auto err = cuckoo.validate()) return err;
   if (auto err = cmaes.validate()) return err;
+  if (auto err = portfolio.validate()) return err;
   return nlopt.validate();
 }
 
@@ -217,7 +238,7 @@ long planned_evaluations(const std::string& algorithm, const OptimizerOptions& o
 }
 
 std::string read_optimizer_table(TableReader& r, OptimizerOptions& options) {
-  const std::string name = r.string("algorithm").value_or("csa");
+  const std::string name = r.string("algorithm").value_or("auto");
   const OptimizerEntry* e = find_optimizer(name);
   if (!e) {
     std::vector<std::string> canonical;
@@ -242,8 +263,8 @@ std::string optimizer_markdown() {
   std::string out = "| key | type | default | allowed | read by | meaning |\n|---|---|---|---|---|---|\n";
   std::vector<std::string> names;
   for (const auto& e : optimizer_registry()) names.push_back("`" + e.name + "`");
-  out += "| `algorithm` | string | `\"csa\"` | " + join(names) +
-         " | | the optimizer (below); names ignore case, `\"cuckoo\"` = `\"csa\"` |\n";
+  out += "| `algorithm` | string | `\"auto\"` | " + join(names) +
+         " | | the optimizer (below); names ignore case, `\"cuckoo\"` = `\"csa\"`, `\"cma-es\"` = `\"cmaes\"` |\n";
   const OptimizerOptions defaults;
   auto rows = [&](const auto& schema, const auto& values) {
     for (const auto& f : schema.fields) {

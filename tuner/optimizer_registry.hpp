@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tuner/auto_search.hpp"
 #include "tuner/cma_es.hpp"
 #include "tuner/cuckoo_search.hpp"
 #include "tuner/nlopt_optimizer.hpp"
@@ -32,6 +33,7 @@ struct OptimizerOptions {
   CuckooOptions cuckoo;
   NloptOptions nlopt;
   CmaesOptions cmaes;
+  AutoOptions portfolio;  ///< `auto` (no job-file keys: its rules are fixed and documented)
 
   /// Validates every option set (whichever algorithm is chosen).
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -58,7 +60,7 @@ struct OptimizerEntry {
   [[nodiscard]] bool reads(std::string_view key) const;
 };
 
-/// csa, cmaes, then the NLopt algorithms (nlopt_algorithm_names() order).
+/// auto, csa, cmaes, then the NLopt algorithms (nlopt_algorithm_names() order).
 [[nodiscard]] const std::vector<OptimizerEntry>& optimizer_registry();
 
 /// The entry named `name` or one of its aliases, ignoring ASCII case; null when none.
@@ -76,7 +78,7 @@ struct OptimizerEntry {
 [[nodiscard]] long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
                                        const StopCriteria& budget);
 
-/// Reads the [optimizer] table: `algorithm` (default "csa") and the chosen entry's keys.
+/// Reads the [optimizer] table: `algorithm` (default "auto") and the chosen entry's keys.
 /// A key another entry reads fails as "<file>:<line>:<col>: optimizer.<key>: belongs to
 /// <owner>, not <algorithm>"; others are unknown keys. Returns the canonical name.
 std::string read_optimizer_table(TableReader& r, OptimizerOptions& options);

@@ -46,7 +46,7 @@ std::string job_text(const std::string& name, int generations) {
          "\"\nseed = 5\n"
          "[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\n"
          "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
-         "[optimizer]\nnests = 5\n"
+         "[optimizer]\nalgorithm = \"csa\"\nnests = 5\n"
          "[budget]\nmax_generations = " +
          std::to_string(generations) + "\n";
 }

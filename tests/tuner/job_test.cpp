@@ -96,7 +96,7 @@ TEST(JobFile, TheSmallestJobGetsTheDocumentedDefaults) {
   EXPECT_EQ(j.seed, 1u);
   EXPECT_EQ(j.output, std::filesystem::path("runs") / "job");
   EXPECT_EQ(j.checkpoint_every, 1);
-  EXPECT_EQ(j.algorithm, "csa");
+  EXPECT_EQ(j.algorithm, "auto");
   EXPECT_EQ(j.controller, ControllerKind::PC);
   EXPECT_EQ(j.base_gains_source, "paper");
   ASSERT_EQ(j.scenarios.size(), 1u);
@@ -350,7 +350,7 @@ TEST(JobFileErrors, EveryEnumNamesTheValueAndWhatIsOffered) {
       {kController + kBudget + "[[scenarios]]\nactuator = \"x\"\n", "actuator", "scenarios(\\[0\\])?\\.actuator",
        "\"ideal\" or \"clipped\""},
       {kController + kBudget + "[optimizer]\nalgorithm = \"GA\"\n", "GA", "optimizer\\.algorithm",
-       "\"GA\" is not offered; expected one of csa, "},
+       "\"GA\" is not offered; expected one of auto, csa, "},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.text);
@@ -438,7 +438,7 @@ TEST(JobFileErrors, ScenarioKeysThatWouldChangeNothingOrAreOutOfRange) {
 
 TEST(JobFileErrors, OptimizerAndBudgetRanges) {
   // One population is the least a cuckoo search can spend.
-  const std::string text = kController + "[optimizer]\nnests = 20\n[budget]\nmax_evaluations = 5\n";
+  const std::string text = kController + "[optimizer]\nalgorithm = \"csa\"\nnests = 20\n[budget]\nmax_evaluations = 5\n";
   const Located l = locate(error_of(text));
   EXPECT_THAT(l.key, MatchesRegex("budget\\.max_evaluations( = 5)?")) << l.problem;
   EXPECT_THAT(l.problem, HasSubstr("below one population of 20 nests"));
@@ -477,7 +477,7 @@ TEST(JobFileErrorsSchema, AnInvalidSimulationStepNamesItsKeyAndLine) {
 }
 
 TEST(JobFileErrorsSchema, AnInvalidOptimizerOptionNamesItsKeyAndLine) {
-  const std::string text = kController + kBudget + "[optimizer]\npa = 7\n";
+  const std::string text = kController + kBudget + "[optimizer]\nalgorithm = \"csa\"\npa = 7\n";
   const Located l = locate(error_of(text));
   EXPECT_EQ(l.line, line_of(text, "pa = 7"));
   EXPECT_EQ(l.key, "optimizer.pa = 7");

@@ -80,8 +80,8 @@ TEST(JobFile, MessagesNameFileLineAndKeyPath) {
             "j.toml:4:5: vehicle.m = -1: must be finite and > 0");
   EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[controller.options]\ntilt_max = 2\n" + kTail),
             "j.toml:4:12: controller.options.tilt_max = 2: must be in (0, pi/2)");
-  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nnests = -3\n" + kTail),
-            "j.toml:4:9: optimizer.nests = -3: must be at least 5");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"csa\"\nnests = -3\n" + kTail),
+            "j.toml:5:9: optimizer.nests = -3: must be at least 5");
   EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[cost]\nw_tracking = 0\nw_mechanical = 0\n"
                       "w_electrical = 0\n" + kTail),
             "j.toml:3:1: cost: all three weights are zero: at least one must be positive");
@@ -193,7 +193,7 @@ TEST(OptimizerRegistry, KeysOfAnotherAlgorithmAreRefused) {
             "j.toml:5:6: optimizer.pa: belongs to csa (cuckoo search), not LN_SBPLX; remove it or "
             "choose an algorithm that reads it");
   EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nxtol_rel = 1e-3\n" + kTail),
-            "j.toml:4:12: optimizer.xtol_rel: belongs to the NLopt algorithms, not csa; remove it or "
+            "j.toml:4:12: optimizer.xtol_rel: belongs to the NLopt algorithms, not auto; remove it or "
             "choose an algorithm that reads it");
   EXPECT_NE(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"GN_DIRECT\"\npopulation = 9\n" +
                       kTail)
@@ -201,8 +201,8 @@ TEST(OptimizerRegistry, KeysOfAnotherAlgorithmAreRefused) {
             std::string::npos);
   EXPECT_NE(job_error("[controller]\nkind = \"pc\"\n[optimizer]\ncolour = 1\n" + kTail).find("unknown key"),
             std::string::npos);
-  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nnests = 12\n[budget]\nmax_evaluations = 10\n"),
-            "j.toml:6:19: budget.max_evaluations = 10: below one population of 12 nests");
+  EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"csa\"\nnests = 12\n[budget]\nmax_evaluations = 10\n"),
+            "j.toml:7:19: budget.max_evaluations = 10: below one population of 12 nests");
   const JobSpec j = parse_job_text(
       "[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"gn_mlsl_lds\"\npopulation = 9\n"
       "local_algorithm = \"LN_BOBYQA\"\n" + kTail, "j.toml", ".");
