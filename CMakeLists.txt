@@ -21,6 +21,27 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# MPI (docs/distributed.md): `tune --mpi` and `validate --mpi` spread a batch over the ranks of
+# an MPI job. QUADTUNE_MPI = AUTO (the default) builds it when an MPI C library is found, and
+# looks again at every configure (so a build folder made before Open MPI was installed picks
+# it up); ON requires it; OFF builds without it (then --mpi says so and exits 2). Only the C
+# API is used, and the MPI sources (tuner/mpi_*.cpp, app/mpi_session.cpp) are compiled only
+# with it.
+set(QUADTUNE_MPI AUTO CACHE STRING "Build the MPI back-end (tune/validate --mpi): AUTO, ON or OFF")
+set_property(CACHE QUADTUNE_MPI PROPERTY STRINGS AUTO ON OFF)
+set(QUADTUNE_WITH_MPI OFF)
+if(NOT QUADTUNE_MPI STREQUAL "OFF")
+  enable_language(C)  # FindMPI's C component checks with the C compiler
+  find_package(MPI COMPONENTS C QUIET)
+  if(MPI_C_FOUND)
+    set(QUADTUNE_WITH_MPI ON)
+  elseif(QUADTUNE_MPI STREQUAL "ON")
+    message(FATAL_ERROR "QUADTUNE_MPI=ON, but no MPI C library was found: install Open MPI "
+                        "(libopenmpi-dev, openmpi-bin; scripts/setup does) or pass -DQUADTUNE_MPI=OFF")
+  endif()
+endif()
+message(STATUS "quadtune: MPI back-end ${QUADTUNE_WITH_MPI} (QUADTUNE_MPI=${QUADTUNE_MPI})")
+
 if(TARGET NLopt::nlopt_cxx)
   set(QUADTUNE_NLOPT NLopt::nlopt_cxx)
 else()
@@ -86,10 +107,19 @@ target_compile_definitions(quadtune_core PRIVATE QUADTUNE_LANE_TARGETS_X86=${QUA
 target_compile_definitions(quadtune_core PUBLIC QUADTUNE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
+if(NOT QUADTUNE_WITH_MPI)
+  list(FILTER QUADTUNE_TUNER_SOURCES EXCLUDE REGEX "/tuner/mpi_[^/]*\\.cpp$")
+endif()
 add_library(quadtune_tuner STATIC ${QUADTUNE_TUNER_SOURCES})
 target_include_directories(quadtune_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_tuner PUBLIC quadtune_core ${QUADTUNE_NLOPT} TBB::tbb
   spdlog::spdlog tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+if(QUADTUNE_WITH_MPI)
+  target_link_libraries(quadtune_tuner PUBLIC MPI::MPI_C)
+  target_compile_definitions(quadtune_tuner PUBLIC QUADTUNE_MPI=1)
+else()
+  target_compile_definitions(quadtune_tuner PUBLIC QUADTUNE_MPI=0)
+endif()
 
 # report/: SVG plots and the HTML report; no dependency on the simulation.
 file(GLOB QUADTUNE_REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
@@ -114,6 +144,9 @@ target_include_directories(quadtune_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
 
 file(GLOB QUADTUNE_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+if(NOT QUADTUNE_WITH_MPI)
+  list(FILTER QUADTUNE_APP_SOURCES EXCLUDE REGEX "/app/mpi_session\\.cpp$")
+endif()
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
 target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
 # Where `reproduce` finds the shipped gain sets by default (--data overrides).
@@ -132,4 +165,9 @@ if(QUADTUNE_BUILD_BENCH)
     add_executable(${bench_name} ${bench_src})
     target_link_libraries(${bench_name} PRIVATE quadtune_tuner benchmark::benchmark hwy::hwy)
   endforeach()
+  # The MPI overhead driver runs under mpirun with its own main (bench/results/mpi.md).
+  if(QUADTUNE_WITH_MPI)
+    add_executable(bench_mpi_batch bench/mpi/bench_mpi_batch.cpp)
+    target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner)
+  endif()
 endif()

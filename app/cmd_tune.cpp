@@ -9,6 +9,10 @@
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
+#include "app/mpi_flags.hpp"
+#if QUADTUNE_MPI
+#include "app/mpi_session.hpp"
+#endif
 #include "app/progress.hpp"
 #include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
@@ -28,6 +32,7 @@ struct TuneFlags {
   bool quiet = false;
   bool dry_run = false;
   std::string simd;
+  MpiFlags mpi;
 };
 
 /// Points per batch, which bounds the parallelism: a population, or 1 (NLopt).
@@ -94,14 +99,14 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   return 0;
 }
 
-int run_tune(const TuneFlags& f) {
-  apply_simd_flag(f.simd);
-  const JobFile jf = load_job_or_usage_error(f.job_file);
+/// The run on a loaded job; `backend` and `validation` null: this process's threads.
+int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backend,
+                ValidationExecutor* validation) {
   const JobSpec& job = jf.spec;
-  if (f.dry_run) return run_dry(f, job);
-
   install_stop_handlers();
   TuneOptions o;
+  o.backend = backend;
+  o.validation_executor = validation;
   o.threads = f.threads;
   o.resume = f.resume;
   o.out = f.out;
@@ -160,6 +165,22 @@ int run_tune(const TuneFlags& f) {
   return 0;
 }
 
+int run_tune(const TuneFlags& f) {
+  apply_simd_flag(f.simd);
+  if (f.mpi.on) {
+    check_mpi_usable("tune", f.mpi);
+    if (f.dry_run) throw UsageError("tune --dry-run --mpi: a dry run runs nothing on other ranks; leave out --mpi");
+#if QUADTUNE_MPI
+    return run_mpi_session(
+        f.mpi, f.threads, [&] { return load_job_or_usage_error(f.job_file); },
+        [&](const JobFile& jf, MpiBackend& b) { return tune_loaded(f, jf, &b, &b); });
+#endif
+  }
+  const JobFile jf = load_job_or_usage_error(f.job_file);
+  if (f.dry_run) return run_dry(f, jf.spec);
+  return tune_loaded(f, jf, nullptr, nullptr);
+}
+
 CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
   auto f = std::make_shared<TuneFlags>();
   CLI::App* cmd = root.add_subcommand(
@@ -172,6 +193,7 @@ CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
   cmd->add_flag("--dry-run", f->dry_run,
                 "print the planned evaluations and an estimated time (a few timed simulations); write nothing");
   add_simd_flag(cmd, &f->simd);
+  add_mpi_flags(cmd, &f->mpi);
   cmd->callback([f, &exit_code] { exit_code = run_tune(*f); });
 });
 

@@ -5,6 +5,10 @@
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
+#include "app/mpi_flags.hpp"
+#if QUADTUNE_MPI
+#include "app/mpi_session.hpp"
+#endif
 #include "app/progress.hpp"
 #include "app/simd_flag.hpp"
 #include "core/gain_set.hpp"
@@ -27,11 +31,11 @@ struct ValidateFlags {
   bool json = false;
   bool runs_given = false, seed_given = false;
   std::string simd;
+  MpiFlags mpi;
 };
 
-int run_validate(const ValidateFlags& f) {
-  apply_simd_flag(f.simd);
-  const JobFile jf = load_job_or_usage_error(f.job_file);
+/// The validation of a loaded job; `executor` null: this process's threads.
+int validate_loaded(const ValidateFlags& f, const JobFile& jf, ValidationExecutor* executor) {
   const JobSpec& job = jf.spec;
   GainSet gains;
   try {
@@ -57,6 +61,7 @@ int run_validate(const ValidateFlags& f) {
   if (f.seed_given) o.seed = f.seed;
   o.threads = f.threads;
   o.gains_file = f.gains_file;
+  o.executor = executor;
   RunsProgressPrinter progress("validate " + job.name + ":");
   if (!f.quiet)
     o.on_progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
@@ -91,6 +96,20 @@ int run_validate(const ValidateFlags& f) {
   return r.failures.empty() ? 0 : 1;
 }
 
+int run_validate(const ValidateFlags& f) {
+  apply_simd_flag(f.simd);
+  if (f.mpi.on) {
+    check_mpi_usable("validate", f.mpi);
+#if QUADTUNE_MPI
+    // Rank 0 reads the gain file too (validate_loaded): the plan carries the gains to the ranks.
+    return run_mpi_session(
+        f.mpi, f.threads, [&] { return load_job_or_usage_error(f.job_file); },
+        [&](const JobFile& jf, MpiBackend& b) { return validate_loaded(f, jf, &b); });
+#endif
+  }
+  return validate_loaded(f, load_job_or_usage_error(f.job_file), nullptr);
+}
+
 CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   auto f = std::make_shared<ValidateFlags>();
   CLI::App* cmd = root.add_subcommand(
@@ -115,6 +134,7 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   cmd->add_option("--threads", f->threads,
                   "worker threads (default: all cores); results do not depend on it");
   add_simd_flag(cmd, &f->simd);
+  add_mpi_flags(cmd, &f->mpi);
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->add_flag("--json", f->json, "print the summary as one JSON object");
   cmd->callback([f, cmd, &exit_code] {

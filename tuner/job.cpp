@@ -120,7 +120,7 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
 }
 
 void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSpec& job,
-                     ControllerOptions& options) {
+                     ControllerOptions& options, const ReferencedFiles* referenced) {
   const auto& sc = controller_table_schema();
   ControllerTable table;
   read_fields(r, sc, table);
@@ -134,7 +134,14 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
     std::filesystem::path p(base);
     if (p.is_relative()) p = base_dir / p;
     try {
-      job.base_gains = read_gain_set(p);
+      if (referenced) {
+        const auto it = referenced->find(p.lexically_normal().string());
+        if (it == referenced->end())
+          throw std::runtime_error(p.string() + ": not among the files rank 0 sent");
+        job.base_gains = parse_gain_set(nlohmann::json::parse(it->second), p.string());
+      } else {
+        job.base_gains = read_gain_set(p);
+      }
     } catch (const std::exception& e) {
       r.fail(r.get("base_gains"), "base_gains", e.what());
     }
@@ -309,7 +316,7 @@ GainSet JobSpec::gains_at(const Eigen::VectorXd& free_params) const {
 }
 
 JobSpec parse_job_text(const std::string& text, const std::string& origin,
-                       const std::filesystem::path& base_dir) {
+                       const std::filesystem::path& base_dir, const ReferencedFiles* referenced) {
   toml::table root;
   try {
     root = toml::parse(text, origin);
@@ -336,7 +343,7 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
     read_table(TableReader(*t, "vehicle", origin), quad_params_schema(), base.vehicle);
   const toml::table* ct = r.table("controller");
   if (!ct) throw JobError(origin + ": controller: missing table [controller]; expected at least kind = \"pc\"|\"wc\"|\"mc\"|\"sc\"");
-  read_controller(TableReader(*ct, "controller", origin), base_dir, job, base.controller);
+  read_controller(TableReader(*ct, "controller", origin), base_dir, job, base.controller, referenced);
   if (const toml::table* t = r.table("task")) read_task(TableReader(*t, "task", origin), base);
   else apply_profile(base, Profile::Default);
   if (const toml::table* t = r.table("cost"))

@@ -5,6 +5,7 @@
 // the line, the key and what was expected.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -67,9 +68,16 @@ struct JobFile {
 JobFile load_job_file(const std::filesystem::path& file);
 JobSpec parse_job_file(const std::filesystem::path& file);
 
+/// The files a job refers to (its base_gains file), as text, by the path the job resolves
+/// (JobSpec::base_gains_source): an MPI rank parses the job with the contents rank 0 read, so
+/// it needs no access to those files (app/mpi_session.hpp).
+using ReferencedFiles = std::map<std::string, std::string>;
+
 /// The same from text already read (the service stores the job's text at submit);
-/// `origin` names it in messages, `base_dir` resolves relative paths.
+/// `origin` names it in messages, `base_dir` resolves relative paths. With `referenced`, a
+/// file the job refers to is taken from it, never read from disk.
 JobSpec parse_job_text(const std::string& text, const std::string& origin,
-                       const std::filesystem::path& base_dir);
+                       const std::filesystem::path& base_dir,
+                       const ReferencedFiles* referenced = nullptr);
 
 }  // namespace quadtune

@@ -38,11 +38,24 @@ struct LaneTask {
 
 void ThreadBackend::run(std::span<const Candidate> candidates,
                         std::span<const ScenarioCase> scenarios, std::span<RunOutcome> out) {
-  const std::size_t S = scenarios.size();
-  if (out.size() != candidates.size() * S)
+  if (out.size() != candidates.size() * scenarios.size())
     throw std::invalid_argument("ThreadBackend::run: out has the wrong size");
+  run_range(candidates, scenarios, 0, out.size(), out);
+}
+
+void ThreadBackend::run_range(std::span<const Candidate> candidates,
+                              std::span<const ScenarioCase> scenarios, std::size_t begin,
+                              std::size_t end, std::span<RunOutcome> out_range) {
+  const std::size_t S = scenarios.size();
+  if (begin > end || end > candidates.size() * S || out_range.size() != end - begin)
+    throw std::invalid_argument("ThreadBackend::run_range: the range or out has the wrong size");
+  // Indexed by k as in run(); only [begin, end) is touched.
+  auto out = [&](std::size_t k) -> RunOutcome& { return out_range[k - begin]; };
   if (!lanes_enabled()) {
-    pool_.for_each(out.size(), [&](std::size_t k) { out[k] = run_pair(candidates[k / S], scenarios[k % S]); });
+    pool_.for_each(end - begin, [&](std::size_t i) {
+      const std::size_t k = begin + i;
+      out(k) = run_pair(candidates[k / S], scenarios[k % S]);
+    });
     return;
   }
 
@@ -57,7 +70,7 @@ void ThreadBackend::run(std::span<const Candidate> candidates,
     std::size_t task;  // the task being filled
   };
   std::vector<Group> groups;
-  for (std::size_t k = 0; k < out.size(); ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     const Candidate& c = candidates[k / S];
     const ScenarioCase& sc = scenarios[k % S];
     if (c.fixed_cost || !c.controller || lanes_unsupported(*sc.setup)) {
@@ -80,7 +93,7 @@ void ThreadBackend::run(std::span<const Candidate> candidates,
   pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {
     if (t >= tasks.size()) {
       const std::size_t k = single[t - tasks.size()];
-      out[k] = run_pair(candidates[k / S], scenarios[k % S]);
+      out(k) = run_pair(candidates[k / S], scenarios[k % S]);
       return;
     }
     const std::vector<std::size_t>& pairs = tasks[t].pairs;
@@ -94,10 +107,10 @@ void ThreadBackend::run(std::span<const Candidate> candidates,
                      std::span<RunSummary>(sums, pairs.size()));
     } catch (...) {
       // The scalar path, with its guard, says what went wrong run by run.
-      for (std::size_t k : pairs) out[k] = run_pair(candidates[k / S], scenarios[k % S]);
+      for (std::size_t k : pairs) out(k) = run_pair(candidates[k / S], scenarios[k % S]);
       return;
     }
-    for (std::size_t i = 0; i < pairs.size(); ++i) out[pairs[i]] = outcome_of(sums[i], setup);
+    for (std::size_t i = 0; i < pairs.size(); ++i) out(pairs[i]) = outcome_of(sums[i], setup);
   });
 }
 

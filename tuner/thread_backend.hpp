@@ -13,6 +13,11 @@ class ThreadBackend final : public SimulationBackend {
 
   void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
            std::span<RunOutcome> out) override;
+  /// The pairs k in [begin, end) of the same batch (k = candidate * S + case), written to
+  /// out[k - begin]: one chunk of a batch, as the MPI back-end hands them out. Gives each pair
+  /// the outcome run() gives it.
+  void run_range(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+                 std::size_t begin, std::size_t end, std::span<RunOutcome> out);
   [[nodiscard]] int threads() const override { return pool_.threads(); }
   [[nodiscard]] const char* name() const override { return "threads"; }
 

@@ -121,6 +121,21 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
 
 namespace {
 
+/// A back-end the caller owns, lent to the objective for one run.
+class LentBackend final : public SimulationBackend {
+ public:
+  explicit LentBackend(SimulationBackend& b) : b_(b) {}
+  void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+           std::span<RunOutcome> out) override {
+    b_.run(candidates, scenarios, out);
+  }
+  [[nodiscard]] int threads() const override { return b_.threads(); }
+  [[nodiscard]] const char* name() const override { return b_.name(); }
+
+ private:
+  SimulationBackend& b_;
+};
+
 /// The base gains start the search (cuckoo search: nest 0; local methods: the start point),
 /// clipped into the box when the job's bounds exclude them.
 Eigen::VectorXd start_point(const JobSpec& job) {
@@ -155,7 +170,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   const auto log = make_log(dir, o.log_to_file);
 
   EvaluationLog elog(dir.path(), o.resume);
-  TuningObjective objective(job, o.threads);
+  TuningObjective objective = o.backend ? TuningObjective(job, std::make_unique<LentBackend>(*o.backend))
+                                         : TuningObjective(job, o.threads);
   log->info("{} job '{}' ({}), controller {}, algorithm {}, seed {}, {} free gains, {} scenarios, {} threads",
             o.resume ? "resuming" : "starting", job.name, job.file.string(),
             controller_kind_name(job.controller), job.algorithm, job.seed, job.space.dim(),
@@ -277,6 +293,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     vo.threads = o.threads;
     vo.gains_file = dir.best_file().string();
     vo.on_progress = o.on_validation_progress;
+    vo.executor = o.validation_executor;
     try {
       const ValidationResult v = validate_gains(job, res.best_gains, vo);
       write_validation(dir.path(), v);

@@ -22,8 +22,11 @@
 #include "tuner/job.hpp"
 #include "tuner/optimizer.hpp"
 #include "tuner/run_directory.hpp"
+#include "tuner/simulation_backend.hpp"
 
 namespace quadtune {
+
+class ValidationExecutor;
 
 
 struct TuneProgress {
@@ -47,6 +50,11 @@ struct TuneOptions {
   /// The closing validation's runs done of total (ValidationRunOptions::on_progress).
   std::function<void(std::size_t, std::size_t)> on_validation_progress;
   bool log_to_file = true;
+  /// Where the batches' simulations run (not owned; null: a ThreadBackend on `threads`), and
+  /// where the closing validation's runs go (null: this process's threads). The MPI session
+  /// sets both (app/mpi_session.hpp); results do not depend on either.
+  SimulationBackend* backend = nullptr;
+  ValidationExecutor* validation_executor = nullptr;
 };
 
 struct TuneResult {

@@ -114,8 +114,23 @@ std::string reproduce_command(const std::string& job_file, const std::string& ga
          " --validation-seed " + std::to_string(seed);
 }
 
-ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
-                                const ValidationRunOptions& o) {
+struct ValidationPlan::State {
+  ValidationResult head;  // everything but the runs' results
+  GainSet gains;
+  bool record_envelope = true;
+  double envelope_dt = 0.1;
+  CaseSet cs;
+  // One controller per job scenario, each built on its setup's nominal model.
+  std::vector<AnyController> controllers;
+  std::vector<long> strides;
+  std::vector<std::vector<std::size_t>> batches;
+};
+
+ValidationExecutor::~ValidationExecutor() = default;
+
+ValidationPlan::ValidationPlan(const JobSpec& job, const GainSet& gains,
+                               const ValidationRunOptions& o)
+    : st_(std::make_unique<State>()) {
   if (gains.controller != job.controller)
     throw std::invalid_argument("gains are for controller " +
                                 std::string(controller_kind_name(gains.controller)) +
@@ -129,7 +144,7 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
     throw std::invalid_argument("envelope_dt must be a number > 0 [s]");
   const auto runs = static_cast<std::size_t>(runs_wanted);
 
-  ValidationResult r;
+  ValidationResult& r = st_->head;
   r.job = job.name;
   r.job_file = job.file.string();
   r.gains_file = o.gains_file;
@@ -137,47 +152,54 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
   r.runs = runs;
   r.seed = o.seed ? *o.seed : validation_seed(job);
   r.uncertainty = !job.uncertainty.empty();
+  st_->gains = gains;
+  st_->record_envelope = o.record_envelope;
+  st_->envelope_dt = o.envelope_dt;
 
-  const CaseSet cs = CaseSet::for_validation(job, runs, r.seed);
-  // One controller per job scenario: each is built on its setup's nominal model (throws
-  // std::invalid_argument for gains that cannot build one: bad input, nothing run).
-  std::vector<AnyController> controllers;
-  std::vector<long> strides;
+  st_->cs = CaseSet::for_validation(job, runs, r.seed);
+  const CaseSet& cs = st_->cs;
+  // Throws std::invalid_argument for gains that cannot build one: bad input, nothing run.
   for (std::size_t s = 0; s < cs.scenarios().size(); ++s) {
     const SimSetup& setup = cs.setup(s);
-    controllers.push_back(make_controller(gains, ControllerContext{setup.nominal, setup.controller}));
-    strides.push_back(std::max(1L, std::lround(o.envelope_dt / setup.step)));
+    st_->controllers.push_back(make_controller(gains, ControllerContext{setup.nominal, setup.controller}));
+    st_->strides.push_back(std::max(1L, std::lround(o.envelope_dt / setup.step)));
   }
-
-  r.run.resize(runs);
-  std::vector<std::vector<double>> traces(o.record_envelope ? runs : 0);
-  std::vector<long> samples(runs, 0), infeasible(runs, 0);
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
-  if (o.on_progress) o.on_progress(0, runs);  // the start: a printer's clock and first line
   // Runs of one scenario share a setup: eight at a time go through the lanes (bit-identical
   // to one at a time, docs/model.md#simulations-in-lanes), in index order.
-  std::vector<std::vector<std::size_t>> batches;
-  {
-    std::vector<std::pair<const SimSetup*, std::size_t>> open;  // setup, its batch not yet full
-    for (std::size_t i = 0; i < runs; ++i) {
-      const SimSetup* setup = cs.cases()[i].setup;
-      if (!lanes_enabled() || lanes_unsupported(*setup)) {
-        batches.push_back({i});
-        continue;
-      }
-      auto it = std::find_if(open.begin(), open.end(), [&](const auto& p) { return p.first == setup; });
-      if (it == open.end()) {
-        open.emplace_back(setup, batches.size());
-        batches.push_back({i});
-        continue;
-      }
-      batches[it->second].push_back(i);
-      if (batches[it->second].size() == static_cast<std::size_t>(kLaneWidth)) open.erase(it);
+  std::vector<std::vector<std::size_t>>& batches = st_->batches;
+  std::vector<std::pair<const SimSetup*, std::size_t>> open;  // setup, its batch not yet full
+  for (std::size_t i = 0; i < runs; ++i) {
+    const SimSetup* setup = cs.cases()[i].setup;
+    if (!lanes_enabled() || lanes_unsupported(*setup)) {
+      batches.push_back({i});
+      continue;
     }
+    auto it = std::find_if(open.begin(), open.end(), [&](const auto& p) { return p.first == setup; });
+    if (it == open.end()) {
+      open.emplace_back(setup, batches.size());
+      batches.push_back({i});
+      continue;
+    }
+    batches[it->second].push_back(i);
+    if (batches[it->second].size() == static_cast<std::size_t>(kLaneWidth)) open.erase(it);
   }
+}
+
+ValidationPlan::~ValidationPlan() = default;
+
+std::size_t ValidationPlan::runs() const { return st_->head.runs; }
+std::uint64_t ValidationPlan::seed() const { return st_->head.seed; }
+bool ValidationPlan::record_envelope() const { return st_->record_envelope; }
+double ValidationPlan::envelope_dt() const { return st_->envelope_dt; }
+const GainSet& ValidationPlan::gains() const { return st_->gains; }
+std::size_t ValidationPlan::batches() const { return st_->batches.size(); }
+const std::vector<std::size_t>& ValidationPlan::batch(std::size_t b) const { return st_->batches[b]; }
+
+void ValidationPlan::run_batch(std::size_t b, std::span<ValidationRunRecord> records) const {
+  const State& st = *st_;
+  const CaseSet& cs = st.cs;
   auto record = [&](std::size_t i, const RunSummary& s) {
-    ValidationRun& v = r.run[i];
+    ValidationRun& v = records[i].run;
     v.status = s.status;
     v.failed = s.diverged || !std::isfinite(s.objective);
     v.sentence = s.sentence;
@@ -186,18 +208,18 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
     v.objective = s.objective;
     v.peak_current = s.peak_current;
     v.t_end = s.t_end;
-    samples[i] = s.samples;
-    infeasible[i] = s.infeasible_samples;
+    records[i].samples = s.samples;
+    records[i].infeasible = s.infeasible_samples;
     v.infeasible_fraction =
         s.samples > 0 ? static_cast<double>(s.infeasible_samples) / static_cast<double>(s.samples) : 0.0;
   };
   auto run_one = [&](std::size_t i) {
     const ScenarioCase& c = cs.cases()[i];
-    ValidationRun& v = r.run[i];
+    ValidationRun& v = records[i].run;
     try {
       std::optional<PositionErrorSink> sink;
-      if (o.record_envelope) sink.emplace(strides[v.scenario], traces[i]);
-      record(i, simulate(*c.setup, c.sample, controllers[v.scenario], sink ? &*sink : nullptr));
+      if (st.record_envelope) sink.emplace(st.strides[v.scenario], records[i].trace);
+      record(i, simulate(*c.setup, c.sample, st.controllers[v.scenario], sink ? &*sink : nullptr));
     } catch (const std::exception& e) {
       v.failed = true;
       v.error = e.what();
@@ -205,41 +227,65 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
       v.L = v.L_rms = v.objective = failure_penalty(c.setup->divergence);
     }
   };
-  ThreadPool pool(o.threads);
-  pool.for_each(batches.size(), [&](std::size_t b) {
-    const std::vector<std::size_t>& batch = batches[b];
-    for (std::size_t i : batch) {
-      ValidationRun& v = r.run[i];
-      v.run = i + 1;
-      v.label = cs.labels()[i];
-      v.scenario = cs.scenario_of(i);
+  const std::vector<std::size_t>& batch = st.batches[b];
+  for (std::size_t i : batch) {
+    records[i] = ValidationRunRecord{};
+    ValidationRun& v = records[i].run;
+    v.run = i + 1;
+    v.label = cs.labels()[i];
+    v.scenario = cs.scenario_of(i);
+  }
+  bool done_in_lanes = false;
+  if (batch.size() > 1) {
+    std::vector<std::optional<PositionErrorSink>> sinks(batch.size());
+    std::vector<LaneRun> lane_runs;
+    for (std::size_t j = 0; j < batch.size(); ++j) {
+      const std::size_t i = batch[j];
+      if (st.record_envelope) sinks[j].emplace(st.strides[records[i].run.scenario], records[i].trace);
+      lane_runs.push_back({&st.controllers[records[i].run.scenario], &cs.cases()[i].sample,
+                           sinks[j] ? &*sinks[j] : nullptr});
     }
-    bool done_in_lanes = false;
-    if (batch.size() > 1) {
-      std::vector<std::optional<PositionErrorSink>> sinks(batch.size());
-      std::vector<LaneRun> lane_runs;
-      for (std::size_t j = 0; j < batch.size(); ++j) {
-        const std::size_t i = batch[j];
-        if (o.record_envelope) sinks[j].emplace(strides[r.run[i].scenario], traces[i]);
-        lane_runs.push_back({&controllers[r.run[i].scenario], &cs.cases()[i].sample,
-                             sinks[j] ? &*sinks[j] : nullptr});
-      }
-      std::vector<RunSummary> out(batch.size());
-      try {
-        simulate_lanes(*cs.cases()[batch[0]].setup, lane_runs, out);
-        for (std::size_t j = 0; j < batch.size(); ++j) record(batch[j], out[j]);
-        done_in_lanes = true;
-      } catch (const std::exception&) {
-        // One at a time instead: each run then reports its own error.
-      }
+    std::vector<RunSummary> out(batch.size());
+    try {
+      simulate_lanes(*cs.cases()[batch[0]].setup, lane_runs, out);
+      for (std::size_t j = 0; j < batch.size(); ++j) record(batch[j], out[j]);
+      done_in_lanes = true;
+    } catch (const std::exception&) {
+      // One at a time instead: each run then reports its own error.
     }
-    if (!done_in_lanes)
-      for (std::size_t i : batch) run_one(i);
-    if (o.on_progress) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      for (std::size_t j = 0; j < batch.size(); ++j) o.on_progress(++done, runs);
+  }
+  if (!done_in_lanes)
+    for (std::size_t i : batch) run_one(i);
+}
+
+void ValidationPlan::run_batches(std::size_t begin, std::size_t end, int threads,
+                                 std::span<ValidationRunRecord> records,
+                                 const std::function<void(std::size_t)>& on_batch) const {
+  std::mutex m;
+  ThreadPool pool(threads);
+  pool.for_each(end - begin, [&](std::size_t j) {
+    run_batch(begin + j, records);
+    if (on_batch) {
+      const std::lock_guard<std::mutex> lock(m);
+      on_batch(begin + j);
     }
   });
+}
+
+ValidationResult ValidationPlan::assemble(std::vector<ValidationRunRecord> records) const {
+  ValidationResult r = st_->head;
+  const std::size_t runs = r.runs;
+  if (records.size() != runs) throw std::invalid_argument("ValidationPlan::assemble: wrong number of records");
+  r.run.resize(runs);
+  std::vector<std::vector<double>> traces(st_->record_envelope ? runs : 0);
+  std::vector<long> samples(runs, 0), infeasible(runs, 0);
+  for (std::size_t i = 0; i < runs; ++i) {
+    r.run[i] = std::move(records[i].run);
+    if (st_->record_envelope) traces[i] = std::move(records[i].trace);
+    samples[i] = records[i].samples;
+    infeasible[i] = records[i].infeasible;
+  }
+  const double envelope_dt = st_->envelope_dt;
 
   // Everything below runs in index order: the same at any thread count.
   std::vector<double> completed_L;
@@ -268,8 +314,8 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
   order.resize(std::min<std::size_t>(5, runs));
   r.worst = order;
 
-  if (o.record_envelope) {
-    r.envelope.dt = o.envelope_dt;
+  if (st_->record_envelope) {
+    r.envelope.dt = envelope_dt;
     std::size_t bins = 0;
     for (const auto& t : traces) bins = std::max(bins, t.size());
     std::vector<double> column;
@@ -278,7 +324,7 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
       for (const auto& t : traces)
         if (b < t.size() && std::isfinite(t[b])) column.push_back(t[b]);
       if (column.empty()) continue;
-      r.envelope.t.push_back(static_cast<double>(b) * o.envelope_dt);
+      r.envelope.t.push_back(static_cast<double>(b) * envelope_dt);
       r.envelope.median.push_back(quantile(column, 0.5));
       r.envelope.p95.push_back(quantile(column, 0.95));
       r.envelope.max.push_back(*std::max_element(column.begin(), column.end()));
@@ -286,6 +332,22 @@ ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
     }
   }
   return r;
+}
+
+ValidationResult validate_gains(const JobSpec& job, const GainSet& gains,
+                                const ValidationRunOptions& o) {
+  const ValidationPlan plan(job, gains, o);
+  const std::size_t runs = plan.runs();
+  std::vector<ValidationRunRecord> records(runs);
+  std::size_t done = 0;
+  if (o.on_progress) o.on_progress(0, runs);  // the start: a printer's clock and first line
+  auto on_batch = [&](std::size_t b) {
+    if (!o.on_progress) return;
+    for (std::size_t j = 0; j < plan.batch(b).size(); ++j) o.on_progress(++done, runs);
+  };
+  if (o.executor) o.executor->run(plan, records, on_batch);
+  else plan.run_batches(0, plan.batches(), o.threads, records, on_batch);
+  return plan.assemble(std::move(records));
 }
 
 nlohmann::json validation_summary_json(const ValidationResult& r) {

@@ -22,6 +22,9 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+#include <span>
+
 #include <nlohmann/json.hpp>
 
 #include "core/gain_set.hpp"
@@ -31,6 +34,7 @@
 namespace quadtune {
 
 struct JobSpec;
+class ValidationExecutor;
 
 struct ValidationRunOptions {
   std::optional<std::size_t> runs;    ///< unset: the job's [validation] runs
@@ -42,6 +46,9 @@ struct ValidationRunOptions {
   /// Called with (0, runs in all) before the first run, then with (runs done, runs in all) as
   /// runs finish, from the worker threads, one call at a time.
   std::function<void(std::size_t, std::size_t)> on_progress;
+  /// Where the runs go: null runs them on this process's `threads`; the MPI back-end hands
+  /// them to ranks (tuner/mpi_backend.hpp). Results do not depend on it.
+  ValidationExecutor* executor = nullptr;
 };
 
 /// One run of the validation set.
@@ -90,6 +97,58 @@ struct ValidationResult {
   ValidationHistogram histogram;
   ValidationEnvelope envelope;       ///< empty unless recorded
   std::vector<std::size_t> worst;    ///< up to 5 indices, highest objective first
+};
+
+/// What one run gives back: the unit a batch fills and an MPI rank sends back.
+struct ValidationRunRecord {
+  ValidationRun run;
+  std::vector<double> trace;  ///< ||e_pos|| every envelope_dt (empty unless recorded)
+  long samples = 0;
+  long infeasible = 0;
+};
+
+/// The runs of one validation, split into batches (runs of one setup, up to eight to a batch
+/// for the lanes, in index order). Built from the same job, gains and options it is the same
+/// in every process, so any process can run any batch; assemble() then reads the records in
+/// index order, so the result does not depend on where or when a batch ran.
+class ValidationPlan {
+ public:
+  /// Throws std::invalid_argument as validate_gains does.
+  ValidationPlan(const JobSpec& job, const GainSet& gains, const ValidationRunOptions& options);
+  ~ValidationPlan();
+  ValidationPlan(const ValidationPlan&) = delete;
+  ValidationPlan& operator=(const ValidationPlan&) = delete;
+
+  [[nodiscard]] std::size_t runs() const;
+  [[nodiscard]] std::uint64_t seed() const;
+  [[nodiscard]] bool record_envelope() const;
+  [[nodiscard]] double envelope_dt() const;
+  [[nodiscard]] const GainSet& gains() const;
+  [[nodiscard]] std::size_t batches() const;
+  [[nodiscard]] const std::vector<std::size_t>& batch(std::size_t b) const;
+  /// Runs batch b and writes records[i] for each of its runs i (records.size() == runs()).
+  /// Never throws for a failing run; safe to call for different batches at once.
+  void run_batch(std::size_t b, std::span<ValidationRunRecord> records) const;
+  /// Every batch of [begin, end) on `threads` threads (0: all cores); `on_batch` is called
+  /// after each, one call at a time.
+  void run_batches(std::size_t begin, std::size_t end, int threads, std::span<ValidationRunRecord> records,
+                   const std::function<void(std::size_t batch)>& on_batch = {}) const;
+  /// The result from every run's record, in index order.
+  [[nodiscard]] ValidationResult assemble(std::vector<ValidationRunRecord> records) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> st_;
+};
+
+/// Spreads a plan's batches (ValidationRunOptions::executor).
+class ValidationExecutor {
+ public:
+  virtual ~ValidationExecutor();
+  /// Fills every record (records.size() == plan.runs()); calls on_batch(b) once per batch b
+  /// as it finishes, one call at a time, on the calling thread or a worker thread.
+  virtual void run(const ValidationPlan& plan, std::span<ValidationRunRecord> records,
+                   const std::function<void(std::size_t batch)>& on_batch) = 0;
 };
 
 /// The seed a job's validation uses by default: [validation] seed, else the uncertainty

@@ -1,0 +1,226 @@
+// The MPI back-end's overhead on one batch (bench/results/mpi.md). Run under mpirun:
+//
+//   mpirun -np 1 build/bench_mpi_batch     # one rank, one thread
+//   mpirun -np 2 build/bench_mpi_batch     # two ranks, one thread each
+//
+// One batch of 64 candidates of the PC p2p-T job (one nominal scenario, the candidates of
+// bench_population: near the centre of the cube, so every run completes and the load is
+// even) goes through MpiBackend::run `repeats` times after one warm-up. Rank 0 prints, per
+// batch, the wall time, the time its chunks and the other ranks' chunks simulated, the time
+// rank 0 spent inside MPI calls, and the latency per remote chunk (round trip minus the
+// worker's compute). It then times each chunk of the batch alone at 1, 2, 4 and 8 pairs per
+// chunk; with those and the measured latency it projects the efficiency at 16 and 64 ranks by replaying the back-end's
+// schedule (bench/results/mpi.md, "Model"). Flag: --repeats N (default 5).
+#include "tuner/mpi_c.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <numeric>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/rng.hpp"
+#include "tuner/job.hpp"
+#include "tuner/mpi_backend.hpp"
+#include "tuner/thread_backend.hpp"
+#include "tuner/tuning_objective.hpp"
+
+namespace {
+
+using namespace quadtune;
+
+constexpr const char* kJob = R"(
+name = "bench-mpi"
+seed = 1
+[controller]
+kind = "pc"
+base_gains = "paper"
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+[[scenarios]]
+plant = "nominal"
+[optimizer]
+algorithm = "csa"
+[budget]
+max_evaluations = 64
+)";
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+/// bench_population's candidates: factors within about +-12 % of the paper gains.
+std::vector<Eigen::VectorXd> points(int n, Eigen::Index dim) {
+  Rng rng(derive_seed(7, {static_cast<std::uint64_t>(n)}));
+  std::vector<Eigen::VectorXd> p;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd u(dim);
+    for (Eigen::Index j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
+    p.push_back(u);
+  }
+  return p;
+}
+
+/// The batch time at `ranks` ranks of the back-end's schedule: chunks handed out in order,
+/// two in flight per worker, rank 0 taking one itself when no result is waiting; each remote
+/// chunk costs `latency` on top of its compute and `c0` of rank 0's time, each batch starts
+/// with `bcast` per worker. A discrete-event replay of MpiBackend::drive, not a formula, so
+/// that the tail (the last chunks) and rank 0's own share come out as they would.
+double schedule(const std::vector<double>& chunk_s, int ranks, double latency, double c0, double bcast) {
+  double rank0 = bcast * (ranks - 1);  // rank 0's clock
+  std::vector<double> free_at(static_cast<std::size_t>(ranks), rank0);
+  // Remote chunks: each worker runs its chunks back to back (the second is already there).
+  using Ev = std::pair<double, int>;  // result arrives at rank 0, from worker
+  std::priority_queue<Ev, std::vector<Ev>, std::greater<>> arrivals;
+  std::size_t next = 0;
+  auto give = [&](int w, double at) {
+    if (next >= chunk_s.size()) return;
+    const double start = std::max(at + latency / 2, free_at[static_cast<std::size_t>(w)]);
+    free_at[static_cast<std::size_t>(w)] = start + chunk_s[next++];
+    arrivals.push({free_at[static_cast<std::size_t>(w)] + latency / 2, w});
+    rank0 += c0;
+  };
+  for (int depth = 0; depth < 2; ++depth)
+    for (int w = 1; w < ranks; ++w) give(w, rank0);
+  double end = rank0;
+  while (!arrivals.empty() || next < chunk_s.size()) {
+    while (!arrivals.empty() && arrivals.top().first <= rank0) {
+      const auto [t, w] = arrivals.top();
+      arrivals.pop();
+      end = std::max(end, t);
+      give(w, rank0);
+    }
+    if (next < chunk_s.size()) {
+      rank0 += chunk_s[next++];
+    } else if (!arrivals.empty()) {
+      rank0 = std::max(rank0, arrivals.top().first);
+    }
+  }
+  return std::max(end, rank0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm comm;
+  MPI_Comm_dup(MPI_COMM_WORLD, &comm);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int repeats = 5;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+  }
+  const JobSpec job = parse_job_text(kJob, "bench_mpi_batch.toml", ".");
+  if (rank != 0) {
+    const int code = serve_mpi_worker(comm, job, 1);
+    MPI_Comm_free(&comm);
+    MPI_Finalize();
+    return code;
+  }
+
+  TuningObjective objective(job, 1);
+  const auto unit = points(64, job.space.dim());
+  std::vector<Candidate> candidates;
+  for (const auto& u : unit) candidates.push_back(objective.candidate_at(job.space.to_params(u)));
+  const auto& cases = objective.cases();
+  const std::size_t P = candidates.size() * cases.size();
+  std::vector<RunOutcome> out(P), reference(P);
+
+  std::vector<MpiRankInfo> ranks(static_cast<std::size_t>(size), MpiRankInfo{1, "local"});
+  MpiBackend backend(comm, ranks, 1, MpiBackendOptions{});
+  backend.run(candidates, cases, reference);  // warm-up (first-touch, lane dispatch)
+  backend.reset_stats();
+  std::vector<double> batch_s;
+  for (int r = 0; r < repeats; ++r) {
+    const double t0 = now_s();
+    backend.run(candidates, cases, out);
+    batch_s.push_back(now_s() - t0);
+    for (std::size_t k = 0; k < P; ++k)
+      if (std::memcmp(&out[k], &reference[k], sizeof(RunOutcome)) != 0) {
+        std::fprintf(stderr, "bench_mpi_batch: pair %zu differs between batches\n", k);
+        MPI_Abort(comm, 1);
+      }
+  }
+  const MpiBatchStats st = backend.stats();
+  std::sort(batch_s.begin(), batch_s.end());
+  const double median_batch = batch_s[batch_s.size() / 2];
+  const double n = static_cast<double>(repeats);
+  const double sim_s = (st.local_sim_s + st.remote_sim_s) / n;  // per batch, all ranks
+  const double mpi_s = st.rank0_mpi_s / n;
+  const double wait_s = st.rank0_wait_s / n;
+  const double latency = st.remote_chunks > 0 ? st.chunk_latency_s / static_cast<double>(st.remote_chunks) : 0.0;
+  const double c0 = st.chunks > 0 ? st.rank0_mpi_s / static_cast<double>(st.chunks) : 0.0;
+  // Overhead: the batch's wall time beyond its simulation time spread evenly over the ranks.
+  const double overhead = median_batch - sim_s / size;
+
+  // Each chunk of the batch alone, at g pairs per chunk, on this rank and one thread.
+  ThreadBackend local(1);
+  struct ChunkSet {
+    long g;
+    std::vector<double> s;
+  };
+  std::vector<ChunkSet> sets;
+  for (long g : {1L, 2L, 4L, 8L}) {
+    ChunkSet cs{g, {}};
+    for (std::size_t b = 0; b < P; b += static_cast<std::size_t>(g)) {
+      const std::size_t e = std::min(P, b + static_cast<std::size_t>(g));
+      std::vector<RunOutcome> o(e - b);
+      const double t0 = now_s();
+      local.run_range(candidates, cases, b, e, o);
+      cs.s.push_back(now_s() - t0);
+    }
+    sets.push_back(cs);
+  }
+  const double serial = std::accumulate(sets.back().s.begin(), sets.back().s.end(), 0.0);  // g = 8
+  const double bcast = size > 1 ? latency / 2 : 5e-6;
+  const double lat = size > 1 ? latency : 20e-6;
+  const double c0m = size > 1 ? c0 : 2e-6;
+
+  std::printf("bench_mpi_batch: %d rank(s), 1 thread each, %zu pairs per batch, %d batches\n", size, P, repeats);
+  std::printf("  batch wall time (median)       %.4f s  (min %.4f, max %.4f)\n", median_batch, batch_s.front(), batch_s.back());
+  std::printf("  simulation time, all ranks     %.4f s per batch (rank 0 %.4f, others %.4f)\n", sim_s,
+              st.local_sim_s / n, st.remote_sim_s / n);
+  std::printf("  rank 0 inside MPI calls        %.6f s per batch = %.3f %% of the batch\n", mpi_s, 100.0 * mpi_s / median_batch);
+  std::printf("  rank 0 waiting, nothing to do  %.6f s per batch\n", wait_s);
+  std::printf("  overhead (wall - sim / ranks)  %.6f s per batch = %.3f %% of the batch\n", overhead, 100.0 * overhead / median_batch);
+  std::printf("  chunks per batch               %.1f (%.1f to other ranks)\n", static_cast<double>(st.chunks) / n,
+              static_cast<double>(st.remote_chunks) / n);
+  std::printf("  latency per remote chunk       %.1f us (round trip minus the worker's compute)\n", latency * 1e6);
+  std::printf("  rank 0 MPI time per chunk      %.1f us\n", c0 * 1e6);
+  std::printf("  one rank, one thread, g = 8    %.4f s (sum of the chunks timed alone)\n", serial);
+  std::printf("  projection (latency %.1f us, rank-0 cost %.1f us per chunk; and at 50 us latency):\n", lat * 1e6, c0m * 1e6);
+  for (int N : {2, 16, 64}) {
+    for (const ChunkSet& cs : sets) {
+      if (static_cast<long>(P) / cs.g < N && cs.g > 1) continue;  // too few chunks to feed N ranks
+      const double t = schedule(cs.s, N, lat, c0m, bcast);
+      const double t50 = schedule(cs.s, N, 50e-6, c0m, 25e-6);
+      std::printf("    N = %2d, g = %ld: batch %.5f s, efficiency %.1f %% (vs g = 8 on one rank); at 50 us %.1f %%\n", N,
+                  cs.g, t, 100.0 * serial / (N * t), 100.0 * serial / (N * t50));
+    }
+  }
+  // A robust batch: 64 candidates x 64 scenarios, each scenario costing what the nominal one
+  // costs (the measured g = 8 chunks, 64 times over).
+  std::vector<double> robust;
+  for (int s = 0; s < 64; ++s) robust.insert(robust.end(), sets.back().s.begin(), sets.back().s.end());
+  const double robust_serial = std::accumulate(robust.begin(), robust.end(), 0.0);
+  for (int N : {16, 64}) {
+    const double t = schedule(robust, N, lat, c0m, bcast), t50 = schedule(robust, N, 50e-6, c0m, 25e-6);
+    std::printf("    robust batch (4096 pairs, g = 8), N = %2d: efficiency %.1f %%; at 50 us %.1f %%\n", N,
+                100.0 * robust_serial / (N * t), 100.0 * robust_serial / (N * t50));
+  }
+  backend.finish(0);
+  MPI_Comm_free(&comm);
+  MPI_Finalize();
+  return 0;
+}

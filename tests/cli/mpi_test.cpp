@@ -1,0 +1,321 @@
+// tune --mpi and validate --mpi (docs/distributed.md): the outputs equal the plain run's bit
+// for bit at 1, 2 and 3 ranks; a rank killed mid-run, then --resume on 2 ranks, ends with the
+// plain run's result; a hung rank is caught by the chunk timeout; bad input exits 2 before any
+// rank evaluates. In a build without MPI, --mpi says so (exit 2).
+//
+// The ranks run under `mpirun --oversubscribe` (3 ranks on CI's 2 cores). CI runs as root, so
+// each command sets the two variables Open MPI wants for that in its own environment.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace quadtune {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+using testing::source_path;
+using testing::TempDir;
+using testing::write_file;
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+testing::CommandResult run_shell(const std::string& command) {
+  TempDir tmp("mpicmd");
+  const std::string cmd = command + " >'" + (tmp / "out").string() + "' 2>'" + (tmp / "err").string() +
+                          "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  testing::CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = read_file(tmp / "out");
+  r.err = read_file(tmp / "err");
+  return r;
+}
+
+TEST(Mpi, OutsideAnMpiLauncherOrWithoutMpiTheFlagExits2AndWritesNothing) {
+  TempDir d("mpi-refused");
+  // Whatever started the test, the child carries no launcher's mark.
+  const auto r = run_shell(std::string("env -u OMPI_COMM_WORLD_SIZE -u PMIX_RANK -u PMI_RANK -u PMI_SIZE '") +
+                           QUADTUNE_BINARY + "' tune " + source_path("data/jobs/quick-pc-p2p.toml") +
+                           " --out " + (d / "out").string() + " --mpi --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+#if QUADTUNE_MPI
+  EXPECT_NE(r.err.find("tune --mpi: not started by an MPI launcher"), std::string::npos) << r.err;
+#else
+  EXPECT_NE(r.err.find("tune --mpi: this quadtune was built without MPI"), std::string::npos) << r.err;
+#endif
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+#if QUADTUNE_MPI
+
+// Two scenarios (20 pairs per batch of 10 nests: several chunks), a base-gain file beside the
+// job (which only rank 0 reads), and a validation of 20 runs with its envelope.
+const char* kJob = R"(name = "mpi-small"
+seed = 3
+[controller]
+kind = "pc"
+base_gains = "pc.json"
+bounds_factor = 10
+scale = "log"
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+[[scenarios]]
+plant = "nominal"
+[[scenarios]]
+plant = "perturbed"
+seed = 4
+[optimizer]
+algorithm = "csa"
+nests = 10
+[budget]
+max_generations = 3
+[validation]
+runs = 20
+)";
+
+// Long enough (10 generations) for a kill to land mid-run.
+const char* kLongJob = R"(name = "mpi-long"
+seed = 5
+[controller]
+kind = "pc"
+base_gains = "paper"
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+[[scenarios]]
+plant = "nominal"
+[[scenarios]]
+plant = "perturbed"
+seed = 2
+[optimizer]
+algorithm = "csa"
+nests = 10
+[budget]
+max_generations = 12
+[validation]
+runs = 8
+)";
+
+/// `mpirun -np N quadtune ARGS` as a shell command; `tag` marks the ranks' environment. Not
+/// bound to a core each (Open MPI's default at two ranks), so that --threads 2 gets two.
+std::string mpirun(int n, const std::string& args, const std::string& tag = "none") {
+  return "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 QUADTUNE_TEST_TAG=" + tag +
+         " mpirun --oversubscribe --bind-to none -np " + std::to_string(n) + " -x QUADTUNE_TEST_TAG '" +
+         QUADTUNE_BINARY + "' " + args;
+}
+
+pid_t spawn_shell(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>&1 </dev/null").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+/// The process of rank `rank` among the processes whose environment carries `tag`; 0 if none.
+pid_t rank_process(const std::string& tag, int rank) {
+  const std::string want_tag = "QUADTUNE_TEST_TAG=" + tag, want_rank = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string env = read_file(e.path() / "environ");
+    bool has_tag = false, has_rank = false;
+    for (std::size_t at = 0; at < env.size();) {
+      const std::size_t end = env.find('\0', at);
+      const std::string v = env.substr(at, end == std::string::npos ? std::string::npos : end - at);
+      has_tag = has_tag || v == want_tag;
+      has_rank = has_rank || v == want_rank;
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+    if (has_tag && has_rank && read_file(e.path() / "comm").starts_with("quadtune")) return std::stoi(name);
+  }
+  return 0;
+}
+
+long checkpoint_batches(const fs::path& out) {
+  try {
+    return read_json(out / "checkpoint.json").at("batches").get<long>();
+  } catch (...) {
+    return 0;
+  }
+}
+
+/// history.csv without its elapsed-time column, the one field that may differ.
+std::string history_without_time(const fs::path& dir) {
+  std::istringstream in(read_file(dir / "history.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+void expect_same_run(const fs::path& a, const fs::path& b) {
+  EXPECT_EQ(read_file(a / "best.json"), read_file(b / "best.json")) << a << " vs " << b;
+  EXPECT_EQ(history_without_time(a), history_without_time(b)) << a << " vs " << b;
+  EXPECT_EQ(read_file(a / "validation.json"), read_file(b / "validation.json")) << a << " vs " << b;
+}
+
+/// `'quadtune' args`, run in `dir`: every path the outputs name is relative, so runs made in
+/// different folders are comparable byte for byte.
+std::string in_dir(const fs::path& dir, const std::string& command) {
+  return "cd '" + dir.string() + "' && " + command;
+}
+std::string plain(const std::string& args) { return std::string("'") + QUADTUNE_BINARY + "' " + args; }
+
+class MpiRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("mpi");
+    auto inputs = [](const fs::path& d) {
+      write_file(d / "pc.json", read_file(source_path("data/gains/untuned/pc.json")));
+      write_file(d / "small.toml", kJob);
+      write_file(d / "long.toml", kLongJob);
+    };
+    inputs(dir_->path());
+    // The plain runs every MPI run must equal, made once per build and shared by the test
+    // processes. Each is made as `out` (best.json and validation.json name it) and renamed.
+    const testing::RunInputs in{{source_path("data/gains/untuned/pc.json")}, std::string(kJob) + kLongJob};
+    const auto shared = testing::shared_run("mpi-plain", in, [&](const fs::path& d) {
+      inputs(d);
+      const auto r = run_shell(in_dir(d, plain("tune small.toml --out out --threads 2 --quiet")));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      fs::rename(d / "out", d / "plain");
+      const auto l = run_shell(in_dir(d, plain("tune long.toml --out out --threads 2 --quiet")));
+      ASSERT_EQ(l.exit_code, 0) << l.err;
+      fs::rename(d / "out", d / "long-plain");
+    });
+    for (const char* run : {"plain", "long-plain"})
+      fs::copy(shared / run, *dir_ / run, fs::copy_options::recursive);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  /// The command run in the test's folder.
+  static testing::CommandResult run(const std::string& command) { return run_shell(in_dir(dir_->path(), command)); }
+  static fs::path out() { return *dir_ / "out"; }
+  static TempDir* dir_;
+};
+TempDir* MpiRun::dir_ = nullptr;
+
+TEST_F(MpiRun, TuneGivesThePlainRunsOutputsAtOneTwoAndThreeRanks) {
+  struct Case {
+    int ranks;
+    std::string flags;
+  };
+  // The chunking and the threads per rank change nothing either.
+  for (const Case& c : {Case{1, "--threads 1"}, Case{2, "--threads 1"}, Case{3, "--threads 1"},
+                        Case{2, "--threads 2 --mpi-chunk 3"}}) {
+    SCOPED_TRACE(std::to_string(c.ranks) + " ranks, " + c.flags);
+    fs::remove_all(out());
+    const auto r = run(mpirun(c.ranks, "tune small.toml --out out --mpi --quiet " + c.flags));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    expect_same_run(out(), *dir_ / "plain");
+  }
+}
+
+TEST_F(MpiRun, ValidateGivesThePlainValidationAtThreeRanks) {
+  const auto plain_run = run(plain("validate plain/best.json --job small.toml --runs 30 --out v-plain --quiet"));
+  ASSERT_LE(plain_run.exit_code, 1) << plain_run.err;
+  const auto mpi = run(mpirun(3, "validate plain/best.json --job small.toml --runs 30 --out v-mpi --quiet --threads 1 --mpi"));
+  EXPECT_EQ(mpi.exit_code, plain_run.exit_code) << mpi.err;
+  std::string out = mpi.out;  // the same but for the folder it names
+  for (std::size_t at; (at = out.find("v-mpi")) != std::string::npos;) out.replace(at, 5, "v-plain");
+  EXPECT_EQ(out, plain_run.out);
+  EXPECT_EQ(read_file(*dir_ / "v-mpi" / "validation.json"), read_file(*dir_ / "v-plain" / "validation.json"));
+  EXPECT_EQ(read_file(*dir_ / "v-mpi" / "validation.html"), read_file(*dir_ / "v-plain" / "validation.html"));
+}
+
+TEST_F(MpiRun, AKilledRankEndsTheJobAndResumeOnTwoRanksGivesThePlainResult) {
+  fs::remove_all(out());
+  const std::string tag = "kill-" + std::to_string(getpid());
+  const pid_t job = spawn_shell(in_dir(dir_->path(), mpirun(3, "tune long.toml --out out --mpi --quiet --threads 1", tag)));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (checkpoint_batches(out()) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t rank1 = rank_process(tag, 1);
+  ASSERT_GT(rank1, 0) << "rank 1 not found";
+  kill(rank1, SIGKILL);
+  int status = 0;
+  waitpid(job, &status, 0);
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the kill; make kLongJob longer";
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);  // Open MPI tore the job down
+  const long batches = checkpoint_batches(out());
+  EXPECT_GE(batches, 3);
+  const auto r = run(mpirun(2, "tune long.toml --out out --mpi --resume --quiet --threads 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_run(out(), *dir_ / "long-plain");
+  EXPECT_GE(read_json(out() / "summary.json")["replayed_batches"].get<long>(), batches);
+}
+
+TEST_F(MpiRun, AHungRankIsCaughtByTheChunkTimeoutAndThePlainResumeGivesThePlainResult) {
+  fs::remove_all(out());
+  const std::string tag = "hang-" + std::to_string(getpid());
+  TempDir logs("mpi-hang");
+  const std::string command =
+      in_dir(dir_->path(), mpirun(2, "tune long.toml --out out --mpi --quiet --threads 1 --mpi-timeout 2", tag));
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>'" + (logs / "err").string() + "' </dev/null").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (checkpoint_batches(out()) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t rank1 = rank_process(tag, 1);
+  ASSERT_GT(rank1, 0) << "rank 1 not found";
+  kill(rank1, SIGSTOP);  // alive, and silent: a hang
+  int status = 0;
+  waitpid(pid, &status, 0);
+  kill(rank1, SIGKILL);  // should Open MPI have left it stopped
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the hang; make kLongJob longer";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0);
+  const std::string err = read_file(logs / "err");
+  EXPECT_NE(err.find("quadtune: error: MPI rank 1 (host "), std::string::npos) << err;
+  EXPECT_NE(err.find("within 2 s (--mpi-timeout)"), std::string::npos) << err;
+  const auto r = run(plain("tune long.toml --out out --resume --quiet --threads 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_run(out(), *dir_ / "long-plain");
+}
+
+TEST_F(MpiRun, AnInvalidJobGivesRankZerosMessageOnceExit2AndNothingWritten) {
+  write_file(*dir_ / "bad.toml", std::string(kJob) + "\n[cost]\ncolour = 3\n");
+  fs::remove_all(out());
+  const auto r = run(mpirun(3, "tune bad.toml --out out --mpi --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const auto p = run(plain("tune bad.toml --out out --quiet"));
+  ASSERT_EQ(p.exit_code, 2);
+  const std::string message = p.err.substr(0, p.err.find('\n'));
+  ASSERT_NE(message.find("bad.toml:"), std::string::npos) << p.err;
+  const std::size_t first = r.err.find(message);
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(message, first + 1), std::string::npos) << "printed by more than rank 0:\n" << r.err;
+  EXPECT_FALSE(fs::exists(out()));
+}
+
+TEST_F(MpiRun, AnExistingRunIsRefusedOnRankZeroBeforeAnyRankEvaluates) {
+  const auto r = run(mpirun(2, "tune small.toml --out plain --mpi --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("already exists; continue it with --resume or choose another with --out"), std::string::npos)
+      << r.err;
+}
+
+#endif  // QUADTUNE_MPI
+
+}  // namespace
+}  // namespace quadtune

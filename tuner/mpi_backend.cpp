@@ -1,0 +1,512 @@
+#include "tuner/mpi_backend.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <type_traits>
+
+#include "tuner/case_set.hpp"
+#include "tuner/job.hpp"
+
+namespace quadtune {
+
+namespace {
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+// Messages are byte strings of one binary (every rank runs the same executable, so the
+// layout of a double or a RunOutcome is the same everywhere): values copied bit for bit, which
+// is what keeps a remote outcome identical to a local one.
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&v);
+    buf_.insert(buf_.end(), p, p + sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    buf_.insert(buf_.end(), s.begin(), s.end());
+  }
+  template <class T>
+  void put_array(const T* v, std::size_t n) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    put<std::uint64_t>(n);
+    const auto* p = reinterpret_cast<const char*>(v);
+    buf_.insert(buf_.end(), p, p + n * sizeof(T));
+  }
+  std::vector<char>& bytes() { return buf_; }
+
+ private:
+  std::vector<char> buf_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : b_(b) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, b_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    std::string s(b_.data() + at_, n);
+    at_ += n;
+    return s;
+  }
+  template <class T>
+  std::vector<T> get_array() {
+    const auto n = get<std::uint64_t>();
+    need(n * sizeof(T));
+    std::vector<T> v(n);
+    if (n > 0) std::memcpy(v.data(), b_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+    return v;
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (at_ + n > b_.size()) throw std::runtime_error("MPI message shorter than its contents");
+  }
+  const std::vector<char>& b_;
+  std::size_t at_ = 0;
+};
+
+/// Receives the message a probe found.
+std::vector<char> receive(MPI_Comm comm, const MPI_Status& probed) {
+  int count = 0;
+  MPI_Get_count(&probed, MPI_BYTE, &count);
+  std::vector<char> buf(static_cast<std::size_t>(count));
+  MPI_Recv(buf.data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, comm, MPI_STATUS_IGNORE);
+  return buf;
+}
+
+void send(MPI_Comm comm, int to, int tag, const std::vector<char>& buf) {
+  MPI_Send(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, to, tag, comm);
+}
+
+void put_candidate(Writer& w, const Candidate& c) {
+  const bool fixed = c.fixed_cost.has_value();
+  // A candidate ruled out before simulation needs no controller anywhere (run_pair).
+  const bool controller = !fixed && c.controller.has_value();
+  w.put<std::uint8_t>(fixed);
+  w.put<double>(fixed ? *c.fixed_cost : 0.0);
+  w.put<std::uint8_t>(controller);
+  if (controller) {
+    w.put<int>(static_cast<int>(kind_of(*c.controller)));
+    const Eigen::VectorXd v = std::visit([](const auto& ctl) { return ctl.gains().to_vector(); }, *c.controller);
+    w.put_array(v.data(), static_cast<std::size_t>(v.size()));
+  }
+}
+
+Candidate get_candidate(Reader& r, const ControllerContext& context) {
+  Candidate c;
+  const bool fixed = r.get<std::uint8_t>() != 0;
+  const double fixed_cost = r.get<double>();
+  if (fixed) c.fixed_cost = fixed_cost;
+  if (r.get<std::uint8_t>() != 0) {
+    const auto kind = static_cast<ControllerKind>(r.get<int>());
+    const std::vector<double> v = r.get_array<double>();
+    try {
+      c.controller.emplace(make_controller(kind, Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())), context));
+    } catch (const std::exception& e) {
+      c.error = e.what();  // cannot happen for gains rank 0 built a controller from
+    }
+  } else if (!fixed) {
+    c.error = "no controller";
+  }
+  return c;
+}
+
+void put_record(Writer& w, const ValidationRunRecord& rec) {
+  const ValidationRun& v = rec.run;
+  w.put<std::uint64_t>(v.run);
+  w.put_string(v.label);
+  w.put<std::uint64_t>(v.scenario);
+  w.put<RunStatus>(v.status);
+  w.put<std::uint8_t>(v.failed);
+  w.put_string(v.error);
+  w.put_string(v.sentence);
+  for (double x : {v.L, v.L_rms, v.objective, v.peak_current, v.infeasible_fraction, v.t_end}) w.put(x);
+  w.put_array(rec.trace.data(), rec.trace.size());
+  w.put<long>(rec.samples);
+  w.put<long>(rec.infeasible);
+}
+
+ValidationRunRecord get_record(Reader& r) {
+  ValidationRunRecord rec;
+  ValidationRun& v = rec.run;
+  v.run = r.get<std::uint64_t>();
+  v.label = r.get_string();
+  v.scenario = r.get<std::uint64_t>();
+  v.status = r.get<RunStatus>();
+  v.failed = r.get<std::uint8_t>() != 0;
+  v.error = r.get_string();
+  v.sentence = r.get_string();
+  for (double* x : {&v.L, &v.L_rms, &v.objective, &v.peak_current, &v.infeasible_fraction, &v.t_end})
+    *x = r.get<double>();
+  rec.trace = r.get_array<double>();
+  rec.samples = r.get<long>();
+  rec.infeasible = r.get<long>();
+  return rec;
+}
+
+void put_gains(Writer& w, const GainSet& g) {
+  w.put<int>(static_cast<int>(g.controller));
+  w.put<std::uint64_t>(g.names.size());
+  for (const std::string& n : g.names) w.put_string(n);
+  w.put_array(g.values.data(), static_cast<std::size_t>(g.values.size()));
+  w.put_string(g.name);
+}
+
+GainSet get_gains(Reader& r) {
+  GainSet g;
+  g.controller = static_cast<ControllerKind>(r.get<int>());
+  const auto n = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < n; ++i) g.names.push_back(r.get_string());
+  const std::vector<double> v = r.get_array<double>();
+  g.values = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  g.name = r.get_string();
+  return g;
+}
+
+/// Waits without spinning a core: a worker on the same node may need it. The sleep grows
+/// from 10 us to `cap` while nothing arrives, and restarts at 10 us after a message.
+class Backoff {
+ public:
+  explicit Backoff(double cap_s) : cap_s_(cap_s) {}
+  void reset() { s_ = 10e-6; }
+  void wait() {
+    std::this_thread::sleep_for(std::chrono::duration<double>(s_));
+    s_ = std::min(cap_s_, 2 * s_);
+  }
+
+ private:
+  double cap_s_;
+  double s_ = 10e-6;
+};
+
+}  // namespace
+
+// --- rank 0 ------------------------------------------------------------------------------
+
+struct MpiBackend::Chunk {
+  std::size_t begin = 0, end = 0;
+  double since = 0.0;  ///< when the worker could start it: sent, or its previous chunk came back
+};
+
+MpiBackend::MpiBackend(MPI_Comm comm, std::vector<MpiRankInfo> ranks, int threads,
+                       MpiBackendOptions options)
+    : comm_(comm), ranks_(std::move(ranks)), local_(threads), options_(options) {}
+
+MpiBackend::~MpiBackend() {
+  if (!finished_) finish(0);
+}
+
+void MpiBackend::finish(int exit_code) {
+  if (finished_) return;
+  finished_ = true;
+  Writer w;
+  w.put<int>(exit_code);
+  for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagStop, w.bytes());
+}
+
+/// Hands `units` (pairs or validation batches) out in chunks: two in flight per worker, rank
+/// 0 taking a chunk itself whenever no result is waiting. `d` sends nothing itself: it says
+/// how to run a chunk here (local), how to take a worker's result (take) and what a chunk is
+/// called in a message (what).
+template <class Dispatch>
+void MpiBackend::drive(std::size_t units, const std::vector<long>& chunk_of_rank, Dispatch& d) {
+  const int n = ranks();
+  std::size_t next = 0, done = 0;
+  std::vector<std::deque<Chunk>> flight(static_cast<std::size_t>(n));
+  auto timed_mpi = [&](auto&& call) {
+    const double t0 = now_s();
+    call();
+    stats_.rank0_mpi_s += now_s() - t0;
+  };
+  auto give = [&](int w) {
+    if (next >= units) return;
+    const std::size_t b = next, e = std::min(units, next + static_cast<std::size_t>(chunk_of_rank[static_cast<std::size_t>(w)]));
+    next = e;
+    Writer m;
+    m.put<std::uint64_t>(task_);
+    m.put<std::uint64_t>(b);
+    m.put<std::uint64_t>(e);
+    // A few dozen bytes: sent eagerly, the call returns at once.
+    timed_mpi([&] { send(comm_, w, kMpiTagChunk, m.bytes()); });
+    auto& q = flight[static_cast<std::size_t>(w)];
+    q.push_back({b, e, q.empty() ? now_s() : 0.0});
+    ++stats_.chunks;
+    ++stats_.remote_chunks;
+  };
+  for (int depth = 0; depth < 2; ++depth)
+    for (int w = 1; w < n; ++w) give(w);
+
+  Backoff backoff(100e-6);
+  while (done < units) {
+    bool progressed = false;
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      timed_mpi([&] { MPI_Iprobe(MPI_ANY_SOURCE, kMpiTagResult, comm_, &flag, &st); });
+      if (!flag) break;
+      std::vector<char> buf;
+      timed_mpi([&] { buf = receive(comm_, st); });
+      const double t = now_s();
+      Reader r(buf);
+      const auto task = r.get<std::uint64_t>();
+      const auto b = r.get<std::uint64_t>(), e = r.get<std::uint64_t>();
+      const double compute_s = r.get<double>();
+      auto& q = flight[static_cast<std::size_t>(st.MPI_SOURCE)];
+      if (task != task_ || q.empty() || q.front().begin != b || q.front().end != e)
+        throw std::logic_error("MPI: rank " + std::to_string(st.MPI_SOURCE) + " answered a chunk it was not given");
+      d.take(r, b, e);
+      stats_.remote_sim_s += compute_s;
+      stats_.chunk_latency_s += std::max(0.0, (t - q.front().since) - compute_s);
+      q.pop_front();
+      if (!q.empty()) q.front().since = t;
+      done += e - b;
+      give(st.MPI_SOURCE);
+      progressed = true;
+    }
+    if (options_.chunk_timeout_s > 0) {
+      const double t = now_s();
+      for (int w = 1; w < n; ++w) {
+        const auto& q = flight[static_cast<std::size_t>(w)];
+        if (q.empty() || t - q.front().since <= options_.chunk_timeout_s) continue;
+        std::ostringstream os;
+        os << "quadtune: error: MPI rank " << w << " (host " << ranks_[static_cast<std::size_t>(w)].host
+           << ") has not returned " << d.what() << " [" << q.front().begin << ", " << q.front().end
+           << ") within " << options_.chunk_timeout_s
+           << " s (--mpi-timeout): it hangs, or a chunk takes far longer than it should. "
+              "Stopping the whole MPI job; the checkpoint of the last finished batch is on disk: "
+              "continue with the same command and --resume (any number of ranks, or without --mpi).\n";
+        std::cerr << os.str() << std::flush;
+        MPI_Abort(comm_, 1);
+      }
+    }
+    if (next < units) {
+      const std::size_t b = next, e = std::min(units, next + static_cast<std::size_t>(chunk_of_rank[0]));
+      next = e;
+      const double t0 = now_s();
+      d.local(b, e);
+      stats_.local_sim_s += now_s() - t0;
+      ++stats_.chunks;
+      done += e - b;
+      continue;
+    }
+    if (progressed) {
+      backoff.reset();
+    } else if (done < units) {
+      const double t0 = now_s();
+      backoff.wait();
+      stats_.rank0_wait_s += now_s() - t0;
+    }
+  }
+}
+
+void MpiBackend::run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+                     std::span<RunOutcome> out) {
+  const std::size_t S = scenarios.size(), P = candidates.size() * S;
+  if (out.size() != P) throw std::invalid_argument("MpiBackend::run: out has the wrong size");
+  const double t_start = now_s();
+  ++task_;
+  ++stats_.batches;
+  // The batch's candidates to every worker, at once (non-blocking: a large message waits for
+  // the worker to take it, and the workers should not wait for each other).
+  Writer w;
+  w.put<std::uint64_t>(task_);
+  w.put<std::uint64_t>(candidates.size());
+  w.put<std::uint64_t>(S);
+  for (const Candidate& c : candidates) put_candidate(w, c);
+  std::vector<MPI_Request> sends(static_cast<std::size_t>(std::max(0, ranks() - 1)));
+  {
+    const double t0 = now_s();
+    for (int r = 1; r < ranks(); ++r)
+      MPI_Isend(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, r, kMpiTagBatch, comm_,
+                &sends[static_cast<std::size_t>(r - 1)]);
+    stats_.rank0_mpi_s += now_s() - t0;
+  }
+  std::vector<long> chunk(static_cast<std::size_t>(ranks()));
+  for (int r = 0; r < ranks(); ++r)
+    chunk[static_cast<std::size_t>(r)] =
+        options_.chunk_pairs > 0 ? options_.chunk_pairs : 8L * std::max(1, ranks_[static_cast<std::size_t>(r)].threads);
+  struct Pairs {
+    MpiBackend& self;
+    std::span<const Candidate> candidates;
+    std::span<const ScenarioCase> scenarios;
+    std::span<RunOutcome> out;
+    const char* what() const { return "pairs"; }
+    void local(std::size_t b, std::size_t e) {
+      self.local_.run_range(candidates, scenarios, b, e, out.subspan(b, e - b));
+    }
+    void take(Reader& r, std::size_t b, std::size_t e) {
+      const std::vector<RunOutcome> o = r.get_array<RunOutcome>();
+      if (o.size() != e - b) throw std::logic_error("MPI: a chunk's result has the wrong size");
+      std::copy(o.begin(), o.end(), out.begin() + static_cast<std::ptrdiff_t>(b));
+    }
+  } d{*this, candidates, scenarios, out};
+  drive(P, chunk, d);
+  const double t0 = now_s();
+  MPI_Waitall(static_cast<int>(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
+  stats_.rank0_mpi_s += now_s() - t0;
+  stats_.wall_s += now_s() - t_start;
+}
+
+void MpiBackend::run(const ValidationPlan& plan, std::span<ValidationRunRecord> records,
+                     const std::function<void(std::size_t)>& on_batch) {
+  ++task_;
+  Writer w;
+  w.put<std::uint64_t>(task_);
+  w.put<std::uint64_t>(plan.runs());
+  w.put<std::uint64_t>(plan.seed());
+  w.put<std::uint8_t>(plan.record_envelope());
+  w.put<double>(plan.envelope_dt());
+  put_gains(w, plan.gains());
+  for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagValidation, w.bytes());
+  std::vector<long> chunk(static_cast<std::size_t>(ranks()));
+  for (int r = 0; r < ranks(); ++r)
+    chunk[static_cast<std::size_t>(r)] =
+        options_.chunk_batches > 0 ? options_.chunk_batches : std::max(1, ranks_[static_cast<std::size_t>(r)].threads);
+  struct Batches {
+    MpiBackend& self;
+    const ValidationPlan& plan;
+    std::span<ValidationRunRecord> records;
+    const std::function<void(std::size_t)>& on_batch;
+    const char* what() const { return "validation batches"; }
+    void local(std::size_t b, std::size_t e) { plan.run_batches(b, e, self.local_.threads(), records, on_batch); }
+    void take(Reader& r, std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) {
+        for (std::size_t i : plan.batch(k)) records[i] = get_record(r);
+        if (on_batch) on_batch(k);
+      }
+    }
+  } d{*this, plan, records, on_batch};
+  drive(plan.batches(), chunk, d);
+}
+
+// --- the other ranks -----------------------------------------------------------------------
+
+int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads) {
+  ThreadBackend backend(threads);
+  const CaseSet cases = CaseSet::for_tuning(job);
+  const SimSetup& s0 = cases.setup(0);
+  const ControllerContext context{s0.nominal, s0.controller};
+
+  enum class Task { None, Tuning, Validation } kind = Task::None;
+  std::uint64_t task = 0;
+  std::vector<Candidate> candidates;
+  std::unique_ptr<ValidationPlan> plan;
+  std::vector<ValidationRunRecord> records;
+  std::deque<std::pair<std::uint64_t, std::uint64_t>> pending;
+  // Results go out without blocking (rank 0 may be busy with a chunk of its own); a buffer
+  // lives until its send completed.
+  std::deque<std::pair<MPI_Request, std::vector<char>>> sending;
+  auto reap = [&](bool all) {
+    while (!sending.empty()) {
+      int flag = 0;
+      if (all) MPI_Wait(&sending.front().first, MPI_STATUS_IGNORE), flag = 1;
+      else MPI_Test(&sending.front().first, &flag, MPI_STATUS_IGNORE);
+      if (!flag) return;
+      sending.pop_front();
+    }
+  };
+  Backoff backoff(200e-6);
+  for (;;) {
+    bool got = false;
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(0, MPI_ANY_TAG, comm, &flag, &st);
+      if (!flag) break;
+      got = true;
+      const std::vector<char> buf = receive(comm, st);
+      Reader r(buf);
+      switch (st.MPI_TAG) {
+        case kMpiTagStop:
+          reap(true);
+          return r.get<int>();
+        case kMpiTagBatch: {
+          task = r.get<std::uint64_t>();
+          const auto n = r.get<std::uint64_t>(), S = r.get<std::uint64_t>();
+          if (S != cases.size())
+            throw std::logic_error("MPI: rank 0 has " + std::to_string(S) + " cases per candidate, this rank " +
+                                   std::to_string(cases.size()) + ": not the same job");
+          candidates.clear();
+          for (std::uint64_t c = 0; c < n; ++c) candidates.push_back(get_candidate(r, context));
+          kind = Task::Tuning;
+          break;
+        }
+        case kMpiTagValidation: {
+          task = r.get<std::uint64_t>();
+          ValidationRunOptions o;
+          o.runs = r.get<std::uint64_t>();
+          o.seed = r.get<std::uint64_t>();
+          o.record_envelope = r.get<std::uint8_t>() != 0;
+          o.envelope_dt = r.get<double>();
+          const GainSet gains = get_gains(r);
+          plan = std::make_unique<ValidationPlan>(job, gains, o);
+          records.assign(plan->runs(), ValidationRunRecord{});
+          kind = Task::Validation;
+          break;
+        }
+        case kMpiTagChunk: {
+          if (r.get<std::uint64_t>() != task) throw std::logic_error("MPI: a chunk of another batch");
+          const auto b = r.get<std::uint64_t>(), e = r.get<std::uint64_t>();
+          pending.emplace_back(b, e);
+          break;
+        }
+        default:
+          throw std::logic_error("MPI: unknown message tag " + std::to_string(st.MPI_TAG));
+      }
+    }
+    reap(false);
+    if (pending.empty()) {
+      if (got) backoff.reset();
+      else backoff.wait();
+      continue;
+    }
+    const auto [b, e] = pending.front();
+    pending.pop_front();
+    Writer w;
+    w.put<std::uint64_t>(task);
+    w.put<std::uint64_t>(b);
+    w.put<std::uint64_t>(e);
+    const double t0 = now_s();
+    if (kind == Task::Tuning) {
+      std::vector<RunOutcome> out(e - b);
+      backend.run_range(candidates, cases.cases(), b, e, out);
+      w.put<double>(now_s() - t0);
+      w.put_array(out.data(), out.size());
+    } else {
+      plan->run_batches(b, e, threads, records);
+      w.put<double>(now_s() - t0);
+      for (std::size_t k = b; k < e; ++k)
+        for (std::size_t i : plan->batch(k)) put_record(w, records[i]);
+    }
+    sending.emplace_back(MPI_REQUEST_NULL, std::move(w.bytes()));
+    auto& [req, bytes] = sending.back();
+    MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kMpiTagResult, comm, &req);
+    backoff.reset();
+  }
+}
+
+}  // namespace quadtune
