@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <deque>
 #include <iostream>
 #include <memory>
@@ -22,6 +23,13 @@ namespace {
 double now_s() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+/// This thread's CPU time [s].
+double cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // Messages are byte strings of one binary (every rank runs the same executable, so the
@@ -228,8 +236,8 @@ void MpiBackend::finish(int exit_code) {
   for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagStop, w.bytes());
 }
 
-/// Hands `units` (pairs or validation batches) out in chunks: two in flight per worker, rank
-/// 0 taking a chunk itself whenever no result is waiting. `d` sends nothing itself: it says
+/// Hands `units` (pairs or validation batches) out in chunks: two in flight per worker (one
+/// near the end of the batch), rank 0 taking a chunk itself whenever no result is waiting. `d` sends nothing itself: it says
 /// how to run a chunk here (local), how to take a worker's result (take) and what a chunk is
 /// called in a message (what).
 template <class Dispatch>
@@ -238,12 +246,19 @@ void MpiBackend::drive(std::size_t units, const std::vector<long>& chunk_of_rank
   std::size_t next = 0, done = 0;
   std::vector<std::deque<Chunk>> flight(static_cast<std::size_t>(n));
   auto timed_mpi = [&](auto&& call) {
-    const double t0 = now_s();
+    const double t0 = now_s(), c0 = cpu_s();
     call();
     stats_.rank0_mpi_s += now_s() - t0;
+    stats_.rank0_mpi_cpu_s += cpu_s() - c0;
   };
+  // Every rank's chunk, summed: when no more than that is left, a rank that still has a chunk
+  // gets no second one, so that the batch's last chunks spread over all the ranks (rank 0
+  // included) instead of queueing behind one.
+  std::size_t round = 0;
+  for (long c : chunk_of_rank) round += static_cast<std::size_t>(c);
   auto give = [&](int w) {
     if (next >= units) return;
+    if (!flight[static_cast<std::size_t>(w)].empty() && units - next <= round) return;
     const std::size_t b = next, e = std::min(units, next + static_cast<std::size_t>(chunk_of_rank[static_cast<std::size_t>(w)]));
     next = e;
     Writer m;
@@ -339,11 +354,12 @@ void MpiBackend::run(std::span<const Candidate> candidates, std::span<const Scen
   for (const Candidate& c : candidates) put_candidate(w, c);
   std::vector<MPI_Request> sends(static_cast<std::size_t>(std::max(0, ranks() - 1)));
   {
-    const double t0 = now_s();
+    const double t0 = now_s(), c0 = cpu_s();
     for (int r = 1; r < ranks(); ++r)
       MPI_Isend(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, r, kMpiTagBatch, comm_,
                 &sends[static_cast<std::size_t>(r - 1)]);
     stats_.rank0_mpi_s += now_s() - t0;
+    stats_.rank0_mpi_cpu_s += cpu_s() - c0;
   }
   std::vector<long> chunk(static_cast<std::size_t>(ranks()));
   for (int r = 0; r < ranks(); ++r)
@@ -365,9 +381,10 @@ void MpiBackend::run(std::span<const Candidate> candidates, std::span<const Scen
     }
   } d{*this, candidates, scenarios, out};
   drive(P, chunk, d);
-  const double t0 = now_s();
+  const double t0 = now_s(), c0 = cpu_s();
   MPI_Waitall(static_cast<int>(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
   stats_.rank0_mpi_s += now_s() - t0;
+  stats_.rank0_mpi_cpu_s += cpu_s() - c0;
   stats_.wall_s += now_s() - t_start;
 }
 

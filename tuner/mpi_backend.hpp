@@ -43,7 +43,8 @@ struct MpiBatchStats {
   double wall_s = 0.0;           ///< inside run(), summed over batches
   double local_sim_s = 0.0;      ///< rank 0 simulating its own chunks
   double remote_sim_s = 0.0;     ///< the other ranks simulating (as they report it)
-  double rank0_mpi_s = 0.0;      ///< rank 0 inside MPI calls (send, probe, receive, test)
+  double rank0_mpi_s = 0.0;      ///< rank 0 inside MPI calls (send, probe, receive, test), wall time
+  double rank0_mpi_cpu_s = 0.0;  ///< the same in rank 0's CPU time (not inflated by a busy machine)
   double rank0_wait_s = 0.0;     ///< rank 0 with nothing to do, waiting for results
   double chunk_latency_s = 0.0;  ///< summed over remote chunks: round trip minus the worker's compute
 };
