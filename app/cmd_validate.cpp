@@ -135,6 +135,8 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
                   "worker threads (default: all cores); results do not depend on it");
   add_simd_flag(cmd, &f->simd);
   add_mpi_flags(cmd, &f->mpi);
+  // A validation's chunks are lane batches (8 x the rank's threads runs), not pairs.
+  cmd->remove_option(cmd->get_option("--mpi-chunk"));
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->add_flag("--json", f->json, "print the summary as one JSON object");
   cmd->callback([f, cmd, &exit_code] {
