@@ -116,6 +116,13 @@ target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
 file(GLOB QUADTUNE_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
 target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
+# `quadtune serve` (app/cmd_serve.cpp) is the only user of cpp-httplib: the dashboard's routes
+# (service/dashboard_routes.hpp) know nothing of it. Debian's libcpp-httplib-dev ships it as a
+# compiled library with a pkg-config file whose flags (OpenSSL, zlib, Brotli support) must match
+# the library's build.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(quadtune PRIVATE PkgConfig::CPPHTTPLIB)
 # Where `reproduce` finds the shipped gain sets by default (--data overrides).
 target_compile_definitions(quadtune PRIVATE QUADTUNE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
@@ -130,6 +137,7 @@ if(QUADTUNE_BUILD_BENCH)
   foreach(bench_src ${QUADTUNE_BENCHES})
     get_filename_component(bench_name ${bench_src} NAME_WE)
     add_executable(${bench_name} ${bench_src})
-    target_link_libraries(${bench_name} PRIVATE quadtune_tuner benchmark::benchmark hwy::hwy)
+    # quadtune_service builds on the tuner: the dashboard's benchmark reads a job store.
+    target_link_libraries(${bench_name} PRIVATE quadtune_service benchmark::benchmark hwy::hwy)
   endforeach()
 endif()

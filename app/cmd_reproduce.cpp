@@ -5,6 +5,8 @@
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "app/simd_flag.hpp"
+#include "service/job_store.hpp"
+#include "service/state_dir.hpp"
 #include "study/study.hpp"
 
 namespace quadtune::app {
@@ -26,6 +28,7 @@ struct ReproduceFlags {
   std::size_t robust_draws = 8;
   std::vector<std::string> robust_profiles = {"paper"};
   std::string simd;
+  std::string state;  ///< a job store's state directory to register the report in ("" = none)
 };
 
 // The flags a --resume must repeat (the study refuses job files that differ).
@@ -99,6 +102,14 @@ int run_reproduce(const ReproduceFlags& f) {
   if (!r.validations.empty())
     std::cout << "  held-out " << f.out << "/validation/ (" << r.validations.size()
               << " validations, tables/fragility.md)\n";
+  if (!f.state.empty()) {
+    // The dashboard serves a report by this id only, so its URL never names a file.
+    const std::filesystem::path report = std::filesystem::absolute(f.out) / "report.html";
+    auto store = JobStore::open(job_store_path(std::filesystem::absolute(f.state)));
+    const auto id = store.register_report("study in " + f.out + budget_flags(f), report);
+    std::cout << "  dashboard report " << id << " in " << store.path().string()
+              << " (quadtune serve: /reports/" << id << ")\n";
+  }
   return 0;
 }
 
@@ -131,6 +142,9 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--data", f->data, "folder with gains/untuned/*.json")->capture_default_str();
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
+  cmd->add_option("--state", f->state,
+                  "register report.html in the job store of this state directory, so that "
+                  "quadtune serve shows it at /reports/N");
   cmd->add_flag("--no-robust", f->no_robust,
                 "skip the robust part (TG-R tunings and held-out validations): the study as before");
   cmd->add_option("--seeds", f->seeds,

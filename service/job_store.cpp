@@ -61,6 +61,16 @@ constexpr std::array<AddedColumn, 4> kAddedColumns = {{
     {"eta_s", "REAL"},
 }};
 
+// Added after version 1 shipped, like the columns above: open() creates it when missing.
+constexpr std::string_view kReportsTable = R"sql(
+CREATE TABLE IF NOT EXISTS reports (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  title TEXT NOT NULL,
+  path TEXT NOT NULL,
+  created_at REAL NOT NULL
+);
+)sql";
+
 [[noreturn]] void throw_store_error(const sqlite::Error& e, const fs::path& file) {
   const std::string where = file.string() + ": ";
   if (e.is_busy()) {
@@ -186,6 +196,52 @@ JobStore JobStore::open(const fs::path& file, bool create, JobStoreOptions optio
   }
 }
 
+JobStore JobStore::open_read_only(const fs::path& file, JobStoreOptions options) {
+  if (auto problem = options.validate()) throw std::invalid_argument(*problem);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    throw JobStoreError(file.string() + ": no job store here (nothing has been submitted yet)");
+  }
+  try {
+    auto db = sqlite::Db::open(file, sqlite::OpenMode::ReadOnly);
+    db.set_busy_timeout(std::chrono::milliseconds(options.busy_timeout_ms));
+    // A second guard beside the open flag: no statement on this connection may write.
+    db.exec("PRAGMA query_only = 1");
+    JobStore store(file, std::move(db), std::move(options));
+    const std::string where = file.string() + ": ";
+    auto q = store.db_.prepare(
+        "SELECT (SELECT application_id FROM pragma_application_id), "
+        "(SELECT user_version FROM pragma_user_version)");
+    q.step();  // reads the header: a file that is not a database fails here
+    if (q.column_int64(0) != kApplicationId) {
+      throw JobStoreError(where + "not a quadtune job store (an SQLite database of another kind)");
+    }
+    if (q.column_int64(1) > kSchemaVersion) {
+      throw JobStoreError(where + "the job store has schema version " +
+                          std::to_string(q.column_int64(1)) +
+                          ", newer than this quadtune understands (" +
+                          std::to_string(kSchemaVersion) + "); use a newer quadtune");
+    }
+    store.check_columns_present();
+    return store;
+  } catch (const sqlite::Error& e) {
+    throw_store_error(e, file);
+  }
+}
+
+void JobStore::check_columns_present() {
+  for (const AddedColumn& c : kAddedColumns) {
+    auto q = db_.prepare("SELECT count(*) FROM pragma_table_info('jobs') WHERE name = ?1");
+    q.bind(1, c.name);
+    q.step();
+    if (q.column_int(0) == 0) {
+      throw JobStoreError(file_.string() + ": the job store lacks the column " +
+                          std::string(c.name) +
+                          " (written by an older quadtune); run `quadtune status` once to add it");
+    }
+  }
+}
+
 void JobStore::initialize_schema() {
   const std::string where = file_.string() + ": ";
   if (db_.is_read_only()) {
@@ -246,6 +302,16 @@ void JobStore::initialize_schema() {
                         std::to_string(h.user_version) + ")");
   }
   add_missing_columns();
+  add_missing_tables();
+}
+
+void JobStore::add_missing_tables() {
+  auto q = db_.prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'reports'");
+  q.step();
+  if (q.column_int(0) != 0) return;  // the usual case: no write lock needed
+  sqlite::Transaction tx(db_);
+  db_.exec(kReportsTable);  // IF NOT EXISTS: another process may have created it meanwhile
+  tx.commit();
 }
 
 void JobStore::add_missing_columns() {
@@ -337,6 +403,81 @@ std::vector<JobRecord> JobStore::list() {
     auto q = db_.prepare("SELECT " + std::string(kColumns) + " FROM jobs ORDER BY id");
     while (q.step()) jobs.push_back(read_record(q, file_));
     return jobs;
+  });
+}
+
+JobPage JobStore::list_page(const JobQuery& query) {
+  return guarded([&] {
+    JobPage page;
+    {
+      auto q = db_.prepare("SELECT status, count(*) FROM jobs GROUP BY status");
+      while (q.step()) {
+        if (const auto s = parse_job_status(q.column_text(0))) {
+          page.counts[static_cast<std::size_t>(*s)] = static_cast<long>(q.column_int64(1));
+        }
+      }
+    }
+    if (query.status) {
+      page.total = page.counts[static_cast<std::size_t>(*query.status)];
+    } else {
+      for (long c : page.counts) page.total += c;
+    }
+    // The job text can be large and the list never shows it: select '' in its place.
+    std::string columns(kColumns);
+    columns.replace(columns.find("job_toml"), std::string_view("job_toml").size(), "''");
+    auto q = db_.prepare("SELECT " + columns +
+                         " FROM jobs WHERE (?1 = '' OR status = ?1) ORDER BY id DESC "
+                         "LIMIT ?2 OFFSET ?3");
+    // A string, not a default string_view: SQLite binds a null pointer as NULL, not ''.
+    const std::string status(query.status ? job_status_name(*query.status) : "");
+    q.bind(1, std::string_view(status));
+    q.bind(2, static_cast<std::int64_t>(std::max(0L, query.limit)));
+    q.bind(3, static_cast<std::int64_t>(std::max(0L, query.offset)));
+    while (q.step()) page.jobs.push_back(read_record(q, file_));
+    return page;
+  });
+}
+
+// --- study reports -----------------------------------------------------------------------
+
+std::int64_t JobStore::register_report(std::string_view title, const fs::path& report_html) {
+  return write([&] {
+    auto ins = db_.prepare("INSERT INTO reports (title, path, created_at) VALUES (?1, ?2, ?3)");
+    ins.bind(1, title).bind(2, std::string_view(report_html.string())).bind(3, now());
+    ins.run();
+    return db_.last_insert_rowid();
+  });
+}
+
+namespace {
+// A store opened read-only that no build with reports has written yet has no such table.
+bool has_reports_table(sqlite::Db& db) {
+  auto q = db.prepare("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'reports'");
+  q.step();
+  return q.column_int(0) != 0;
+}
+ReportRecord read_report(const sqlite::Statement& q) {
+  return {q.column_int64(0), q.column_text(1), q.column_text(2), q.column_double(3)};
+}
+}  // namespace
+
+std::vector<ReportRecord> JobStore::list_reports() {
+  return guarded([&] {
+    std::vector<ReportRecord> out;
+    if (!has_reports_table(db_)) return out;
+    auto q = db_.prepare("SELECT id, title, path, created_at FROM reports ORDER BY id DESC");
+    while (q.step()) out.push_back(read_report(q));
+    return out;
+  });
+}
+
+std::optional<ReportRecord> JobStore::get_report(std::int64_t id) {
+  return guarded([&]() -> std::optional<ReportRecord> {
+    if (!has_reports_table(db_)) return std::nullopt;
+    auto q = db_.prepare("SELECT id, title, path, created_at FROM reports WHERE id = ?1");
+    q.bind(1, id);
+    if (!q.step()) return std::nullopt;
+    return read_report(q);
   });
 }
 

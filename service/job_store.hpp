@@ -16,6 +16,7 @@
 //
 // One JobStore is one connection: use it from one thread at a time, and open a new one after
 // fork().
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -88,6 +89,29 @@ struct JobProgressReport {
   std::optional<double> eta_s;   ///< [s]; nullopt = unknown
 };
 
+/// A query of the queue for the dashboard: one page of jobs, optionally of one status.
+struct JobQuery {
+  std::optional<JobStatus> status;  ///< nullopt = every status
+  long offset = 0;                  ///< jobs skipped (by id, newest first)
+  long limit = 50;                  ///< at most this many
+};
+
+/// One page of jobs (without their job text), and how many there are in all.
+struct JobPage {
+  std::vector<JobRecord> jobs;  ///< newest first; job_toml left empty
+  long total = 0;               ///< jobs matching the query's status, over every page
+  std::array<long, 5> counts{};  ///< jobs per status (indexed by JobStatus), whole store
+};
+
+/// A study report registered in the store (`reproduce --state DIR`), served by the dashboard
+/// by id so that no URL names a file.
+struct ReportRecord {
+  std::int64_t id = 0;
+  std::string title;
+  std::string path;  ///< absolute path of its report.html
+  double created_at = 0.0;  ///< unix time [s]
+};
+
 struct JobStoreOptions {
   int max_attempts = 3;  ///< claims whose lease may expire before the job is failed
   int busy_timeout_ms = 5000;  ///< wait for another process's lock before JobStoreLocked [ms]
@@ -129,6 +153,13 @@ class JobStore {
   static JobStore open(const std::filesystem::path& file, bool create = true,
                        JobStoreOptions options = {});
 
+  /// Opens an existing store for reading only (SQLITE_OPEN_READONLY, query_only): what the
+  /// dashboard reads with, so that it can never write to a store workers use. In WAL mode a
+  /// reader neither blocks nor is blocked by a writer. Every writing call on it throws
+  /// JobStoreError. Throws as open() does; a store written by a build older than its
+  /// columns says to open it once with `quadtune status`, which adds them.
+  static JobStore open_read_only(const std::filesystem::path& file, JobStoreOptions options = {});
+
   /// Adds a queued job and returns its id (ids start at 1 and are never reused).
   std::int64_t submit(std::string_view name, std::string_view job_toml, int priority = 0);
   /// The same, remembering where the job file was (JobRecord::job_file, base_dir).
@@ -138,6 +169,14 @@ class JobStore {
   [[nodiscard]] std::optional<JobRecord> get(std::int64_t id);
   /// Every job, by id.
   [[nodiscard]] std::vector<JobRecord> list();
+  /// One page of the queue, newest first, without the job texts (the dashboard's list).
+  [[nodiscard]] JobPage list_page(const JobQuery& query);
+
+  /// Registers a study report (the absolute path of its report.html); returns its id.
+  std::int64_t register_report(std::string_view title, const std::filesystem::path& report_html);
+  /// Every registered report, newest first.
+  [[nodiscard]] std::vector<ReportRecord> list_reports();
+  [[nodiscard]] std::optional<ReportRecord> get_report(std::int64_t id);
 
   /// In one transaction: takes back every expired lease (requeue_expired_leases), then gives
   /// the queued job with the highest priority, then the oldest created_at, then the lowest
@@ -196,6 +235,8 @@ class JobStore {
   double now() const;
   void initialize_schema();
   void add_missing_columns();
+  void add_missing_tables();
+  void check_columns_present();
   int requeue_expired_locked(double now);
   std::optional<JobRecord> get_locked(std::int64_t id);
   // Runs f inside BEGIN IMMEDIATE ... COMMIT, turning sqlite errors into JobStoreError.
