@@ -6,6 +6,7 @@
 //   exit 2        bad flags
 //   exit 130/143  stopped by SIGINT / SIGTERM (the usual way to end it)
 #include <arpa/inet.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
@@ -61,6 +62,8 @@ HttpRequest to_request(const httplib::Request& in) {
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     r.headers.emplace(std::move(name), v);
   }
+  // Two Host headers could smuggle a foreign host past the check: such a request has none.
+  if (in.get_header_value_count("Host") > 1) r.headers.erase("host");
   r.body = in.body;
   r.remote_addr = in.remote_addr;
   return r;
@@ -96,23 +99,36 @@ int run_serve(const ServeFlags& f) {
   auto dashboard = std::make_shared<Dashboard>(o);
 
   httplib::Server server;
+  // cpp-httplib's default sets SO_REUSEPORT, with which a second `serve` on a taken port would
+  // share it silently (each getting some of the connections). SO_REUSEADDR alone still lets a
+  // restarted dashboard take its port back at once.
+  server.set_socket_options([](auto sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   // cpp-httplib answers 413 itself, before reading a larger body.
   server.set_payload_max_length(o.max_body_bytes);
   server.set_read_timeout(10, 0);
   server.set_write_timeout(10, 0);
-  // Every request goes to the dashboard: no route of cpp-httplib's, and no mount point, so
-  // no URL can reach the file system.
-  server.set_pre_routing_handler([dashboard](const httplib::Request& req, httplib::Response& res) {
+  // Every request goes to the dashboard: one handler for every path and method, no route of
+  // cpp-httplib's and no mount point, so no URL can reach the file system. (Not the
+  // pre-routing hook: it runs before the body is read.)
+  const httplib::Server::Handler handler = [dashboard](const httplib::Request& req,
+                                                       httplib::Response& res) {
     const HttpResponse out = dashboard->handle(to_request(req));
     res.status = out.status;
     for (const auto& [k, v] : out.headers) res.set_header(k, v);
-    set_common_headers(res);
     res.set_content(out.body, out.content_type);
-    return httplib::Server::HandlerResponse::Handled;
+  };
+  const std::string any = ".*";
+  server.Get(any, handler).Post(any, handler).Put(any, handler).Delete(any, handler);
+  server.Patch(any, handler).Options(any, handler);
+  // Our headers on every answer, cpp-httplib's own refusals (413, 400) included.
+  server.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    set_common_headers(res);
   });
   // cpp-httplib's own refusals (413, 400) get the same headers and a JSON error.
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-    set_common_headers(res);
     if (res.body.empty()) {
       const std::string what = res.status == 413 ? "request body larger than the limit"
                                : res.status == 414 ? "request line too long"

@@ -208,6 +208,11 @@ function live(ok) {
   const l = $('#live');
   if (l) l.textContent = ok ? 'updated ' + new Date().toLocaleTimeString() : 'not updating';
 }
+// "done / planned", as `quadtune status` shows it; "-" before the run reported anything.
+function progressText(j) {
+  if (j.status === 'queued' || (j.progress_evaluations === 0 && j.best_cost === null)) return '-';
+  return j.progress_evaluations + (j.planned_evaluations > 0 ? ' / ' + j.planned_evaluations : '');
+}
 function statusBadge(job) {
   const s = job.display_status || job.status;
   return el('span', {class: 'status status-' + s, text: s});
@@ -250,8 +255,7 @@ function queuePage() {
     for (const j of page.jobs) {
       const fill = el('div', {class: 'fill'});
       if (j.progress !== null) fill.style.width = (100 * j.progress).toFixed(1) + '%';
-      const text = j.status === 'queued' ? '-' :
-        j.progress_evaluations + (j.planned_evaluations > 0 ? ' / ' + j.planned_evaluations : '');
+      const text = progressText(j);
       const tr = el('tr', {'data-job-id': j.id, 'data-status': j.status},
         el('td', {class: 'num'}, el('a', {href: '/jobs/' + j.id, text: String(j.id)})),
         el('td', {}, el('a', {href: '/jobs/' + j.id, text: j.name})),
@@ -408,9 +412,7 @@ function jobPage() {
   function render(j, h) {
     document.title = 'quadtune: job ' + j.id + ' ' + j.name;
     $('#title').replaceChildren('job ' + j.id + ' \u2018' + j.name + '\u2019 ', statusBadge(j));
-    const progress = j.status === 'queued' ? '-' : j.progress_evaluations +
-      (j.planned_evaluations > 0 ? ' / ' + j.planned_evaluations : '');
-    const cards = [card('evaluations', progress), card('best L', num(j.best_cost)),
+    const cards = [card('evaluations', progressText(j)), card('best L', num(j.best_cost)),
       card('elapsed', dur(j.elapsed_s)), card('ETA', dur(j.eta_s)),
       card('attempts', String(j.attempts)), card('worker', j.worker_id || '-')];
     if (j.best) {
