@@ -134,7 +134,8 @@ svg .axis { stroke: #9aa3ad; stroke-width: 1; } svg .grid { stroke: #eceff2; str
 svg text { font: 11px system-ui, sans-serif; fill: #4b5563; }
 svg .best-line { fill: none; stroke: var(--accent); stroke-width: 2; }
 svg .pt-best { fill: var(--accent); }
-svg .spread { fill: #c9d9ee; stroke: none; } svg .whisker { stroke: #b8c4d3; stroke-width: 1; }
+svg .spread { fill: #bcd0ea; stroke: none; }
+svg .whisker { stroke: #c9d3df; stroke-width: 1; stroke-opacity: 0.6; }
 svg .median { stroke: #7f95b3; stroke-width: 1.5; }
 svg .hist-bar { fill: #8fb1da; }
 pre { background: var(--band); padding: 10px; border-radius: 4px; overflow: auto;

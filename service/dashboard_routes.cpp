@@ -301,7 +301,7 @@ HttpResponse Dashboard::get(const HttpRequest& req) {
     }
     return json_response(200, a);
   }
-  if (seg[1] != "jobs") return error_response(404, "no such API");
+  if (n < 2 || seg[1] != "jobs") return error_response(404, "no such API");
   if (n == 2) {
     JobQuery q;
     q.offset = int_param(req, "offset", 0, 0, 1'000'000'000);

@@ -318,7 +318,6 @@ constexpr const char* kSeleniumScript = R"py(
 import json, sys, time
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
-from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import WebDriverWait
 
 base, job = sys.argv[1], sys.argv[2]
@@ -328,24 +327,33 @@ for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-
     opts.add_argument(a)
 driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
 out = {"queue": [], "widths": [], "plot": [], "errors": []}
+
+# Each read is one script run in the page, so a re-render between finding an element and
+# reading it (the page replaces its rows on every poll) cannot make the element stale.
+def text_of(sel):
+    return driver.execute_script(
+        "const e = document.querySelector(arguments[0]); return e ? e.textContent : null;", sel)
+def style_of(sel):
+    return driver.execute_script(
+        "const e = document.querySelector(arguments[0]); return e ? e.getAttribute('style') : null;", sel)
+def count_of(sel):
+    return driver.execute_script("return document.querySelectorAll(arguments[0]).length;", sel)
+
 try:
     driver.get(base + "/")
     row = "tr[data-job-id='%s']" % job
-    WebDriverWait(driver, 15).until(lambda d: d.find_elements(By.CSS_SELECTOR, row + " .progress-text"))
+    WebDriverWait(driver, 15).until(lambda d: text_of(row + " .progress-text"))
     for _ in range(14):
-        cells = driver.find_elements(By.CSS_SELECTOR, row + " .progress-text")
-        fills = driver.find_elements(By.CSS_SELECTOR, row + " .bar .fill")
-        out["queue"].append(cells[0].text if cells else "")
-        out["widths"].append(fills[0].get_attribute("style") if fills else "")
+        out["queue"].append(text_of(row + " .progress-text") or "")
+        out["widths"].append(style_of(row + " .bar .fill") or "")
         time.sleep(0.5)
     driver.get(base + "/jobs/" + job)
-    WebDriverWait(driver, 15).until(
-        lambda d: d.find_elements(By.CSS_SELECTOR, "svg#convergence circle.pt-best"))
+    WebDriverWait(driver, 15).until(lambda d: count_of("svg#convergence circle.pt-best") > 0)
     for _ in range(14):
-        out["plot"].append(len(driver.find_elements(By.CSS_SELECTOR, "svg#convergence circle.pt-best")))
+        out["plot"].append(count_of("svg#convergence circle.pt-best"))
         time.sleep(0.5)
-    out["spread"] = len(driver.find_elements(By.CSS_SELECTOR, "svg#convergence rect.spread"))
-    out["title"] = driver.find_element(By.ID, "title").text
+    out["spread"] = count_of("svg#convergence rect.spread")
+    out["title"] = text_of("#title")
 except Exception as e:
     out["errors"].append(repr(e))
 finally:

@@ -148,7 +148,8 @@ TEST_F(DashboardRoutes, NoUrlReachesTheFileSystem) {
         "/static/dashboard.js/../../../etc/passwd", "/jobs/" + done + "/export/../../x",
         "/jobs/" + done + "/summary.json", "/jobs/" + done + "/job.toml",
         "/jobs/" + done + "/checkpoint.json", "/jobs/" + done + "/export/cpp/x",
-        "/static/x.js", "/reports/1/../../secret.txt", "/reports/" + (dir_ / "secret.txt").string(),
+        "/static/x.js", "/api", "/jobs", "/reports", "/static", "/api/jobs/1/x", "/api/jobs/1/history/x",
+      "/reports/1/../../secret.txt", "/reports/" + (dir_ / "secret.txt").string(),
         "/jobs/%2e%2e/secret.txt", "/jobs/01", "/jobs/-1", "/jobs/1e3", "/api/jobs/0",
         "/..\\secret.txt", "/static\\dashboard.js", std::string("/\0/x", 4), ""};
   for (const std::string& path : paths) {
