@@ -94,6 +94,23 @@ std::string markdown(const OptimizerBenchmarkResult& r, const std::string& comma
   return md.str();
 }
 
+/// An ECDF drawn as a step function: the fraction holds until the next hit. `dashed` for the
+/// second round of the palette, which wraps.
+report::Series ecdf_series(const std::string& label, const std::vector<EcdfPoint>& pts, bool dashed) {
+  report::Series s;
+  s.label = label;
+  s.dashed = dashed;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i > 0) {
+      s.x.push_back(static_cast<double>(pts[i].evaluations));
+      s.y.push_back(pts[i - 1].fraction);
+    }
+    s.x.push_back(static_cast<double>(pts[i].evaluations));
+    s.y.push_back(pts[i].fraction);
+  }
+  return s;
+}
+
 std::string ecdf_svg(const OptimizerBenchmarkResult& r) {
   report::PlotOptions p;
   p.title = "ECDF over runs and targets: " + r.options.problem;
@@ -104,22 +121,8 @@ std::string ecdf_svg(const OptimizerBenchmarkResult& r) {
   p.legend_position = report::LegendPosition::outside_right;
   std::vector<report::Series> series;
   const std::size_t colours = report::palette().size();
-  for (std::size_t a = 0; a < r.options.algorithms.size(); ++a) {
-    report::Series s;
-    s.label = r.options.algorithms[a];
-    s.dashed = a >= colours;  // the palette wraps: the second round is dashed
-    // Drawn as a step function: the fraction holds until the next hit.
-    const std::vector<EcdfPoint> pts = r.ecdf(r.options.algorithms[a]);
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (i > 0) {
-        s.x.push_back(static_cast<double>(pts[i].evaluations));
-        s.y.push_back(pts[i - 1].fraction);
-      }
-      s.x.push_back(static_cast<double>(pts[i].evaluations));
-      s.y.push_back(pts[i].fraction);
-    }
-    series.push_back(std::move(s));
-  }
+  for (std::size_t a = 0; a < r.options.algorithms.size(); ++a)
+    series.push_back(ecdf_series(r.options.algorithms[a], r.ecdf(r.options.algorithms[a]), a >= colours));
   return report::render_svg(p, series);
 }
 
@@ -318,21 +321,8 @@ std::string suite_ecdf_svg(const SuiteResult& s, long budget) {
   p.legend_position = report::LegendPosition::outside_right;
   std::vector<report::Series> series;
   const std::size_t colours = report::palette().size();
-  for (std::size_t a = 0; a < s.algorithms.size(); ++a) {
-    report::Series line;
-    line.label = s.algorithms[a];
-    line.dashed = a >= colours;
-    const std::vector<EcdfPoint> pts = s.ecdf(budget, s.algorithms[a]);
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (i > 0) {
-        line.x.push_back(static_cast<double>(pts[i].evaluations));
-        line.y.push_back(pts[i - 1].fraction);
-      }
-      line.x.push_back(static_cast<double>(pts[i].evaluations));
-      line.y.push_back(pts[i].fraction);
-    }
-    series.push_back(std::move(line));
-  }
+  for (std::size_t a = 0; a < s.algorithms.size(); ++a)
+    series.push_back(ecdf_series(s.algorithms[a], s.ecdf(budget, s.algorithms[a]), a >= colours));
   return report::render_svg(p, series);
 }
 

@@ -250,8 +250,8 @@ std::optional<TuningProblem> tuning_problem(const std::string& name) {
 }
 
 const std::vector<std::string>& deterministic_algorithms() {
-  static const std::vector<std::string> names{"GN_DIRECT", "GN_DIRECT_L", "LN_SBPLX", "LN_NELDERMEAD",
-                                              "LN_BOBYQA", "LN_COBYLA",   "LN_NEWUOA_BOUND"};
+  static const std::vector<std::string> names{"GN_DIRECT", "GN_DIRECT_L",   "GN_MLSL_LDS",    "LN_SBPLX",
+                                              "LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA", "LN_NEWUOA_BOUND"};
   return names;
 }
 
@@ -313,16 +313,7 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + frac * (values[hi] - values[lo]);
 }
 
-std::vector<EcdfPoint> OptimizerBenchmarkResult::ecdf(const std::string& algorithm) const {
-  std::vector<long> hits;
-  long pairs = 0;
-  for (const BenchmarkRun& r : runs) {
-    if (r.algorithm != algorithm) continue;
-    for (double t : targets) {
-      ++pairs;
-      if (auto e = evaluations_to_reach(r, t)) hits.push_back(*e);
-    }
-  }
+std::vector<EcdfPoint> ecdf_of(std::vector<long> hits, long pairs, long budget) {
   std::sort(hits.begin(), hits.end());
   std::vector<EcdfPoint> out;
   if (pairs == 0) return out;
@@ -337,8 +328,21 @@ std::vector<EcdfPoint> OptimizerBenchmarkResult::ecdf(const std::string& algorit
     const long e = hits[i];
     out.push_back({e, count_upto(e)});
   }
-  if (out.back().evaluations < options.budget) out.push_back({options.budget, out.back().fraction});
+  if (out.back().evaluations < budget) out.push_back({budget, out.back().fraction});
   return out;
+}
+
+std::vector<EcdfPoint> OptimizerBenchmarkResult::ecdf(const std::string& algorithm) const {
+  std::vector<long> hits;
+  long pairs = 0;
+  for (const BenchmarkRun& r : runs) {
+    if (r.algorithm != algorithm) continue;
+    for (double t : targets) {
+      ++pairs;
+      if (auto e = evaluations_to_reach(r, t)) hits.push_back(*e);
+    }
+  }
+  return ecdf_of(std::move(hits), pairs, options.budget);
 }
 
 OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions& options) {

@@ -50,8 +50,9 @@ struct TuningProblem {
 /// The problem named `name`; nullopt for a test function or an unknown name.
 [[nodiscard]] std::optional<TuningProblem> tuning_problem(const std::string& name);
 
-/// The algorithms whose runs do not depend on the seed (NLopt's DIRECT and DIRECT-L and its
-/// local methods but PRAXIS, which draws random numbers); the benchmark runs them once.
+/// The algorithms whose runs do not depend on the seed (NLopt's DIRECT and DIRECT-L, MLSL on
+/// its Sobol sequence, and its local methods but PRAXIS, which draws random numbers); the
+/// benchmark runs them once.
 [[nodiscard]] const std::vector<std::string>& deterministic_algorithms();
 
 struct BenchmarkRun;
@@ -119,6 +120,10 @@ struct EcdfPoint {
   long evaluations = 0;
   double fraction = 0.0;  ///< of (run, target) pairs reached within `evaluations`
 };
+
+/// The ECDF of `hits` (the evaluations at which each reached pair was reached) out of `pairs`
+/// pairs: from (1, fraction at 1) to (budget, final fraction), one point per change.
+[[nodiscard]] std::vector<EcdfPoint> ecdf_of(std::vector<long> hits, long pairs, long budget);
 
 struct OptimizerBenchmarkResult {
   OptimizerBenchmarkOptions options;     ///< as run (algorithms filled in)

@@ -97,22 +97,7 @@ std::vector<EcdfPoint> SuiteResult::ecdf(long budget, const std::string& algorit
       }
     }
   }
-  std::vector<EcdfPoint> out;
-  if (triples == 0) return out;
-  std::sort(hits.begin(), hits.end());
-  const double scale = 1.0 / static_cast<double>(triples);
-  std::size_t i = 0;
-  auto upto = [&](long e) {
-    while (i < hits.size() && hits[i] <= e) ++i;
-    return static_cast<double>(i) * scale;
-  };
-  out.push_back({1, upto(1)});
-  while (i < hits.size()) {
-    const long e = hits[i];
-    out.push_back({e, upto(e)});
-  }
-  if (out.back().evaluations < budget) out.push_back({budget, out.back().fraction});
-  return out;
+  return ecdf_of(std::move(hits), triples, budget);
 }
 
 SuiteResult combine_suite(std::vector<OptimizerBenchmarkResult> blocks) {

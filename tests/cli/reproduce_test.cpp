@@ -13,6 +13,8 @@
 #include <regex>
 #include <thread>
 
+#include "service/job_store.hpp"
+#include "service/state_dir.hpp"
 #include "test_support.hpp"
 #include "xml_wellformed.hpp"
 
@@ -52,7 +54,8 @@ class Reproduce : public ::testing::Test {
     dir_ = new TempDir("repro");
     // reproduce reads the shipped gain sets under data/.
     full_ = testing::shared_run("reproduce-quick", {{testing::source_path("data")}, ""}, [](const fs::path& d) {
-      const auto r = run_quadtune("reproduce --quick --quiet --threads 2 --out " + (d / "full").string());
+      const auto r = run_quadtune("reproduce --quick --quiet --threads 2 --out " + (d / "full").string() +
+                                  " --state " + (d / "state").string());
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }) / "full";
   }
@@ -85,6 +88,15 @@ TEST_F(Reproduce, QuickRunWritesEveryTablePlotAndGainSet) {
   for (size_t p = 0; (p = html.find("<svg", p)) != std::string::npos; ++p) ++svgs;
   EXPECT_GE(svgs, 5);  // references, convergence, L(t), errors in TG-P, PC's currents
   EXPECT_NE(html.find("quick run"), std::string::npos);
+}
+
+TEST_F(Reproduce, WithStateTheReportIsRegisteredForTheDashboardByIdOnly) {
+  auto store = JobStore::open(job_store_path(full().parent_path() / "state"));
+  const std::vector<ReportRecord> reports = store.list_reports();
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(fs::path(reports[0].path), fs::absolute(full() / "report.html"));
+  EXPECT_NE(reports[0].title.find("study in"), std::string::npos) << reports[0].title;
+  ASSERT_TRUE(store.get_report(reports[0].id));
 }
 
 TEST_F(Reproduce, EveryTableParsesAndEveryNumberIsFinite) {

@@ -10,52 +10,22 @@
 #include "tuner/cma_es.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
+#include "optimizer_runs.hpp"
 
 namespace quadtune {
 namespace {
 
 using Batch = std::vector<Eigen::VectorXd>;
 
-StopCriteria evals(long n) {
-  StopCriteria s;
-  s.max_evaluations = n;
-  return s;
-}
+using Recorder = testing::BatchRecorder;
+using testing::expect_same_optimizer_run;
 
-/// Keeps every batch asked for and the costs returned.
-struct Recorder {
-  TestFunction f;
-  std::vector<Batch> batches;
-  std::vector<std::vector<double>> costs;
-
-  BatchObjective objective() {
-    return [this](const Batch& points, std::vector<double>& c) {
-      batches.push_back(points);
-      for (std::size_t i = 0; i < points.size(); ++i) c[i] = f(points[i]);
-      costs.push_back(c);
-    };
-  }
-};
+StopCriteria evals(long n) { return testing::evaluations_budget(n); }
 
 TestFunction shifted(const char* name, int dim) {
   TestFunction f = make_test_function(name, dim);
   f.shift = Eigen::VectorXd::Constant(dim, 0.15 * (f.upper - f.lower));
   return f;
-}
-
-void expect_same_run(const OptimizerResult& a, const OptimizerResult& b) {
-  EXPECT_EQ(a.best_unit, b.best_unit);
-  EXPECT_EQ(a.best_cost, b.best_cost);
-  EXPECT_EQ(a.evaluations, b.evaluations);
-  EXPECT_EQ(a.generations, b.generations);
-  EXPECT_EQ(a.reason, b.reason);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].best, b.history[i].best);
-    EXPECT_EQ(a.history[i].median, b.history[i].median);
-    EXPECT_EQ(a.history[i].evaluations, b.history[i].evaluations);
-    EXPECT_EQ(a.history[i].generation, b.history[i].generation);
-  }
 }
 
 TEST(AutoPlan, SmallBudgetsGoWhollyToTheLocalMethod) {
@@ -196,7 +166,7 @@ TEST(AutoSearch, SameSeedSameRunAtOneAndTwoThreads) {
   AutoSearch a({}, 11);
   const OptimizerResult x = a.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
   const OptimizerResult y = a.minimize(two.objective(), 6, std::nullopt, evals(1500), {});
-  expect_same_run(x, y);
+  expect_same_optimizer_run(x, y);
   AutoSearch other({}, 12);
   const OptimizerResult z = other.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
   // The seed reaches the CMA-ES phase: its generations differ.
@@ -232,7 +202,7 @@ TEST(AutoSearch, AResumedRunReplaysToTheUninterruptedResult) {
       },
       4, std::nullopt, evals(1200), {});
   EXPECT_GT(live, 0);
-  expect_same_run(resumed, whole);
+  expect_same_optimizer_run(resumed, whole);
 }
 
 TEST(AutoSearch, TheTargetEndsTheWholeRunInTheLocalPhase) {

@@ -12,50 +12,18 @@
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
+#include "optimizer_runs.hpp"
 
 namespace quadtune {
 namespace {
 
 using Batch = std::vector<Eigen::VectorXd>;
 
-/// Keeps every batch asked for and the costs returned.
-struct Recorder {
-  std::function<double(const Eigen::VectorXd&)> f;
-  std::vector<Batch> batches;
-  std::vector<std::vector<double>> costs;
-  bool outside = false;
+using Recorder = testing::BatchRecorder;
 
-  BatchObjective objective() {
-    return [this](const Batch& points, std::vector<double>& c) {
-      batches.push_back(points);
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        outside = outside || (points[i].array() < 0.0).any() || (points[i].array() > 1.0).any();
-        c[i] = f(points[i]);
-      }
-      costs.push_back(c);
-    };
-  }
-};
+StopCriteria evals(long n) { return testing::evaluations_budget(n); }
 
-StopCriteria evals(long n) {
-  StopCriteria s;
-  s.max_evaluations = n;
-  return s;
-}
-
-void expect_same_run(const OptimizerResult& a, const OptimizerResult& b) {
-  EXPECT_EQ(a.best_unit, b.best_unit);
-  EXPECT_EQ(a.best_cost, b.best_cost);
-  EXPECT_EQ(a.evaluations, b.evaluations);
-  EXPECT_EQ(a.generations, b.generations);
-  EXPECT_EQ(a.reason, b.reason);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].best, b.history[i].best);
-    EXPECT_EQ(a.history[i].median, b.history[i].median);
-    EXPECT_EQ(a.history[i].evaluations, b.history[i].evaluations);
-  }
-}
+void expect_same_run(const OptimizerResult& a, const OptimizerResult& b) { testing::expect_same_optimizer_run(a, b); }
 
 void expect_near_vector(const Eigen::VectorXd& got, const std::vector<double>& want, double tol) {
   ASSERT_EQ(got.size(), static_cast<Eigen::Index>(want.size()));
