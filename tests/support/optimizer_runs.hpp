@@ -30,6 +30,27 @@ struct BatchRecorder {
   }
 };
 
+/// A resumed run's objective (tuner/checkpoint.hpp): answers the batches `logged` recorded, in
+/// order, checking that each is asked again exactly, then evaluates `f` live.
+struct ReplayThenLive {
+  const BatchRecorder& logged;
+  std::function<double(const Eigen::VectorXd&)> f;
+  std::size_t next = 0;
+  long live = 0;  ///< batches evaluated after the log ran out
+
+  BatchObjective objective() {
+    return [this](const std::vector<Eigen::VectorXd>& p, std::vector<double>& c) {
+      if (next < logged.batches.size()) {
+        ASSERT_EQ(p, logged.batches[next]);
+        c = logged.costs[next++];
+        return;
+      }
+      ++live;
+      for (std::size_t i = 0; i < p.size(); ++i) c[i] = f(p[i]);
+    };
+  }
+};
+
 inline StopCriteria evaluations_budget(long n) {
   StopCriteria s;
   s.max_evaluations = n;

@@ -366,20 +366,9 @@ TEST(CmaesSearch, AResumedRunReplaysToTheUninterruptedResult) {
   ASSERT_EQ(cut.reason, StopReason::Interrupted);
   ASSERT_EQ(first.batches.size(), 9u);
 
-  std::size_t next = 0;
-  long live = 0;
-  const OptimizerResult resumed = cs.minimize(
-      [&](const Batch& p, std::vector<double>& c) {
-        if (next < first.batches.size()) {
-          ASSERT_EQ(p, first.batches[next]);
-          c = first.costs[next++];
-          return;
-        }
-        ++live;
-        for (std::size_t i = 0; i < p.size(); ++i) c[i] = f(p[i]);
-      },
-      4, std::nullopt, evals(2500), {});
-  EXPECT_GT(live, 0);
+  testing::ReplayThenLive replay{first, f};
+  const OptimizerResult resumed = cs.minimize(replay.objective(), 4, std::nullopt, evals(2500), {});
+  EXPECT_GT(replay.live, 0);
   expect_same_run(resumed, whole);
 }
 

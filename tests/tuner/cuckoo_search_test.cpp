@@ -14,6 +14,7 @@
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/levy.hpp"
 #include "tuner/test_functions.hpp"
+#include "optimizer_runs.hpp"
 
 namespace quadtune {
 namespace {
@@ -365,18 +366,7 @@ TEST(CuckooSearch, RejectsAStartPointOutsideTheCube) {
 
 // --- determinism ------------------------------------------------------------------------
 
-void expect_same_run(const OptimizerResult& a, const OptimizerResult& b) {
-  EXPECT_EQ(a.best_unit, b.best_unit);
-  EXPECT_EQ(a.best_cost, b.best_cost);
-  EXPECT_EQ(a.evaluations, b.evaluations);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].best, b.history[i].best);
-    EXPECT_EQ(a.history[i].median, b.history[i].median);
-    EXPECT_EQ(a.history[i].evaluations, b.history[i].evaluations);
-    EXPECT_EQ(a.history[i].generation, b.history[i].generation);
-  }
-}
+void expect_same_run(const OptimizerResult& a, const OptimizerResult& b) { testing::expect_same_optimizer_run(a, b); }
 
 TEST(CuckooSearch, SameSeedGivesABitIdenticalRunAndAnotherSeedAnotherRun) {
   const TestFunction f = make_test_function("rastrigin", 4);
