@@ -69,7 +69,8 @@ std::string markdown(const OptimizerBenchmarkResult& r, const std::string& comma
      << (r.relative_targets ? "f <= f_best + tol |f_best|, tol = 10 %, 1 %, 0.1 %, 0.01 %"
                             : "absolute, f <= 10, 1, 0.1, 0.01, 0.001, 1e-4 (f* = 0)")
      << "; a cell reads `runs that reached it / K, median evaluations they needed`\n"
-     << "- wall time: median per run (each run evaluates serially; --threads runs go side by side)"
+     << "- wall time: median per run (each run evaluates on one thread, population methods in SIMD lanes; "
+        "--threads runs go side by side)"
      << "; whole benchmark " << report::format_significant(r.wall_s, 3) << " s\n"
      << "- command: `" << command << "`\n\n";
   report::Table t;
