@@ -24,6 +24,7 @@
 #include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
 #include "service/job_store.hpp"
+#include "service/job_view.hpp"
 #include "service/state_dir.hpp"
 #include "service/worker.hpp"
 #include "tuner/gain_export.hpp"
@@ -76,17 +77,6 @@ std::string fmt_time(double unix_s) {
   return buf;
 }
 
-std::optional<double> elapsed_of(const JobRecord& j, double now) {
-  if (j.started_at <= 0) return std::nullopt;
-  return (j.finished_at > 0 ? j.finished_at : now) - j.started_at;
-}
-
-// The run's own ETA, aged by the time since it was reported.
-std::optional<double> eta_of(const JobRecord& j, double now) {
-  if (j.status != JobStatus::Running || !j.eta_s) return std::nullopt;
-  return std::max(0.0, *j.eta_s - (now - j.progress_updated_at));
-}
-
 std::string progress_of(const JobRecord& j) {
   if (j.status == JobStatus::Queued || (j.progress_evaluations == 0 && !j.best_cost)) return "-";
   std::string s = std::to_string(j.progress_evaluations);
@@ -97,29 +87,7 @@ std::string progress_of(const JobRecord& j) {
 std::string opt_duration(std::optional<double> s) { return s ? format_duration(*s) : "-"; }
 
 nlohmann::json job_json(const JobRecord& j, double now, bool with_text) {
-  auto opt = [](std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
-  nlohmann::json o;
-  o["id"] = j.id;
-  o["name"] = j.name;
-  o["status"] = job_status_name(j.status);
-  o["priority"] = j.priority;
-  o["created_at"] = j.created_at;
-  o["started_at"] = j.started_at;
-  o["finished_at"] = j.finished_at;
-  o["attempts"] = j.attempts;
-  o["progress_evaluations"] = j.progress_evaluations;
-  o["planned_evaluations"] = j.planned_evaluations;
-  o["best_cost"] = opt(j.best_cost);
-  o["progress_updated_at"] = j.progress_updated_at;
-  o["elapsed_s"] = opt(elapsed_of(j, now));
-  o["eta_s"] = opt(eta_of(j, now));
-  o["result_dir"] = j.result_dir;
-  o["error"] = j.error;
-  o["worker_id"] = j.worker_id;
-  o["lease_expires_at"] = j.lease_expires_at;
-  o["cancel_requested"] = j.cancel_requested;
-  o["job_file"] = j.job_file;
-  o["base_dir"] = j.base_dir;
+  nlohmann::json o = job_record_json(j, now);
   if (with_text) o["job_toml"] = j.job_toml;
   return o;
 }
@@ -175,7 +143,7 @@ void print_table(const std::vector<JobRecord>& jobs, double now) {
     std::printf("%4lld  %-*.*s  %-9s  %11s  %11s  %8s  %7s\n", static_cast<long long>(j.id),
                 static_cast<int>(w), static_cast<int>(w), j.name.c_str(), status.c_str(),
                 progress_of(j).c_str(), fmt_cost(j.best_cost).c_str(),
-                opt_duration(elapsed_of(j, now)).c_str(), opt_duration(eta_of(j, now)).c_str());
+                opt_duration(job_elapsed_s(j, now)).c_str(), opt_duration(job_eta_s(j, now)).c_str());
   }
 }
 
@@ -196,11 +164,11 @@ void print_detail(const JobRecord& j, int max_attempts, double now) {
             << (j.job_file.empty() ? "" : " from " + j.job_file) << "\n"
             << "  started      " << fmt_time(j.started_at) << "\n"
             << "  finished     " << fmt_time(j.finished_at) << "\n"
-            << "  elapsed      " << opt_duration(elapsed_of(j, now)) << "\n"
+            << "  elapsed      " << opt_duration(job_elapsed_s(j, now)) << "\n"
             << "  evaluations  " << progress_of(j) << "\n"
             << "  best L       " << fmt_cost(j.best_cost) << "\n";
   if (j.status == JobStatus::Running) {
-    std::cout << "  ETA          " << opt_duration(eta_of(j, now)) << "\n";
+    std::cout << "  ETA          " << opt_duration(job_eta_s(j, now)) << "\n";
   }
   std::cout << "  result dir   " << (j.result_dir.empty() ? "-" : j.result_dir) << "\n";
   if (!j.error.empty()) std::cout << "  error        " << j.error << "\n";

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "service/job_view.hpp"
 #include "tuner/gain_export.hpp"
 #include "tuner/job.hpp"
 #include "tuner/run_history.hpp"
@@ -19,19 +20,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-json opt(std::optional<double> v) { return v ? json(*v) : json(); }
-
-std::optional<double> elapsed_of(const JobRecord& j, double now) {
-  if (j.started_at <= 0) return std::nullopt;
-  return (j.finished_at > 0 ? j.finished_at : now) - j.started_at;
-}
-
-// The run's own ETA, aged by the time since it was reported (as `quadtune status`).
-std::optional<double> eta_of(const JobRecord& j, double now) {
-  if (j.status != JobStatus::Running || !j.eta_s) return std::nullopt;
-  return std::max(0.0, *j.eta_s - (now - j.progress_updated_at));
-}
 
 std::optional<std::string> read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -154,35 +142,14 @@ std::string safe_name(const std::string& name) {
 }  // namespace
 
 json job_summary_json(const JobRecord& j, double now) {
-  json o;
-  o["id"] = j.id;
-  o["name"] = j.name;
-  o["status"] = job_status_name(j.status);
+  json o = job_record_json(j, now);
   o["display_status"] = j.status == JobStatus::Running && j.cancel_requested
                             ? std::string("stopping")
                             : std::string(job_status_name(j.status));
-  o["priority"] = j.priority;
-  o["created_at"] = j.created_at;
-  o["started_at"] = j.started_at;
-  o["finished_at"] = j.finished_at;
-  o["attempts"] = j.attempts;
-  o["progress_evaluations"] = j.progress_evaluations;
-  o["planned_evaluations"] = j.planned_evaluations;
   o["progress"] = j.planned_evaluations > 0
                       ? json(std::min(1.0, static_cast<double>(j.progress_evaluations) /
                                                static_cast<double>(j.planned_evaluations)))
                       : json();
-  o["best_cost"] = opt(j.best_cost);
-  o["progress_updated_at"] = j.progress_updated_at;
-  o["elapsed_s"] = opt(elapsed_of(j, now));
-  o["eta_s"] = opt(eta_of(j, now));
-  o["result_dir"] = j.result_dir;
-  o["error"] = j.error;
-  o["worker_id"] = j.worker_id;
-  o["lease_expires_at"] = j.lease_expires_at;
-  o["cancel_requested"] = j.cancel_requested;
-  o["job_file"] = j.job_file;
-  o["base_dir"] = j.base_dir;
   return o;
 }
 
