@@ -1,8 +1,14 @@
 #pragma once
 // What the benchmark programs share: the scenarios they time and a representative in-flight
 // operating point (a tilted, moving vehicle, so no branch sees the trivial hover case).
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "core/controller.hpp"
 #include "core/controllers/controller_kind.hpp"
+#include "core/rng.hpp"
 #include "core/scenario.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
@@ -17,6 +23,20 @@ inline Scenario p2p_t_nominal() {
   s.task.traj = TrajMode::T;
   apply_profile(s, Profile::Default);
   return s;
+}
+
+/// n points near the centre of the cube (factors within about +-12 % of the paper gains), so
+/// that every run completes and the load is even; the seed depends on n only. The candidates
+/// of bench_population and bench_mpi_batch.
+inline std::vector<Eigen::VectorXd> centre_candidates(int n, Eigen::Index dim) {
+  Rng rng(derive_seed(7, {static_cast<std::uint64_t>(n)}));
+  std::vector<Eigen::VectorXd> points;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd u(dim);
+    for (Eigen::Index j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
+    points.push_back(u);
+  }
+  return points;
 }
 
 inline RigidState flight_state() {

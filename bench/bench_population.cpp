@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "core/rng.hpp"
+#include "bench/bench_common.hpp"
 #include "core/simd/lane_batch.hpp"
 #include "tuner/job.hpp"
 #include "tuner/tuning_objective.hpp"
@@ -41,24 +41,12 @@ algorithm = "csa"
 max_evaluations = 30
 )";
 
-/// n points near the centre of the cube (factors within about +-12 % of the paper gains), so
-/// that every run completes and the load is even; the seed depends on n only.
-std::vector<Eigen::VectorXd> candidates(int n, Eigen::Index dim) {
-  Rng rng(derive_seed(7, {static_cast<std::uint64_t>(n)}));
-  std::vector<Eigen::VectorXd> points;
-  for (int i = 0; i < n; ++i) {
-    Eigen::VectorXd u(dim);
-    for (Eigen::Index j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
-    points.push_back(u);
-  }
-  return points;
-}
 
 /// One population of n candidates per iteration on `threads` threads.
 void evaluate_population(benchmark::State& state, int n, int threads) {
   static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
   TuningObjective objective(job, threads);
-  const std::vector<Eigen::VectorXd> points = candidates(n, job.space.dim());
+  const std::vector<Eigen::VectorXd> points = bench::centre_candidates(n, job.space.dim());
   std::vector<double> costs;
   for (auto _ : state) {
     objective.evaluate(points, costs);

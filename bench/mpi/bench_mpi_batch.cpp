@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "core/rng.hpp"
+#include "bench/bench_common.hpp"
 #include "tuner/job.hpp"
 #include "tuner/mpi_backend.hpp"
 #include "tuner/thread_backend.hpp"
@@ -57,17 +57,6 @@ double now_s() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-/// bench_population's candidates: factors within about +-12 % of the paper gains.
-std::vector<Eigen::VectorXd> points(int n, Eigen::Index dim) {
-  Rng rng(derive_seed(7, {static_cast<std::uint64_t>(n)}));
-  std::vector<Eigen::VectorXd> p;
-  for (int i = 0; i < n; ++i) {
-    Eigen::VectorXd u(dim);
-    for (Eigen::Index j = 0; j < dim; ++j) u[j] = 0.45 + 0.1 * rng.uniform();
-    p.push_back(u);
-  }
-  return p;
-}
 
 /// The batch time at `ranks` ranks of the back-end's schedule (MpiBackend::drive): chunks
 /// handed out in order, two in flight per worker while more than one chunk per rank is left
@@ -151,7 +140,7 @@ int main(int argc, char** argv) {
   }
 
   TuningObjective objective(job, 1);
-  const auto unit = points(64, job.space.dim());
+  const auto unit = bench::centre_candidates(64, job.space.dim());
   std::vector<Candidate> candidates;
   for (const auto& u : unit) candidates.push_back(objective.candidate_at(job.space.to_params(u)));
   const auto& cases = objective.cases();
