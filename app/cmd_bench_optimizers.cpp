@@ -18,6 +18,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
+#include "app/mpi_flags.hpp"
+#if QUADTUNE_MPI
+#include "app/mpi_session.hpp"
+#endif
 #include "core/join.hpp"
 #include "report/markdown_table.hpp"
 #include "report/svg_plot.hpp"
@@ -31,6 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BenchOptimizersArgs {
+  MpiFlags mpi;
   OptimizerBenchmarkOptions options;
   std::string algorithms;  ///< comma-separated; empty: the default list
   std::string gains;       ///< base gains of a tuning problem; empty: the shipped untuned set, else paper
@@ -467,12 +472,34 @@ const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
   sub->add_option("--budgets", args->budgets, "... at these budgets (comma-separated), --seeds each");
   sub->add_option("--threads", o.threads, "runs side by side (0 = all cores)")->capture_default_str();
   sub->add_option("--out", args->out, "output directory")->capture_default_str();
+  // A chunk is one run per thread of a rank, and a run may take many minutes: no timeout
+  // unless one is asked for.
+  args->mpi.timeout_s = 0;
+  add_mpi_flags(sub, &args->mpi);
+  sub->remove_option(sub->get_option("--mpi-chunk"));
   sub->callback([args, sub, &exit_code] {
     std::string command = "quadtune bench-optimizers";
     for (const CLI::Option* opt : sub->get_options())
       if (opt->count() > 0 && opt->get_name() != "--help")
         for (const std::string& v : opt->results()) command += " " + opt->get_name() + " " + v;
-    exit_code = run_bench_optimizers(*args, command);
+    if (!args->mpi.on) {
+      exit_code = run_bench_optimizers(*args, command);
+      return;
+    }
+    check_mpi_usable("bench-optimizers", args->mpi);
+#if QUADTUNE_MPI
+    // Whole runs are the tasks: rank 0 reads back the finished ones, hands out the rest,
+    // writes every output; the others run what they are handed (run_benchmark_task).
+    exit_code = run_mpi_ranks(
+        args->mpi, args->options.threads,
+        [&](MpiBackend& b) {
+          args->options.spread = [&b](const std::string& setup, std::size_t n, const auto& done) {
+            b.run_tasks(setup, n, run_benchmark_task, [&](std::size_t i, const std::string& text) { done(i, text); });
+          };
+          return run_bench_optimizers(*args, command);
+        },
+        run_benchmark_task);
+#endif
   });
 });
 

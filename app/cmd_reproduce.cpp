@@ -2,12 +2,17 @@
 #include <iostream>
 
 #include "app/command_registry.hpp"
+#include "app/mpi_flags.hpp"
+#if QUADTUNE_MPI
+#include "app/mpi_session.hpp"
+#endif
 #include "app/progress.hpp"
 #include "app/stop_signal.hpp"
 #include "app/simd_flag.hpp"
 #include "service/job_store.hpp"
 #include "service/state_dir.hpp"
 #include "study/study.hpp"
+#include "tuner/validation.hpp"
 
 namespace quadtune::app {
 namespace {
@@ -29,7 +34,9 @@ struct ReproduceFlags {
   std::vector<std::string> robust_profiles = {"paper"};
   std::string simd;
   std::string state;  ///< a job store's state directory to register the report in ("" = none)
+  MpiFlags mpi;
 };
+
 
 // The flags a --resume must repeat (the study refuses job files that differ).
 std::string budget_flags(const ReproduceFlags& f) {
@@ -48,9 +55,10 @@ std::string budget_flags(const ReproduceFlags& f) {
   return s;
 }
 
-int run_reproduce(const ReproduceFlags& f) {
-  apply_simd_flag(f.simd);
+int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, ValidationExecutor* validation) {
   StudyOptions o;
+  o.backend = backend;
+  o.validation_executor = validation;
   o.quick = f.quick;
   o.out = f.out;
   o.threads = f.threads;
@@ -65,7 +73,6 @@ int run_reproduce(const ReproduceFlags& f) {
   o.robust_draws = f.robust_draws;
   o.robust_profiles = f.robust_profiles;
   if (auto e = o.validate()) throw UsageError(e->substr(e->find('.') + 1).insert(0, "--"));
-  install_stop_handlers();
   o.should_stop = [] { return stop_requested(); };
   ProgressPrinter progress("  ");
   o.on_status = [&](const std::string& s) {
@@ -111,6 +118,18 @@ int run_reproduce(const ReproduceFlags& f) {
               << " (quadtune serve: /reports/" << id << ")\n";
   }
   return 0;
+}
+
+int run_reproduce(const ReproduceFlags& f) {
+  apply_simd_flag(f.simd);
+  if (f.mpi.on) check_mpi_usable("reproduce", f.mpi);
+  // On every rank: under mpirun a SIGINT reaches them all, and the other ranks wait for rank 0
+  // to finish its batch and checkpoint instead of dying under it.
+  install_stop_handlers();
+#if QUADTUNE_MPI
+  if (f.mpi.on) return run_mpi_ranks(f.mpi, f.threads, [&](MpiBackend& b) { return reproduce_on(f, &b, &b); });
+#endif
+  return reproduce_on(f, nullptr, nullptr);
 }
 
 CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
@@ -162,6 +181,7 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
                   "profiles with a robust part, comma-separated (paper, default)")
       ->delimiter(',')
       ->capture_default_str();
+  add_mpi_flags(cmd, &f->mpi);
   cmd->callback([f, &exit_code] { exit_code = run_reproduce(*f); });
 });
 

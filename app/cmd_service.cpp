@@ -20,6 +20,10 @@
 #include "app/exit_codes.hpp"
 #include "app/flag_errors.hpp"
 #include "app/job_loading.hpp"
+#include "app/mpi_flags.hpp"
+#if QUADTUNE_MPI
+#include "app/mpi_session.hpp"
+#endif
 #include "app/progress.hpp"
 #include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
@@ -27,6 +31,8 @@
 #include "service/job_view.hpp"
 #include "service/state_dir.hpp"
 #include "service/worker.hpp"
+#include "tuner/simulation_backend.hpp"
+#include "tuner/validation.hpp"
 #include "tuner/gain_export.hpp"
 #include "tuner/job.hpp"
 
@@ -251,29 +257,42 @@ struct WorkerFlags {
   double poll = 5.0;
   int max_attempts = 3;
   std::string simd;
+  MpiFlags mpi;
 };
 
 int run_worker_command(const WorkerFlags& f) {
   apply_simd_flag(f.simd);
-  return with_store_errors([&] {
-    WorkerOptions o;
-    o.state_dir = resolve_state_dir(f.state);
-    o.threads = f.threads;
-    o.mode = f.once ? WorkerMode::Once : f.watch ? WorkerMode::Watch : WorkerMode::UntilEmpty;
-    o.lease_s = f.lease;
-    o.poll_s = f.poll;
-    o.max_attempts = f.max_attempts;
-    if (auto e = o.validate()) throw UsageError(*e);
-    install_stop_handlers();
-    o.should_stop = [] { return stop_requested(); };
-    o.log = [](const std::string& line) {
-      std::fprintf(stderr, "[%s] %s\n", fmt_time(unix_now()).c_str(), line.c_str());
-      std::fflush(stderr);
-    };
-    const WorkerSummary s = run_worker(o);
-    if (s.stopped && stop_signal() != 0) return 128 + stop_signal();
-    return 0;
-  });
+  WorkerOptions o;
+  o.threads = f.threads;
+  o.mode = f.once ? WorkerMode::Once : f.watch ? WorkerMode::Watch : WorkerMode::UntilEmpty;
+  o.lease_s = f.lease;
+  o.poll_s = f.poll;
+  o.max_attempts = f.max_attempts;
+  if (auto e = o.validate()) throw UsageError(*e);
+  if (f.mpi.on) check_mpi_usable("worker", f.mpi);
+  // On every rank: mpirun passes SIGINT/SIGTERM to all of them, and the other ranks must wait
+  // for rank 0 to checkpoint and re-queue the job rather than die under it.
+  install_stop_handlers();
+  o.should_stop = [] { return stop_requested(); };
+  o.log = [](const std::string& line) {
+    std::fprintf(stderr, "[%s] %s\n", fmt_time(unix_now()).c_str(), line.c_str());
+    std::fflush(stderr);
+  };
+  // Rank 0 alone opens the store and claims jobs; every job it runs is spread over the ranks.
+  auto work = [&](SimulationBackend* backend, ValidationExecutor* validation) {
+    return with_store_errors([&] {
+      o.state_dir = resolve_state_dir(f.state);
+      o.backend = backend;
+      o.validation_executor = validation;
+      const WorkerSummary s = run_worker(o);
+      if (s.stopped && stop_signal() != 0) return 128 + stop_signal();
+      return 0;
+    });
+  };
+#if QUADTUNE_MPI
+  if (f.mpi.on) return run_mpi_ranks(f.mpi, f.threads, [&](MpiBackend& b) { return work(&b, &b); });
+#endif
+  return work(nullptr, nullptr);
 }
 
 // --- results -----------------------------------------------------------------------------
@@ -409,6 +428,7 @@ CommandRegistrar worker_reg(53, [](CLI::App& root, int& exit_code) {
   cmd->add_option("--max-attempts", f->max_attempts,
                   "expired leases (dead workers) before a job is failed")
       ->capture_default_str();
+  add_mpi_flags(cmd, &f->mpi);
   cmd->callback([f, &exit_code] { exit_code = run_worker_command(*f); });
 });
 

@@ -1,6 +1,6 @@
 #pragma once
 // `--mpi` and its options, on the commands that can spread their runs over the ranks of an MPI
-// job (tune, validate; docs/distributed.md). They exist in every build, so that a build
+// job (tune, validate, reproduce, worker, bench-optimizers; docs/distributed.md). They exist in every build, so that a build
 // without MPI can say so instead of "unknown option".
 #include <string>
 

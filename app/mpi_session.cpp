@@ -27,6 +27,9 @@ struct MpiRuntime {
     MPI_Comm_size(comm, &size);
   }
   ~MpiRuntime() {
+    // No rank leaves before rank 0 has said why it stops (print_rank0_error): a rank that
+    // ends with a non-zero code makes mpirun kill the others at once.
+    MPI_Barrier(comm);
     MPI_Comm_free(&comm);
     MPI_Finalize();
   }
@@ -37,78 +40,15 @@ struct MpiRuntime {
   int size = 1;
 };
 
-void bcast_string(MPI_Comm comm, std::string& s) {
-  std::uint64_t n = s.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm);
-  s.resize(n);
-  // MPI counts are int: a job text over 2 GB is not a job text.
-  MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
-}
-
-std::string read_text(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw JobError(file + ": cannot read the file the job refers to");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
-int run_mpi_session(const MpiFlags& flags, int threads, const std::function<JobFile()>& load,
-                    const std::function<int(const JobFile&, MpiBackend&)>& rank0) {
-  MpiRuntime mpi;
+namespace {
+
+/// Every rank: its threads and host to rank 0; then the workers serve until rank 0's `body`
+/// returns on an MpiBackend over all ranks. Every rank ends with rank 0's exit code.
+int serve_or_drive(const MpiRuntime& mpi, const MpiFlags& flags, int threads,
+                   const std::function<int(MpiBackend&)>& body, const MpiTaskHandler& tasks = {}) {
   const MPI_Comm comm = mpi.comm;
-
-  // 1. Rank 0 loads the job; the verdict goes to every rank before anything else.
-  JobFile jf;
-  std::exception_ptr load_error;
-  int status = 0;
-  ReferencedFiles referenced;
-  if (mpi.rank == 0) {
-    try {
-      jf = load();
-      if (jf.spec.base_gains_source != "paper")
-        referenced[jf.spec.base_gains_source] = read_text(jf.spec.base_gains_source);
-    } catch (const std::exception& e) {
-      load_error = std::current_exception();
-      status = exit_code_for(e);
-    }
-  }
-  MPI_Bcast(&status, 1, MPI_INT, 0, comm);
-  if (status != 0) {
-    if (mpi.rank == 0) std::rethrow_exception(load_error);  // main prints it, as without MPI
-    return status;
-  }
-
-  // 2. The job's text and the files it refers to, from rank 0 to all.
-  std::string text = jf.text, origin = jf.spec.file.string();
-  bcast_string(comm, text);
-  bcast_string(comm, origin);
-  std::uint64_t files = referenced.size();
-  MPI_Bcast(&files, 1, MPI_UINT64_T, 0, comm);
-  auto it = referenced.begin();
-  for (std::uint64_t i = 0; i < files; ++i) {
-    std::string path = mpi.rank == 0 ? it->first : std::string();
-    std::string contents = mpi.rank == 0 ? it->second : std::string();
-    bcast_string(comm, path);
-    bcast_string(comm, contents);
-    if (mpi.rank == 0) ++it;
-    else referenced[path] = contents;
-  }
-  if (mpi.rank != 0) {
-    try {
-      jf.text = text;
-      jf.spec = parse_job_text(text, origin, std::filesystem::path(origin).parent_path(), &referenced);
-    } catch (const std::exception& e) {
-      // Rank 0 parsed the same text: only a different binary on this node can get here.
-      std::cerr << "quadtune: MPI rank " << mpi.rank << ": the job rank 0 sent does not parse here: "
-                << e.what() << "\n";
-      MPI_Abort(comm, 1);
-    }
-  }
-
-  // 3. Every rank's threads and host, for chunk sizes and messages.
   const int my_threads = ThreadPool(threads).threads();
   std::vector<int> all_threads(static_cast<std::size_t>(mpi.size));
   MPI_Gather(&my_threads, 1, MPI_INT, all_threads.data(), 1, MPI_INT, 0, comm);
@@ -120,7 +60,7 @@ int run_mpi_session(const MpiFlags& flags, int threads, const std::function<JobF
 
   if (mpi.rank != 0) {
     try {
-      return serve_mpi_worker(comm, jf.spec, my_threads);
+      return serve_mpi_worker(comm, my_threads, tasks);
     } catch (const std::exception& e) {
       std::cerr << "quadtune: MPI rank " << mpi.rank << " (host " << host << "): " << e.what() << "\n";
       MPI_Abort(comm, 1);
@@ -138,7 +78,7 @@ int run_mpi_session(const MpiFlags& flags, int threads, const std::function<JobF
   MpiBackend backend(comm, std::move(ranks), my_threads, bo);
   int code = 0;
   try {
-    code = rank0(jf, backend);
+    code = body(backend);
   } catch (const std::exception& e) {
     backend.finish(exit_code_for(e));
     throw;
@@ -148,6 +88,58 @@ int run_mpi_session(const MpiFlags& flags, int threads, const std::function<JobF
   }
   backend.finish(code);
   return code;
+}
+
+int run_loaded(const MpiRuntime& mpi, const MpiFlags& flags, int threads, const std::function<JobFile()>& load,
+               const std::function<int(const JobFile&, MpiBackend&)>& rank0) {
+  // Rank 0 loads the job; the verdict goes to every rank before anything else, so that a bad
+  // job stops them all before any evaluates.
+  JobFile jf;
+  std::exception_ptr load_error;
+  int status = 0;
+  if (mpi.rank == 0) {
+    try {
+      jf = load();
+    } catch (const std::exception& e) {
+      load_error = std::current_exception();
+      status = exit_code_for(e);
+    }
+  }
+  MPI_Bcast(&status, 1, MPI_INT, 0, mpi.comm);
+  if (status != 0) {
+    if (mpi.rank == 0) std::rethrow_exception(load_error);  // printed once, by print_rank0_error
+    return status;
+  }
+  return serve_or_drive(mpi, flags, threads, [&](MpiBackend& backend) {
+    backend.begin_job(jf.spec, jf.text);
+    return rank0(jf, backend);
+  });
+}
+
+
+/// Rank 0's error, printed as main prints it but while MPI still runs (see ~MpiRuntime).
+int print_rank0_error(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::cerr << "quadtune: error: " << e.what() << "\n" << std::flush;
+    return exit_code_for(e);
+  }
+}
+
+}  // namespace
+
+int run_mpi_session(const MpiFlags& flags, int threads, const std::function<JobFile()>& load,
+                    const std::function<int(const JobFile&, MpiBackend&)>& rank0) {
+  MpiRuntime mpi;
+  return print_rank0_error([&] { return run_loaded(mpi, flags, threads, load, rank0); });
+}
+
+
+int run_mpi_ranks(const MpiFlags& flags, int threads, const std::function<int(MpiBackend&)>& rank0,
+                  const MpiTaskHandler& tasks) {
+  MpiRuntime mpi;
+  return print_rank0_error([&] { return serve_or_drive(mpi, flags, threads, rank0, tasks); });
 }
 
 }  // namespace quadtune::app

@@ -238,6 +238,8 @@ class JobRunner {
     t.resume = resume;
     t.out = dir;
     t.log_to_file = true;
+    t.backend = o_.backend;
+    t.validation_executor = o_.validation_executor;
     t.should_stop = [&] {
       if (cause != StopCause::None) return true;
       if (heartbeat.lost()) {

@@ -28,6 +28,9 @@
 
 namespace quadtune {
 
+class SimulationBackend;
+class ValidationExecutor;
+
 enum class WorkerMode {
   Once,        ///< one job (or none), then return
   UntilEmpty,  ///< until no job is queued
@@ -53,6 +56,10 @@ struct WorkerOptions {
   std::function<bool()> should_stop;
   /// One line per event, without a newline (claimed, finished, re-queued, progress ...).
   std::function<void(const std::string&)> log;
+  /// Where every job's simulations and closing validation run (not owned; null: this
+  /// process's threads). `worker --mpi` sets both to its MpiBackend (TuneOptions::backend).
+  SimulationBackend* backend = nullptr;
+  ValidationExecutor* validation_executor = nullptr;
 
   /// Empty when valid; otherwise e.g. "worker.lease_s = 0: must be positive".
   [[nodiscard]] std::optional<std::string> validate() const;

@@ -232,6 +232,8 @@ bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::str
     to.out = run_dir;
     to.should_stop = o.should_stop;
     to.on_progress = o.on_progress;
+    to.backend = o.backend;
+    to.validation_executor = o.validation_executor;
     const TuneResult tr = run_tuning_job(job, text, to);
     if (tr.interrupted) return false;
   }
@@ -418,6 +420,8 @@ StudyResult run_study(const StudyOptions& o) {
         vo.runs = static_cast<std::size_t>(runs);
         vo.threads = o.threads;
         vo.gains_file = p.gains_file.string();
+        vo.executor = o.validation_executor;
+        if (vo.executor) vo.executor->begin_job(job, job_text_read);
         const ValidationResult vr = validate_gains(job, p.gains, vo);
         fs::create_directories(dir);
         write_file_atomically(inputs_file, inputs_text);

@@ -57,6 +57,10 @@ struct StudyOptions {
   std::function<bool()> should_stop;
   std::function<void(const std::string&)> on_status;  ///< one line per step, for people
   std::function<void(const TuneProgress&)> on_progress;  ///< inside each tuning run
+  /// Where the tunings' simulations and the validations run (not owned; null: this process's
+  /// threads): `reproduce --mpi` sets both to its MpiBackend. Results do not depend on it.
+  SimulationBackend* backend = nullptr;
+  ValidationExecutor* validation_executor = nullptr;
 
   [[nodiscard]] std::optional<std::string> validate() const;
   long effective_generations() const { return quick ? 6 : generations; }

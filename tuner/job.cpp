@@ -328,6 +328,7 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   }
   JobSpec job;
   job.file = origin;
+  job.base_dir = base_dir;
   TableReader r(root, "", origin);
   job.name = std::filesystem::path(origin).stem().string();
   read_fields(r, job_schema(), job);

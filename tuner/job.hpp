@@ -33,6 +33,7 @@ struct JobScenario {
 
 struct JobSpec {
   std::filesystem::path file;     ///< where it was read from (for messages)
+  std::filesystem::path base_dir; ///< what its relative paths were resolved against
   std::string name;
   std::uint64_t seed = 1;         ///< optimizer seed
   std::filesystem::path output;   ///< output directory

@@ -1,6 +1,9 @@
 #include "tuner/mpi_backend.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -13,6 +16,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "core/gain_set.hpp"
 #include "tuner/case_set.hpp"
 #include "tuner/job.hpp"
 
@@ -211,6 +215,33 @@ class Backoff {
   double s_ = 10e-6;
 };
 
+/// Tasks [b, e) of one setup on up to `threads` threads, each result at its index.
+std::vector<std::string> run_tasks_here(const MpiTaskHandler& handler, const std::string& setup, std::size_t b,
+                                        std::size_t e, int threads) {
+  std::vector<std::string> out(e - b);
+  std::atomic<std::size_t> next{b};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t i = next++; i < e; i = next++) {
+      try {
+        out[i - b] = handler(setup, i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    const std::size_t n = std::min<std::size_t>(e - b, static_cast<std::size_t>(std::max(1, threads)));
+    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work);
+    work();
+  }
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
 }  // namespace
 
 // --- rank 0 ------------------------------------------------------------------------------
@@ -226,6 +257,30 @@ MpiBackend::MpiBackend(MPI_Comm comm, std::vector<MpiRankInfo> ranks, int thread
 
 MpiBackend::~MpiBackend() {
   if (!finished_) finish(0);
+}
+
+void MpiBackend::begin_job(const JobSpec& job, const std::string& job_text) {
+  // A tuning and its closing validation announce the same job: once is enough.
+  if (job_sent_ && job_text == job_text_ && job.file == job_file_) return;
+  Writer w;
+  w.put_string(job_text);
+  w.put_string(job.file.string());
+  w.put_string(job.base_dir.string());
+  // The one file a job refers to, as the gains this rank parsed from it (not read again: the
+  // file may have changed since), under the name parse_job_text looks it up by.
+  if (job.base_gains_source == "paper") {
+    w.put<std::uint64_t>(0);
+  } else {
+    std::filesystem::path p(job.base_gains_source);
+    if (p.is_relative()) p = job.base_dir / p;
+    w.put<std::uint64_t>(1);
+    w.put_string(p.lexically_normal().string());
+    w.put_string(to_json(job.base_gains).dump());
+  }
+  for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagJob, w.bytes());
+  job_sent_ = true;
+  job_text_ = job_text;
+  job_file_ = job.file;
 }
 
 void MpiBackend::finish(int exit_code) {
@@ -420,15 +475,76 @@ void MpiBackend::run(const ValidationPlan& plan, std::span<ValidationRunRecord> 
   drive(plan.batches(), chunk, d);
 }
 
+void MpiBackend::run_tasks(const std::string& setup, std::size_t n, const MpiTaskHandler& compute,
+                           const std::function<void(std::size_t, std::string)>& take) {
+  ++task_;
+  Writer w;
+  w.put<std::uint64_t>(task_);
+  w.put_string(setup);
+  for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagTasks, w.bytes());
+  // One task per thread of the rank: a task (a whole optimizer run) is long.
+  std::vector<long> chunk(static_cast<std::size_t>(ranks()));
+  for (int r = 0; r < ranks(); ++r) chunk[static_cast<std::size_t>(r)] = std::max(1, ranks_[static_cast<std::size_t>(r)].threads);
+  struct Tasks {
+    MpiBackend& self;
+    const std::string& setup;
+    const MpiTaskHandler& compute;
+    const std::function<void(std::size_t, std::string)>& take_one;
+    const char* what() const { return "runs"; }
+    void local(std::size_t b, std::size_t e) {
+      std::vector<std::string> out = run_tasks_here(compute, setup, b, e, self.local_.threads());
+      for (std::size_t i = b; i < e; ++i) take_one(i, std::move(out[i - b]));
+    }
+    void take(Reader& r, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) take_one(i, r.get_string());
+    }
+  } d{*this, setup, compute, take};
+  drive(n, chunk, d);
+}
+
 // --- the other ranks -----------------------------------------------------------------------
 
-int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads) {
-  ThreadBackend backend(threads);
-  const CaseSet cases = CaseSet::for_tuning(job);
-  const SimSetup& s0 = cases.setup(0);
-  const ControllerContext context{s0.nominal, s0.controller};
+namespace {
 
-  enum class Task { None, Tuning, Validation } kind = Task::None;
+/// A worker rank's current job, parsed from what rank 0 sent, with the cases its batches index.
+struct WorkerJob {
+  explicit WorkerJob(JobSpec j)
+      : job(std::move(j)),
+        cases(CaseSet::for_tuning(job)),
+        context{cases.setup(0).nominal, cases.setup(0).controller} {}
+  JobSpec job;
+  CaseSet cases;
+  ControllerContext context;
+};
+
+std::unique_ptr<WorkerJob> read_job(Reader& r) {
+  const std::string text = r.get_string(), origin = r.get_string(), base_dir = r.get_string();
+  ReferencedFiles files;
+  const auto n = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::string path = r.get_string();
+    files[path] = r.get_string();
+  }
+  try {
+    return std::make_unique<WorkerJob>(parse_job_text(text, origin, base_dir, &files));
+  } catch (const std::exception& e) {
+    // Rank 0 parsed the same text: only a different binary on this node can get here.
+    throw std::runtime_error(std::string("the job rank 0 sent does not parse here: ") + e.what());
+  }
+}
+
+}  // namespace
+
+int serve_mpi_worker(MPI_Comm comm, int threads, const MpiTaskHandler& tasks) {
+  ThreadBackend backend(threads);
+  std::string task_setup;
+  std::unique_ptr<WorkerJob> current;
+  auto job = [&]() -> WorkerJob& {
+    if (!current) throw std::logic_error("MPI: work before any job");
+    return *current;
+  };
+
+  enum class Task { None, Tuning, Validation, Tasks } kind = Task::None;
   std::uint64_t task = 0;
   std::vector<Candidate> candidates;
   std::unique_ptr<ValidationPlan> plan;
@@ -461,14 +577,20 @@ int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads) {
         case kMpiTagStop:
           reap(true);
           return r.get<int>();
+        case kMpiTagJob:
+          plan.reset();  // both may refer to the job being replaced
+          candidates.clear();
+          current = read_job(r);
+          kind = Task::None;
+          break;
         case kMpiTagBatch: {
           task = r.get<std::uint64_t>();
           const auto n = r.get<std::uint64_t>(), S = r.get<std::uint64_t>();
-          if (S != cases.size())
+          if (S != job().cases.size())
             throw std::logic_error("MPI: rank 0 has " + std::to_string(S) + " cases per candidate, this rank " +
-                                   std::to_string(cases.size()) + ": not the same job");
+                                   std::to_string(job().cases.size()) + ": not the same job");
           candidates.clear();
-          for (std::uint64_t c = 0; c < n; ++c) candidates.push_back(get_candidate(r, context));
+          for (std::uint64_t c = 0; c < n; ++c) candidates.push_back(get_candidate(r, job().context));
           kind = Task::Tuning;
           break;
         }
@@ -480,11 +602,17 @@ int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads) {
           o.record_envelope = r.get<std::uint8_t>() != 0;
           o.envelope_dt = r.get<double>();
           const GainSet gains = get_gains(r);
-          plan = std::make_unique<ValidationPlan>(job, gains, o);
+          plan = std::make_unique<ValidationPlan>(job().job, gains, o);
           records.assign(plan->runs(), ValidationRunRecord{});
           kind = Task::Validation;
           break;
         }
+        case kMpiTagTasks:
+          if (!tasks) throw std::logic_error("MPI: runs sent to a command that has none");
+          task = r.get<std::uint64_t>();
+          task_setup = r.get_string();
+          kind = Task::Tasks;
+          break;
         case kMpiTagChunk: {
           if (r.get<std::uint64_t>() != task) throw std::logic_error("MPI: a chunk of another batch");
           const auto b = r.get<std::uint64_t>(), e = r.get<std::uint64_t>();
@@ -510,9 +638,13 @@ int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads) {
     const double t0 = now_s();
     if (kind == Task::Tuning) {
       std::vector<RunOutcome> out(e - b);
-      backend.run_range(candidates, cases.cases(), b, e, out);
+      backend.run_range(candidates, job().cases.cases(), b, e, out);
       w.put<double>(now_s() - t0);
       w.put_array(out.data(), out.size());
+    } else if (kind == Task::Tasks) {
+      const std::vector<std::string> results = run_tasks_here(tasks, task_setup, b, e, threads);
+      w.put<double>(now_s() - t0);
+      for (const std::string& x : results) w.put_string(x);
     } else {
       plan->run_batches(b, e, threads, records);
       w.put<double>(now_s() - t0);

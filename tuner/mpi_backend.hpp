@@ -14,6 +14,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,11 @@ struct MpiBackendOptions {
   /// Validation batches (up to 8 runs each) per chunk; 0: the rank's threads.
   long chunk_batches = 0;
 };
+
+/// Work whose unit is larger than a simulation (a whole optimizer run of bench-optimizers):
+/// task `i` of a `setup` (text the command defines) computed into text. Called on any thread;
+/// must give the same text for the same (setup, i) on every rank.
+using MpiTaskHandler = std::function<std::string(const std::string& setup, std::size_t i)>;
 
 /// What the messages cost: the figures of bench/bench_mpi_batch.cpp.
 struct MpiBatchStats {
@@ -68,8 +75,17 @@ class MpiBackend final : public SimulationBackend, public ValidationExecutor {
            std::span<RunOutcome> out) override;
   void run(const ValidationPlan& plan, std::span<ValidationRunRecord> records,
            const std::function<void(std::size_t batch)>& on_batch) override;
+  /// Sends the job to every worker rank (its text, and the base gains it refers to) unless it
+  /// is the job they have: a worker rank evaluates only the job it was last sent.
+  void begin_job(const JobSpec& job, const std::string& job_text) override;
   [[nodiscard]] int threads() const override { return local_.threads(); }
   [[nodiscard]] const char* name() const override { return "mpi"; }
+
+  /// Tasks [0, n) of `setup`, spread over the ranks one task per thread at a time (rank 0's
+  /// own with `compute`, the others' with the handler they serve with); take(i, result) is
+  /// called on this thread for every task, in no particular order.
+  void run_tasks(const std::string& setup, std::size_t n, const MpiTaskHandler& compute,
+                 const std::function<void(std::size_t, std::string)>& take);
 
   /// Sends every worker the stop message with the exit code it should end with (once).
   void finish(int exit_code);
@@ -88,13 +104,18 @@ class MpiBackend final : public SimulationBackend, public ValidationExecutor {
   MpiBackendOptions options_;
   std::uint64_t task_ = 0;  // numbers every batch and validation, so a stale message is caught
   bool finished_ = false;
+  bool job_sent_ = false;
+  std::string job_text_;
+  std::filesystem::path job_file_;
   MpiBatchStats stats_;
 };
 
-/// A worker rank's loop: receives batches and chunks from rank 0, evaluates them on `threads`
-/// threads, sends the outcomes back, until rank 0 says stop. Returns the exit code rank 0
-/// sent. `job` must be the job rank 0 runs (parsed from the text it sent).
-int serve_mpi_worker(MPI_Comm comm, const JobSpec& job, int threads);
+/// A worker rank's loop: receives jobs, batches and chunks from rank 0, evaluates them on
+/// `threads` threads, sends the outcomes back, until rank 0 says stop. Returns the exit code
+/// rank 0 sent. A batch is of the job rank 0 sent last (MpiBackend::begin_job), so one MPI job
+/// can run many quadtune jobs (worker --mpi, reproduce --mpi).
+/// `tasks` computes what run_tasks hands out (empty: the command has none).
+int serve_mpi_worker(MPI_Comm comm, int threads, const MpiTaskHandler& tasks = {});
 
 /// The tags of the protocol (docs/distributed.md#protocol).
 enum MpiTag : int {
@@ -102,6 +123,8 @@ enum MpiTag : int {
   kMpiTagChunk = 12,       ///< rank 0 -> worker: pairs [begin, end) of the current batch
   kMpiTagResult = 13,      ///< worker -> rank 0: their outcomes
   kMpiTagValidation = 14,  ///< rank 0 -> worker: a validation plan's gains and options
+  kMpiTagJob = 15,         ///< rank 0 -> worker: the job the next batches are of
+  kMpiTagTasks = 16,       ///< rank 0 -> worker: the setup of run_tasks' tasks
   kMpiTagStop = 19,        ///< rank 0 -> worker: leave the loop with this exit code
 };
 

@@ -63,22 +63,29 @@ nlohmann::json run_to_json(const BenchmarkRun& r, const nlohmann::json& key) {
           {"trace", trace}};
 }
 
+/// run_to_json's inverse; throws on a malformed one.
+BenchmarkRun run_from_json(const nlohmann::json& j) {
+  const nlohmann::json& key = j.at("key");
+  BenchmarkRun r;
+  r.algorithm = key.at("algorithm").get<std::string>();
+  r.seed = key.at("seed").get<std::uint64_t>();
+  r.best = from_finite(j.at("best").get<double>());
+  r.evaluations = j.at("evaluations").get<long>();
+  r.stop_reason = j.at("stop_reason").get<std::string>();
+  r.message = j.at("message").get<std::string>();
+  r.wall_s = j.at("wall_s").get<double>();
+  for (const auto& p : j.at("trace"))
+    r.trace.push_back({p.at(0).get<long>(), from_finite(p.at(1).get<double>()), p.at(2).get<double>()});
+  return r;
+}
+
 std::optional<BenchmarkRun> cached_run(const std::filesystem::path& file, const nlohmann::json& key) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     if (j.at("key") != key) return std::nullopt;
-    BenchmarkRun r;
-    r.algorithm = key.at("algorithm").get<std::string>();
-    r.seed = key.at("seed").get<std::uint64_t>();
-    r.best = from_finite(j.at("best").get<double>());
-    r.evaluations = j.at("evaluations").get<long>();
-    r.stop_reason = j.at("stop_reason").get<std::string>();
-    r.message = j.at("message").get<std::string>();
-    r.wall_s = j.at("wall_s").get<double>();
-    for (const auto& p : j.at("trace"))
-      r.trace.push_back({p.at(0).get<long>(), from_finite(p.at(1).get<double>()), p.at(2).get<double>()});
+    BenchmarkRun r = run_from_json(j);
     r.from_cache = true;
     return r;
   } catch (const std::exception&) {
@@ -97,14 +104,31 @@ void save_run(const std::filesystem::path& file, const nlohmann::json& j) {
   std::filesystem::rename(tmp, file);
 }
 
+std::string default_base_gains(const std::string& controller, const std::string& gains_dir) {
+  if (!gains_dir.empty()) {
+    const std::filesystem::path f = std::filesystem::path(gains_dir) / (controller + ".json");
+    if (std::filesystem::exists(f)) return f.string();
+  }
+  return "paper";
+}
+
+/// The base gains a tuning problem starts from: "paper" or a file.
+std::string base_gains_of(const OptimizerBenchmarkOptions& o) {
+  const auto tp = tuning_problem(o.problem);
+  if (!tp) return "paper";
+  return o.base_gains.empty() ? default_base_gains(tp->controller, o.gains_dir) : o.base_gains;
+}
+
 /// The problem one run minimises: a fresh batch objective per run (TuningObjective keeps
 /// scratch space, so runs on different workers must not share one).
 class Problem {
  public:
-  explicit Problem(const OptimizerBenchmarkOptions& o) {
+  /// `referenced`: the base gains' text by path, for a process that must not read files
+  /// (bench-optimizers --mpi); null: read them.
+  explicit Problem(const OptimizerBenchmarkOptions& o, const ReferencedFiles* referenced = nullptr) {
     if (const auto tp = tuning_problem(o.problem)) {
-      const std::string gains = o.base_gains.empty() ? default_base_gains(tp->controller, o.gains_dir) : o.base_gains;
-      job_ = std::make_unique<JobSpec>(parse_job_text(job_text(*tp, gains), "bench-optimizers " + o.problem, "."));
+      const std::string gains = base_gains_of(o);
+      job_ = std::make_unique<JobSpec>(parse_job_text(job_text(*tp, gains), "bench-optimizers " + o.problem, ".", referenced));
       dim_ = job_->space.dim();
       // Log bounds [g0/10, 10 g0]: the centre of the cube is g0.
       x0_ = Eigen::VectorXd::Constant(dim_, 0.5);
@@ -164,14 +188,6 @@ class Problem {
            "[constraints]\ntheorem1 = true\n";
     }
     return t + "[budget]\nmax_evaluations = 1000\n";  // unused: the benchmark sets its own budget
-  }
-
-  static std::string default_base_gains(const std::string& controller, const std::string& gains_dir) {
-    if (!gains_dir.empty()) {
-      const std::filesystem::path f = std::filesystem::path(gains_dir) / (controller + ".json");
-      if (std::filesystem::exists(f)) return f.string();
-    }
-    return "paper";
   }
 
   std::unique_ptr<JobSpec> job_;
@@ -345,6 +361,45 @@ std::vector<EcdfPoint> OptimizerBenchmarkResult::ecdf(const std::string& algorit
   return ecdf_of(std::move(hits), pairs, options.budget);
 }
 
+std::string benchmark_task_setup(const OptimizerBenchmarkOptions& o, const std::vector<std::size_t>& runs) {
+  nlohmann::json j = {{"problem", o.problem}, {"dim", o.dim},     {"shift", o.shift},
+                      {"budget", o.budget},   {"seeds", o.seeds}, {"algorithms", o.algorithms},
+                      {"runs", runs}};
+  // The base gains by name and text: the process that runs a task reads no file.
+  const std::string gains = base_gains_of(o);
+  j["base_gains"] = gains;
+  if (gains != "paper") {
+    std::filesystem::path p(gains);
+    if (p.is_relative()) p = std::filesystem::path(".") / p;  // as parse_job_text resolves it
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw std::runtime_error(gains + ": cannot read the base gains");
+    std::stringstream text;
+    text << in.rdbuf();
+    j["referenced"] = {{p.lexically_normal().string(), text.str()}};
+  }
+  return j.dump();
+}
+
+std::string run_benchmark_task(const std::string& setup, std::size_t i) {
+  const nlohmann::json j = nlohmann::json::parse(setup);
+  OptimizerBenchmarkOptions o;
+  o.problem = j.at("problem").get<std::string>();
+  o.dim = j.at("dim").get<int>();
+  o.shift = j.at("shift").get<double>();
+  o.budget = j.at("budget").get<long>();
+  o.seeds = j.at("seeds").get<int>();
+  o.algorithms = j.at("algorithms").get<std::vector<std::string>>();
+  o.base_gains = j.at("base_gains").get<std::string>();
+  ReferencedFiles referenced;
+  if (j.contains("referenced")) referenced = j.at("referenced").get<ReferencedFiles>();
+  const Problem problem(o, &referenced);
+  const std::size_t k = j.at("runs").at(i).get<std::size_t>(), K = static_cast<std::size_t>(o.seeds);
+  const std::string& algorithm = o.algorithms.at(k / K);
+  const auto seed = static_cast<std::uint64_t>(k % K + 1);
+  const BenchmarkRun run = run_one(problem, algorithm, seed, o.budget);
+  return run_to_json(run, run_key(o, problem.description(), algorithm, seed)).dump();
+}
+
 OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions& options) {
   if (auto err = options.validate()) throw std::invalid_argument(*err);
   const auto t0 = std::chrono::steady_clock::now();
@@ -372,6 +427,37 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   std::exception_ptr failure;
   std::mutex failure_mutex;
   if (!o.cache_dir.empty()) std::filesystem::create_directories(o.cache_dir);
+  auto cache_file = [&](const std::string& algorithm, std::uint64_t seed) {
+    return o.cache_dir.empty() ? std::filesystem::path()
+                               : std::filesystem::path(o.cache_dir) / (algorithm + "-s" + std::to_string(seed) + ".json");
+  };
+  if (o.spread) {
+    // The runs not read back go out as tasks of one setup; each comes back as its JSON.
+    std::vector<std::size_t> todo;
+    for (std::size_t k = 0; k < A * K; ++k) {
+      const std::string& algorithm = o.algorithms[k / K];
+      const auto seed = static_cast<std::uint64_t>(k % K + 1);
+      if (seed > 1 && is_deterministic(algorithm)) continue;
+      const std::filesystem::path file = cache_file(algorithm, seed);
+      std::optional<BenchmarkRun> cached =
+          file.empty() ? std::nullopt : cached_run(file, run_key(o, problem.description(), algorithm, seed));
+      if (!cached) {
+        todo.push_back(k);
+        continue;
+      }
+      res.runs[k] = std::move(*cached);
+      if (o.on_run) o.on_run(res.runs[k]);
+    }
+    o.spread(benchmark_task_setup(o, todo), todo.size(), [&](std::size_t i, const std::string& text) {
+      const std::size_t k = todo.at(i);
+      const std::string& algorithm = o.algorithms[k / K];
+      const auto seed = static_cast<std::uint64_t>(k % K + 1);
+      res.runs[k] = run_from_json(nlohmann::json::parse(text));
+      const std::filesystem::path file = cache_file(algorithm, seed);
+      if (!file.empty()) save_run(file, run_to_json(res.runs[k], run_key(o, problem.description(), algorithm, seed)));
+      if (o.on_run) o.on_run(res.runs[k]);
+    });
+  }
   auto work = [&] {
     for (std::size_t k = next++; k < A * K; k = next++) {
       const std::string& algorithm = o.algorithms[k / K];
@@ -379,9 +465,7 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
       if (seed > 1 && is_deterministic(algorithm)) continue;  // seed 1's run, copied below
       try {
         const nlohmann::json key = run_key(o, problem.description(), algorithm, seed);
-        const std::filesystem::path file =
-            o.cache_dir.empty() ? std::filesystem::path()
-                                : std::filesystem::path(o.cache_dir) / (algorithm + "-s" + std::to_string(seed) + ".json");
+        const std::filesystem::path file = cache_file(algorithm, seed);
         std::optional<BenchmarkRun> cached = file.empty() ? std::nullopt : cached_run(file, key);
         res.runs[k] = cached ? std::move(*cached) : run_one(problem, algorithm, seed, o.budget);
         if (!file.empty() && !res.runs[k].from_cache) save_run(file, run_to_json(res.runs[k], key));
@@ -395,7 +479,7 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
       }
     }
   };
-  {
+  if (!o.spread) {
     std::vector<std::jthread> pool;
     for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
     work();

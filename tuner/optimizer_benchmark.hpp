@@ -70,6 +70,12 @@ struct OptimizerBenchmarkOptions {
   int threads = 0;                  ///< workers running runs side by side; 0 = all cores
   /// Called after each run (run now or read from the cache), one call at a time: progress.
   std::function<void(const BenchmarkRun&)> on_run;
+  /// Where the runs that are not read back run (bench-optimizers --mpi: MpiBackend::run_tasks
+  /// over the ranks); empty: `threads` threads of this process. It must call done(i, text)
+  /// once for every task i < n, on the calling thread, with run_benchmark_task(setup, i).
+  std::function<void(const std::string& setup, std::size_t n,
+                     const std::function<void(std::size_t i, const std::string& text)>& done)>
+      spread;
 
   /// e.g. "budget = 10: cuckoo search needs at least one population (15 nests)".
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -145,6 +151,13 @@ struct OptimizerBenchmarkResult {
 /// Runs the benchmark. Throws std::invalid_argument with the validate() text (or an unknown
 /// algorithm's message), and whatever reading the base gains throws.
 [[nodiscard]] OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions& options);
+
+/// The tasks of `spread`: the setup of the given runs (index = algorithm x seeds + seed - 1)
+/// of a benchmark, self-contained (the base gains' text included: a process that runs a task
+/// reads no file), and task i of it run into the run's JSON text. The same (setup, i) gives the
+/// same run on any process of the same binary but for its wall times.
+[[nodiscard]] std::string benchmark_task_setup(const OptimizerBenchmarkOptions& o, const std::vector<std::size_t>& runs);
+[[nodiscard]] std::string run_benchmark_task(const std::string& setup, std::size_t i);
 
 /// Quantile q in [0, 1] of the values by linear interpolation between order statistics
 /// (type 7, the default of R and numpy); NaN for no values.

@@ -16,6 +16,8 @@
 
 namespace quadtune {
 
+struct JobSpec;
+
 /// A candidate's controller, built and validated once for all its runs; empty when its gains
 /// could not build one (then every run of it gets the failure penalty, `error` says why).
 struct Candidate {
@@ -52,6 +54,10 @@ class SimulationBackend {
   /// out.size() == candidates.size() * scenarios.size().
   virtual void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
                    std::span<RunOutcome> out) = 0;
+  /// The job the next batches' cases come from, and its text (what parse_job_text read). A
+  /// back-end whose simulations run in other processes hands them the job here (MpiBackend);
+  /// one in this process needs nothing. Called once per job, before its first batch.
+  virtual void begin_job(const JobSpec& /*job*/, const std::string& /*job_text*/) {}
   /// Threads of this process that evaluate.
   [[nodiscard]] virtual int threads() const = 0;
   [[nodiscard]] virtual const char* name() const = 0;

@@ -170,6 +170,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   const auto log = make_log(dir, o.log_to_file);
 
   EvaluationLog elog(dir.path(), o.resume);
+  if (o.backend) o.backend->begin_job(job, job_text);
+  if (o.validation_executor) o.validation_executor->begin_job(job, job_text);
   TuningObjective objective = o.backend ? TuningObjective(job, std::make_unique<LentBackend>(*o.backend))
                                          : TuningObjective(job, o.threads);
   log->info("{} job '{}' ({}), controller {}, algorithm {}, seed {}, {} free gains, {} scenarios, {} threads",

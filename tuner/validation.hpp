@@ -145,6 +145,8 @@ class ValidationPlan {
 class ValidationExecutor {
  public:
   virtual ~ValidationExecutor();
+  /// As SimulationBackend::begin_job: the job the next plans are of, before the first.
+  virtual void begin_job(const JobSpec& /*job*/, const std::string& /*job_text*/) {}
   /// Fills every record (records.size() == plan.runs()); calls on_batch(b) once per batch b
   /// as it finishes, one call at a time, on the calling thread or a worker thread.
   virtual void run(const ValidationPlan& plan, std::span<ValidationRunRecord> records,

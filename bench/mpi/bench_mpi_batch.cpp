@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     std::sort(round_trips.begin(), round_trips.end());
   }
   if (rank != 0) {
-    const int code = serve_mpi_worker(comm, job, 1);
+    const int code = serve_mpi_worker(comm, 1);
     MPI_Comm_free(&comm);
     MPI_Finalize();
     return code;
@@ -149,6 +149,7 @@ int main(int argc, char** argv) {
 
   std::vector<MpiRankInfo> ranks(static_cast<std::size_t>(size), MpiRankInfo{1, "local"});
   MpiBackend backend(comm, ranks, 1, MpiBackendOptions{});
+  backend.begin_job(job, kJob);
   backend.run(candidates, cases, reference);  // warm-up (first-touch, lane dispatch)
   backend.reset_stats();
   std::vector<double> batch_s;

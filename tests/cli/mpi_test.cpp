@@ -1,7 +1,10 @@
-// tune --mpi and validate --mpi (docs/distributed.md): the outputs equal the plain run's bit
-// for bit at 1, 2 and 3 ranks; a rank killed mid-run, then --resume on 2 ranks, ends with the
-// plain run's result; a hung rank is caught by the chunk timeout; bad input exits 2 before any
-// rank evaluates. In a build without MPI, --mpi says so (exit 2).
+// quadtune on MPI (docs/distributed.md): tune --mpi and validate --mpi give the plain run's
+// outputs bit for bit at 1, 2 and 3 ranks; a worker under MPI drains two jobs, each once, with
+// the plain worker's results; the quick study on 2 ranks writes the plain study's tables;
+// bench-optimizers' runs spread over 3 ranks are the plain runs; a rank killed mid-run, then
+// --resume on 2 ranks, ends with the plain run's result; a hung rank is caught by the chunk
+// timeout; bad input exits 2 before any rank evaluates. In a build without MPI, --mpi says so
+// (exit 2).
 //
 // The ranks run under `mpirun --oversubscribe` (3 ranks on CI's 2 cores). CI runs as root, so
 // each command sets the two variables Open MPI wants for that in its own environment.
@@ -14,6 +17,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 
 #include "test_support.hpp"
@@ -313,6 +317,101 @@ TEST_F(MpiRun, AnExistingRunIsRefusedOnRankZeroBeforeAnyRankEvaluates) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("already exists; continue it with --resume or choose another with --out"), std::string::npos)
       << r.err;
+}
+
+TEST_F(MpiRun, AWorkerUnderMpiDrainsTwoJobsExactlyOnceWithThePlainWorkersResults) {
+  // Two jobs with different cases, so that ranks that kept the first job would give the second
+  // wrong costs; the first refers to a gain file only rank 0 reads.
+  std::string second = kJob;
+  second.replace(second.find("mpi-small"), 9, "mpi-other");
+  second.replace(second.find("seed = 3"), 8, "seed = 8");
+  second.replace(second.find("seed = 4"), 8, "seed = 6");  // another perturbed plant: other cases
+  write_file(*dir_ / "other.toml", second);
+  // The same state folder (its paths end up in the outputs) for the plain worker, then the
+  // MPI worker on 3 ranks; each is renamed when it has drained the queue.
+  std::string mpi_log;
+  for (const std::string mode : {"plain", "mpi"}) {
+    SCOPED_TRACE(mode);
+    fs::remove_all(*dir_ / "s");
+    for (const char* job : {"small.toml", "other.toml"}) {
+      const auto sub = run(plain(std::string("submit ") + job + " --state s"));
+      ASSERT_EQ(sub.exit_code, 0) << sub.err;
+    }
+    const auto w = run(mode == "plain" ? plain("worker --state s --threads 2")
+                                       : mpirun(3, "worker --state s --mpi --threads 1"));
+    ASSERT_EQ(w.exit_code, 0) << w.err;
+    if (mode == "mpi") mpi_log = w.err;
+    const auto st = run(plain("status --state s --json"));
+    ASSERT_EQ(st.exit_code, 0) << st.err;
+    const nlohmann::json jobs = nlohmann::json::parse(st.out);
+    const nlohmann::json& list = jobs.is_array() ? jobs : jobs.at("jobs");
+    ASSERT_EQ(list.size(), 2u) << st.out;
+    for (const auto& j : list) {
+      EXPECT_EQ(j.at("status"), "done") << j.dump();
+      EXPECT_EQ(j.at("attempts"), 1) << j.dump();
+    }
+    fs::rename(*dir_ / "s", *dir_ / ("s-" + mode));
+  }
+  for (const char* id : {"1", "2"}) {
+    const std::string needle = std::string("claimed job ") + id + " ";
+    const std::size_t first = mpi_log.find(needle);
+    EXPECT_NE(first, std::string::npos) << mpi_log;
+    EXPECT_EQ(mpi_log.find(needle, first + 1), std::string::npos) << "claimed twice:\n" << mpi_log;
+  }
+  for (const char* run_dir : {"runs/1-mpi-small", "runs/2-mpi-other"})
+    expect_same_run(*dir_ / "s-mpi" / run_dir, *dir_ / "s-plain" / run_dir);
+  // The two jobs are different runs: the second is not the first one again.
+  EXPECT_NE(read_file(*dir_ / "s-mpi/runs/1-mpi-small/best.json"), read_file(*dir_ / "s-mpi/runs/2-mpi-other/best.json"));
+}
+
+TEST(MpiReproduce, TheQuickStudyOnTwoRanksWritesThePlainStudysTables) {
+  // Tunings (TG, TG-R) and held-out validations all go through the ranks, job after job.
+  const fs::path plain_study = testing::quick_study() / "full";
+  TempDir d("mpi-repro");
+  const auto r = run_shell(mpirun(2, "reproduce --quick --quiet --threads 1 --mpi --out '" + (d / "study").string() + "'"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int tables = 0;
+  for (const auto& e : fs::directory_iterator(plain_study / "tables")) {
+    if (e.path().extension() != ".csv") continue;
+    ++tables;
+    EXPECT_EQ(read_file(d / "study" / "tables" / e.path().filename()), read_file(e.path())) << e.path().filename();
+  }
+  EXPECT_GT(tables, 5);
+  EXPECT_TRUE(fs::exists(d / "study" / "tables" / "fragility.csv"));
+}
+
+/// suite.csv without its wall-time column, the one field that may differ.
+std::string csv_without_wall_time(const fs::path& file) {
+  std::istringstream in(read_file(file));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (cells.size() > 7) cells.erase(cells.begin() + 7);  // problem,budget,algorithm,seed,best,gap,evaluations,wall_s,...
+    for (const auto& c : cells) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(MpiBenchOptimizers, RunsSpreadOverThreeRanksAreThePlainRunsAndAPlainRunReadsThemBack) {
+  TempDir d("mpi-bench");
+  const std::string args =
+      "bench-optimizers --problems pc-p2p --budgets 40 --seeds 2 --algorithms csa,LN_SBPLX,cmaes --threads 1 --out ";
+  const auto p = run_shell(in_dir(d.path(), plain(args + "plain")));
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const auto m = run_shell(in_dir(d.path(), mpirun(3, args + "spread --mpi")));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  ASSERT_TRUE(fs::exists(d / "spread" / "suite.csv")) << m.err;
+  const std::string header = "problem,budget,algorithm,seed,best,gap,evaluations,wall_s";
+  ASSERT_EQ(read_file(d / "plain" / "suite.csv").rfind(header, 0), 0u) << "the column this test drops moved";
+  EXPECT_EQ(csv_without_wall_time(d / "spread" / "suite.csv"), csv_without_wall_time(d / "plain" / "suite.csv"));
+  // The runs the ranks made are the cache a plain run resumes from: it runs none again.
+  const auto again = run_shell(in_dir(d.path(), plain(args + "spread")));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find(" s\n"), std::string::npos) << "a run was made again:\n" << again.err;
+  EXPECT_NE(again.err.find("(read back)"), std::string::npos) << again.err;
 }
 
 #endif  // QUADTUNE_MPI

@@ -52,12 +52,7 @@ class Reproduce : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("repro");
-    // reproduce reads the shipped gain sets under data/.
-    full_ = testing::shared_run("reproduce-quick", {{testing::source_path("data")}, ""}, [](const fs::path& d) {
-      const auto r = run_quadtune("reproduce --quick --quiet --threads 2 --out " + (d / "full").string() +
-                                  " --state " + (d / "state").string());
-      ASSERT_EQ(r.exit_code, 0) << r.err;
-    }) / "full";
+    full_ = testing::quick_study() / "full";
   }
   static void TearDownTestSuite() {
     delete dir_;

@@ -151,4 +151,15 @@ inline std::filesystem::path shared_run(const std::string& key, const RunInputs&
   return dir;
 }
 
+/// `quadtune reproduce --quick --threads 2` of the shipped data, made once per build and
+/// shared (shared_run) by the tests that read it: the study is in <returned>/full, the job
+/// store its report is registered in (--state) in <returned>/state.
+inline std::filesystem::path quick_study() {
+  return shared_run("reproduce-quick", {{source_path("data")}, ""}, [](const std::filesystem::path& d) {
+    const auto r = run_quadtune("reproduce --quick --quiet --threads 2 --out " + (d / "full").string() +
+                                " --state " + (d / "state").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  });
+}
+
 }  // namespace quadtune::testing
