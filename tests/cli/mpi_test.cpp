@@ -1,6 +1,7 @@
 // quadtune on MPI (docs/distributed.md): tune --mpi and validate --mpi give the plain run's
 // outputs bit for bit at 1, 2 and 3 ranks; a worker under MPI drains two jobs, each once, with
-// the plain worker's results; the quick study on 2 ranks writes the plain study's tables;
+// the plain worker's results, and a job whose MPI worker lost a rank is resumed by the next
+// worker to the same result; the quick study on 2 ranks writes the plain study's tables;
 // bench-optimizers' runs spread over 3 ranks are the plain runs; a rank killed mid-run, then
 // --resume on 2 ranks, ends with the plain run's result; a hung rank is caught by the chunk
 // timeout; bad input exits 2 before any rank evaluates. In a build without MPI, --mpi says so
@@ -378,6 +379,51 @@ TEST(MpiReproduce, TheQuickStudyOnTwoRanksWritesThePlainStudysTables) {
   }
   EXPECT_GT(tables, 5);
   EXPECT_TRUE(fs::exists(d / "study" / "tables" / "fragility.csv"));
+}
+
+/// best.json without the fields that name where its run and job were.
+nlohmann::json without_paths(nlohmann::json j) {
+  for (const char* k : {"job_file", "source"}) j.erase(k);
+  return j;
+}
+
+TEST_F(MpiRun, AJobWhoseMpiWorkerLostARankGoesBackToTheQueueAndThePlainWorkerResumesIt) {
+  const fs::path state = *dir_ / "s-killed";
+  fs::remove_all(state);
+  const auto sub = run(plain("submit long.toml --state s-killed"));
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  const std::string tag = "worker-kill-" + std::to_string(getpid());
+  const pid_t w = spawn_shell(in_dir(dir_->path(), mpirun(3, "worker --state s-killed --mpi --threads 1 --lease 2", tag)));
+  const fs::path run_dir = state / "runs" / "1-mpi-long";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (checkpoint_batches(run_dir) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t rank1 = rank_process(tag, 1);
+  ASSERT_GT(rank1, 0) << "rank 1 not found";
+  kill(rank1, SIGKILL);
+  int status = 0;
+  waitpid(w, &status, 0);
+  ASSERT_FALSE(fs::exists(run_dir / "best.json")) << "the job finished before the kill; make kLongJob longer";
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);  // Open MPI tore the worker down
+  // The job still holds the dead worker's lease; once it runs out, the next worker takes the
+  // job and resumes it from the checkpoint.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto next = run(plain("worker --state s-killed --threads 2"));
+  ASSERT_EQ(next.exit_code, 0) << next.err;
+  EXPECT_NE(next.err.find("resuming from the checkpoint"), std::string::npos) << next.err;
+  const auto st = run(plain("status --state s-killed --json"));
+  const nlohmann::json jobs = nlohmann::json::parse(st.out);
+  const nlohmann::json& list = jobs.is_array() ? jobs : jobs.at("jobs");
+  ASSERT_EQ(list.size(), 1u) << st.out;
+  EXPECT_EQ(list[0].at("status"), "done") << st.out;
+  EXPECT_EQ(list[0].at("attempts"), 2) << st.out;
+  // The uninterrupted run's result (its paths aside: it was `tune --out out`).
+  EXPECT_TRUE(without_paths(read_json(run_dir / "best.json")) == without_paths(read_json(*dir_ / "long-plain" / "best.json")))
+      << read_file(run_dir / "best.json");
+  EXPECT_EQ(history_without_time(run_dir), history_without_time(*dir_ / "long-plain"));
+  // The held-out runs (the summary's reproduce lines name the run's own paths).
+  EXPECT_TRUE(read_json(run_dir / "validation.json").at("run_list") ==
+              read_json(*dir_ / "long-plain" / "validation.json").at("run_list"));
 }
 
 /// suite.csv without its wall-time column, the one field that may differ.
