@@ -27,6 +27,7 @@ struct ReproduceFlags {
   std::string data = QUADTUNE_DATA_DIR;
   bool quiet = false;
   bool no_robust = false;
+  bool no_auto = false;
   int seeds = 1;
   long validation_runs = 1000;
   long robust_evaluations = 3015;
@@ -44,6 +45,7 @@ std::string budget_flags(const ReproduceFlags& f) {
   if (f.generations != 200) s += " --generations " + std::to_string(f.generations);
   if (f.seed != 1) s += " --seed " + std::to_string(f.seed);
   if (f.seeds != 1) s += " --seeds " + std::to_string(f.seeds);
+  if (f.no_auto) s += " --no-auto";
   if (f.no_robust) return s + " --no-robust";
   if (f.validation_runs != 1000) s += " --validation-runs " + std::to_string(f.validation_runs);
   if (f.robust_evaluations != 3015) s += " --robust-evaluations " + std::to_string(f.robust_evaluations);
@@ -67,6 +69,7 @@ int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, Validation
   o.generations = f.generations;
   o.data_dir = f.data;
   o.robust = !f.no_robust;
+  o.compare_auto = !f.no_auto;
   o.seeds = f.seeds;
   o.validation_runs = f.validation_runs;
   o.robust_evaluations = f.robust_evaluations;
@@ -138,8 +141,8 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
       "reproduce",
       "Reproduce the paper's study: tune PC, WC, MC, SC on p2p and helix, evaluate NTNG, TG, "
       "NTNG-P, TG-P (and the paper's gains), under the paper and default profiles; add robust "
-      "tunings (TG-R) and a held-out validation of every gain set; write tables, findings and "
-      "report.html");
+      "tunings (TG-R), a held-out validation of every gain set and the same tunings by auto "
+      "(TG-A, against the paper's cuckoo search); write tables, findings and report.html");
   cmd->footer(
       "TG-R is tuned on the paper's perturbed plant crossed with an uncertainty set of 8 draws "
       "(true mass and inertias +-25 %, which contains the paper's x1.2, thrust and drag "
@@ -166,6 +169,8 @@ CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
                   "quadtune serve shows it at /reports/N");
   cmd->add_flag("--no-robust", f->no_robust,
                 "skip the robust part (TG-R tunings and held-out validations): the study as before");
+  cmd->add_flag("--no-auto", f->no_auto,
+                "skip TG-A, the comparison tunings by auto (quadtune's default optimizer) of every TG job");
   cmd->add_option("--seeds", f->seeds,
                   "optimizer seeds per tuning (TG and TG-R); verdicts read \"holds in k of K\"")
       ->capture_default_str();

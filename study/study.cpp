@@ -119,6 +119,34 @@ std::string job_text(const StudyOptions& o, const std::string& profile, Controll
   return os.str();
 }
 
+/// Evaluations of a TG tuning: cuckoo search scores its nests, then two candidates per nest
+/// per generation (docs/optimizers.md#cuckoo-search).
+long tg_evaluations(const StudyOptions& o) { return o.nests + 2L * o.nests * o.effective_generations(); }
+
+/// TG's job with algorithm = "auto" at TG's evaluation count (TG-A): the same problem, the
+/// same start, another optimizer.
+std::string auto_job_text(const StudyOptions& o, const std::string& profile, ControllerKind c, TaskKind t,
+                          std::uint64_t seed, int repeat) {
+  std::string text = job_text(o, profile, c, t, seed, repeat);
+  auto swap = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) throw std::logic_error("auto_job_text: no " + from);
+    text.replace(at, from.size(), to);
+  };
+  // A table's lines, up to the blank line that ends it.
+  auto table = [&](const std::string& header) {
+    const std::size_t at = text.find(header);
+    if (at == std::string::npos) throw std::logic_error("auto_job_text: no " + header);
+    return text.substr(at, text.find("\n\n", at) - at);
+  };
+  swap("# quadtune reproduce: tuning of", "# quadtune reproduce: tuning by auto (TG-A, the comparison) of");
+  swap("name = \"" + job_name(profile, c, t) + repeat_suffix(repeat) + "\"",
+       "name = \"" + job_name(profile, c, t) + "-auto" + repeat_suffix(repeat) + "\"");
+  swap(table("[optimizer]\n"), "[optimizer]\nalgorithm = \"auto\"");
+  swap(table("[budget]\n"), "[budget]\nmax_evaluations = " + std::to_string(tg_evaluations(o)));
+  return text;
+}
+
 /// The robust tuning job (TG-R) of one (profile, controller, task): the paper's perturbed
 /// scenario (TG-P's: drag, gyroscopic torque, sensor noise) crossed with robust_draws draws of
 /// the true vehicle and a constant wind, whose mass and inertia range (+-25 %) contains the
@@ -313,7 +341,7 @@ StudyResult run_study(const StudyOptions& o) {
                            o.robust_profiles.end();
   };
   int total = 0;
-  for (const StudySlot& s : slots) total += o.seeds * (robust_slot(s) ? 2 : 1);
+  for (const StudySlot& s : slots) total += o.seeds * (1 + (robust_slot(s) ? 1 : 0) + (o.compare_auto ? 1 : 0));
   int step = 0;
   auto what = [&](const char* kind, const StudySlot& s, int repeat) {
     char line[240];
@@ -339,6 +367,22 @@ StudyResult run_study(const StudyOptions& o) {
         return stopped();
       rec.untuned = untuned_of(s.controller);
       (repeat == 1 ? res.tunings : res.repeats).push_back(std::move(rec));
+    }
+  for (int repeat = 1; repeat <= o.seeds && o.compare_auto; ++repeat)
+    for (const StudySlot& s : slots) {
+      const std::string name = job_name(s.profile, s.controller, s.task) + "-auto" + repeat_suffix(repeat);
+      TuningRecord rec;
+      rec.profile = s.profile;
+      rec.gain_set = "TG-A";
+      rec.controller = s.controller;
+      rec.task = s.task;
+      rec.repeat = repeat;
+      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
+                       auto_job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+                       out / "tuning" / name, what("tuning by auto (TG-A) of", s, repeat), rec))
+        return stopped();
+      rec.untuned = untuned_of(s.controller);
+      res.auto_tunings.push_back(std::move(rec));
     }
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots) {

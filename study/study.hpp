@@ -49,6 +49,10 @@ struct StudyOptions {
   long robust_evaluations = 3015;      ///< per TG-R tuning (full study); quick uses 15
   long validation_runs = 1000;         ///< held-out runs per gain set (full study); quick uses 30
   int seeds = 1;                       ///< K: optimizer seeds per tuning (TG and TG-R)
+  /// TG-A: every TG tuning again with algorithm = "auto" at cuckoo search's evaluation count,
+  /// the same seeds K: the comparison of the paper's optimizer with quadtune's default
+  /// (tables/auto_vs_csa; docs/reproduce.md#cuckoo-search-against-auto).
+  bool compare_auto = true;
   // Subsets, for tests and partial studies: empty = all. A selected tuning has the optimizer
   // seed it has in the whole study.
   std::vector<std::string> profiles;
@@ -82,7 +86,7 @@ struct HistoryPoint {
 
 struct TuningRecord {
   std::string profile;               ///< "paper" | "default"
-  std::string gain_set = "TG";       ///< "TG" (nominal plant) or "TG-R" (robust)
+  std::string gain_set = "TG";       ///< "TG" (nominal plant), "TG-R" (robust), "TG-A" (TG's job by auto)
   int repeat = 1;                    ///< optimizer seed 1..K of the study
   ControllerKind controller = ControllerKind::PC;
   TaskKind task = TaskKind::P2P;
@@ -137,6 +141,7 @@ struct StudyResult {
   std::vector<TuningRecord> repeats;        ///< TG with optimizer seeds 2..K
   std::vector<CaseRecord> repeat_cases;     ///< TG and TG-P of those repeats
   std::vector<TuningRecord> robust;         ///< TG-R, seeds 1..K
+  std::vector<TuningRecord> auto_tunings;   ///< TG-A, seeds 1..K (empty without compare_auto)
   std::vector<ValidationRecord> validations;
   double wall_s = 0.0;
   bool interrupted = false;

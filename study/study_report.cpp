@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "report/html_report.hpp"
+#include "study/study_auto.hpp"
 #include "study/study_figures.hpp"
 #include "study/study_findings.hpp"
 #include "study/study_index.hpp"
@@ -56,7 +57,7 @@ std::string file_list(const StudyIndex& ix, const std::vector<StudyTable>& table
   std::string s = "report.html      this page\nfindings.md      the findings section as Markdown\n";
   for (const auto& t : tables)
     s += "tables/" + t.stem + ".md, .csv\n";
-  for (const auto* list : {&ix.result().tunings, &ix.result().repeats, &ix.result().robust})
+  for (const auto* list : {&ix.result().tunings, &ix.result().repeats, &ix.result().robust, &ix.result().auto_tunings})
     for (const auto& t : *list) s += tuned_gains_path(t).string() + "\n";
   if (!ix.result().validations.empty())
     s += "gains/published/<controller>.json  the paper's gains, as validated\n"
@@ -70,6 +71,7 @@ std::string file_list(const StudyIndex& ix, const std::vector<StudyTable>& table
 fs::path tuned_gains_path(const TuningRecord& t) {
   fs::path dir = "gains";
   if (t.gain_set == "TG-R") dir /= "robust";
+  if (t.gain_set == "TG-A") dir /= "auto";
   if (t.repeat > 1) dir /= "seed-" + std::to_string(t.repeat);
   return dir / t.profile /
          (std::string(controller_kind_name(t.controller)) + "-" +
@@ -149,6 +151,11 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
   html.add_heading(2, "Tuning");
   add_table(html, table(tables, "tuning"));
   add_figures(html, figures, "convergence");
+  if (const std::string summary = auto_comparison_summary(r); !summary.empty()) {
+    html.add_heading(3, "Cuckoo search against auto");
+    html.add_paragraph(summary);
+    add_table(html, table(tables, "auto_vs_csa"));
+  }
 
   if (!robust.empty() || table(tables, "fragility")) {
     html.add_heading(2, "Robustness on a held-out draw");
@@ -183,6 +190,7 @@ std::string render_report(const StudyIndex& ix, const std::vector<StudyTable>& t
 std::vector<StudyTable> all_tables(const StudyIndex& ix) {
   std::vector<StudyTable> tables = study_tables(ix);
   for (auto& t : robust_tables(ix.result())) tables.push_back(std::move(t));
+  if (!ix.result().auto_tunings.empty()) tables.push_back(auto_comparison_table(ix.result()));
   return tables;
 }
 
@@ -206,11 +214,14 @@ void write_study_outputs(const StudyResult& r) {
     write_text(out / "tables" / (t.stem + ".md"), table_markdown_file(t));
     write_text(out / "tables" / (t.stem + ".csv"), table_csv_file(t));
   }
-  for (const auto* list : {&r.tunings, &r.repeats, &r.robust})
+  for (const auto* list : {&r.tunings, &r.repeats, &r.robust, &r.auto_tunings})
     for (const auto& t : *list)
       write_text(out / tuned_gains_path(t), tuned_gains_json(t, r.options.seed).dump(2) + "\n");
   for (const auto& f : figures) write_text(out / "figures" / (f.stem + ".svg"), f.svg + "\n");
-  write_text(out / "findings.md", findings_markdown(findings, r) + robust_findings_markdown(robust, r));
+  std::string auto_md;
+  if (const std::string summary = auto_comparison_summary(r); !summary.empty())
+    auto_md = "\n## Cuckoo search against auto\n\n" + summary + "\n";
+  write_text(out / "findings.md", findings_markdown(findings, r) + robust_findings_markdown(robust, r) + auto_md);
   // Last: a complete report.html means every other file is in place.
   write_text(out / "report.html", render_report(ix, tables, figures, findings, robust));
 }

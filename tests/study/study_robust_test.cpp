@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,58 @@ TEST_F(StudyPipeline, TunesTgAndTgrWithEverySeedAndValidatesFourGainSetsOnOneDra
   EXPECT_EQ(line(j1, "samples"), "\nsamples = 2");
 }
 
+TEST_F(StudyPipeline, TunesEveryTgJobAgainByAutoAtCuckooSearchsEvaluationCount) {
+  const StudyResult& r = *full_;
+  ASSERT_EQ(r.auto_tunings.size(), 4u);  // 2 controllers x 2 seeds
+  const fs::path d = dir_->path() / "full";
+  // TG-A's job is TG's but for its name, optimizer and budget (and the comment saying so).
+  const auto without = [](const std::string& text, const std::vector<std::string>& prefixes) {
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      bool drop = false;
+      for (const auto& p : prefixes) drop = drop || line.rfind(p, 0) == 0;
+      if (!drop) out += line + "\n";
+    }
+    return out;
+  };
+  const std::vector<std::string> differing = {"# quadtune reproduce:", "name = ", "algorithm = ", "nests = ",
+                                              "pa = ", "max_generations = ", "max_evaluations = "};
+  for (const char* job : {"paper-pc-p2p", "paper-wc-p2p-s2"}) {
+    std::string auto_job = job;
+    auto_job.insert(std::string(job).find("-p2p") + 4, "-auto");
+    const std::string tg = read_file(d / "jobs" / (std::string(job) + ".toml"));
+    const std::string ta = read_file(d / "jobs" / (auto_job + ".toml"));
+    EXPECT_EQ(without(ta, differing), without(tg, differing)) << auto_job;
+    EXPECT_NE(ta.find("algorithm = \"auto\""), std::string::npos) << ta;
+    EXPECT_NE(ta.find("max_evaluations = 15\n"), std::string::npos) << ta;  // 5 nests + 2 x 5 x 1 generation
+  }
+  for (const TuningRecord& t : r.auto_tunings) {
+    EXPECT_EQ(t.gain_set, "TG-A");
+    EXPECT_EQ(t.evaluations, 15) << t.run_dir;
+    EXPECT_TRUE(fs::exists(d / "gains" / "auto" / (t.repeat > 1 ? "seed-2" : "") / "paper" /
+                           (std::string(controller_kind_name(t.controller)) + "-p2p.json")));
+  }
+  // One row per TG tuning, its difference the two best costs' difference.
+  std::istringstream csv(read_file(d / "tables" / "auto_vs_csa.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("profile,task,controller,seed,csa_L,auto_L,difference [W]", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 9u) << line;
+    EXPECT_NEAR(std::stod(cells[6]), std::stod(cells[5]) - std::stod(cells[4]), 1e-8) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  const std::string md = read_file(d / "findings.md");
+  EXPECT_NE(md.find("## Cuckoo search against auto"), std::string::npos);
+  EXPECT_NE(md.find("On the same 4 tuning jobs"), std::string::npos) << md.substr(md.find("## Cuckoo search against auto"));
+}
+
 TEST_F(StudyPipeline, WritesFragilityTablesGainsAndRobustFindings) {
   const fs::path d = dir_->path() / "full";
   for (const char* f : {"tables/fragility.md", "tables/fragility.csv", "tables/robust_tuning.md",
@@ -251,9 +304,13 @@ TEST_F(StudyPipeline, ResumingAFinishedStudyReusesEveryTuningAndValidation) {
 TEST_F(StudyPipeline, WithoutTheRobustPartTheStudysTablesAreThoseItAlwaysWrote) {
   StudyOptions o = tiny(dir_->path() / "plain");
   o.robust = false;
+  o.compare_auto = false;
   o.seeds = 1;
   const StudyResult r = finish(run_study(o));
   EXPECT_TRUE(r.robust.empty());
+  EXPECT_TRUE(r.auto_tunings.empty());
+  EXPECT_FALSE(fs::exists(dir_->path() / "plain" / "tables" / "auto_vs_csa.csv"));
+  EXPECT_FALSE(fs::exists(dir_->path() / "plain" / "jobs" / "paper-pc-p2p-auto.toml"));
   EXPECT_TRUE(r.validations.empty());
   EXPECT_FALSE(fs::exists(dir_->path() / "plain" / "tables" / "fragility.csv"));
   EXPECT_FALSE(fs::exists(dir_->path() / "plain" / "validation"));
