@@ -352,55 +352,39 @@ StudyResult run_study(const StudyOptions& o) {
     return std::string(line);
   };
 
-  // TG with the first seed: the study as it always was; then its repeats; then TG-R.
+  // One tuning of a slot: its job run (or read back), its record added to `into`.
+  auto tune = [&](const StudySlot& s, int repeat, const std::string& set, const std::string& suffix,
+                  const std::string& text, const char* kind, std::vector<TuningRecord>& into) {
+    const std::string name = job_name(s.profile, s.controller, s.task) + suffix + repeat_suffix(repeat);
+    TuningRecord rec;
+    rec.profile = s.profile;
+    rec.gain_set = set;
+    rec.controller = s.controller;
+    rec.task = s.task;
+    rec.repeat = repeat;
+    if (!run_or_load(o, out / "jobs" / (name + ".toml"), text, out / "tuning" / name, what(kind, s, repeat), rec))
+      return false;
+    rec.untuned = untuned_of(s.controller);
+    into.push_back(std::move(rec));
+    return true;
+  };
+  // TG with the first seed: the study as it always was; then its repeats; then TG-A; then TG-R.
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
-    for (const StudySlot& s : slots) {
-      const std::string name = job_name(s.profile, s.controller, s.task) + repeat_suffix(repeat);
-      TuningRecord rec;
-      rec.profile = s.profile;
-      rec.controller = s.controller;
-      rec.task = s.task;
-      rec.repeat = repeat;
-      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
-                       job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
-                       out / "tuning" / name, what("tuning", s, repeat), rec))
+    for (const StudySlot& s : slots)
+      if (!tune(s, repeat, "TG", "", job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+                "tuning", repeat == 1 ? res.tunings : res.repeats))
         return stopped();
-      rec.untuned = untuned_of(s.controller);
-      (repeat == 1 ? res.tunings : res.repeats).push_back(std::move(rec));
-    }
   for (int repeat = 1; repeat <= o.seeds && o.compare_auto; ++repeat)
-    for (const StudySlot& s : slots) {
-      const std::string name = job_name(s.profile, s.controller, s.task) + "-auto" + repeat_suffix(repeat);
-      TuningRecord rec;
-      rec.profile = s.profile;
-      rec.gain_set = "TG-A";
-      rec.controller = s.controller;
-      rec.task = s.task;
-      rec.repeat = repeat;
-      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
-                       auto_job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
-                       out / "tuning" / name, what("tuning by auto (TG-A) of", s, repeat), rec))
+    for (const StudySlot& s : slots)
+      if (!tune(s, repeat, "TG-A", "-auto",
+                auto_job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+                "tuning by auto (TG-A) of", res.auto_tunings))
         return stopped();
-      rec.untuned = untuned_of(s.controller);
-      res.auto_tunings.push_back(std::move(rec));
-    }
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
-    for (const StudySlot& s : slots) {
-      if (!robust_slot(s)) continue;
-      const std::string name = job_name(s.profile, s.controller, s.task) + "-robust" + repeat_suffix(repeat);
-      TuningRecord rec;
-      rec.profile = s.profile;
-      rec.gain_set = "TG-R";
-      rec.controller = s.controller;
-      rec.task = s.task;
-      rec.repeat = repeat;
-      if (!run_or_load(o, out / "jobs" / (name + ".toml"),
-                       robust_job_text(o, s.profile, s.controller, s.task, s.index, repeat),
-                       out / "tuning" / name, what("robust tuning (TG-R) of", s, repeat), rec))
+    for (const StudySlot& s : slots)
+      if (robust_slot(s) && !tune(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, s.index, repeat),
+                                  "robust tuning (TG-R) of", res.robust))
         return stopped();
-      rec.untuned = untuned_of(s.controller);
-      res.robust.push_back(std::move(rec));
-    }
 
   // The held-out validations: every gain set of a controller and task on the same draw (the
   // robust job's [validation] seed), each written to its folder and read back from it.
