@@ -101,7 +101,8 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
     std::vector<std::string> parts;
     for (const Phase& p : phases)
       parts.push_back(p.what + (p.evaluations > 0 ? " for " + std::to_string(p.evaluations) + " evaluations"
-                                                  : " until it ends") +
+                                : planned > 0       ? " for what the phase before leaves if it ends early"
+                                                    : " until it ends") +
                       " (batches of " + std::to_string(p.batch) + ")");
     std::cout << "  phases       " << join(parts, ", then ") << "\n";
   }

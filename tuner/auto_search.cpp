@@ -51,9 +51,8 @@ std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   long local = std::min(budget, std::max(floor_local, share));
   // A rest below one CMA-ES generation would be lost: the local phase takes it.
   if (budget - local < cmaes_default_lambda(dim)) local = budget;
-  std::vector<AutoPhase> plan{{o.local_algorithm, local}};
-  if (local < budget) plan.push_back({"cmaes", budget - local});
-  return plan;
+  // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
+  return {{o.local_algorithm, local}, {"cmaes", budget - local}};
 }
 
 AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
@@ -105,7 +104,8 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       CmaesOptions c;
       c.sigma0 = options_.refine_sigma;
       c.restarts = CmaesRestarts::Bipop;
-      if (s.max_evaluations > 0 && s.max_evaluations < cmaes_first_lambda(c, dim)) break;
+      // Less than one generation left (a local phase that used the whole budget leaves 0).
+      if (stop.max_evaluations > 0 && s.max_evaluations < cmaes_first_lambda(c, dim)) break;
       opt = std::make_unique<CmaesSearch>(c, seed_);
     } else {
       NloptOptions n;

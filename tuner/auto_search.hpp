@@ -3,21 +3,26 @@
 // has, run one after the other on one budget (docs/optimizers.md#auto).
 //
 //   phase 1, local:   LN_SBPLX from the start point (tuning: the base gains), for
-//                     B1 = min(B, max(local_per_dim * (n + 1), local_share * B)) evaluations,
-//                     or until it converges (xtol_rel = local_xtol_rel);
+//                     B1 = min(B, max(local_per_dim * (n + 1), local_share * B)) evaluations
+//                     (with the default local_share = 1: the whole budget B), or until it
+//                     converges (xtol_rel = local_xtol_rel) or stagnates;
 //   phase 2, global:  BIPOP-CMA-ES from the best point phase 1 found, with step
-//                     refine_sigma, for the rest of the budget (skipped when the rest is less
-//                     than one CMA-ES generation).
+//                     refine_sigma, for whatever phase 1 left: B - B1, plus what it saved by
+//                     ending early (skipped when that is less than one CMA-ES generation).
 //
-// Why this shape (bench/results/optimizers-suite): on the paper's problems the base gains are
-// a good start and a local method from them wins at small budgets, where a population method
-// spends its budget exploring; the local method stalls after a few hundred evaluations, and
-// CMA-ES seeded at its best refines it and, with BIPOP's restarts from uniform points, looks
-// elsewhere with what is left of a large budget.
+// Why this shape (bench/results/optimizers-suite, docs/optimizers.md#auto): on the paper's
+// problems the base gains are a good start, and Subplex from them is the best or within a few
+// mW of the best method at 300 and 1500 evaluations on every problem, where population
+// methods spend their budget exploring. A first rule gave Subplex half of a large budget and
+// CMA-ES the other half: in 22 of 23 such runs CMA-ES found nothing better than where
+// Subplex had stopped, while Subplex with the whole budget went lower. So Subplex keeps the
+// budget while it makes progress, and CMA-ES, with BIPOP's restarts from uniform points,
+// searches elsewhere with what a converged Subplex leaves.
 //
 // Budgets: max_evaluations splits as above; without it (a wall clock or a generation count)
 // phase 1 runs until it converges or uses local_per_dim * (n + 1) evaluations and phase 2
-// gets the rest. Generations count on from phase to phase (a local "generation" is one
+// gets the rest (the local phase is serial, CMA-ES evaluates in parallel: under a clock, time
+// favours it). Generations count on from phase to phase (a local "generation" is one
 // history record of NloptOptions::record_every evaluations, a CMA-ES one a population), and
 // max_generations, the target cost, the wall clock and should_stop end the whole run;
 // stagnation ends a phase (so a stalled local phase hands over to CMA-ES).
@@ -37,7 +42,7 @@ namespace quadtune {
 struct AutoOptions {
   std::string local_algorithm = "LN_SBPLX";
   int local_per_dim = 20;       ///< phase 1 gets at least this many evaluations per (n + 1)
-  double local_share = 0.5;     ///< ... and at least this share of a larger budget
+  double local_share = 1.0;     ///< ... and at least this share of a larger budget
   double local_xtol_rel = 1e-6; ///< phase 1 ends when its steps are this small
   double refine_sigma = 0.1;    ///< CMA-ES's first step, unit-cube coordinates
 
@@ -49,8 +54,9 @@ struct AutoPhase {
   long evaluations = 0;   ///< its cap; 0 = until it ends by itself or the clock (wall budgets)
 };
 
-/// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only).
-/// Phase 2's cap is what phase 1 leaves; the plan shows it as B - B1.
+/// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only): always
+/// the local phase, then CMA-ES. Phase 2's cap is what phase 1 leaves; the plan shows it as
+/// B - B1 (0 when phase 1 may use the whole budget: then CMA-ES runs only if it ends early).
 [[nodiscard]] std::vector<AutoPhase> auto_plan(const AutoOptions& options, int dim, long budget);
 
 class AutoSearch final : public Optimizer {

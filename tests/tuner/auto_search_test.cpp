@@ -28,34 +28,76 @@ TestFunction shifted(const char* name, int dim) {
   return f;
 }
 
-TEST(AutoPlan, SmallBudgetsGoWhollyToTheLocalMethod) {
-  // 15 gains: the local floor is 20 (15 + 1) = 320 evaluations.
-  const auto p = auto_plan({}, 15, 300);
-  ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0].algorithm, "LN_SBPLX");
-  EXPECT_EQ(p[0].evaluations, 300);
+/// Half of the budget to the local phase: both phases run on a problem where Subplex does not
+/// converge, for the tests of how phases hand over (not of the default rule).
+AutoOptions half_local() {
+  AutoOptions o;
+  o.local_share = 0.5;
+  return o;
 }
 
-TEST(AutoPlan, LargeBudgetsSplitBetweenTheLocalMethodAndCmaes) {
-  const auto p = auto_plan({}, 15, 1500);
-  ASSERT_EQ(p.size(), 2u);
-  EXPECT_EQ(p[0].evaluations, 750);  // half of the budget beats the floor of 320
-  EXPECT_EQ(p[1].algorithm, "cmaes");
-  EXPECT_EQ(p[1].evaluations, 750);
+TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {
+  for (long budget : {300L, 1500L, 6000L}) {
+    const auto p = auto_plan({}, 15, budget);
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_EQ(p[0].algorithm, "LN_SBPLX");
+    EXPECT_EQ(p[0].evaluations, budget);
+    EXPECT_EQ(p[1].algorithm, "cmaes");
+    EXPECT_EQ(p[1].evaluations, 0) << "only what a converged Subplex leaves";
+  }
+}
 
-  const auto q = auto_plan({}, 15, 500);
-  ASSERT_EQ(q.size(), 2u);
+TEST(AutoPlan, ALocalShareSplitsALargeBudgetAboveTheFloor) {
+  AutoOptions o;
+  o.local_share = 0.5;
+  // 15 gains: the local floor is 20 (15 + 1) = 320 evaluations.
+  const auto p = auto_plan(o, 15, 1500);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].evaluations, 750);  // half of the budget beats the floor
+  EXPECT_EQ(p[1].evaluations, 750);
+  const auto q = auto_plan(o, 15, 500);
   EXPECT_EQ(q[0].evaluations, 320);  // the floor beats half of the budget
   EXPECT_EQ(q[1].evaluations, 180);
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].evaluations, 300);  // the floor is capped by the budget
 }
 
 TEST(AutoPlan, ARestBelowOneCmaesGenerationStaysWithTheLocalMethod) {
   // lambda(15) = 4 + floor(3 ln 15) = 12; 330 - 320 = 10 < 12.
   ASSERT_EQ(cmaes_default_lambda(15), 12);
-  const auto p = auto_plan({}, 15, 330);
-  ASSERT_EQ(p.size(), 1u);
+  AutoOptions o;
+  o.local_share = 0.1;
+  const auto p = auto_plan(o, 15, 330);
   EXPECT_EQ(p[0].evaluations, 330);
-  EXPECT_EQ(auto_plan({}, 15, 332).size(), 2u);
+  EXPECT_EQ(p[1].evaluations, 0);
+  EXPECT_EQ(auto_plan(o, 15, 332)[0].evaluations, 320);
+}
+
+TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
+  // Rosenbrock in 10-D does not converge to xtol 1e-6 in 200 evaluations.
+  const TestFunction f = shifted("rosenbrock", 10);
+  AutoSearch a({}, 1);
+  BatchObjective obj = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
+    for (std::size_t i = 0; i < pts.size(); ++i) costs[i] = f(pts[i]);
+  };
+  const OptimizerResult r = a.minimize(obj, 10, std::nullopt, evals(200), {});
+  EXPECT_EQ(r.evaluations, 200);
+  ASSERT_EQ(a.phases_run().size(), 1u);
+  EXPECT_EQ(a.phases_run()[0].algorithm, "LN_SBPLX");
+}
+
+TEST(AutoSearchRun, ASubplexThatConvergesEarlyHandsTheRestToCmaes) {
+  // The sphere in 4-D converges in a few hundred evaluations.
+  const TestFunction f = shifted("sphere", 4);
+  AutoSearch a({}, 1);
+  BatchObjective obj = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
+    for (std::size_t i = 0; i < pts.size(); ++i) costs[i] = f(pts[i]);
+  };
+  const OptimizerResult r = a.minimize(obj, 4, std::nullopt, evals(5000), {});
+  ASSERT_EQ(a.phases_run().size(), 2u) << r.message;
+  EXPECT_LT(a.phases_run()[0].evaluations, 5000);
+  EXPECT_EQ(a.phases_run()[1].algorithm, "cmaes");
+  EXPECT_LE(a.phases_run()[0].evaluations + a.phases_run()[1].evaluations, 5000);
+  EXPECT_GT(a.phases_run()[1].evaluations, 0);
 }
 
 TEST(AutoPlan, AWallClockBudgetCapsOnlyTheLocalPhase) {
@@ -113,7 +155,7 @@ TEST(AutoSearch, GenerationsCountOnFromPhaseToPhaseAndEndTheRun) {
 
 TEST(AutoSearch, RunsTheLocalPhaseFromX0ThenCmaesFromItsBestWithinTheBudget) {
   Recorder r{shifted("rosenbrock", 4), {}, {}};
-  AutoSearch a({}, 5);
+  AutoSearch a(half_local(), 5);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.3);
   const OptimizerResult res = a.minimize(r.objective(), 4, x0, evals(600), {});
   ASSERT_EQ(a.phases_run().size(), 2u);
@@ -176,7 +218,7 @@ TEST(AutoSearch, SameSeedSameRunAtOneAndTwoThreads) {
 
 TEST(AutoSearch, AResumedRunReplaysToTheUninterruptedResult) {
   const TestFunction f = shifted("rosenbrock", 4);
-  AutoSearch a({}, 7);
+  AutoSearch a(half_local(), 7);
   Recorder full{f, {}, {}};
   const OptimizerResult whole = a.minimize(full.objective(), 4, std::nullopt, evals(1200), {});
   // Interrupted in the CMA-ES phase, past the local one's batches.
