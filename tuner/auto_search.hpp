@@ -10,14 +10,14 @@
 //                     refine_sigma, for whatever phase 1 left: B - B1, plus what it saved by
 //                     ending early (skipped when that is less than one CMA-ES generation).
 //
-// Why this shape (bench/results/optimizers-suite, docs/optimizers.md#auto): on the paper's
-// problems the base gains are a good start, and Subplex from them is the best or within a few
-// mW of the best method at 300 and 1500 evaluations on every problem, where population
-// methods spend their budget exploring. A first rule gave Subplex half of a large budget and
-// CMA-ES the other half: in 22 of 23 such runs CMA-ES found nothing better than where
-// Subplex had stopped, while Subplex with the whole budget went lower. So Subplex keeps the
-// budget while it makes progress, and CMA-ES, with BIPOP's restarts from uniform points,
-// searches elsewhere with what a converged Subplex leaves.
+// Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite-interim.md): on the
+// paper's problems the base gains are a good start, and Subplex from them is the best or within
+// 0.02 W of the best method at 300 evaluations on every problem, where population methods
+// spend their budget exploring. A first rule gave Subplex half of a large budget and CMA-ES
+// the other half: on five of six problem-budget blocks at 1500 and 6000 the CMA-ES half found
+// nothing below where Subplex had stopped, while Subplex with the whole budget went lower. So
+// Subplex keeps the budget while it makes progress, and CMA-ES, with BIPOP's restarts from
+// uniform points, searches elsewhere with what a converged Subplex leaves.
 //
 // Budgets: max_evaluations splits as above; without it (a wall clock or a generation count)
 // phase 1 runs until it converges or uses local_per_dim * (n + 1) evaluations and phase 2
