@@ -74,12 +74,9 @@ TEST(AutoPlan, ARestBelowOneCmaesGenerationStaysWithTheLocalMethod) {
 
 TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
   // Rosenbrock in 10-D does not converge to xtol 1e-6 in 200 evaluations.
-  const TestFunction f = shifted("rosenbrock", 10);
+  Recorder rec{shifted("rosenbrock", 10), {}, {}};
   AutoSearch a({}, 1);
-  BatchObjective obj = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
-    for (std::size_t i = 0; i < pts.size(); ++i) costs[i] = f(pts[i]);
-  };
-  const OptimizerResult r = a.minimize(obj, 10, std::nullopt, evals(200), {});
+  const OptimizerResult r = a.minimize(rec.objective(), 10, std::nullopt, evals(200), {});
   EXPECT_EQ(r.evaluations, 200);
   ASSERT_EQ(a.phases_run().size(), 1u);
   EXPECT_EQ(a.phases_run()[0].algorithm, "LN_SBPLX");
@@ -87,12 +84,9 @@ TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
 
 TEST(AutoSearchRun, ASubplexThatConvergesEarlyHandsTheRestToCmaes) {
   // The sphere in 4-D converges in a few hundred evaluations.
-  const TestFunction f = shifted("sphere", 4);
+  Recorder rec{shifted("sphere", 4), {}, {}};
   AutoSearch a({}, 1);
-  BatchObjective obj = [&](const std::vector<Eigen::VectorXd>& pts, std::vector<double>& costs) {
-    for (std::size_t i = 0; i < pts.size(); ++i) costs[i] = f(pts[i]);
-  };
-  const OptimizerResult r = a.minimize(obj, 4, std::nullopt, evals(5000), {});
+  const OptimizerResult r = a.minimize(rec.objective(), 4, std::nullopt, evals(5000), {});
   ASSERT_EQ(a.phases_run().size(), 2u) << r.message;
   EXPECT_LT(a.phases_run()[0].evaluations, 5000);
   EXPECT_EQ(a.phases_run()[1].algorithm, "cmaes");
