@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <exception>
 #include <mutex>
-#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -19,6 +18,7 @@
 #include "core/gain_set.hpp"
 #include "tuner/case_set.hpp"
 #include "tuner/job.hpp"
+#include "tuner/thread_pool.hpp"
 
 namespace quadtune {
 
@@ -215,29 +215,23 @@ class Backoff {
   double s_ = 10e-6;
 };
 
-/// Tasks [b, e) of one setup on up to `threads` threads, each result at its index.
+/// Tasks [b, e) of one setup on up to `threads` threads, each result at its index. A failed
+/// task does not stop the others; the first failure is rethrown once all have ended.
 std::vector<std::string> run_tasks_here(const MpiTaskHandler& handler, const std::string& setup, std::size_t b,
                                         std::size_t e, int threads) {
   std::vector<std::string> out(e - b);
-  std::atomic<std::size_t> next{b};
   std::exception_ptr failure;
   std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t i = next++; i < e; i = next++) {
-      try {
-        out[i - b] = handler(setup, i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
+  ThreadPool pool(static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1, e - b),
+                                                         static_cast<std::size_t>(std::max(1, threads)))));
+  pool.for_each(e - b, [&](std::size_t i) {
+    try {
+      out[i] = handler(setup, b + i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
     }
-  };
-  {
-    std::vector<std::jthread> pool;
-    const std::size_t n = std::min<std::size_t>(e - b, static_cast<std::size_t>(std::max(1, threads)));
-    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work);
-    work();
-  }
+  });
   if (failure) std::rethrow_exception(failure);
   return out;
 }

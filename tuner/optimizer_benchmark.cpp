@@ -1,7 +1,6 @@
 #include "tuner/optimizer_benchmark.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -22,6 +21,7 @@
 #include "tuner/job.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/test_functions.hpp"
+#include "tuner/thread_pool.hpp"
 #include "tuner/tuning_objective.hpp"
 
 namespace quadtune {
@@ -417,74 +417,70 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   res.tolerances = res.relative_targets ? std::vector<double>{1e-1, 1e-2, 1e-3, 1e-4}
                                         : std::vector<double>{1e1, 1e0, 1e-1, 1e-2, 1e-3, 1e-4};
 
-  // Runs, algorithm-major, spread over the workers; each result lands at its own index.
+  // Runs, algorithm-major; each result lands at its own index k = algorithm x K + seed - 1.
   const std::size_t A = o.algorithms.size(), K = static_cast<std::size_t>(o.seeds);
   res.runs.resize(A * K);
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers =
-      std::min<std::size_t>(o.threads > 0 ? static_cast<std::size_t>(o.threads) : hw, A * K);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
   if (!o.cache_dir.empty()) std::filesystem::create_directories(o.cache_dir);
-  auto cache_file = [&](const std::string& algorithm, std::uint64_t seed) {
+  const auto algorithm_of = [&](std::size_t k) -> const std::string& { return o.algorithms[k / K]; };
+  const auto seed_of = [&](std::size_t k) { return static_cast<std::uint64_t>(k % K + 1); };
+  const auto key_of = [&](std::size_t k) {
+    return run_key(o, problem.description(), algorithm_of(k), seed_of(k));
+  };
+  const auto file_of = [&](std::size_t k) {
     return o.cache_dir.empty() ? std::filesystem::path()
-                               : std::filesystem::path(o.cache_dir) / (algorithm + "-s" + std::to_string(seed) + ".json");
+                               : std::filesystem::path(o.cache_dir) /
+                                     (algorithm_of(k) + "-s" + std::to_string(seed_of(k)) + ".json");
+  };
+  std::mutex progress_mutex;  // on_run is called one call at a time
+  const auto finished = [&](std::size_t k) {
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    if (o.on_run) o.on_run(res.runs[k]);
+  };
+
+  // Read back what the cache holds; the rest is to run. A deterministic method runs seed 1
+  // only: its other seeds are copies (below).
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < A * K; ++k) {
+    if (seed_of(k) > 1 && is_deterministic(algorithm_of(k))) continue;
+    const std::filesystem::path file = file_of(k);
+    std::optional<BenchmarkRun> cached = file.empty() ? std::nullopt : cached_run(file, key_of(k));
+    if (!cached) {
+      todo.push_back(k);
+      continue;
+    }
+    res.runs[k] = std::move(*cached);
+    finished(k);
+  }
+  // Kept at once, so an interruption loses only the runs under way.
+  const auto keep = [&](std::size_t k, BenchmarkRun run) {
+    res.runs[k] = std::move(run);
+    const std::filesystem::path file = file_of(k);
+    if (!file.empty()) save_run(file, run_to_json(res.runs[k], key_of(k)));
+    finished(k);
   };
   if (o.spread) {
-    // The runs not read back go out as tasks of one setup; each comes back as its JSON.
-    std::vector<std::size_t> todo;
-    for (std::size_t k = 0; k < A * K; ++k) {
-      const std::string& algorithm = o.algorithms[k / K];
-      const auto seed = static_cast<std::uint64_t>(k % K + 1);
-      if (seed > 1 && is_deterministic(algorithm)) continue;
-      const std::filesystem::path file = cache_file(algorithm, seed);
-      std::optional<BenchmarkRun> cached =
-          file.empty() ? std::nullopt : cached_run(file, run_key(o, problem.description(), algorithm, seed));
-      if (!cached) {
-        todo.push_back(k);
-        continue;
-      }
-      res.runs[k] = std::move(*cached);
-      if (o.on_run) o.on_run(res.runs[k]);
-    }
     o.spread(benchmark_task_setup(o, todo), todo.size(), [&](std::size_t i, const std::string& text) {
-      const std::size_t k = todo.at(i);
-      const std::string& algorithm = o.algorithms[k / K];
-      const auto seed = static_cast<std::uint64_t>(k % K + 1);
-      res.runs[k] = run_from_json(nlohmann::json::parse(text));
-      const std::filesystem::path file = cache_file(algorithm, seed);
-      if (!file.empty()) save_run(file, run_to_json(res.runs[k], run_key(o, problem.description(), algorithm, seed)));
-      if (o.on_run) o.on_run(res.runs[k]);
+      keep(todo.at(i), run_from_json(nlohmann::json::parse(text)));
     });
-  }
-  auto work = [&] {
-    for (std::size_t k = next++; k < A * K; k = next++) {
-      const std::string& algorithm = o.algorithms[k / K];
-      const auto seed = static_cast<std::uint64_t>(k % K + 1);
-      if (seed > 1 && is_deterministic(algorithm)) continue;  // seed 1's run, copied below
+  } else {
+    // One failed run does not stop the others: each finished run is kept before the first
+    // failure is rethrown.
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t threads = o.threads > 0 ? static_cast<std::size_t>(o.threads) : hw;
+    ThreadPool pool(static_cast<int>(std::max<std::size_t>(1, std::min(threads, todo.size()))));
+    pool.for_each(todo.size(), [&](std::size_t i) {
       try {
-        const nlohmann::json key = run_key(o, problem.description(), algorithm, seed);
-        const std::filesystem::path file = cache_file(algorithm, seed);
-        std::optional<BenchmarkRun> cached = file.empty() ? std::nullopt : cached_run(file, key);
-        res.runs[k] = cached ? std::move(*cached) : run_one(problem, algorithm, seed, o.budget);
-        if (!file.empty() && !res.runs[k].from_cache) save_run(file, run_to_json(res.runs[k], key));
-        if (o.on_run) {
-          const std::lock_guard<std::mutex> lock(failure_mutex);
-          o.on_run(res.runs[k]);
-        }
+        const std::size_t k = todo[i];
+        keep(k, run_one(problem, algorithm_of(k), seed_of(k), o.budget));
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
-    }
-  };
-  if (!o.spread) {
-    std::vector<std::jthread> pool;
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
+    });
+    if (failure) std::rethrow_exception(failure);
   }
-  if (failure) std::rethrow_exception(failure);
   for (std::size_t k = 0; k < A * K; ++k)
     if (k % K != 0 && is_deterministic(o.algorithms[k / K])) {
       res.runs[k] = res.runs[k - k % K];
