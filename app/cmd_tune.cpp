@@ -200,6 +200,9 @@ int run_tune(const TuneFlags& f) {
     check_mpi_usable("tune", f.mpi);
     if (f.dry_run) throw UsageError("tune --dry-run --mpi: a dry run runs nothing on other ranks; leave out --mpi");
 #if QUADTUNE_MPI
+    // On every rank: mpirun passes SIGINT/SIGTERM to all of them, and the other ranks must
+    // finish the batch in flight with rank 0, which then checkpoints, rather than die under it.
+    install_stop_handlers();
     return run_mpi_session(
         f.mpi, f.threads, [&] { return load_job_or_usage_error(f.job_file); },
         [&](const JobFile& jf, MpiBackend& b) { return tune_loaded(f, jf, &b, &b); });

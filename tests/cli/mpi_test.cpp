@@ -152,6 +152,19 @@ pid_t rank_process(const std::string& tag, int rank) {
   return 0;
 }
 
+/// The mpirun whose environment carries `tag`; 0 if none.
+pid_t mpirun_process(const std::string& tag) {
+  const std::string want_tag = "QUADTUNE_TEST_TAG=" + tag;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (read_file(e.path() / "comm") != "mpirun\n") continue;
+    const std::string env = read_file(e.path() / "environ");
+    if (env.find(want_tag + '\0') != std::string::npos) return std::stoi(name);
+  }
+  return 0;
+}
+
 long checkpoint_batches(const fs::path& out) {
   try {
     return read_json(out / "checkpoint.json").at("batches").get<long>();
@@ -265,6 +278,38 @@ TEST_F(MpiRun, AKilledRankEndsTheJobAndResumeOnTwoRanksGivesThePlainResult) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_same_run(out(), *dir_ / "long-plain");
   EXPECT_GE(read_json(out() / "summary.json")["replayed_batches"].get<long>(), batches);
+}
+
+// mpirun passes a SIGTERM on to every rank: the other ranks must see the batch in flight
+// through with rank 0, which then checkpoints and says so, as a plain tune does.
+TEST_F(MpiRun, SigtermToMpirunStopsTuneAfterACheckpointAndThePlainResumeGivesThePlainResult) {
+  fs::remove_all(out());
+  const std::string tag = "term-" + std::to_string(getpid());
+  TempDir logs("mpi-term");
+  const std::string command =
+      in_dir(dir_->path(), mpirun(2, "tune long.toml --out out --mpi --quiet --threads 1", tag));
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>'" + (logs / "err").string() + "' </dev/null").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (checkpoint_batches(out()) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t launcher = mpirun_process(tag);
+  ASSERT_GT(launcher, 0) << "mpirun not found";
+  kill(launcher, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the signal; make kLongJob longer";
+  const std::string err = read_file(logs / "err");
+  EXPECT_NE(err.find("quadtune tune: interrupted after "), std::string::npos) << err;
+  EXPECT_NE(err.find("checkpoint written in out"), std::string::npos) << err;
+  EXPECT_GE(checkpoint_batches(out()), 2);
+  const auto r = run(plain("tune long.toml --out out --resume --quiet --threads 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_run(out(), *dir_ / "long-plain");
 }
 
 TEST_F(MpiRun, AHungRankIsCaughtByTheChunkTimeoutAndThePlainResumeGivesThePlainResult) {
