@@ -112,6 +112,13 @@ std::string default_base_gains(const std::string& controller, const std::string&
   return "paper";
 }
 
+/// "untuned/pc.json" for <...>/untuned/pc.json in gains_dir <...>/untuned.
+std::string within_gains_dir(const std::string& gains_dir, const std::string& file) {
+  std::filesystem::path d = std::filesystem::path(gains_dir).lexically_normal();
+  if (d.filename().empty()) d = d.parent_path();
+  return (d.filename() / std::filesystem::path(file).filename()).string();
+}
+
 /// The base gains a tuning problem starts from: "paper" or a file.
 std::string base_gains_of(const OptimizerBenchmarkOptions& o) {
   const auto tp = tuning_problem(o.problem);
@@ -132,9 +139,13 @@ class Problem {
       dim_ = job_->space.dim();
       // Log bounds [g0/10, 10 g0]: the centre of the cube is g0.
       x0_ = Eigen::VectorXd::Constant(dim_, 0.5);
+      // The gains folder's own file is named within it, not by where this checkout is: the
+      // description is part of a cached run's key, and cached runs must stay valid in a clone
+      // elsewhere (bench/results/optimizers-suite/runs).
+      const std::string g0 = o.base_gains.empty() && gains != "paper" ? within_gains_dir(o.gains_dir, gains)
+                                                                       : job_->base_gains_source;
       description_ = tp->description + "; " + std::to_string(dim_) +
-                     " gains in log bounds [g0/10, 10 g0] around g0 = " + job_->base_gains_source +
-                     "; start point g0";
+                     " gains in log bounds [g0/10, 10 g0] around g0 = " + g0 + "; start point g0";
     } else {
       f_ = make_test_function(o.problem, o.dim);
       f_.shift = Eigen::VectorXd::Constant(o.dim, o.shift * 0.5 * (f_.upper - f_.lower));

@@ -62,7 +62,8 @@ struct OptimizerBenchmarkOptions {
   int dim = 10;                     ///< test functions only
   double shift = 0.3;               ///< test functions: minimiser moved by this fraction of the half-width
   std::string base_gains;           ///< tuning problems: "paper" or a gain-set file; empty: gains_dir
-  std::string gains_dir;            ///< empty base_gains: <gains_dir>/<controller>.json if it exists, else "paper"
+  std::string gains_dir;            ///< empty base_gains: <gains_dir>/<controller>.json if it exists, else "paper";
+                                    ///< the description names it by the folder's last part ("untuned/pc.json")
   std::string cache_dir;            ///< finished runs are kept here and read back (resume); empty: none
   long budget = 500;                ///< evaluations per run (the same for every algorithm)
   int seeds = 5;                    ///< K runs per algorithm, seeds 1..K

@@ -269,6 +269,35 @@ TEST(OptimizerBenchmark, TheCacheAnswersAFinishedRunAndOnlyThatRun) {
   fs::remove_all(dir);
 }
 
+// The committed suite's runs (bench/results/optimizers-suite/runs) must answer a clone made
+// anywhere: a run's key names the gains folder's file by that folder, not by where it lies.
+TEST(OptimizerBenchmark, ACachedTuningRunIsReadBackFromACopyOfTheGainsFolderElsewhere) {
+  const fs::path dir = fresh_dir("cache-moved");
+  for (const char* where : {"a", "b"}) {
+    fs::create_directories(dir / where / "untuned");
+    testing::write_file(dir / where / "untuned" / "pc.json", read_file(testing::source_path("data/gains/untuned/pc.json")));
+  }
+  OptimizerBenchmarkOptions o;
+  o.problem = "pc-p2p";
+  o.budget = 3;
+  o.seeds = 1;
+  o.algorithms = {"LN_COBYLA"};
+  o.cache_dir = (dir / "runs").string();
+  o.gains_dir = (dir / "a" / "untuned").string();
+  const OptimizerBenchmarkResult first = run_optimizer_benchmark(o);
+  ASSERT_EQ(first.runs.size(), 1u);
+  EXPECT_FALSE(first.runs[0].from_cache);
+  EXPECT_NE(first.problem_description.find("g0 = untuned/pc.json;"), std::string::npos) << first.problem_description;
+  o.gains_dir = (dir / "b" / "untuned/").string();
+  const OptimizerBenchmarkResult second = run_optimizer_benchmark(o);
+  EXPECT_TRUE(second.runs[0].from_cache);
+  EXPECT_EQ(second.runs[0].best, first.runs[0].best);
+  // Gains given by path are named as given: another file is another run.
+  o.base_gains = (dir / "b" / "untuned" / "pc.json").string();
+  EXPECT_FALSE(run_optimizer_benchmark(o).runs[0].from_cache);
+  fs::remove_all(dir);
+}
+
 BenchmarkRun timed_run(const std::string& algorithm, std::uint64_t seed, std::vector<TracePoint> trace, double wall) {
   BenchmarkRun r;
   r.algorithm = algorithm;
