@@ -107,6 +107,9 @@ int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, Validation
   }
   write_study_outputs(r);
   std::cout << "quadtune reproduce: done in " << format_duration(r.wall_s) << (f.quick ? " (quick run)" : "")
+            << (r.sessions > 1 ? "; " + format_duration(r.total_wall_s) + " over its " + std::to_string(r.sessions) +
+                                     " sessions"
+                               : std::string())
             << "\n  report   " << (f.out + "/report.html") << "\n  tables   " << f.out
             << "/tables/\n  findings " << f.out << "/findings.md\n  gains    " << f.out << "/gains/\n";
   if (!r.validations.empty())

@@ -299,6 +299,27 @@ std::string lower(std::string s) {
   return s;
 }
 
+/// Adds this session (res.wall_s) to DIR/sessions.json, which a resumed study keeps, and
+/// sets the study's totals from it: a study resumed over several sessions reports the time of
+/// them all, not of the last.
+void account_session(const fs::path& out, StudyResult& res) {
+  const fs::path file = out / "sessions.json";
+  nlohmann::json sessions = nlohmann::json::array();
+  if (fs::exists(file)) {
+    try {
+      sessions = nlohmann::json::parse(read_text(file)).at("sessions");
+    } catch (const std::exception& e) {
+      throw std::runtime_error(file.string() + ": unreadable (" + e.what() +
+                               "); remove it to count the study's time from this session on");
+    }
+  }
+  sessions.push_back({{"wall_s", res.wall_s}, {"interrupted", res.interrupted}});
+  write_file_atomically(file, nlohmann::json{{"sessions", sessions}}.dump(1) + "\n");
+  res.sessions = static_cast<int>(sessions.size());
+  res.total_wall_s = 0.0;
+  for (const auto& x : sessions) res.total_wall_s += x.at("wall_s").get<double>();
+}
+
 }  // namespace
 
 const std::vector<std::string>& study_validation_sets() {
@@ -332,6 +353,7 @@ StudyResult run_study(const StudyOptions& o) {
   auto stopped = [&] {
     res.interrupted = true;
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    account_session(out, res);
     return res;
   };
 
@@ -529,6 +551,7 @@ StudyResult run_study(const StudyOptions& o) {
     res.references.push_back(std::move(rc));
   }
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  account_session(out, res);
   return res;
 }
 

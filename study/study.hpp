@@ -143,7 +143,9 @@ struct StudyResult {
   std::vector<TuningRecord> robust;         ///< TG-R, seeds 1..K
   std::vector<TuningRecord> auto_tunings;   ///< TG-A, seeds 1..K (empty without compare_auto)
   std::vector<ValidationRecord> validations;
-  double wall_s = 0.0;
+  double wall_s = 0.0;        ///< this session's
+  double total_wall_s = 0.0;  ///< every session's of this study (DIR/sessions.json)
+  int sessions = 1;           ///< how many sessions ran it: the first and each --resume
   bool interrupted = false;
 };
 

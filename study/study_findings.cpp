@@ -380,7 +380,10 @@ std::string run_description(const StudyResult& r) {
        report::format_significant(o.pa, 3) + "; seed " + std::to_string(o.seed) + "; " +
        std::to_string(r.tunings.size()) + " tuning runs with " + std::to_string(evaluations) +
        " evaluations in all; " + std::to_string(r.cases.size()) + " cases evaluated; wall time " +
-       duration(r.wall_s) + ".";
+       (r.sessions > 1 ? duration(r.total_wall_s) + " over " + std::to_string(r.sessions) + " sessions (the last " +
+                             duration(r.wall_s) + ")"
+                       : duration(r.wall_s)) +
+       ".";
   if (const std::string more = robust_run_description(r); !more.empty()) s += " " + more;
   return s;
 }

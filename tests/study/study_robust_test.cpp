@@ -57,13 +57,15 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), dir).string();
     if (rel.rfind("tuning/", 0) == 0) continue;  // checkpoints, logs, timings
+    if (rel == "sessions.json") continue;        // the sessions' wall times
     out[rel] = read_file(e.path());
   }
   return out;
 }
 
 StudyResult finish(StudyResult r) {
-  r.wall_s = 1.0;
+  r.wall_s = r.total_wall_s = 1.0;
+  r.sessions = 1;
   write_study_outputs(r);
   return r;
 }
@@ -254,6 +256,29 @@ TEST_F(StudyPipeline, AnInterruptedStudyResumesToBitIdenticalOutputs) {
   EXPECT_GT(attempts, 3);
   finish(std::move(r));
   expect_same_outputs(out);
+}
+
+TEST_F(StudyPipeline, AStudyResumedOverSessionsReportsTheWallTimeOfThemAll) {
+  const fs::path d = dir_->path() / "sessions";
+  StudyOptions o = tiny(d);
+  long polls = 0;
+  o.should_stop = [&] { return ++polls > 3; };
+  const StudyResult first = run_study(o);
+  ASSERT_TRUE(first.interrupted);
+  EXPECT_EQ(first.sessions, 1);
+  EXPECT_EQ(first.total_wall_s, first.wall_s);
+  o.should_stop = nullptr;
+  o.resume = true;
+  const StudyResult second = run_study(o);
+  ASSERT_FALSE(second.interrupted);
+  EXPECT_EQ(second.sessions, 2);
+  EXPECT_DOUBLE_EQ(second.total_wall_s, first.wall_s + second.wall_s);
+  const nlohmann::json j = nlohmann::json::parse(read_file(d / "sessions.json"));
+  ASSERT_EQ(j.at("sessions").size(), 2u);
+  EXPECT_TRUE(j["sessions"][0]["interrupted"].get<bool>());
+  EXPECT_FALSE(j["sessions"][1]["interrupted"].get<bool>());
+  write_study_outputs(second);
+  EXPECT_NE(read_file(d / "findings.md").find(" over 2 sessions (the last "), std::string::npos);
 }
 
 TEST_F(StudyPipeline, AStudyKilledMidWriteRedoesOnlyWhatIsIncomplete) {
