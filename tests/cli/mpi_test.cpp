@@ -122,10 +122,12 @@ std::string mpirun(int n, const std::string& args, const std::string& tag = "non
          QUADTUNE_BINARY + "' " + args;
 }
 
-pid_t spawn_shell(const std::string& command) {
+/// `command` in the background, its stderr to `err`.
+pid_t spawn_shell(const std::string& command, const fs::path& err = "/dev/null") {
   const pid_t pid = fork();
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>&1 </dev/null").c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>'" + err.string() + "' </dev/null").c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
@@ -171,6 +173,13 @@ long checkpoint_batches(const fs::path& out) {
   } catch (...) {
     return 0;
   }
+}
+
+/// Until the run in `out` has checkpointed `n` batches (or 5 minutes have passed).
+void wait_for_batches(const fs::path& out, long n) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (checkpoint_batches(out) < n && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
 /// history.csv without its elapsed-time column, the one field that may differ.
@@ -262,9 +271,7 @@ TEST_F(MpiRun, AKilledRankEndsTheJobAndResumeOnTwoRanksGivesThePlainResult) {
   fs::remove_all(out());
   const std::string tag = "kill-" + std::to_string(getpid());
   const pid_t job = spawn_shell(in_dir(dir_->path(), mpirun(3, "tune long.toml --out out --mpi --quiet --threads 1", tag)));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-  while (checkpoint_batches(out()) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  wait_for_batches(out(), 3);
   const pid_t rank1 = rank_process(tag, 1);
   ASSERT_GT(rank1, 0) << "rank 1 not found";
   kill(rank1, SIGKILL);
@@ -288,15 +295,8 @@ TEST_F(MpiRun, SigtermToMpirunStopsTuneAfterACheckpointAndThePlainResumeGivesThe
   TempDir logs("mpi-term");
   const std::string command =
       in_dir(dir_->path(), mpirun(2, "tune long.toml --out out --mpi --quiet --threads 1", tag));
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>'" + (logs / "err").string() + "' </dev/null").c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-  while (checkpoint_batches(out()) < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t pid = spawn_shell(command, logs / "err");
+  wait_for_batches(out(), 2);
   const pid_t launcher = mpirun_process(tag);
   ASSERT_GT(launcher, 0) << "mpirun not found";
   kill(launcher, SIGTERM);
@@ -318,15 +318,8 @@ TEST_F(MpiRun, AHungRankIsCaughtByTheChunkTimeoutAndThePlainResumeGivesThePlainR
   TempDir logs("mpi-hang");
   const std::string command =
       in_dir(dir_->path(), mpirun(2, "tune long.toml --out out --mpi --quiet --threads 1 --mpi-timeout 2", tag));
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", (command + " >/dev/null 2>'" + (logs / "err").string() + "' </dev/null").c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-  while (checkpoint_batches(out()) < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t pid = spawn_shell(command, logs / "err");
+  wait_for_batches(out(), 2);
   const pid_t rank1 = rank_process(tag, 1);
   ASSERT_GT(rank1, 0) << "rank 1 not found";
   kill(rank1, SIGSTOP);  // alive, and silent: a hang
@@ -440,9 +433,7 @@ TEST_F(MpiRun, AJobWhoseMpiWorkerLostARankGoesBackToTheQueueAndThePlainWorkerRes
   const std::string tag = "worker-kill-" + std::to_string(getpid());
   const pid_t w = spawn_shell(in_dir(dir_->path(), mpirun(3, "worker --state s-killed --mpi --threads 1 --lease 2", tag)));
   const fs::path run_dir = state / "runs" / "1-mpi-long";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-  while (checkpoint_batches(run_dir) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  wait_for_batches(run_dir, 3);
   const pid_t rank1 = rank_process(tag, 1);
   ASSERT_GT(rank1, 0) << "rank 1 not found";
   kill(rank1, SIGKILL);
