@@ -89,6 +89,15 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
     }
     tasks[groups[g].task].pairs.push_back(k);
   }
+  // A lone pair runs on the scalar path, to the same bits: a batch costs about the same however
+  // few of its lanes are filled, so one run in lanes is slower than the scalar run (1.4x with
+  // AVX-512, bench/results/lanes.md#one-run-at-a-time). Optimizers that evaluate one point at
+  // a time (NLopt's local methods, auto's local phase) send nothing else.
+  std::erase_if(tasks, [&](const LaneTask& t) {
+    if (t.pairs.size() != 1) return false;
+    single.push_back(t.pairs.front());
+    return true;
+  });
 
   pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {
     if (t >= tasks.size()) {
