@@ -17,6 +17,7 @@
 #include "app/simd_flag.hpp"
 #include "app/stop_signal.hpp"
 #include "core/join.hpp"
+#include "core/simd/lane_batch.hpp"
 #include "tuner/job.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/tune_run.hpp"
@@ -77,6 +78,25 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
     took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const double per_sim = took / static_cast<double>(sims);
+  // A batch of several points runs in SIMD lanes, kLaneWidth runs of a case for about the price
+  // of two scalar ones (docs/model.md#simulations-in-lanes): time a full lane batch as well, so
+  // that a population phase is not estimated at the scalar price. 0: lanes off.
+  double lane_batch_s = 0.0;  // one batch of kLaneWidth runs of one case
+  if (lanes_enabled() && (batch_size(job) > 1 || job.algorithm == "auto")) {
+    const Eigen::VectorXd unit = job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0);
+    const std::vector<Eigen::VectorXd> points(kLaneWidth, unit);
+    std::vector<double> costs(kLaneWidth);
+    long calls = 0;
+    const auto l0 = std::chrono::steady_clock::now();
+    double lane_took = 0.0;
+    for (; calls < 20 && (calls < 2 || lane_took < 0.2); ++calls) {
+      objective.evaluate(points, costs);
+      lane_took = std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count();
+    }
+    // A call is `cases` lane batches, spread over the objective's threads.
+    const long rounds = (cases + objective.threads() - 1) / objective.threads();
+    lane_batch_s = lane_took / static_cast<double>(calls * rounds);
+  }
   // The phases of the run, each with the batch size that bounds its parallelism: one for every
   // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
   struct Phase {
@@ -111,13 +131,24 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   if (planned > 0) {
     double est = 0.0;
     for (const Phase& p : phases) {
+      if (p.batch > 1 && lane_batch_s > 0.0) {
+        // Each generation: ceil(batch / kLaneWidth) lane batches per case, on the threads.
+        const long lane_batches = (p.batch + kLaneWidth - 1) / kLaneWidth * cases;
+        const long rounds = (lane_batches + objective.threads() - 1) / objective.threads();
+        const long generations = (p.evaluations + p.batch - 1) / p.batch;
+        est += static_cast<double>(generations * rounds) * lane_batch_s;
+        continue;
+      }
       const long par = std::max(1L, std::min<long>(objective.threads(), p.batch * cases));
       est += static_cast<double>(p.evaluations * cases) * per_sim / static_cast<double>(par);
     }
     std::cout << "  evaluations  " << planned << " planned (" << planned * cases << " simulations)\n"
               << "  estimate     " << duration_text(est) << " on " << objective.threads() << " threads ("
               << std::setprecision(3) << per_sim * 1e3 << " ms per simulation at the base gains, "
-              << parallel << " at a time); the budget's other rules may end it sooner\n";
+              << parallel << " at a time";
+    if (lane_batch_s > 0.0)
+      std::cout << "; " << lane_batch_s * 1e3 << " ms per batch of " << kLaneWidth << " in SIMD lanes";
+    std::cout << "); the budget's other rules may end it sooner\n";
   } else {
     std::cout << "  evaluations  unknown: the budget is wall-clock only\n";
   }

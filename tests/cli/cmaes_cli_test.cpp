@@ -180,6 +180,20 @@ TEST_F(CmaesJob, DryRunPrintsThePlanAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A population's batches run in SIMD lanes, so the estimate times a lane batch too (else it
+// was several times the run's real length); one run at a time, or --simd off, uses the scalar
+// time alone.
+TEST_F(CmaesJob, DryRunTimesALaneBatchForAPopulationAndNotWithSimdOff) {
+  const std::string job = (*dir_ / "job.toml").string();
+  const auto lanes = run_quadtune("tune " + job + " --dry-run");
+  ASSERT_EQ(lanes.exit_code, 0) << lanes.err;
+  EXPECT_NE(lanes.out.find(" ms per batch of 8 in SIMD lanes)"), std::string::npos) << lanes.out;
+  const auto off = run_quadtune("tune " + job + " --dry-run --simd off");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(off.out.find("SIMD lanes"), std::string::npos) << off.out;
+  EXPECT_NE(off.out.find("estimate     "), std::string::npos) << off.out;
+}
+
 TEST(CmaesJobFile, BadOptionsNameKeyValueAndExpectationExit2AndWriteNothing) {
   TempDir d("cmaes-bad");
   const std::string head = "[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"cmaes\"\n";
