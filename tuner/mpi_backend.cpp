@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <exception>
-#include <mutex>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -220,19 +219,7 @@ class Backoff {
 std::vector<std::string> run_tasks_here(const MpiTaskHandler& handler, const std::string& setup, std::size_t b,
                                         std::size_t e, int threads) {
   std::vector<std::string> out(e - b);
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  ThreadPool pool(static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1, e - b),
-                                                         static_cast<std::size_t>(std::max(1, threads)))));
-  pool.for_each(e - b, [&](std::size_t i) {
-    try {
-      out[i] = handler(setup, b + i);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  });
-  if (failure) std::rethrow_exception(failure);
+  ThreadPool(std::max(1, threads)).for_each_all(e - b, [&](std::size_t i) { out[i] = handler(setup, b + i); });
   return out;
 }
 

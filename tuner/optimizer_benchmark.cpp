@@ -12,7 +12,6 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -476,21 +475,10 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   } else {
     // One failed run does not stop the others: each finished run is kept before the first
     // failure is rethrown.
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t threads = o.threads > 0 ? static_cast<std::size_t>(o.threads) : hw;
-    ThreadPool pool(static_cast<int>(std::max<std::size_t>(1, std::min(threads, todo.size()))));
-    pool.for_each(todo.size(), [&](std::size_t i) {
-      try {
-        const std::size_t k = todo[i];
-        keep(k, run_one(problem, algorithm_of(k), seed_of(k), o.budget));
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
+    ThreadPool(o.threads).for_each_all(todo.size(), [&](std::size_t i) {
+      const std::size_t k = todo[i];
+      keep(k, run_one(problem, algorithm_of(k), seed_of(k), o.budget));
     });
-    if (failure) std::rethrow_exception(failure);
   }
   for (std::size_t k = 0; k < A * K; ++k)
     if (k % K != 0 && is_deterministic(o.algorithms[k / K])) {

@@ -1,6 +1,8 @@
 #include "tuner/thread_pool.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
 #include <thread>
 
 #include <oneapi/tbb/blocked_range.h>
@@ -36,6 +38,21 @@ void ThreadPool::for_each(std::size_t n, const std::function<void(std::size_t)>&
         },
         tbb::simple_partitioner());
   });
+}
+
+void ThreadPool::for_each_all(std::size_t n, const std::function<void(std::size_t)>& fn) {
+  std::exception_ptr failure;
+  std::size_t failed_at = n;
+  std::mutex mutex;
+  for_each(n, [&](std::size_t i) {
+    try {
+      fn(i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (i < failed_at) failure = std::current_exception(), failed_at = i;
+    }
+  });
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace quadtune

@@ -17,6 +17,9 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   void for_each(std::size_t n, const std::function<void(std::size_t)>& fn);
+  /// As for_each, but every index runs even when some throw; then the exception of the lowest
+  /// index that threw is rethrown. For batches of whole runs, whose finished ones must be kept.
+  void for_each_all(std::size_t n, const std::function<void(std::size_t)>& fn);
 
   /// The number of threads actually used (0 resolved to the core count).
   [[nodiscard]] int threads() const { return threads_; }
