@@ -60,43 +60,15 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   const long cases = static_cast<long>(objective.case_set().size());
   const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
   const long batch = batch_size(job);
-  // Time whole passes over the cases at the base gains, serially, until >= 3 simulations
-  // and >= 0.2 s (or 20 passes).
+  // The base gains, in the order of the job's free gains.
   Eigen::VectorXd base(job.space.dim());
   for (int i = 0; i < job.space.dim(); ++i) {
     const auto& names = job.base_gains.names;
     const auto it = std::find(names.begin(), names.end(), job.space.names[static_cast<size_t>(i)]);
     base[i] = job.base_gains.values[static_cast<Eigen::Index>(it - names.begin())];
   }
-  const Eigen::VectorXd params = job.space.to_params(job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0));
-  long sims = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  double took = 0.0;
-  for (int pass = 0; pass < 20 && (sims < 3 || took < 0.2); ++pass) {
-    (void)objective.cost_of_params(params);
-    sims += cases;
-    took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  const double per_sim = took / static_cast<double>(sims);
-  // A batch of several points runs in SIMD lanes, kLaneWidth runs of a case for about the price
-  // of two scalar ones (docs/model.md#simulations-in-lanes): time a full lane batch as well, so
-  // that a population phase is not estimated at the scalar price. 0: lanes off.
-  double lane_batch_s = 0.0;  // one batch of kLaneWidth runs of one case
-  if (lanes_enabled() && (batch_size(job) > 1 || job.algorithm == "auto")) {
-    const Eigen::VectorXd unit = job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0);
-    const std::vector<Eigen::VectorXd> points(kLaneWidth, unit);
-    std::vector<double> costs(kLaneWidth);
-    long calls = 0;
-    const auto l0 = std::chrono::steady_clock::now();
-    double lane_took = 0.0;
-    for (; calls < 20 && (calls < 2 || lane_took < 0.2); ++calls) {
-      objective.evaluate(points, costs);
-      lane_took = std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count();
-    }
-    // A call is `cases` lane batches, spread over the objective's threads.
-    const long rounds = (cases + objective.threads() - 1) / objective.threads();
-    lane_batch_s = lane_took / static_cast<double>(calls * rounds);
-  }
+  const Eigen::VectorXd unit = job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0);
+  const Eigen::VectorXd params = job.space.to_params(unit);
   // The phases of the run, each with the batch size that bounds its parallelism: one for every
   // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
   struct Phase {
@@ -111,6 +83,34 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
                         p.algorithm == "cmaes" ? cmaes_default_lambda(job.space.dim()) : 1L});
   } else {
     phases.push_back({job.algorithm, planned, batch});
+  }
+  // Seconds per call of `once`, called until `min_calls` calls and >= 0.2 s (or 20 calls).
+  const auto seconds_per_call = [](long min_calls, const auto& once) {
+    long calls = 0;
+    double took = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (; calls < 20 && (calls < min_calls || took < 0.2); ++calls) {
+      once();
+      took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return took / static_cast<double>(calls);
+  };
+  const auto ceil_div = [](long a, long b) { return (a + b - 1) / b; };
+  // Whole passes over the cases at the base gains, one simulation at a time (>= 3 in all).
+  const double per_sim =
+      seconds_per_call(ceil_div(3, cases), [&] { (void)objective.cost_of_params(params); }) /
+      static_cast<double>(cases);
+  // A batch of several points runs in SIMD lanes, kLaneWidth runs of a case for about the price
+  // of two scalar ones (docs/model.md#simulations-in-lanes): time a full lane batch as well, so
+  // that a population phase is not estimated at the scalar price. 0: lanes off.
+  double lane_batch_s = 0.0;  // one batch of kLaneWidth runs of one case
+  const bool population = std::any_of(phases.begin(), phases.end(), [](const Phase& p) { return p.batch > 1; });
+  if (lanes_enabled() && population) {
+    const std::vector<Eigen::VectorXd> points(kLaneWidth, unit);
+    std::vector<double> costs(kLaneWidth);
+    // A call is `cases` lane batches, spread over the objective's threads.
+    lane_batch_s = seconds_per_call(2, [&] { objective.evaluate(points, costs); }) /
+                   static_cast<double>(ceil_div(cases, objective.threads()));
   }
   const long parallel = std::max(1L, std::min<long>(objective.threads(), batch * cases));
   const std::filesystem::path out = f.out.empty() ? job.output : std::filesystem::path(f.out);
@@ -133,10 +133,8 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
     for (const Phase& p : phases) {
       if (p.batch > 1 && lane_batch_s > 0.0) {
         // Each generation: ceil(batch / kLaneWidth) lane batches per case, on the threads.
-        const long lane_batches = (p.batch + kLaneWidth - 1) / kLaneWidth * cases;
-        const long rounds = (lane_batches + objective.threads() - 1) / objective.threads();
-        const long generations = (p.evaluations + p.batch - 1) / p.batch;
-        est += static_cast<double>(generations * rounds) * lane_batch_s;
+        const long rounds = ceil_div(ceil_div(p.batch, kLaneWidth) * cases, objective.threads());
+        est += static_cast<double>(ceil_div(p.evaluations, p.batch) * rounds) * lane_batch_s;
         continue;
       }
       const long par = std::max(1L, std::min<long>(objective.threads(), p.batch * cases));
