@@ -16,10 +16,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -133,39 +135,31 @@ pid_t spawn_shell(const std::string& command, const fs::path& err = "/dev/null")
   return pid;
 }
 
-/// The process of rank `rank` among the processes whose environment carries `tag`; 0 if none.
-pid_t rank_process(const std::string& tag, int rank) {
-  const std::string want_tag = "QUADTUNE_TEST_TAG=" + tag, want_rank = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+/// The process whose command name starts with `comm` and whose environment holds every entry
+/// of `env` (NAME=value); 0 if none.
+pid_t find_process(const std::string& comm, const std::vector<std::string>& env) {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string env = read_file(e.path() / "environ");
-    bool has_tag = false, has_rank = false;
-    for (std::size_t at = 0; at < env.size();) {
-      const std::size_t end = env.find('\0', at);
-      const std::string v = env.substr(at, end == std::string::npos ? std::string::npos : end - at);
-      has_tag = has_tag || v == want_tag;
-      has_rank = has_rank || v == want_rank;
-      if (end == std::string::npos) break;
-      at = end + 1;
-    }
-    if (has_tag && has_rank && read_file(e.path() / "comm").starts_with("quadtune")) return std::stoi(name);
+    if (!read_file(e.path() / "comm").starts_with(comm)) continue;
+    std::vector<std::string> entries;
+    std::istringstream in(read_file(e.path() / "environ"));
+    for (std::string v; std::getline(in, v, '\0');) entries.push_back(v);
+    const auto has = [&](const std::string& want) {
+      return std::find(entries.begin(), entries.end(), want) != entries.end();
+    };
+    if (std::all_of(env.begin(), env.end(), has)) return std::stoi(name);
   }
   return 0;
 }
 
-/// The mpirun whose environment carries `tag`; 0 if none.
-pid_t mpirun_process(const std::string& tag) {
-  const std::string want_tag = "QUADTUNE_TEST_TAG=" + tag;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    if (read_file(e.path() / "comm") != "mpirun\n") continue;
-    const std::string env = read_file(e.path() / "environ");
-    if (env.find(want_tag + '\0') != std::string::npos) return std::stoi(name);
-  }
-  return 0;
+/// The quadtune process of rank `rank` among those whose environment carries `tag`; 0 if none.
+pid_t rank_process(const std::string& tag, int rank) {
+  return find_process("quadtune", {"QUADTUNE_TEST_TAG=" + tag, "OMPI_COMM_WORLD_RANK=" + std::to_string(rank)});
 }
+
+/// The mpirun whose environment carries `tag`; 0 if none.
+pid_t mpirun_process(const std::string& tag) { return find_process("mpirun\n", {"QUADTUNE_TEST_TAG=" + tag}); }
 
 long checkpoint_batches(const fs::path& out) {
   try {
