@@ -64,6 +64,20 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+# The optimisation level per layer (bench/results/build.md): the simulation (core/, trajgen/,
+# the lane kernels) is the hot path and keeps the build type's -O3; the layers above it spend
+# their time in the simulation they call, not in their own code, and build at -O2 (tuner/: the
+# optimizers' own arithmetic) or -O1 (report/, study/, service/, app/: parsing, files, text),
+# which takes a third off their compile time and nothing off a job's speed. Results do not
+# change: the arithmetic is IEEE at every level (-ffp-contract=off, no -ffast-math).
+# QUADTUNE_UPPER_LAYERS_O3=ON builds every layer at the build type's level.
+option(QUADTUNE_UPPER_LAYERS_O3 "Build the layers above the simulation at the build type's -O level too" OFF)
+function(quadtune_optimize target level)
+  if(NOT QUADTUNE_UPPER_LAYERS_O3)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O${level}>)
+  endif()
+endfunction()
+
 # Each library takes every source of its folder, so adding a concept is adding a file.
 file(GLOB QUADTUNE_TRAJGEN_SOURCES CONFIGURE_DEPENDS trajgen/*.cpp)
 add_library(quadtune_trajgen STATIC ${QUADTUNE_TRAJGEN_SOURCES})
@@ -77,17 +91,62 @@ file(GLOB_RECURSE QUADTUNE_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 # target, each compiled with that target's flags; Highway tells at run time which the machine
 # can run. Only the baseline kernel exists off x86-64.
 find_package(hwy CONFIG REQUIRED)
+# QUADTUNE_LANE_KERNELS = all (the default: a portable executable, every kernel that Highway may
+# pick at run time) or native (the baseline kernel and the configure host's best one only: two
+# fewer translation units for a quick local build, the same results; like Ceres'
+# SCHUR_SPECIALIZATIONS). An executable built `native` still runs anywhere: on a machine
+# without that instruction set it runs the baseline kernel.
+set(QUADTUNE_LANE_KERNELS all CACHE STRING "Lane kernels to build: all (portable) or native (this host's best and the baseline)")
+set_property(CACHE QUADTUNE_LANE_KERNELS PROPERTY STRINGS all native)
 set(QUADTUNE_LANE_KERNELS_X86 sse4 avx2 avx512)
 foreach(isa ${QUADTUNE_LANE_KERNELS_X86})
   list(REMOVE_ITEM QUADTUNE_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/core/simd/lane_kernel_${isa}.cpp)
 endforeach()
+set(QUADTUNE_LANE_KERNELS_BUILT "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  set(QUADTUNE_LANE_TARGETS_X86 1)
-  add_library(quadtune_lane_kernels OBJECT
-    core/simd/lane_kernel_sse4.cpp core/simd/lane_kernel_avx2.cpp core/simd/lane_kernel_avx512.cpp)
+  if(QUADTUNE_LANE_KERNELS STREQUAL "all")
+    set(QUADTUNE_LANE_KERNELS_BUILT ${QUADTUNE_LANE_KERNELS_X86})
+  elseif(QUADTUNE_LANE_KERNELS STREQUAL "native")
+    # The host's flags as the kernel reports them; Highway still checks the operating
+    # system's support at run time before it picks the kernel.
+    set(cpu_flags "")
+    if(EXISTS /proc/cpuinfo)
+      file(STRINGS /proc/cpuinfo cpu_flags REGEX "^flags" LIMIT_COUNT 1)
+    endif()
+    if(cpu_flags MATCHES " avx512f" AND cpu_flags MATCHES " avx512vl" AND cpu_flags MATCHES " avx512dq"
+       AND cpu_flags MATCHES " avx512bw" AND cpu_flags MATCHES " fma")
+      set(QUADTUNE_LANE_KERNELS_BUILT avx512)
+    elseif(cpu_flags MATCHES " avx2")
+      set(QUADTUNE_LANE_KERNELS_BUILT avx2)
+    elseif(cpu_flags MATCHES " sse4_2")
+      set(QUADTUNE_LANE_KERNELS_BUILT sse4)
+    endif()
+  else()
+    message(FATAL_ERROR "QUADTUNE_LANE_KERNELS=${QUADTUNE_LANE_KERNELS}: expected all or native")
+  endif()
+endif()
+message(STATUS "quadtune: lane kernels baseline ${QUADTUNE_LANE_KERNELS_BUILT} (QUADTUNE_LANE_KERNELS=${QUADTUNE_LANE_KERNELS})")
+# The lane kernels per instruction set (docs/model.md#simulations-in-lanes): one object per
+# target, each compiled with that target's flags; Highway tells at run time which the machine
+# can run. Only the baseline kernel exists off x86-64.
+set(QUADTUNE_LANE_KERNEL_DEFS "")
+foreach(isa ${QUADTUNE_LANE_KERNELS_X86})
+  string(TOUPPER ${isa} ISA)
+  if(isa IN_LIST QUADTUNE_LANE_KERNELS_BUILT)
+    list(APPEND QUADTUNE_LANE_KERNEL_DEFS QUADTUNE_LANE_KERNEL_${ISA}=1)
+  else()
+    list(APPEND QUADTUNE_LANE_KERNEL_DEFS QUADTUNE_LANE_KERNEL_${ISA}=0)
+  endif()
+endforeach()
+if(QUADTUNE_LANE_KERNELS_BUILT)
+  set(lane_kernel_sources "")
+  foreach(isa ${QUADTUNE_LANE_KERNELS_BUILT})
+    list(APPEND lane_kernel_sources core/simd/lane_kernel_${isa}.cpp)
+  endforeach()
+  add_library(quadtune_lane_kernels OBJECT ${lane_kernel_sources})
   target_include_directories(quadtune_lane_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(quadtune_lane_kernels PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
-  target_compile_definitions(quadtune_lane_kernels PRIVATE QUADTUNE_LANE_TARGETS_X86=1)
+  target_compile_definitions(quadtune_lane_kernels PRIVATE ${QUADTUNE_LANE_KERNEL_DEFS})
   # Each a subset of what Highway requires of its target of the same name, so a kernel runs
   # wherever Highway reports its target. Eigen insists on FMA beside AVX-512; nothing is fused
   # all the same (-ffp-contract=off above).
@@ -96,34 +155,41 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(core/simd/lane_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mfma")
   list(APPEND QUADTUNE_CORE_SOURCES $<TARGET_OBJECTS:quadtune_lane_kernels>)
-else()
-  set(QUADTUNE_LANE_TARGETS_X86 0)
 endif()
+# The version lives in one generated file (core/version.hpp): a bump recompiles that file only.
+configure_file(cmake/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+list(APPEND QUADTUNE_CORE_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
 add_library(quadtune_core STATIC ${QUADTUNE_CORE_SOURCES})
 target_include_directories(quadtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE hwy::hwy)
-target_compile_definitions(quadtune_core PRIVATE QUADTUNE_LANE_TARGETS_X86=${QUADTUNE_LANE_TARGETS_X86})
-target_compile_definitions(quadtune_core PUBLIC QUADTUNE_VERSION="${PROJECT_VERSION}")
+# Only the dispatcher needs to know which kernels exist.
+set_source_files_properties(core/simd/lane_dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${QUADTUNE_LANE_KERNEL_DEFS}")
 
 file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
-if(NOT QUADTUNE_WITH_MPI)
-  list(FILTER QUADTUNE_TUNER_SOURCES EXCLUDE REGEX "/tuner/mpi_[^/]*\\.cpp$")
-endif()
+file(GLOB QUADTUNE_TUNER_MPI_SOURCES CONFIGURE_DEPENDS tuner/mpi_*.cpp)
+list(REMOVE_ITEM QUADTUNE_TUNER_SOURCES ${QUADTUNE_TUNER_MPI_SOURCES})
 add_library(quadtune_tuner STATIC ${QUADTUNE_TUNER_SOURCES})
+quadtune_optimize(quadtune_tuner 2)
 target_include_directories(quadtune_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_tuner PUBLIC quadtune_core ${QUADTUNE_NLOPT} TBB::tbb
   spdlog::spdlog tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+# The MPI back-end is a library of its own, so that finding Open MPI (as the test command's
+# setup installs it) changes the command line of the MPI files and of the executable's few
+# files that test QUADTUNE_MPI, and of nothing in core/, tuner/, service/, study/ or report/:
+# the test command builds on the first build's objects (scripts/check-incremental-build).
 if(QUADTUNE_WITH_MPI)
-  target_link_libraries(quadtune_tuner PUBLIC MPI::MPI_C)
-  target_compile_definitions(quadtune_tuner PUBLIC QUADTUNE_MPI=1)
-else()
-  target_compile_definitions(quadtune_tuner PUBLIC QUADTUNE_MPI=0)
+  add_library(quadtune_tuner_mpi STATIC ${QUADTUNE_TUNER_MPI_SOURCES})
+  # PRIVATE: what links it gets Open MPI's libraries, not its include directories (which would
+  # change the command line of every file of the executable).
+  target_link_libraries(quadtune_tuner_mpi PUBLIC quadtune_tuner PRIVATE MPI::MPI_C)
+  quadtune_optimize(quadtune_tuner_mpi 2)
 endif()
 
 # report/: SVG plots and the HTML report; no dependency on the simulation.
 file(GLOB QUADTUNE_REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
 add_library(quadtune_report STATIC ${QUADTUNE_REPORT_SOURCES})
+quadtune_optimize(quadtune_report 1)
 target_include_directories(quadtune_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_report PUBLIC nlohmann_json::nlohmann_json)
 # report/ depends on nothing of ours, so any layer may render with it: the tuner writes the
@@ -134,12 +200,14 @@ target_link_libraries(quadtune_tuner PUBLIC quadtune_report)
 find_package(SQLite3 REQUIRED)
 file(GLOB QUADTUNE_SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 add_library(quadtune_service STATIC ${QUADTUNE_SERVICE_SOURCES})
+quadtune_optimize(quadtune_service 1)
 target_include_directories(quadtune_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
 
 # study/: the paper's study reproduced (quadtune reproduce): tuning runs, cases, report.
 file(GLOB QUADTUNE_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
 add_library(quadtune_study STATIC ${QUADTUNE_STUDY_SOURCES})
+quadtune_optimize(quadtune_study 1)
 target_include_directories(quadtune_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
 
@@ -148,8 +216,29 @@ if(NOT QUADTUNE_WITH_MPI)
   list(FILTER QUADTUNE_APP_SOURCES EXCLUDE REGEX "/app/mpi_session\\.cpp$")
 endif()
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
+quadtune_optimize(quadtune 1)
 target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
-# `quadtune serve` (app/cmd_serve.cpp) is the only user of cpp-httplib: the dashboard's routes
+# The MPI switch reaches only the app files that read it (QUADTUNE_MPI) and Open MPI's headers
+# only those that include them, found here by their text, so that installing Open MPI
+# recompiles those few files and no other (scripts/check-incremental-build). -Werror=undef
+# turns a file that reads the switch without being listed here into a compile error (re-run
+# cmake after adding the switch to a file).
+target_compile_options(quadtune PRIVATE -Werror=undef)
+foreach(src ${QUADTUNE_APP_SOURCES})
+  file(STRINGS ${src} reads_switch REGEX "QUADTUNE_MPI")
+  if(reads_switch)
+    set_property(SOURCE ${src} APPEND PROPERTY COMPILE_DEFINITIONS QUADTUNE_MPI=$<BOOL:${QUADTUNE_WITH_MPI}>)
+  endif()
+  file(STRINGS ${src} includes_mpi REGEX "#include \"(app/mpi_session|tuner/mpi_backend|tuner/mpi_c)\\.hpp\"")
+  if(includes_mpi AND QUADTUNE_WITH_MPI)
+    set_property(SOURCE ${src} APPEND PROPERTY INCLUDE_DIRECTORIES
+      $<TARGET_PROPERTY:MPI::MPI_C,INTERFACE_INCLUDE_DIRECTORIES>)
+  endif()
+endforeach()
+if(QUADTUNE_WITH_MPI)
+  target_link_libraries(quadtune PRIVATE quadtune_tuner_mpi)
+endif()
+# `quadtune serve` (app/cmd_serve.cpp, app/http_server.*) is the only user of cpp-httplib: the dashboard's routes
 # (service/dashboard_routes.hpp) know nothing of it. Debian's libcpp-httplib-dev ships it as a
 # compiled library with a pkg-config file whose flags (OpenSSL, zlib, Brotli support) must match
 # the library's build.
@@ -176,6 +265,6 @@ if(QUADTUNE_BUILD_BENCH)
   # The MPI overhead driver runs under mpirun with its own main (bench/results/mpi.md).
   if(QUADTUNE_WITH_MPI)
     add_executable(bench_mpi_batch bench/mpi/bench_mpi_batch.cpp)
-    target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner)
+    target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner_mpi)
   endif()
 endif()

@@ -443,9 +443,9 @@ int run_bench_optimizers(BenchOptimizersArgs& a, const std::string& command) {
   return 0;
 }
 
-const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
+const CommandRegistrar reg(85, [](Command& root, int& exit_code) {
   auto args = std::make_shared<BenchOptimizersArgs>();
-  CLI::App* sub = root.add_subcommand(
+  Command* sub = root.add_subcommand(
       "bench-optimizers",
       "Compare the optimizers at equal evaluation budget over several seeds, on one problem or a "
       "suite of the paper's problems (--suite paper, resumable); writes Markdown, CSV and ECDF plots");
@@ -476,12 +476,12 @@ const CommandRegistrar reg(85, [](CLI::App& root, int& exit_code) {
   // unless one is asked for.
   args->mpi.timeout_s = 0;
   add_mpi_flags(sub, &args->mpi);
-  sub->remove_option(sub->get_option("--mpi-chunk"));
+  sub->remove_option("--mpi-chunk");
   sub->callback([args, sub, &exit_code] {
     std::string command = "quadtune bench-optimizers";
-    for (const CLI::Option* opt : sub->get_options())
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        for (const std::string& v : opt->results()) command += " " + opt->get_name() + " " + v;
+    for (const GivenOption& opt : sub->given_options())
+      if (opt.name != "--help")
+        for (const std::string& v : opt.results) command += " " + opt.name + " " + v;
     if (!args->mpi.on) {
       exit_code = run_bench_optimizers(*args, command);
       return;

@@ -75,9 +75,9 @@ int run_check(const CheckFlags& f) {
   return all ? 0 : 1;
 }
 
-CommandRegistrar reg(40, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(40, [](Command& root, int& exit_code) {
   auto f = std::make_shared<CheckFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "check-gains",
       "Check the PC gain conditions (41)-(43) of the paper's Theorem 1 (exit 0: all met, 1: not)");
   cmd->add_option("--controller", f->controller, "pc (the theorem is for PC)")->capture_default_str();

@@ -7,8 +7,10 @@
 //   {"gains": {"kp_x": 1.2, ...}, "id": anything}   every free gain of the job by name
 //   [1.2, 0.8, ...]                                  the free gains in the job's order
 // (`quadtune evaluate --job J --space` prints that order with the bounds). Values are in the
-// gains' units and must lie within the job's bounds. Every line is checked before any is
-// evaluated: a bad one is "<input>:<line>: ...", exit 2, nothing written.
+// gains' units and must lie within the job's bounds. Input is read --chunk lines at a time (a
+// pipe: answers come as soon as a chunk is complete or the input ends); every line of a chunk
+// is checked before any of it is evaluated: a bad one is "<input>:<line>: ...", exit 2, and
+// nothing of its chunk is written (the answers to earlier chunks stand).
 // Output, per vector: {"line", "id" (when given), "cost", "gains" (as simulated: mapped to the
 // job's unit cube and back, as a tuning run does), "cases": per scenario case its label,
 // scenario, cost, diverged, failed, simulated, infeasible_fraction, peak_current, peak_tilt}.
@@ -148,29 +150,39 @@ int run_evaluate(const EvaluateFlags& f) {
   }
   std::istream& in = f.input.empty() ? std::cin : file;
   const std::string where = f.input.empty() ? "<stdin>" : f.input;
-  std::vector<Request> requests;
-  std::string text;
-  long line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    requests.push_back(parse_line(text, line, where, space));
-  }
 
   auto backend = std::make_unique<KeepingBackend>(f.threads);
   const KeepingBackend* keep = backend.get();
   TuningObjective objective(job, std::move(backend));
   const auto& cases = objective.case_set();
   const size_t S = cases.size();
-  for (size_t first = 0; first < requests.size(); first += static_cast<size_t>(f.chunk)) {
-    const size_t n = std::min(static_cast<size_t>(f.chunk), requests.size() - first);
-    std::vector<Eigen::VectorXd> points;
-    for (size_t i = 0; i < n; ++i) points.push_back(requests[first + i].unit);
-    std::vector<double> costs(n);
+  // A chunk at a time, so that `evaluate` works as a pipe: an optimizer that keeps one process
+  // open writes a generation, reads its answers, then writes the next. Each chunk is checked
+  // whole before any of it runs; a bad line ends the process (exit 2) with the answers to the
+  // chunks before it already written (docs/optimizers.md#quadtune-as-an-objective).
+  const size_t chunk = static_cast<size_t>(f.chunk);
+  std::vector<Request> requests;
+  std::vector<Eigen::VectorXd> points;
+  std::vector<double> costs;
+  std::string text;
+  long line = 0;
+  bool more = true;
+  while (more) {
+    requests.clear();
+    while (requests.size() < chunk && (more = static_cast<bool>(std::getline(in, text)))) {
+      ++line;
+      if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+      requests.push_back(parse_line(text, line, where, space));
+    }
+    if (requests.empty()) break;
+    const size_t n = requests.size();
+    points.clear();
+    for (const Request& r : requests) points.push_back(r.unit);
+    costs.assign(n, 0.0);
     objective.evaluate(points, costs);
     const std::vector<RunOutcome>& outcomes = keep->last();
     for (size_t i = 0; i < n; ++i) {
-      const Request& r = requests[first + i];
+      const Request& r = requests[i];
       nlohmann::ordered_json o;  // keys in the documented order
       o["line"] = r.line;
       if (!r.id.is_null()) o["id"] = r.id;
@@ -200,9 +212,9 @@ int run_evaluate(const EvaluateFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<EvaluateFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "evaluate",
       "Evaluate gain vectors (JSON lines) with a job's objective, for an external optimizer; one JSON "
       "line out per vector, in input order (docs/optimizers.md#quadtune-as-an-objective)");
@@ -210,14 +222,17 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   cmd->add_option("--input", f->input, "file of JSON lines (default: stdin)");
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores); results do not depend on it");
   add_simd_flag(cmd, &f->simd);
-  cmd->add_option("--chunk", f->chunk, "vectors evaluated (in parallel) per output flush")->capture_default_str();
+  cmd->add_option("--chunk", f->chunk, "vectors read, evaluated (in parallel) and answered at a time: an optimizer that keeps "
+                  "one process open sets it to its batch size")->capture_default_str();
   cmd->add_flag("--space", f->space, "print the job's free gains (order, bounds, scale) as JSON and exit");
   cmd->footer(
       "Input lines: {\"gains\": {\"kp_x\": 1.2, ...}, \"id\": ...} naming every free gain, or an array of "
       "the free gains in the job's order (see --space); values in the gains' units, within the job's bounds.\n"
       "Output lines: {\"line\", \"id\", \"cost\", \"gains\", \"cases\": [{\"label\", \"scenario\", \"cost\", "
       "\"diverged\", \"failed\", \"simulated\", \"infeasible_fraction\", \"peak_current\", \"peak_tilt\"}]}.\n"
-      "A bad line: \"<input>:<line>: ...\", exit 2, nothing written.");
+      "Works as a pipe: every --chunk vectors (or at the end of input) are evaluated and answered before "
+      "more input is read. A bad line: \"<input>:<line>: ...\", exit 2, nothing of its chunk written "
+      "(answers to earlier chunks stand).");
   cmd->callback([f, &exit_code] { exit_code = run_evaluate(*f); });
 });
 

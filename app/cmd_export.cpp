@@ -39,9 +39,9 @@ int run_export(const ExportFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ExportFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "export",
       "Export a gain set (e.g. a run's best.json) as json, csv, yaml, a C++ header, a ROS 2 "
       "parameters file or a MATLAB script (docs/gains.md#exports)");

@@ -150,9 +150,9 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   return r.reason == StopReason::Failed ? 1 : 0;
 }
 
-const CommandRegistrar reg(80, [](CLI::App& root, int& exit_code) {
+const CommandRegistrar reg(80, [](Command& root, int& exit_code) {
   auto args = std::make_shared<OptimizeTestArgs>();
-  CLI::App* sub = root.add_subcommand(
+  Command* sub = root.add_subcommand(
       "optimize-test", "Run an optimizer on a benchmark function (" + join(test_function_names()) +
                        ") and print one JSON object");
   sub->add_option("--function", args->function, "benchmark function: " + join(test_function_names()))
@@ -171,7 +171,7 @@ const CommandRegistrar reg(80, [](CLI::App& root, int& exit_code) {
   sub->add_option("--option", args->options,
                   "an [optimizer] key of the algorithm, KEY=VALUE (docs/jobs.md), e.g. "
                   "--option restarts=none --option lambda=20; repeatable");
-  CLI::Option* target =
+  Option* target =
       sub->add_option("--target", args->target, "stop once the best cost is at or below this");
   sub->callback([args, target, &exit_code] {
     args->has_target = target->count() > 0;

@@ -138,9 +138,9 @@ int run_reproduce(const ReproduceFlags& f) {
   return reproduce_on(f, nullptr, nullptr);
 }
 
-CommandRegistrar reg(50, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(50, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ReproduceFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "reproduce",
       "Reproduce the paper's study: tune PC, WC, MC, SC on p2p and helix, evaluate NTNG, TG, "
       "NTNG-P, TG-P (and the paper's gains), under the paper and default profiles; add robust "

@@ -39,9 +39,9 @@ int run_schema(const SchemaFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(95, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(95, [](Command& root, int& exit_code) {
   auto f = std::make_shared<SchemaFlags>();
-  CLI::App* cmd = root.add_subcommand("schema", "The job-file key tables of docs/jobs.md");
+  Command* cmd = root.add_subcommand("schema", "The job-file key tables of docs/jobs.md");
   cmd->group("");  // hidden: a developer tool
   cmd->add_flag("--markdown", f->markdown, "print the generated tables (the default)");
   cmd->add_option("--update", f->update, "rewrite the marked tables of this file (docs/jobs.md)");

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -20,6 +21,8 @@
 
 #include "app/command_registry.hpp"
 #include "app/exit_codes.hpp"
+#include "app/http_server.hpp"
+#include "app/serve_token.hpp"
 #include "app/stop_signal.hpp"
 #include "service/dashboard_routes.hpp"
 #include "service/state_dir.hpp"
@@ -33,11 +36,10 @@ struct ServeFlags {
   std::string state;
   std::string bind = "127.0.0.1";
   int port = 8321;
-  std::string token;
+  std::string token;       ///< --token, then replaced by the token of whichever source is used
+  std::string token_file;  ///< --token-file
   double rate = 20.0;
 };
-
-constexpr std::size_t kMinTokenLength = 8;
 
 bool is_ip_address(const std::string& s) {
   unsigned char buf[sizeof(struct in6_addr)];
@@ -96,9 +98,12 @@ int run_serve(const ServeFlags& f) {
   o.submit_base_dir = fs::current_path();
   const bool loopback = is_loopback(f.bind);
   if (loopback) o.allowed_hosts = {"localhost", "127.0.0.1", "::1", f.bind};
-  auto dashboard = std::make_shared<Dashboard>(o);
 
-  httplib::Server server;
+  // Threads, queue, timeouts and keep-alive: app/http_server.hpp (docs/service.md, "Limits
+  // under load"); its counters show in /api/info.
+  HttpServer server;
+  o.server_load = [&server] { return server.load(); };
+  auto dashboard = std::make_shared<Dashboard>(o);
   // cpp-httplib's default sets SO_REUSEPORT, with which a second `serve` on a taken port would
   // share it silently (each getting some of the connections). SO_REUSEADDR alone still lets a
   // restarted dashboard take its port back at once.
@@ -108,8 +113,6 @@ int run_serve(const ServeFlags& f) {
   });
   // cpp-httplib answers 413 itself, before reading a larger body.
   server.set_payload_max_length(o.max_body_bytes);
-  server.set_read_timeout(10, 0);
-  server.set_write_timeout(10, 0);
   // Every request goes to the dashboard: one handler for every path and method, no route of
   // cpp-httplib's and no mount point, so no URL can reach the file system. (Not the
   // pre-routing hook: it runs before the body is read.)
@@ -138,8 +141,8 @@ int run_serve(const ServeFlags& f) {
     }
   });
 
-  const int port = f.port == 0 ? server.bind_to_any_port(f.bind) : f.port;
-  if (port < 0 || (f.port != 0 && !server.bind_to_port(f.bind, f.port))) {
+  const int port = server.bind(f.bind, f.port);
+  if (port < 0) {
     std::cerr << "quadtune: error: cannot listen on " << f.bind << ":" << f.port
               << " (is another quadtune serve, or another program, using the port? choose "
                  "another with --port)\n";
@@ -186,15 +189,18 @@ int run_serve(const ServeFlags& f) {
   return 0;
 }
 
-CommandRegistrar serve_reg(55, [](CLI::App& root, int& exit_code) {
+CommandRegistrar serve_reg(55, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ServeFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "serve",
       "Serve a live dashboard of the job store in a web browser: the queue, each job's "
       "convergence, gains, validation, log and downloads, study reports, and a JSON API");
   cmd->footer(
-      "Read-only unless --token is given; then POST /api/jobs (a job file's text) and POST "
-      "/api/jobs/N/cancel need the header 'Authorization: Bearer TOKEN'. It binds to "
+      "Read-only unless a token is given; then POST /api/jobs (a job file's text) and POST "
+      "/api/jobs/N/cancel need the header 'Authorization: Bearer TOKEN'. The token is the first "
+      "line of --token-file FILE (mode 600: yours alone) or the environment variable "
+      "QUADTUNE_TOKEN; --token TOKEN is for quick local trials, since a command line is visible "
+      "to other users in ps. A flag beats the variable. It binds to "
       "127.0.0.1 by default, so only this machine can connect; from another one use an SSH "
       "tunnel (ssh -L 8321:localhost:8321 HOST). The store is only read (a worker is never "
       "blocked); requests are limited to 256 KiB and --rate per second per address. "
@@ -202,25 +208,32 @@ CommandRegistrar serve_reg(55, [](CLI::App& root, int& exit_code) {
       "/api/jobs/N/history?points=P, /api/reports, /api/info. See docs/service.md.");
   cmd->add_option("--state", f->state,
                   "state directory (default: $XDG_DATA_HOME/quadtune or ~/.local/share/quadtune)");
-  CLI::Option* bind = cmd->add_option(
+  Option* bind = cmd->add_option(
       "--bind", f->bind, "address to listen on: 127.0.0.1 (this machine only) or e.g. 0.0.0.0");
   bind->capture_default_str();
   cmd->add_option("--port", f->port, "TCP port (0: any free port, printed on start)")
       ->capture_default_str();
-  CLI::Option* token = cmd->add_option(
+  Option* token = cmd->add_option(
       "--token", f->token,
       "allow submit and cancel to requests with 'Authorization: Bearer TOKEN' (at least 8 "
-      "characters)");
+      "characters); other users see it in ps, so keep it for quick local trials and otherwise use "
+      "--token-file or QUADTUNE_TOKEN");
+  Option* token_file = cmd->add_option(
+      "--token-file", f->token_file,
+      "read the token from the first line of FILE, which only you may read or write (chmod 600 "
+      "FILE); not with --token");
+  token_file->type_name("FILE");
   cmd->add_option("--rate", f->rate, "requests per second per client address (0: no limit)")
       ->capture_default_str();
-  cmd->callback([f, token, &exit_code] {
+  cmd->callback([f, token, token_file, &exit_code] {
     if (f->port < 0 || f->port > 65535) {
       throw UsageError("--port = " + std::to_string(f->port) + ": must be from 0 to 65535");
     }
-    if (token->count() > 0 && f->token.size() < kMinTokenLength) {
-      throw UsageError("--token: must be at least " + std::to_string(kMinTokenLength) +
-                       " characters (it is all that guards submit and cancel)");
-    }
+    TokenSources sources;
+    if (token->count() > 0) sources.flag = f->token;
+    if (token_file->count() > 0) sources.file = f->token_file;
+    if (const char* env = std::getenv(kTokenEnv)) sources.env = env;
+    f->token = resolve_serve_token(sources);
     if (!(f->rate >= 0.0) || f->rate > 1e6) {
       throw UsageError("--rate = " + std::to_string(f->rate) + ": must be from 0 to 1e6");
     }

@@ -370,14 +370,14 @@ int run_results(const ResultsFlags& f) {
 constexpr const char* kStateHelp =
     "state directory (default: $XDG_DATA_HOME/quadtune or ~/.local/share/quadtune)";
 
-CommandRegistrar submit_reg(50, [](CLI::App& root, int& exit_code) {
+CommandRegistrar submit_reg(50, [](Command& root, int& exit_code) {
   auto f = std::make_shared<SubmitFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "submit",
       "Queue a tuning job for the workers (checked exactly as `tune` does); prints its id");
   cmd->add_option("job", f->job_file, "job file, e.g. data/jobs/quick-pc-p2p.toml")->required();
   cmd->add_option("--priority", f->priority, "higher runs first (default 0); ties: oldest first");
-  CLI::Option* name = cmd->add_option(
+  Option* name = cmd->add_option(
       "--name", f->name, "name in the queue and in the run's folder (default: the job's `name`)");
   cmd->add_option("--state", f->state, kStateHelp);
   cmd->callback([f, name, &exit_code] {
@@ -386,30 +386,30 @@ CommandRegistrar submit_reg(50, [](CLI::App& root, int& exit_code) {
   });
 });
 
-CommandRegistrar status_reg(51, [](CLI::App& root, int& exit_code) {
+CommandRegistrar status_reg(51, [](Command& root, int& exit_code) {
   auto f = std::make_shared<StatusFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "status", "List the queued, running and finished jobs, or show one job in detail");
   cmd->add_option("id", f->id, "a job id: every field, result directory and error")
-      ->check(CLI::PositiveNumber);
+      ->check_positive_number();
   cmd->add_flag("--json", f->json, "print JSON (an array of jobs, or one job with its text)");
   cmd->add_option("--state", f->state, kStateHelp);
   cmd->callback([f, &exit_code] { exit_code = run_status(*f); });
 });
 
-CommandRegistrar cancel_reg(52, [](CLI::App& root, int& exit_code) {
+CommandRegistrar cancel_reg(52, [](Command& root, int& exit_code) {
   auto f = std::make_shared<CancelFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "cancel", "Cancel a job: a queued one at once, a running one after its batch in flight "
                 "(with a checkpoint)");
-  cmd->add_option("id", f->id, "job id")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("id", f->id, "job id")->required()->check_positive_number();
   cmd->add_option("--state", f->state, kStateHelp);
   cmd->callback([f, &exit_code] { exit_code = run_cancel(*f); });
 });
 
-CommandRegistrar worker_reg(53, [](CLI::App& root, int& exit_code) {
+CommandRegistrar worker_reg(53, [](Command& root, int& exit_code) {
   auto f = std::make_shared<WorkerFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "worker",
       "Run queued jobs (priority, then age) until the queue is empty; resumes a dead worker's "
       "job from its checkpoint; SIGINT/SIGTERM checkpoint and re-queue the running job");
@@ -432,11 +432,11 @@ CommandRegistrar worker_reg(53, [](CLI::App& root, int& exit_code) {
   cmd->callback([f, &exit_code] { exit_code = run_worker_command(*f); });
 });
 
-CommandRegistrar results_reg(54, [](CLI::App& root, int& exit_code) {
+CommandRegistrar results_reg(54, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ResultsFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "results", "Where a job's outputs are and its best cost L; --export prints the tuned gains");
-  cmd->add_option("id", f->id, "job id")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("id", f->id, "job id")->required()->check_positive_number();
   cmd->add_option("--export", f->format,
                   "print the tuned gain set as json | csv | yaml | cpp | ros2 | matlab (ros2: node quadtune_controller)");
   cmd->add_option("--state", f->state, kStateHelp);

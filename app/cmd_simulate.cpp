@@ -1,6 +1,7 @@
 // quadtune simulate: one closed-loop run, scored by the paper's cost.
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "app/command_registry.hpp"
 #include "app/job_loading.hpp"
@@ -165,9 +166,9 @@ int run_simulate(const SimulateFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(20, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(20, [](Command& root, int& exit_code) {
   auto flags = std::make_shared<SimulateFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "simulate", "Run one closed-loop simulation and print its cost and errors");
   cmd->add_option("--controller", flags->controller, "pc | wc | mc | sc")->capture_default_str();
   cmd->add_option("--gains", flags->gains_file,
@@ -191,10 +192,10 @@ CommandRegistrar reg(20, [](CLI::App& root, int& exit_code) {
     flags->run_given = cmd->count("--validation-run") > 0;
     // Every other option given is a scenario flag, which --job replaces.
     flags->scenario_flags_given.clear();
-    for (const CLI::Option* opt : cmd->get_options()) {
-      const std::string name = opt->get_name();
-      if (opt->count() == 0 || name.starts_with("--validation") || name == "--controller" ||
-          name == "--gains" || name == "--csv" || name == "--json" || name == "--job")
+    for (const GivenOption& opt : cmd->given_options()) {
+      const std::string& name = opt.name;
+      if (name.starts_with("--validation") || name == "--controller" || name == "--gains" ||
+          name == "--csv" || name == "--json" || name == "--job")
         continue;
       flags->scenario_flags_given.push_back(name);
     }

@@ -19,6 +19,7 @@
 #include "core/join.hpp"
 #include "core/simd/lane_batch.hpp"
 #include "tuner/job.hpp"
+#include "tuner/lane_coverage.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/tune_run.hpp"
 #include "tuner/tuning_objective.hpp"
@@ -128,6 +129,9 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   }
   std::cout << "  cases        " << cases << " per evaluation (" << job.scenarios.size() << (job.scenarios.size() == 1 ? " scenario" : " scenarios")
             << (job.uncertainty.empty() ? "" : " x " + std::to_string(job.uncertainty.samples) + " draws") << ")\n";
+  const std::vector<std::string> outside = outside_lanes(objective.case_set(), job);
+  if (outside.empty()) std::cout << "  lanes        every case can run in SIMD lanes (" << lane_target_in_use() << ")\n";
+  for (const std::string& line : outside) std::cout << "  lanes        " << line << "\n";
   if (planned > 0) {
     double est = 0.0;
     for (const Phase& p : phases) {
@@ -242,9 +246,9 @@ int run_tune(const TuneFlags& f) {
   return tune_loaded(f, jf, nullptr, nullptr);
 }
 
-CommandRegistrar reg(30, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(30, [](Command& root, int& exit_code) {
   auto f = std::make_shared<TuneFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "tune", "Run a tuning job (TOML, see docs/jobs.md) in the foreground, with checkpoints");
   cmd->add_option("job", f->job_file, "job file, e.g. data/jobs/quick-pc-p2p.toml")->required();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores); results do not depend on it");

@@ -110,9 +110,9 @@ int run_validate(const ValidateFlags& f) {
   return validate_loaded(f, load_job_or_usage_error(f.job_file), nullptr);
 }
 
-CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
+CommandRegistrar reg(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ValidateFlags>();
-  CLI::App* cmd = root.add_subcommand(
+  Command* cmd = root.add_subcommand(
       "validate",
       "Monte-Carlo validation of a gain set on held-out draws of a job's uncertainty "
       "(exit 0: no run failed, 1: some failed)");
@@ -136,7 +136,7 @@ CommandRegistrar reg(35, [](CLI::App& root, int& exit_code) {
   add_simd_flag(cmd, &f->simd);
   add_mpi_flags(cmd, &f->mpi);
   // A validation's chunks are lane batches (8 x the rank's threads runs), not pairs.
-  cmd->remove_option(cmd->get_option("--mpi-chunk"));
+  cmd->remove_option("--mpi-chunk");
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->add_flag("--json", f->json, "print the summary as one JSON object");
   cmd->callback([f, cmd, &exit_code] {

@@ -1,12 +1,13 @@
 #pragma once
 // Each subcommand lives in its own app/cmd_<name>.cpp and registers itself here with a
-// static CommandRegistrar, so adding a command never touches main.cpp.
+// static CommandRegistrar, so adding a command never touches main.cpp. Commands declare their
+// flags through app/cli.hpp, so that CLI11's costly header is compiled once (app/cli.cpp).
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
+#include "app/cli.hpp"
 
 namespace quadtune::app {
 
@@ -18,13 +19,13 @@ struct UsageError : std::runtime_error {
 /// A command's run function returns the process exit code.
 struct CommandSpec {
   int order;  ///< position in --help
-  std::function<void(CLI::App& root, int& exit_code)> add;
+  std::function<void(Command& root, int& exit_code)> add;
 };
 
 std::vector<CommandSpec>& command_registry();
 
 struct CommandRegistrar {
-  CommandRegistrar(int order, std::function<void(CLI::App&, int&)> add) {
+  CommandRegistrar(int order, std::function<void(Command&, int&)> add) {
     command_registry().push_back({order, std::move(add)});
   }
 };

@@ -1,7 +1,5 @@
 #include "app/exit_codes.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include "app/command_registry.hpp"
 #include "core/gain_set.hpp"
 #include "service/job_store.hpp"
@@ -22,8 +20,7 @@ ExitCode exit_code_kind_for(const std::exception& e) {
   if (is_a<JobStoreLocked>(e)) return ExitCode::StoreBusy;
   if (const auto* s = dynamic_cast<const sqlite::Error*>(&e); s && s->is_busy())
     return ExitCode::StoreBusy;
-  if (is_a<UsageError>(e) || is_a<JobError>(e) || is_a<GainSetError>(e) || is_a<TuneRefused>(e) ||
-      is_a<CLI::ParseError>(e))
+  if (is_a<UsageError>(e) || is_a<JobError>(e) || is_a<GainSetError>(e) || is_a<TuneRefused>(e))
     return ExitCode::BadInput;
   return ExitCode::Failed;
 }

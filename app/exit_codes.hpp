@@ -8,7 +8,8 @@
 //   75   the job store is busy: locked by another process for longer than the busy timeout;
 //        nothing changed, try again (EX_TEMPFAIL)
 //   128 + signal  stopped by SIGINT / SIGTERM (130 / 143) after checkpointing
-// exit_code_for() is the single place that maps an exception to its code.
+// exit_code_for() is the single place that maps an exception to its code; CLI11's parse errors,
+// which never leave the parser, are mapped by Command::parse (app/cli.cpp).
 #include <exception>
 
 namespace quadtune::app {
@@ -23,9 +24,9 @@ enum class ExitCode : int {
 constexpr int exit_code(ExitCode c) { return static_cast<int>(c); }
 
 /// The code a command ends with when `e` escapes it: bad input (UsageError, JobError,
-/// GainSetError, TuneRefused, CLI11's parse errors) -> 2; a busy store (JobStoreLocked, or a
-/// SQLite error with SQLITE_BUSY / SQLITE_LOCKED) -> 75; anything else (TuneError "tuning
-/// failed", an I/O error, a damaged store) -> 1.
+/// GainSetError, TuneRefused) -> 2; a busy store (JobStoreLocked, or a SQLite error with
+/// SQLITE_BUSY / SQLITE_LOCKED) -> 75; anything else (TuneError "tuning failed", an I/O
+/// error, a damaged store) -> 1.
 [[nodiscard]] ExitCode exit_code_kind_for(const std::exception& e);
 [[nodiscard]] inline int exit_code_for(const std::exception& e) {
   return exit_code(exit_code_kind_for(e));

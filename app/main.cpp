@@ -2,9 +2,12 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 
+#include "app/cli.hpp"
 #include "app/command_registry.hpp"
 #include "app/exit_codes.hpp"
+#include "core/version.hpp"
 
 namespace quadtune::app {
 std::vector<CommandSpec>& command_registry() {
@@ -15,10 +18,10 @@ std::vector<CommandSpec>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace quadtune::app;
-  CLI::App root{"quadtune " QUADTUNE_VERSION
-                " - gain tuning for quadrotor flight controllers by closed-loop simulation\n"
-                "(Miranda-Colorado & Aguilar 2019, and beyond). See README.md and docs/."};
-  root.set_version_flag("--version", std::string("quadtune ") + QUADTUNE_VERSION);
+  Command root{std::string("quadtune ") + quadtune::version() +
+               " - gain tuning for quadrotor flight controllers by closed-loop simulation\n"
+               "(Miranda-Colorado & Aguilar 2019, and beyond). See README.md and docs/."};
+  root.set_version_flag("--version", std::string("quadtune ") + quadtune::version());
   root.require_subcommand(1);
   int exit_code = 0;
   auto& registry = command_registry();
@@ -27,20 +30,11 @@ int main(int argc, char** argv) {
   for (auto& spec : registry) spec.add(root, exit_code);
   root.footer(kExitCodesHelp);
   // After a command's own footer (its definitions), if it has one.
-  for (CLI::App* cmd : root.get_subcommands([](CLI::App*) { return true; }))
+  for (Command* cmd : root.subcommands())
     cmd->footer(cmd->get_footer().empty() ? std::string(kExitCodesHelp)
                                           : cmd->get_footer() + "\n\n" + kExitCodesHelp);
   try {
-    root.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return root.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return root.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return root.exit(e);
-  } catch (const CLI::ParseError& e) {
-    root.exit(e);
-    return exit_code_for(e);
+    if (const auto ended = root.parse(argc, argv)) return *ended;
   } catch (const std::exception& e) {
     std::cerr << "quadtune: error: " << e.what() << "\n";
     return exit_code_for(e);

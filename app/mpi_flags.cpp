@@ -8,7 +8,7 @@
 
 namespace quadtune::app {
 
-void add_mpi_flags(CLI::App* cmd, MpiFlags* f) {
+void add_mpi_flags(Command* cmd, MpiFlags* f) {
   cmd->add_flag("--mpi", f->on,
                 "spread the runs over the ranks of an MPI job: mpirun -np N quadtune ... --mpi "
                 "(docs/distributed.md); results do not depend on N");

@@ -4,7 +4,7 @@
 // without MPI can say so instead of "unknown option".
 #include <string>
 
-#include <CLI/CLI.hpp>
+#include "app/cli.hpp"
 
 namespace quadtune::app {
 
@@ -15,7 +15,7 @@ struct MpiFlags {
 };
 
 /// Adds --mpi, --mpi-timeout and --mpi-chunk to `cmd`.
-void add_mpi_flags(CLI::App* cmd, MpiFlags* flags);
+void add_mpi_flags(Command* cmd, MpiFlags* flags);
 
 /// Whether this build has the MPI back-end.
 [[nodiscard]] bool mpi_built_in();

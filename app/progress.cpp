@@ -23,6 +23,7 @@ ProgressPrinter::ProgressPrinter(std::string label, double plain_interval_s)
       last_(std::chrono::steady_clock::now()) {}
 
 void ProgressPrinter::operator()(const TuneProgress& p) {
+  for (const std::string& line : p.outside_lanes) std::fprintf(stderr, "%s note: %s\n", label_.c_str(), line.c_str());
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
   const bool done = p.planned_evaluations > 0 && p.evaluations >= p.planned_evaluations;

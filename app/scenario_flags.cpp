@@ -7,7 +7,7 @@
 
 namespace quadtune::app {
 
-void ScenarioFlags::add_to(CLI::App* cmd) {
+void ScenarioFlags::add_to(Command* cmd) {
   cmd->add_option("--task", task, task_kind_table().names() + " (docs/trajectories.md)")
       ->capture_default_str();
   cmd->add_option("--traj", traj, "NT (raw set points) | T (quintic trajectory design)")

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
+#include "app/cli.hpp"
 
 #include "core/scenario.hpp"
 
@@ -28,13 +28,13 @@ struct ScenarioFlags {
   double delay = 0.0;       ///< measurement delay [s]; 0: none
   double turbulence = 0.0;  ///< Dryden W20 [m/s]; 0: none
   std::uint64_t turbulence_seed = 1;             ///< when given; otherwise --seed
-  CLI::Option* turbulence_seed_flag = nullptr;   ///< set by add_to: was --turbulence-seed given
+  Option* turbulence_seed_flag = nullptr;        ///< set by add_to: was --turbulence-seed given
   std::vector<double> initial_position_offset;   ///< empty or three numbers [m]
   std::vector<double> initial_attitude_offset;   ///< empty or three numbers [rad]
   double step = 1e-3;
   std::uint64_t seed = 1;
 
-  void add_to(CLI::App* cmd);
+  void add_to(Command* cmd);
   /// Throws UsageError naming the flag, the value and what was expected.
   Scenario resolve() const;
 };

@@ -5,7 +5,7 @@
 
 namespace quadtune::app {
 
-void add_simd_flag(CLI::App* cmd, std::string* value) {
+void add_simd_flag(Command* cmd, std::string* value) {
   *value = "auto";
   cmd->add_option("--simd", *value,
                   "simulations in SIMD lanes, eight runs per batch: auto (the best instruction "

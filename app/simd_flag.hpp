@@ -5,12 +5,12 @@
 #include <memory>
 #include <string>
 
-#include <CLI/CLI.hpp>
+#include "app/cli.hpp"
 
 namespace quadtune::app {
 
 /// Adds --simd to `cmd`, storing its value in *value (default "auto").
-void add_simd_flag(CLI::App* cmd, std::string* value);
+void add_simd_flag(Command* cmd, std::string* value);
 
 /// Applies a --simd value; UsageError (exit 2) for an unknown name or a target the machine
 /// lacks.

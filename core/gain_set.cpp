@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <nlohmann/json.hpp>
 
 #include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"

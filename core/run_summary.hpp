@@ -2,7 +2,7 @@
 // Renderings of a run summary: JSON for machines, a few lines for people.
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "core/scenario.hpp"
 #include "core/simulation.hpp"

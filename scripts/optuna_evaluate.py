@@ -6,8 +6,9 @@ built quadtune. From the repository root:
 
     scripts/optuna_evaluate.py --job data/jobs/quick-pc-p2p.toml --batches 20 --batch 8
 
-Each batch of trials (Optuna's ask/tell) is one `quadtune evaluate` call, whose vectors are
-evaluated in parallel on the job's cases; the output lines come back in input order.
+One `quadtune evaluate --chunk BATCH` process serves the whole study as a pipe: each batch of
+trials (Optuna's ask/tell) is written as one chunk, evaluated in parallel on the job's cases,
+and its answers are read back (in input order) before the next batch is asked for.
 """
 import argparse
 import json
@@ -28,20 +29,27 @@ def main():
     space = json.loads(subprocess.run([args.quadtune, "evaluate", "--job", args.job, "--space"],
                                       capture_output=True, text=True, check=True).stdout)
     study = optuna.create_study(sampler=optuna.samplers.TPESampler(seed=args.seed))
-    for b in range(args.batches):
-        trials = [study.ask() for _ in range(args.batch)]
-        lines = []
-        for t in trials:
-            gains = {g["name"]: t.suggest_float(g["name"], g["lower"], g["upper"], log=g["scale"] == "log")
-                     for g in space}
-            lines.append(json.dumps({"id": t.number, "gains": gains}))
-        out = subprocess.run([args.quadtune, "evaluate", "--job", args.job], input="\n".join(lines) + "\n",
-                             capture_output=True, text=True, check=True).stdout
-        for t, line in zip(trials, out.splitlines()):
-            res = json.loads(line)
-            assert res["id"] == t.number
-            study.tell(t, res["cost"])
-        print(f"batch {b + 1}: best {study.best_value:.6g}")
+    ev = subprocess.Popen([args.quadtune, "evaluate", "--job", args.job, "--chunk", str(args.batch)],
+                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        for b in range(args.batches):
+            trials = [study.ask() for _ in range(args.batch)]
+            for t in trials:
+                gains = {g["name"]: t.suggest_float(g["name"], g["lower"], g["upper"], log=g["scale"] == "log")
+                         for g in space}
+                ev.stdin.write(json.dumps({"id": t.number, "gains": gains}) + "\n")
+            ev.stdin.flush()
+            for t in trials:
+                line = ev.stdout.readline()
+                if not line:
+                    raise SystemExit(f"quadtune evaluate stopped (exit {ev.wait()}); its error is above")
+                res = json.loads(line)
+                assert res["id"] == t.number
+                study.tell(t, res["cost"])
+            print(f"batch {b + 1}: best {study.best_value:.6g}")
+    finally:
+        ev.stdin.close()
+        ev.wait()
     print(json.dumps({"best_cost": study.best_value, "best_gains": study.best_params}, indent=1))
 
 

@@ -285,10 +285,18 @@ HttpResponse Dashboard::get(const HttpRequest& req) {
   if (seg[0] != "api") return error_response(404, "no such page");
 
   if (n == 2 && seg[1] == "info") {
-    return json_response(200, {{"writable", writable()},
-                               {"store", options_.store_file.string()},
-                               {"store_exists", have_store},
-                               {"max_body_bytes", options_.max_body_bytes}});
+    json info = {{"writable", writable()},
+                 {"store", options_.store_file.string()},
+                 {"store_exists", have_store},
+                 {"max_body_bytes", options_.max_body_bytes}};
+    if (options_.server_load) {
+      const ServerLoad l = options_.server_load();
+      info["server"] = {{"threads", l.threads},   {"queue_capacity", l.queue_capacity},
+                        {"pending", l.pending},   {"busy", l.busy},
+                        {"accepted", l.accepted}, {"refused", l.refused},
+                        {"timed_out", l.timed_out}};
+    }
+    return json_response(200, info);
   }
   if (n == 2 && seg[1] == "reports") {
     json a = json::array();

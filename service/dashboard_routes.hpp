@@ -15,6 +15,7 @@
 //   - the store is read through JobStore::open_read_only, one short read per request; only a
 //     write (submit, cancel) opens it for writing, and only for that call.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -43,6 +44,18 @@ struct HttpResponse {
   std::vector<std::pair<std::string, std::string>> headers;
 };
 
+/// What the HTTP server in front of the dashboard reports of its connections, for /api/info
+/// (docs/service.md#limits-under-load). The server fills it; the dashboard only shows it.
+struct ServerLoad {
+  std::size_t threads = 0;         ///< worker threads, each serving one connection at a time
+  std::size_t queue_capacity = 0;  ///< connections that may wait for a worker
+  std::size_t pending = 0;         ///< connections waiting for a worker now
+  std::size_t busy = 0;            ///< connections being served now
+  std::uint64_t accepted = 0;      ///< connections taken since the start
+  std::uint64_t refused = 0;       ///< answered 503 and closed: threads and queue were full
+  std::uint64_t timed_out = 0;     ///< closed because a request's head did not arrive in time
+};
+
 struct DashboardOptions {
   std::filesystem::path store_file;  ///< <state>/jobs.sqlite3 (need not exist yet)
   std::string token;                 ///< empty: read-only (every write is 403)
@@ -55,6 +68,9 @@ struct DashboardOptions {
   std::filesystem::path submit_base_dir;
   /// Unix time [s]; empty = the system clock. Tests inject their own.
   std::function<double()> clock;
+  /// The transport's counters for /api/info ("server"); empty = no "server" member. Called
+  /// from any request thread.
+  std::function<ServerLoad()> server_load;
 
   /// Empty when valid; otherwise e.g. "dashboard.rate_burst = 0: must be at least 1".
   [[nodiscard]] std::optional<std::string> validate() const;

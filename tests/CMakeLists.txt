@@ -7,6 +7,9 @@
 #   ctest --test-dir build -LE cli                                # every unit test
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# What nearly every test file reads; parsing these once per folder instead of once per file.
+set(QUADTUNE_TEST_PCH <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <nlohmann/json.hpp>
+  <filesystem> <functional> <map> <string> <vector>)
 
 # quadtune_add_tests(<folder> LIBS <libraries...> [NEEDS_APP] [LABEL l]): one executable per
 # <folder>/*_test.cpp (a broken file breaks only its own tests), linked with LIBS, its tests
@@ -18,15 +21,26 @@ function(quadtune_add_tests folder)
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   add_custom_target(tests-${ARG_LABEL})
+  set(pch_owner "")
   foreach(test_src ${sources})
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-    target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+    target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
+      GTest::gtest_main GTest::gmock)
     # QUADTUNE_BINARY is only a path here; the tests that run it (NEEDS_APP) wait for it.
     target_compile_definitions(${test_name} PRIVATE
       QUADTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
+      QUADTUNE_BINARY="$<TARGET_FILE:quadtune>"
+      QUADTUNE_MPI=$<BOOL:${QUADTUNE_WITH_MPI}>)
+    # One precompiled GoogleTest (and the libraries every test reads) per folder: the folder's
+    # tests share their flags, so the first one's header serves them all.
+    if(pch_owner STREQUAL "")
+      set(pch_owner ${test_name})
+      target_precompile_headers(${test_name} PRIVATE ${QUADTUNE_TEST_PCH})
+    else()
+      target_precompile_headers(${test_name} REUSE_FROM ${pch_owner})
+    endif()
     if(ARG_NEEDS_APP)
       add_dependencies(${test_name} quadtune)
     endif()
@@ -60,3 +74,9 @@ if(QUADTUNE_UNSORTED_TESTS)
 endif()
 quadtune_add_tests(. LABEL unsorted
   LIBS quadtune_service quadtune_study quadtune_report quadtune_tuner NEEDS_APP)
+
+# The test command builds on the first command's objects (scripts/check-incremental-build says
+# how it checks that without compiling anything).
+add_test(NAME Build.TheTestCommandRebuildsNoLibraryObjectOfTheFirstBuild
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-incremental-build ${PROJECT_SOURCE_DIR})
+set_tests_properties(Build.TheTestCommandRebuildsNoLibraryObjectOfTheFirstBuild PROPERTIES LABELS build)

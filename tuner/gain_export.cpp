@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace quadtune {
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include "core/enums.hpp"
 #include "core/format.hpp"

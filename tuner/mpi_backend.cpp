@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 #include <type_traits>
+#include <nlohmann/json.hpp>
 
 #include "core/gain_set.hpp"
 #include "tuner/case_set.hpp"

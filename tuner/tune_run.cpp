@@ -7,7 +7,9 @@
 #include <spdlog/spdlog.h>
 
 #include "core/run_summary.hpp"
+#include "core/version.hpp"
 #include "tuner/checkpoint.hpp"
+#include "tuner/lane_coverage.hpp"
 #include "tuner/logged_objective.hpp"
 #include "tuner/replay_objective.hpp"
 #include "tuner/run_history.hpp"
@@ -100,7 +102,7 @@ nlohmann::json robust_json(const JobSpec& job) {
 
 nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   nlohmann::json j = to_json(r.best_gains);
-  j["software"] = std::string("quadtune ") + QUADTUNE_VERSION;
+  j["software"] = std::string("quadtune ") + version();
   j["job"] = job.name;
   j["job_file"] = job.file.string();
   j["seed"] = job.seed;
@@ -179,6 +181,9 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
             controller_kind_name(job.controller), job.algorithm, job.seed, job.space.dim(),
             job.scenarios.size(), objective.threads());
   if (o.resume) log->info("replaying {} logged batches ({} evaluations)", elog.replay().size(), elog.evaluations());
+  // Said once, where a user looks first: tune.log, and the progress before its first line.
+  std::vector<std::string> outside = outside_lanes(objective.case_set(), job);
+  for (const std::string& line : outside) log->info("{}", line);
 
   // Decorators on the objective: live batches are timed and logged; a resumed run's logged
   // batches are answered from the log first.
@@ -210,6 +215,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
       p.best = rec.best;
       p.elapsed_s = replay.last_elapsed();
       p.replaying = replay.last_replayed();
+      if (batch == 1) p.outside_lanes = std::move(outside);
       p.evals_per_s = logged.rate();
       if (planned > 0 && p.evals_per_s > 0) p.eta_s = (planned - rec.evaluations) / p.evals_per_s;
       else if (job.budget.wall_seconds > 0) p.eta_s = std::max(0.0, job.budget.wall_seconds - p.elapsed_s);
@@ -234,7 +240,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
                    {"status", res.interrupted ? "interrupted" : failed ? "failed" : "finished"}});
 
   nlohmann::json summary;
-  summary["software"] = std::string("quadtune ") + QUADTUNE_VERSION;
+  summary["software"] = std::string("quadtune ") + version();
   summary["job"] = job.name;
   summary["job_file"] = job.file.string();
   summary["controller"] = controller_kind_name(job.controller);

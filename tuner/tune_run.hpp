@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "core/gain_set.hpp"
 #include "core/simulation.hpp"
@@ -39,6 +40,9 @@ struct TuneProgress {
   double evals_per_s = 0.0;      ///< live evaluations only
   double eta_s = -1.0;           ///< < 0 when unknown
   bool replaying = false;
+  /// On the first report only (else empty): the cases that run outside the SIMD lanes, and
+  /// why (tuner/lane_coverage.hpp), for the progress to say before its first line.
+  std::vector<std::string> outside_lanes;
 };
 
 struct TuneOptions {

@@ -10,6 +10,7 @@
 
 #include "core/controllers/any_controller.hpp"
 #include "core/simd/lane_batch.hpp"
+#include "core/version.hpp"
 #include "tuner/case_set.hpp"
 #include "tuner/checkpoint.hpp"
 #include "tuner/job.hpp"
@@ -364,7 +365,7 @@ nlohmann::json validation_summary_json(const ValidationResult& r) {
 
 nlohmann::json validation_json(const ValidationResult& r) {
   nlohmann::json j;
-  j["software"] = std::string("quadtune ") + QUADTUNE_VERSION;
+  j["software"] = std::string("quadtune ") + version();
   j["job"] = r.job;
   j["job_file"] = r.job_file;
   j["gains_file"] = r.gains_file;

@@ -25,7 +25,7 @@
 #include <memory>
 #include <span>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "core/gain_set.hpp"
 #include "core/simulation.hpp"

@@ -40,6 +40,9 @@ enum class LaneTarget { Off, Auto, Avx512, Avx2, Sse4, Baseline };
 
 std::string_view lane_target_name(LaneTarget t);
 std::optional<LaneTarget> parse_lane_target(std::string_view name);
+/// Whether this build compiled the kernel for `t` (all do unless configured with
+/// -DQUADTUNE_LANE_KERNELS=native); Off, Auto and Baseline always.
+[[nodiscard]] bool lane_target_in_build(LaneTarget t);
 /// Empty when this build and this machine have `t`; otherwise what is missing.
 [[nodiscard]] std::optional<std::string> lane_target_unavailable(LaneTarget t);
 /// The targets this machine can run, best first ("avx512, avx2, sse4, baseline").

@@ -41,13 +41,13 @@ std::int64_t hwy_bits(LaneTarget t) {
   }
 }
 
-bool in_build(LaneTarget t) {
-#if QUADTUNE_LANE_TARGETS_X86
-  (void)t;
-  return true;
-#else
-  return t == LaneTarget::Off || t == LaneTarget::Auto || t == LaneTarget::Baseline;
-#endif
+bool in_build_here(LaneTarget t) {
+  switch (t) {
+    case LaneTarget::Avx512: return QUADTUNE_LANE_KERNEL_AVX512 != 0;
+    case LaneTarget::Avx2: return QUADTUNE_LANE_KERNEL_AVX2 != 0;
+    case LaneTarget::Sse4: return QUADTUNE_LANE_KERNEL_SSE4 != 0;
+    default: return true;
+  }
 }
 
 bool machine_has(LaneTarget t) {
@@ -59,15 +59,19 @@ bool machine_has(LaneTarget t) {
 LaneTarget resolve(LaneTarget t) {
   if (t != LaneTarget::Auto) return t;
   for (LaneTarget c : {LaneTarget::Avx512, LaneTarget::Avx2, LaneTarget::Sse4})
-    if (in_build(c) && machine_has(c)) return c;
+    if (in_build_here(c) && machine_has(c)) return c;
   return LaneTarget::Baseline;
 }
 
 Kernel kernel_for(LaneTarget t) {
   switch (t) {
-#if QUADTUNE_LANE_TARGETS_X86
+#if QUADTUNE_LANE_KERNEL_AVX512
     case LaneTarget::Avx512: return lane_kernels::simulate_avx512;
+#endif
+#if QUADTUNE_LANE_KERNEL_AVX2
     case LaneTarget::Avx2: return lane_kernels::simulate_avx2;
+#endif
+#if QUADTUNE_LANE_KERNEL_SSE4
     case LaneTarget::Sse4: return lane_kernels::simulate_sse4;
 #endif
     default: return lane_kernels::simulate_baseline;
@@ -97,6 +101,8 @@ void simulate_lanes(const SimSetup& setup, std::span<const LaneRun> runs,
   k(setup, runs, out.data());
 }
 
+bool lane_target_in_build(LaneTarget t) { return in_build_here(t); }
+
 std::string_view lane_target_name(LaneTarget t) {
   switch (t) {
     case LaneTarget::Off: return "off";
@@ -117,8 +123,10 @@ std::optional<LaneTarget> parse_lane_target(std::string_view name) {
 }
 
 std::optional<std::string> lane_target_unavailable(LaneTarget t) {
-  if (!in_build(t))
-    return std::string(lane_target_name(t)) + " is not in this build (x86-64 targets only)";
+  if (!in_build_here(t))
+    return std::string(lane_target_name(t)) +
+           " is not in this build (x86-64 only; a build configured with "
+           "-DQUADTUNE_LANE_KERNELS=native has only the host's best kernel)";
   if (!machine_has(t))
     return "this machine has no " + std::string(lane_target_name(t)) +
            " (it has: " + lane_targets_available() + ")";
@@ -129,7 +137,7 @@ std::string lane_targets_available() {
   std::string names;
   for (LaneTarget t : {LaneTarget::Avx512, LaneTarget::Avx2, LaneTarget::Sse4,
                        LaneTarget::Baseline}) {
-    if (!in_build(t) || !machine_has(t)) continue;
+    if (!in_build_here(t) || !machine_has(t)) continue;
     if (!names.empty()) names += ", ";
     names += lane_target_name(t);
   }

@@ -10,9 +10,14 @@ namespace quadtune::lane_kernels {
 
 // Same contract as simulate_lanes(), which has checked the batch's size.
 void simulate_baseline(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
-#if QUADTUNE_LANE_TARGETS_X86
+// The x86-64 kernels the build has (CMakeLists.txt: QUADTUNE_LANE_KERNELS).
+#if QUADTUNE_LANE_KERNEL_SSE4
 void simulate_sse4(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+#endif
+#if QUADTUNE_LANE_KERNEL_AVX2
 void simulate_avx2(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
+#endif
+#if QUADTUNE_LANE_KERNEL_AVX512
 void simulate_avx512(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* out);
 #endif
 

@@ -5,12 +5,14 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -140,7 +143,11 @@ bool have_program(const std::string& name) {
 
 class ServeTest : public ::testing::Test {
  protected:
-  void SetUp() override { store_ = quadtune::testing::make_dashboard_store(dir_ / "state"); }
+  void SetUp() override {
+    // A token exported for the developer's own dashboard would make every server here writable.
+    ::unsetenv("QUADTUNE_TOKEN");
+    store_ = quadtune::testing::make_dashboard_store(dir_ / "state");
+  }
   void TearDown() override {
     for (pid_t p : children_) {
       kill(p, SIGKILL);
@@ -308,6 +315,250 @@ TEST_F(ServeTest, ATakenPortExits1AndSigtermEndsIt) {
   std::erase(children_, s.pid);
 }
 
+// --- under load ---------------------------------------------------------------------------
+// Slow clients (app/http_server.hpp): every socket has a timeout and every loop a deadline,
+// so a server that stalls fails these tests instead of hanging them.
+
+// A connection to 127.0.0.1:port whose reads and writes give up after 10 s; -1 if refused.
+int connect_loopback(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  timeval tv{10, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// A client that sends half a request line and then says nothing more.
+int open_slow_connection(int port) {
+  const int fd = connect_loopback(port);
+  if (fd >= 0) (void)::send(fd, "GET /api/in", 11, MSG_NOSIGNAL);
+  return fd;
+}
+
+struct Ending {
+  bool closed = false;  // the server closed it (end of stream or reset) before the deadline
+  std::string bytes;    // what it sent first
+  double after_s = 0;   // when, from `since`
+};
+
+// Reads every socket until the server closes it or the deadline passes.
+std::vector<Ending> wait_until_closed(const std::vector<int>& fds, Clock::time_point since,
+                                      Clock::time_point deadline) {
+  std::vector<Ending> out(fds.size());
+  std::vector<bool> open(fds.size(), true);
+  std::size_t left = fds.size();
+  while (left > 0 && Clock::now() < deadline) {
+    std::vector<pollfd> p;
+    std::vector<std::size_t> which;
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (open[i]) {
+        p.push_back({fds[i], POLLIN, 0});
+        which.push_back(i);
+      }
+    }
+    if (::poll(p.data(), p.size(), 50) <= 0) continue;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      if (p[k].revents == 0) continue;
+      const std::size_t i = which[k];
+      char buf[4096];
+      const ssize_t n = ::recv(fds[i], buf, sizeof buf, MSG_DONTWAIT);
+      if (n > 0) {
+        out[i].bytes.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
+      out[i].closed = n == 0 || errno == ECONNRESET;
+      out[i].after_s = std::chrono::duration<double>(Clock::now() - since).count();
+      open[i] = false;
+      --left;
+    }
+  }
+  return out;
+}
+
+json server_info(int port) {
+  const HttpReply r = raw_http(port, get_request("/api/info"));
+  EXPECT_EQ(r.status, 200) << r.head;
+  return r.status == 200 ? json::parse(r.body) : json::object();
+}
+
+TEST_F(ServeTest, SlowClientsDoNotStallOthersAndAreLetGoWithinSeconds) {
+  const Server s = start({"--rate", "0"});  // 400 requests from one address
+  ASSERT_GT(s.port, 0);
+
+  constexpr int kSlow = 100, kClients = 40, kRequests = 400;
+  const auto opened = Clock::now();
+  std::vector<int> slow;
+  for (int i = 0; i < kSlow; ++i) {
+    const int fd = open_slow_connection(s.port);
+    ASSERT_GE(fd, 0) << "connection " << i << " was refused";
+    slow.push_back(fd);
+  }
+
+  std::atomic<int> answered{0}, ok{0};
+  std::vector<std::thread> clients;
+  const auto give_up = opened + std::chrono::seconds(15);  // a stalled server fails, not hangs
+  for (int c = 0; c < kClients; ++c) {
+    clients.emplace_back([&] {
+      for (int i = 0; i < kRequests / kClients && Clock::now() < give_up; ++i) {
+        const int status = raw_http(s.port, get_request("/api/jobs?limit=5")).status;
+        ++answered;
+        if (status == 200) ++ok;
+      }
+    });
+  }
+  // A newcomer while the slow connections are still open (they are let go after 1 s) and
+  // the clients are at it; before, it waited for the 10 s read timeouts of every slow one.
+  std::vector<double> waits;
+  for (int i = 0; i < 3; ++i) {
+    const auto t0 = Clock::now();
+    const HttpReply r = raw_http(s.port, get_request("/api/info"));
+    waits.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    EXPECT_EQ(r.status, 200) << r.head;
+    EXPECT_LT(waits.back(), 1.0) << "GET /api/info no. " << i + 1 << " took " << waits.back() << " s";
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::thread& t : clients) t.join();
+  EXPECT_EQ(answered.load(), kRequests);
+  EXPECT_EQ(ok.load(), kRequests) << "nothing here should be refused: 141 connections fit";
+
+  // The slow ones: closed by the server (an end of stream or a reset), after about the head
+  // timeout, with a 408 if it says anything.
+  const std::vector<Ending> ends = wait_until_closed(slow, opened, opened + std::chrono::seconds(6));
+  int closed = 0;
+  for (const Ending& e : ends) {
+    if (!e.closed) continue;
+    ++closed;
+    EXPECT_GT(e.after_s, 0.5) << "let go before the head timeout";
+    if (!e.bytes.empty()) {
+      EXPECT_THAT(e.bytes, ::testing::StartsWith("HTTP/1.1 408")) << e.bytes;
+    }
+  }
+  EXPECT_EQ(closed, kSlow) << "slow connections still open 6 s after they were opened";
+  for (int fd : slow) ::close(fd);
+
+  const json info = server_info(s.port);
+  ASSERT_TRUE(info.contains("server")) << info.dump();
+  EXPECT_GE(info["server"]["timed_out"].get<int>(), kSlow);
+  EXPECT_EQ(info["server"]["refused"].get<int>(), 0);
+  EXPECT_GE(info["server"]["accepted"].get<int>(), kSlow + kRequests);
+}
+
+TEST_F(ServeTest, AConnectionFindingEveryThreadAndTheQueueTakenIsAnswered503AndCounted) {
+  const Server s = start({"--rate", "0"});
+  ASSERT_GT(s.port, 0);
+  const json before = server_info(s.port);
+  ASSERT_TRUE(before.contains("server")) << before.dump();
+  const int threads = before["server"]["threads"].get<int>();
+  const int capacity = before["server"]["queue_capacity"].get<int>();
+  ASSERT_GT(threads, 0);
+  ASSERT_GT(capacity, 0);
+  ASSERT_LT(threads + capacity, 2000) << "too many sockets for this test";
+
+  // Every thread busy with a slow client and every place in the queue taken, then more.
+  const int extra = 30;
+  const auto opened = Clock::now();
+  std::vector<int> fds;
+  for (int i = 0; i < threads + capacity + extra; ++i) {
+    const int fd = open_slow_connection(s.port);
+    ASSERT_GE(fd, 0) << "connection " << i << " was refused by the kernel";
+    fds.push_back(fd);
+  }
+  const double open_s = std::chrono::duration<double>(Clock::now() - opened).count();
+  ASSERT_LT(open_s, 0.8) << "opening took so long that the first slow clients may have been let go";
+
+  const std::vector<Ending> ends = wait_until_closed(fds, opened, opened + std::chrono::seconds(15));
+  int refused = 0, still_open = 0;
+  for (const Ending& e : ends) {
+    if (!e.closed) ++still_open;
+    if (e.bytes.starts_with("HTTP/1.1 503")) {
+      ++refused;
+      EXPECT_THAT(e.bytes, HasSubstr("Retry-After: 1"));
+      EXPECT_THAT(e.bytes, HasSubstr("Connection: close"));
+      EXPECT_LT(e.after_s, 1.0) << "a refusal must not wait";
+    }
+  }
+  for (int fd : fds) ::close(fd);
+  EXPECT_EQ(still_open, 0);
+  // A refused client may see a reset before it reads the 503; most read it.
+  EXPECT_GE(refused, extra / 2);
+
+  const json after = server_info(s.port);
+  ASSERT_TRUE(after.contains("server")) << after.dump();
+  EXPECT_GE(after["server"]["refused"].get<int>(), refused);
+  EXPECT_GE(after["server"]["refused"].get<int>(), extra / 2);
+  EXPECT_LE(after["server"]["refused"].get<int>(), extra + threads)
+      << "refused far more than what could not fit";
+  EXPECT_EQ(after["server"]["pending"].get<int>(), 0);
+}
+
+TEST_F(ServeTest, KeepAliveIsBoundedInRequestsAndIdleTime) {
+  const Server s = start({"--rate", "0"});
+  ASSERT_GT(s.port, 0);
+  const std::string req = "GET /api/info HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+
+  // Requests one after another on one connection: the server ends it after a bounded number,
+  // saying so in the last answer.
+  const int fd = connect_loopback(s.port);
+  ASSERT_GE(fd, 0);
+  int answers = 0;
+  bool said_close = false, closed = false;
+  std::string buf;
+  for (int i = 0; i < 200 && !closed; ++i) {
+    if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) break;
+    // One answer: its head, then Content-Length bytes.
+    for (;;) {
+      const auto head_end = buf.find("\r\n\r\n");
+      if (head_end != std::string::npos) {
+        std::smatch m;
+        const std::string head = buf.substr(0, head_end);
+        const std::size_t length = std::regex_search(head, m, std::regex(R"(Content-Length: (\d+))"))
+                                       ? std::stoul(m[1])
+                                       : 0;
+        if (buf.size() >= head_end + 4 + length) {
+          ++answers;
+          said_close = head.find("Connection: close") != std::string::npos;
+          buf.erase(0, head_end + 4 + length);
+          break;
+        }
+      }
+      char chunk[8192];
+      const ssize_t n = ::recv(fd, chunk, sizeof chunk, 0);
+      if (n <= 0) {
+        closed = true;
+        break;
+      }
+      buf.append(chunk, static_cast<std::size_t>(n));
+    }
+    if (said_close) break;
+  }
+  ::close(fd);
+  EXPECT_GT(answers, 1) << "keep-alive should serve more than one request";
+  EXPECT_LT(answers, 200) << "a connection must not be kept alive for ever";
+  EXPECT_TRUE(said_close) << "the last answer should say Connection: close";
+
+  // An idle kept-alive connection is closed after the keep-alive timeout (3 s).
+  const int idle = connect_loopback(s.port);
+  ASSERT_GE(idle, 0);
+  ASSERT_EQ(::send(idle, req.data(), req.size(), MSG_NOSIGNAL), static_cast<ssize_t>(req.size()));
+  const auto sent = Clock::now();
+  const std::vector<Ending> end = wait_until_closed({idle}, sent, sent + std::chrono::seconds(10));
+  ::close(idle);
+  EXPECT_THAT(end[0].bytes, ::testing::StartsWith("HTTP/1.1 200"));
+  EXPECT_TRUE(end[0].closed) << "an idle connection was kept for 10 s";
+  EXPECT_GT(end[0].after_s, 1.0);
+  EXPECT_LT(end[0].after_s, 6.0);
+}
+
 // --- in a browser -------------------------------------------------------------------------
 
 // The queue page must show the running job's progress advancing, and its job page a plot
@@ -416,6 +667,128 @@ TEST_F(ServeTest, BrowserSeesTheRunningJobAdvanceOnTheQueueAndItsPlot) {
   EXPECT_GT(plot.back().get<int>(), plot.front().get<int>()) << out.dump(1);
   EXPECT_GE(out["spread"].get<int>(), plot.back().get<int>() - 1);
   EXPECT_THAT(out["title"].get<std::string>(), HasSubstr("in-flight"));
+}
+
+// --- where the token comes from -----------------------------------------------------------
+
+// Sets an environment variable for this scope; the servers started meanwhile inherit it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) { ::setenv(name, value.c_str(), 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+class ServeTokenTest : public ServeTest {
+ protected:
+  fs::path token_file(const std::string& text, fs::perms mode, const std::string& name = "token") {
+    const fs::path p = dir_ / name;
+    quadtune::testing::write_file(p, text);
+    fs::permissions(p, mode, fs::perm_options::replace);
+    return p;
+  }
+
+  // `serve` with flags that must stop it before it listens: its exit code and stderr (a
+  // server that starts after all is killed after 20 s: -1000).
+  std::pair<int, std::string> refused(const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"serve", "--state", (dir_ / "state").string(), "--port", "0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const fs::path out = dir_ / "refused.out", err = dir_ / "refused.err";
+    const pid_t pid = spawn(args, out, err);
+    const int code = wait_exit(pid, 20);
+    return {code, read_file(err)};
+  }
+
+  // 201 for a submit with `token`, 403 without it or with another.
+  void expect_writes_need(const Server& s, const std::string& token) {
+    const std::string text = quadtune::testing::dashboard_job_text("by-token");
+    EXPECT_EQ(raw_http(s.port, post_request("/api/jobs", text)).status, 403);
+    EXPECT_EQ(raw_http(s.port, post_request("/api/jobs", text, "Authorization: Bearer not-" + token + "\r\n")).status,
+              403);
+    const HttpReply ok = raw_http(s.port, post_request("/api/jobs", text, "Authorization: Bearer " + token + "\r\n"));
+    EXPECT_EQ(ok.status, 201) << ok.body;
+  }
+
+  static constexpr fs::perms kOwnerOnly = fs::perms::owner_read | fs::perms::owner_write;
+};
+
+TEST_F(ServeTokenTest, ATokenFileOfMode600AllowsWritesWithItsFirstLine) {
+  // Trailing blanks and a CRLF are an editor's, not the token's; later lines are ignored.
+  const fs::path file = token_file(std::string(kToken) + " \t\r\nsecond line\n", kOwnerOnly);
+  const Server s = start({"--token-file", file.string()});
+  ASSERT_GT(s.port, 0);
+  EXPECT_THAT(read_file(s.err), HasSubstr("submit and cancel allowed with the token"));
+  expect_writes_need(s, kToken);
+}
+
+TEST_F(ServeTokenTest, ABadTokenFileExits2WithTheFileAndTheFixNamed) {
+  const std::string good = std::string(kToken) + "\n";
+  struct Case {
+    fs::path file;
+    std::vector<std::string> messages;
+  };
+  const fs::path group_readable = token_file(good, kOwnerOnly | fs::perms::group_read, "group-readable");
+  const std::vector<Case> cases = {
+      {group_readable,
+       {"readable or writable by group or others (mode 0640)", "chmod 600 " + group_readable.string()}},
+      {token_file(good, kOwnerOnly | fs::perms::others_read, "world-readable"), {"(mode 0604)", "chmod 600 "}},
+      {token_file(good, kOwnerOnly | fs::perms::group_write, "group-writable"), {"(mode 0620)", "chmod 600 "}},
+      {dir_ / "missing", {"cannot read it: No such file or directory"}},
+      {token_file("\n" + good, kOwnerOnly, "empty-first-line"), {"its first line is empty"}},
+      {token_file("", kOwnerOnly, "empty"), {"its first line is empty"}},
+      {token_file("short\n", kOwnerOnly, "short"), {"must be at least 8 characters"}},
+      {dir_, {"not a regular file"}},
+  };
+  for (const Case& c : cases) {
+    const auto [code, err] = refused({"--token-file", c.file.string()});
+    EXPECT_EQ(code, 2) << c.file << "\n" << err;
+    EXPECT_THAT(err, HasSubstr("quadtune: error: --token-file = " + c.file.string() + ": ")) << c.file;
+    for (const std::string& m : c.messages) EXPECT_THAT(err, HasSubstr(m)) << c.file;
+  }
+}
+
+TEST_F(ServeTokenTest, TheEnvironmentVariableAllowsWrites) {
+  const ScopedEnv env("QUADTUNE_TOKEN", kToken);
+  const Server s = start();
+  ASSERT_GT(s.port, 0);
+  EXPECT_THAT(read_file(s.err), HasSubstr("submit and cancel allowed with the token"));
+  expect_writes_need(s, kToken);
+}
+
+TEST_F(ServeTokenTest, AShortEnvironmentTokenExits2) {
+  const ScopedEnv env("QUADTUNE_TOKEN", "short");
+  const auto [code, err] = refused({});
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_THAT(err, HasSubstr("quadtune: error: QUADTUNE_TOKEN: must be at least 8 characters"));
+}
+
+TEST_F(ServeTokenTest, AFlagBeatsTheEnvironmentAndSaysSo) {
+  const ScopedEnv env("QUADTUNE_TOKEN", "the-environment-token");
+  const Server s = start({"--token-file", token_file(std::string(kToken) + "\n", kOwnerOnly).string()});
+  ASSERT_GT(s.port, 0);
+  EXPECT_THAT(read_file(s.err), HasSubstr("QUADTUNE_TOKEN is ignored: --token-file is given"));
+  expect_writes_need(s, kToken);
+  const std::string text = quadtune::testing::dashboard_job_text("by-environment");
+  EXPECT_EQ(raw_http(s.port, post_request("/api/jobs", text, "Authorization: Bearer the-environment-token\r\n"))
+                .status,
+            403);
+}
+
+TEST_F(ServeTokenTest, TokenAndTokenFileTogetherExit2) {
+  const fs::path file = token_file(std::string(kToken) + "\n", kOwnerOnly);
+  const auto [code, err] = refused({"--token", kToken, "--token-file", file.string()});
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_THAT(err, HasSubstr("quadtune: error: --token and --token-file: give one of them"));
+}
+
+TEST_F(ServeTokenTest, HelpNamesTheTokenSources) {
+  const auto r = quadtune::testing::run_quadtune("serve --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"--token-file", "QUADTUNE_TOKEN", "chmod 600", "visible to other users in ps"}) EXPECT_THAT(r.out, HasSubstr(s)) << s;
 }
 
 }  // namespace

@@ -287,3 +287,49 @@ TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
 
 }  // namespace
 }  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// A scenario the lanes refuse (a rotor lag) runs one run at a time, 2-7x slower: the dry run,
+// the progress and tune.log say so, with the lanes' own reason.
+TEST(TuneLanes, ADryRunTheProgressAndTheLogNameTheCasesOutsideTheLanes) {
+  TempDir dir("tune-lanes");
+  write_file(dir / "job.toml", R"(name = "laggy"
+[controller]
+kind = "pc"
+base_gains = "paper"
+[optimizer]
+algorithm = "csa"
+nests = 5
+[budget]
+max_evaluations = 15
+[validation]
+runs = 0
+[[scenarios]]
+label = "calm"
+[[scenarios]]
+label = "laggy"
+rotor_time_constant = 0.02
+)");
+  const std::string job = (dir / "job.toml").string();
+  const std::string line = "scenario \"laggy\" (1 case) runs one run at a time, outside the SIMD lanes: ";
+  const auto dry = run_quadtune("tune " + job + " --dry-run --out " + (dir / "dry").string());
+  ASSERT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_NE(dry.out.find("  lanes        " + line), std::string::npos) << dry.out;
+  EXPECT_EQ(dry.out.find("\"calm\""), std::string::npos) << "the lanes take the calm scenario";
+
+  const auto run = run_quadtune("tune " + job + " --out " + (dir / "run").string() + " --threads 1");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto note = run.err.find("tune laggy: note: " + line);
+  ASSERT_NE(note, std::string::npos) << run.err;
+  EXPECT_LT(note, run.err.find(" gen ")) << "before the first progress line";
+  EXPECT_NE(read_file(dir / "run" / "tune.log").find(line), std::string::npos);
+
+  const auto off = run_quadtune("tune " + job + " --dry-run --simd off --out " + (dir / "dry").string());
+  EXPECT_NE(off.out.find("  lanes        every case (2 cases) runs one at a time: the lanes are off (--simd off)"),
+            std::string::npos) << off.out;
+}
+
+}  // namespace
+}  // namespace quadtune

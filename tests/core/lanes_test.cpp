@@ -244,6 +244,8 @@ TEST(Lanes, RefuseWhatTheLanePathDoesNotModel) {
 }
 
 TEST(Lanes, AutoIsTheBestTargetHighwayReportsAndAMissingOneIsRefused) {
+  if (!lane_target_in_build(LaneTarget::Sse4) || !lane_target_in_build(LaneTarget::Avx512))
+    GTEST_SKIP() << "a -DQUADTUNE_LANE_KERNELS=native build has only the host's best kernel";
   // Highway's own switch stands in for a machine with SSE4 only.
   hwy::SetSupportedTargetsForTest(HWY_SSE4 | HWY_SSSE3);
   set_lane_target(LaneTarget::Auto);
