@@ -78,6 +78,17 @@ function(quadtune_optimize target level)
   endif()
 endfunction()
 
+# A unity build (CMake's UNITY_BUILD: batches of a library's files compiled as one) parses the
+# headers every file of a layer shares (Eigen, JSON, TOML, spdlog) once per batch instead of
+# once per file; bench/results/build.md measures it. Off for a development folder whose one
+# edited file would otherwise recompile its whole batch.
+option(QUADTUNE_UNITY_BUILD "Compile the layers above the simulation in unity batches (faster first build)" ON)
+function(quadtune_unity target)
+  if(QUADTUNE_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 # Each library takes every source of its folder, so adding a concept is adding a file.
 file(GLOB QUADTUNE_TRAJGEN_SOURCES CONFIGURE_DEPENDS trajgen/*.cpp)
 add_library(quadtune_trajgen STATIC ${QUADTUNE_TRAJGEN_SOURCES})
@@ -171,6 +182,7 @@ file(GLOB QUADTUNE_TUNER_MPI_SOURCES CONFIGURE_DEPENDS tuner/mpi_*.cpp)
 list(REMOVE_ITEM QUADTUNE_TUNER_SOURCES ${QUADTUNE_TUNER_MPI_SOURCES})
 add_library(quadtune_tuner STATIC ${QUADTUNE_TUNER_SOURCES})
 quadtune_optimize(quadtune_tuner 2)
+quadtune_unity(quadtune_tuner)
 target_include_directories(quadtune_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_tuner PUBLIC quadtune_core ${QUADTUNE_NLOPT} TBB::tbb
   spdlog::spdlog tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
@@ -190,6 +202,7 @@ endif()
 file(GLOB QUADTUNE_REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
 add_library(quadtune_report STATIC ${QUADTUNE_REPORT_SOURCES})
 quadtune_optimize(quadtune_report 1)
+quadtune_unity(quadtune_report)
 target_include_directories(quadtune_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_report PUBLIC nlohmann_json::nlohmann_json)
 # report/ depends on nothing of ours, so any layer may render with it: the tuner writes the
@@ -201,6 +214,7 @@ find_package(SQLite3 REQUIRED)
 file(GLOB QUADTUNE_SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 add_library(quadtune_service STATIC ${QUADTUNE_SERVICE_SOURCES})
 quadtune_optimize(quadtune_service 1)
+quadtune_unity(quadtune_service)
 target_include_directories(quadtune_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
 
@@ -208,6 +222,7 @@ target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
 file(GLOB QUADTUNE_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
 add_library(quadtune_study STATIC ${QUADTUNE_STUDY_SOURCES})
 quadtune_optimize(quadtune_study 1)
+
 target_include_directories(quadtune_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
 
@@ -217,6 +232,9 @@ if(NOT QUADTUNE_WITH_MPI)
 endif()
 add_executable(quadtune ${QUADTUNE_APP_SOURCES})
 quadtune_optimize(quadtune 1)
+# The files that read the MPI switch (below) have source properties, so CMake compiles them
+# alone, outside the batches; a change to the switch recompiles them only.
+quadtune_unity(quadtune)
 target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
 # The MPI switch reaches only the app files that read it (QUADTUNE_MPI) and Open MPI's headers
 # only those that include them, found here by their text, so that installing Open MPI

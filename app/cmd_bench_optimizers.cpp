@@ -443,7 +443,7 @@ int run_bench_optimizers(BenchOptimizersArgs& a, const std::string& command) {
   return 0;
 }
 
-const CommandRegistrar reg(85, [](Command& root, int& exit_code) {
+const CommandRegistrar register_bench_optimizers(85, [](Command& root, int& exit_code) {
   auto args = std::make_shared<BenchOptimizersArgs>();
   Command* sub = root.add_subcommand(
       "bench-optimizers",

@@ -75,7 +75,7 @@ int run_check(const CheckFlags& f) {
   return all ? 0 : 1;
 }
 
-CommandRegistrar reg(40, [](Command& root, int& exit_code) {
+CommandRegistrar register_check_gains(40, [](Command& root, int& exit_code) {
   auto f = std::make_shared<CheckFlags>();
   Command* cmd = root.add_subcommand(
       "check-gains",

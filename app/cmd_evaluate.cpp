@@ -212,7 +212,7 @@ int run_evaluate(const EvaluateFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(35, [](Command& root, int& exit_code) {
+CommandRegistrar register_evaluate(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<EvaluateFlags>();
   Command* cmd = root.add_subcommand(
       "evaluate",

@@ -39,7 +39,7 @@ int run_export(const ExportFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(35, [](Command& root, int& exit_code) {
+CommandRegistrar register_export(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ExportFlags>();
   Command* cmd = root.add_subcommand(
       "export",

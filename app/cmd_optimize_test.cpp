@@ -61,7 +61,7 @@ std::string options_toml(const OptimizeTestArgs& a) {
   return text;
 }
 
-double json_number(double v) { return std::isfinite(v) ? v : (v > 0 ? 1e308 : -1e308); }
+double finite_for_json(double v) { return std::isfinite(v) ? v : (v > 0 ? 1e308 : -1e308); }
 
 int run_optimize_test(const OptimizeTestArgs& a) {
   const auto& fnames = test_function_names();
@@ -128,7 +128,7 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   out["evals"] = r.evaluations;
   out["max_evals"] = a.evals;
   out["generations"] = r.generations;
-  out["best_f"] = json_number(r.best_cost);
+  out["best_f"] = finite_for_json(r.best_cost);
   const Eigen::VectorXd x = r.best_unit.size() ? f.to_domain(r.best_unit) : Eigen::VectorXd();
   out["best_x"] = std::vector<double>(x.data(), x.data() + x.size());
   out["wall_s"] = r.elapsed_s;
@@ -150,7 +150,7 @@ int run_optimize_test(const OptimizeTestArgs& a) {
   return r.reason == StopReason::Failed ? 1 : 0;
 }
 
-const CommandRegistrar reg(80, [](Command& root, int& exit_code) {
+const CommandRegistrar register_optimize_test(80, [](Command& root, int& exit_code) {
   auto args = std::make_shared<OptimizeTestArgs>();
   Command* sub = root.add_subcommand(
       "optimize-test", "Run an optimizer on a benchmark function (" + join(test_function_names()) +

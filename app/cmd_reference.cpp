@@ -66,7 +66,7 @@ void print_reference(const TaskReference& ref, double dt, std::ostream& out) {
   out.flush();
 }
 
-const CommandRegistrar reg(10, [](Command& root, int& exit_code) {
+const CommandRegistrar register_reference(10, [](Command& root, int& exit_code) {
   auto args = std::make_shared<ReferenceArgs>();
   auto* sub = root.add_subcommand(
       "reference",

@@ -138,7 +138,7 @@ int run_reproduce(const ReproduceFlags& f) {
   return reproduce_on(f, nullptr, nullptr);
 }
 
-CommandRegistrar reg(50, [](Command& root, int& exit_code) {
+CommandRegistrar register_reproduce(50, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ReproduceFlags>();
   Command* cmd = root.add_subcommand(
       "reproduce",

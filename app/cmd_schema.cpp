@@ -39,7 +39,7 @@ int run_schema(const SchemaFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(95, [](Command& root, int& exit_code) {
+CommandRegistrar register_schema(95, [](Command& root, int& exit_code) {
   auto f = std::make_shared<SchemaFlags>();
   Command* cmd = root.add_subcommand("schema", "The job-file key tables of docs/jobs.md");
   cmd->group("");  // hidden: a developer tool

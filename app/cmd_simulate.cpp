@@ -166,7 +166,7 @@ int run_simulate(const SimulateFlags& f) {
   return 0;
 }
 
-CommandRegistrar reg(20, [](Command& root, int& exit_code) {
+CommandRegistrar register_simulate(20, [](Command& root, int& exit_code) {
   auto flags = std::make_shared<SimulateFlags>();
   Command* cmd = root.add_subcommand(
       "simulate", "Run one closed-loop simulation and print its cost and errors");

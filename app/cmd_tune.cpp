@@ -246,7 +246,7 @@ int run_tune(const TuneFlags& f) {
   return tune_loaded(f, jf, nullptr, nullptr);
 }
 
-CommandRegistrar reg(30, [](Command& root, int& exit_code) {
+CommandRegistrar register_tune(30, [](Command& root, int& exit_code) {
   auto f = std::make_shared<TuneFlags>();
   Command* cmd = root.add_subcommand(
       "tune", "Run a tuning job (TOML, see docs/jobs.md) in the foreground, with checkpoints");

@@ -110,7 +110,7 @@ int run_validate(const ValidateFlags& f) {
   return validate_loaded(f, load_job_or_usage_error(f.job_file), nullptr);
 }
 
-CommandRegistrar reg(35, [](Command& root, int& exit_code) {
+CommandRegistrar register_validate(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ValidateFlags>();
   Command* cmd = root.add_subcommand(
       "validate",

@@ -15,7 +15,7 @@ namespace quadtune {
 
 namespace {
 
-double now_s() {
+double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
@@ -63,7 +63,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
                                      const std::optional<Eigen::VectorXd>& x0_unit, const StopCriteria& stop,
                                      const RunHooks& hooks) {
   check_minimize_arguments(dim, x0_unit, stop);
-  const double start = now_s();
+  const double start = steady_seconds();
   phases_run_.clear();
 
   OptimizerResult total;
@@ -92,7 +92,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       s.max_evaluations = phase.evaluations;
     }
     if (stop.wall_seconds > 0.0) {
-      const double left = stop.wall_seconds - (now_s() - start);
+      const double left = stop.wall_seconds - (steady_seconds() - start);
       if (left <= 0.0) {
         total.reason = StopReason::WallClock;
         break;
@@ -127,7 +127,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
         total.best_unit = so_far.best_unit;
       }
       r.best = total.best_cost;
-      r.elapsed_s = now_s() - start;
+      r.elapsed_s = steady_seconds() - start;
       total.evaluations = r.evaluations;
       total.generations = gen_offset + so_far.generations;
       total.elapsed_s = r.elapsed_s;
@@ -150,7 +150,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
                     stop_reason_name(r.reason) + (r.message.empty() ? "" : ": " + r.message) + ")");
     if (!phase_only(r.reason)) break;
   }
-  total.elapsed_s = now_s() - start;
+  total.elapsed_s = steady_seconds() - start;
   total.message = "auto: " + join(notes, "; ");
   return total;
 }

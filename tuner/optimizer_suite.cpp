@@ -9,7 +9,7 @@ namespace quadtune {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinite = std::numeric_limits<double>::infinity();
 
 GapSummary summarise(std::vector<double> gaps) {
   return {quantile(gaps, 0.5), quantile(gaps, 0.25), quantile(gaps, 0.75)};
@@ -48,7 +48,7 @@ std::optional<GapSummary> SuiteResult::gap(const std::string& problem, long budg
 std::optional<double> SuiteResult::equal_time(const std::string& problem, long budget) const {
   const OptimizerBenchmarkResult* b = block(problem, budget);
   if (!b || b->summaries.empty()) return std::nullopt;
-  double t = kInf;
+  double t = kInfinite;
   for (const AlgorithmSummary& s : b->summaries) t = std::min(t, s.median_wall_s);
   return t;
 }

@@ -11,11 +11,11 @@ namespace quadtune {
 
 namespace {
 
-std::string num(double v, int digits = 4) { return report::format_significant(v, digits); }
+std::string significant(double v, int digits = 4) { return report::format_significant(v, digits); }
 
 std::string percent(double fraction) { return report::format_significant(100.0 * fraction, 3) + " %"; }
 
-std::string optional_num(const std::optional<double>& v) { return v ? num(*v, 6) : "none"; }
+std::string optional_num(const std::optional<double>& v) { return v ? significant(*v, 6) : "none"; }
 
 std::string status_of(const ValidationRun& v) {
   return v.error.empty() ? std::string(run_status_name(v.status)) : std::string("error");
@@ -66,10 +66,10 @@ std::vector<std::string> run_row(const ValidationResult& r, std::size_t i) {
   return {std::to_string(v.run),
           v.label,
           status_of(v),
-          num(v.L, 6),
-          num(v.peak_current),
+          significant(v.L, 6),
+          significant(v.peak_current),
           percent(v.infeasible_fraction),
-          num(v.t_end)};
+          significant(v.t_end)};
 }
 
 /// The command of each listed run, one per line, as preformatted text: a table cell wraps a
@@ -123,7 +123,7 @@ std::string validation_html(const ValidationResult& r) {
   html.add_heading(2, "Position error");
   if (!r.envelope.t.empty())
     html.add_svg(envelope_svg(r),
-                 "Per time bin of " + num(r.envelope.dt) +
+                 "Per time bin of " + significant(r.envelope.dt) +
                      " s: median, 95th percentile and maximum of ||e_pos|| over the runs still "
                      "flying at that time.");
   else html.add_paragraph("The envelope was not recorded.");
