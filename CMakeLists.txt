@@ -283,6 +283,6 @@ if(QUADTUNE_BUILD_BENCH)
   # The MPI overhead driver runs under mpirun with its own main (bench/results/mpi.md).
   if(QUADTUNE_WITH_MPI)
     add_executable(bench_mpi_batch bench/mpi/bench_mpi_batch.cpp)
-    target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner_mpi)
+    target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner_mpi MPI::MPI_C)
   endif()
 endif()
