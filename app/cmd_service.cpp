@@ -92,8 +92,13 @@ std::string progress_of(const JobRecord& j) {
 
 std::string opt_duration(std::optional<double> s) { return s ? format_duration(*s) : "-"; }
 
-nlohmann::json job_json(const JobRecord& j, double now, bool with_text) {
-  nlohmann::json o = job_record_json(j, now);
+/// The job with its validation's verdict first (null until a finished run carries one):
+/// whether to fly its gains is what a reader of a finished job needs before the rest.
+nlohmann::ordered_json job_json(const JobRecord& j, double now, bool with_text) {
+  nlohmann::ordered_json o;
+  o["validation"] = nlohmann::ordered_json::parse(job_validation_json(j).dump());
+  const nlohmann::json record = job_record_json(j, now);
+  for (const auto& [k, v] : record.items()) o[k] = nlohmann::ordered_json::parse(v.dump());
   if (with_text) o["job_toml"] = j.job_toml;
   return o;
 }
@@ -153,8 +158,18 @@ void print_table(const std::vector<JobRecord>& jobs, double now) {
   }
 }
 
+/// The validation's verdict of a finished job, its figures and warnings (nothing before).
+void print_verdict(const JobRecord& j) {
+  const auto v = job_validation_verdict(j);
+  if (!v) return;
+  std::cout << "  validation   " << v->headline() << "\n";
+  for (const std::string& l : v->figure_lines()) std::cout << "               " << l << "\n";
+  for (const std::string& w : v->warnings()) std::cout << "  " << w << "\n";
+}
+
 void print_detail(const JobRecord& j, int max_attempts, double now) {
   std::cout << "job " << j.id << " '" << j.name << "'\n";
+  print_verdict(j);
   std::cout << "  status       " << job_status_name(j.status);
   if (j.status == JobStatus::Running) {
     std::cout << " on worker " << j.worker_id << " (lease expires in "
@@ -208,7 +223,7 @@ int run_status(const StatusFlags& f) {
     }
     const auto jobs = store.list();
     if (f.json) {
-      nlohmann::json a = nlohmann::json::array();
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
       for (const auto& j : jobs) a.push_back(job_json(j, now, false));
       std::cout << a.dump(2) << "\n";
     } else if (jobs.empty()) {
@@ -301,6 +316,7 @@ struct ResultsFlags {
   std::int64_t id = 0;
   std::string format;
   std::string state;
+  bool force = false;
 };
 
 int run_results(const ResultsFlags& f) {
@@ -327,7 +343,16 @@ int run_results(const ResultsFlags& f) {
         return kExitStore;
       }
       try {
-        std::cout << export_gain_set(read_gain_set(best), *fmt);
+        // As `quadtune export` does: the verdict in the file, a refused set only with --force.
+        ExportSource src = read_export_source(best);
+        if (auto refusal = export_refusal(src.validation, best.string()); refusal && !f.force) {
+          std::cerr << "quadtune results: refused: " << *refusal << "\n";
+          return kExitStore;
+        }
+        src.validation.forced = f.force;
+        ExportOptions o;
+        o.validation = src.validation;
+        std::cout << export_gain_set(src.gains, *fmt, o);
       } catch (const GainSetError& e) {
         std::cerr << "quadtune: error: " << e.what() << "\n";
         return kExitStore;
@@ -335,6 +360,7 @@ int run_results(const ResultsFlags& f) {
       return 0;
     }
     std::cout << label << ": " << job_status_name(job->status) << "\n";
+    if (finished) print_verdict(*job);
     if (dir.empty()) {
       std::cout << "  no outputs yet (it has not started)\n";
       return 0;
@@ -435,10 +461,16 @@ CommandRegistrar worker_reg(53, [](Command& root, int& exit_code) {
 CommandRegistrar results_reg(54, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ResultsFlags>();
   Command* cmd = root.add_subcommand(
-      "results", "Where a job's outputs are and its best cost L; --export prints the tuned gains");
+      "results",
+      "A job's validation verdict against its base gains, where its outputs are and its best "
+      "cost L; --export prints the tuned gains");
   cmd->add_option("id", f->id, "job id")->required()->check_positive_number();
   cmd->add_option("--export", f->format,
-                  "print the tuned gain set as json | csv | yaml | cpp | ros2 | matlab (ros2: node quadtune_controller)");
+                  "print the tuned gain set as json | csv | yaml | cpp | ros2 | matlab (ros2: node "
+                  "quadtune_controller), its validation's verdict in the header; refused (exit 1) "
+                  "when the validation failed or the set is worse than its base gains");
+  cmd->add_flag("--force", f->force,
+                "--export a set its validation refuses (the warning goes into the file)");
   cmd->add_option("--state", f->state, kStateHelp);
   cmd->callback([f, &exit_code] { exit_code = run_results(*f); });
 });

@@ -18,11 +18,13 @@
 #include "app/stop_signal.hpp"
 #include "core/join.hpp"
 #include "core/simd/lane_batch.hpp"
+#include "tuner/case_set.hpp"
 #include "tuner/job.hpp"
 #include "tuner/lane_coverage.hpp"
 #include "tuner/optimizer_registry.hpp"
 #include "tuner/tune_run.hpp"
 #include "tuner/tuning_objective.hpp"
+#include "tuner/validation_verdict.hpp"
 
 namespace quadtune::app {
 namespace {
@@ -106,7 +108,22 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   // that a population phase is not estimated at the scalar price. 0: lanes off.
   double lane_batch_s = 0.0;  // one batch of kLaneWidth runs of one case
   const bool population = std::any_of(phases.begin(), phases.end(), [](const Phase& p) { return p.batch > 1; });
-  if (lanes_enabled() && population) {
+  // One point's cases go to the lanes too, grouped by scenario (its draws share a setup): a
+  // scenario of n >= 2 cases is ceil(n / kLaneWidth) lane batches; one of a single case, or one
+  // the lanes refuse, runs its cases one at a time.
+  long point_lane_batches = 0, point_alone = 0;
+  {
+    const CaseSet& cs = objective.case_set();
+    std::vector<long> per_scenario(cs.scenarios().size(), 0);
+    for (std::size_t c = 0; c < cs.size(); ++c) ++per_scenario[cs.scenario_of(c)];
+    for (std::size_t sc = 0; sc < per_scenario.size(); ++sc) {
+      if (per_scenario[sc] >= 2 && lanes_enabled() && !lanes_unsupported(cs.setup(sc)))
+        point_lane_batches += ceil_div(per_scenario[sc], kLaneWidth);
+      else
+        point_alone += per_scenario[sc];
+    }
+  }
+  if (lanes_enabled() && (population || point_lane_batches > 0)) {
     const std::vector<Eigen::VectorXd> points(kLaneWidth, unit);
     std::vector<double> costs(kLaneWidth);
     // A call is `cases` lane batches, spread over the objective's threads.
@@ -139,6 +156,15 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
         // Each generation: ceil(batch / kLaneWidth) lane batches per case, on the threads.
         const long rounds = ceil_div(ceil_div(p.batch, kLaneWidth) * cases, objective.threads());
         est += static_cast<double>(ceil_div(p.evaluations, p.batch) * rounds) * lane_batch_s;
+        continue;
+      }
+      if (p.batch == 1 && lane_batch_s > 0.0 && point_lane_batches > 0) {
+        // One point at a time: its lane batches on the threads, beside its cases run alone.
+        const long threads = objective.threads();
+        const double alone = point_alone == 0 ? 0.0
+            : static_cast<double>(point_alone) * per_sim / static_cast<double>(std::min(threads, point_alone));
+        est += static_cast<double>(p.evaluations) *
+               std::max(static_cast<double>(ceil_div(point_lane_batches, threads)) * lane_batch_s, alone);
         continue;
       }
       const long par = std::max(1L, std::min<long>(objective.threads(), p.batch * cases));
@@ -202,28 +228,26 @@ int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backen
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
   }
   std::cout << "quadtune tune: " << job.name << " finished: "
-            << stop_reason_sentence(r.optimizer, job.budget) << "\n"
-            << "  best cost   " << r.optimizer.best_cost << "  (base gains: " << r.base_cost << ", "
+            << stop_reason_sentence(r.optimizer, job.budget) << "\n";
+  // The held-out comparison with the base gains comes first: it says whether to fly them.
+  if (const auto verdict = verdict_of_summary(r.validation)) {
+    std::cout << "  validation  " << verdict->headline() << "\n";
+    for (const std::string& l : verdict->figure_lines()) std::cout << "              " << l << "\n";
+    for (const std::string& w : verdict->warnings()) std::cout << "  " << w << "\n";
+    std::cout << "              " << (r.out / "validation.html").string() << ", "
+              << (r.out / "validation.json").string() << "\n";
+  } else if (r.validation.contains("error")) {
+    std::cout << "  validation  could not run: " << r.validation["error"].get<std::string>() << "\n";
+  }
+  std::cout << "  best cost   " << r.optimizer.best_cost << "  (base gains: " << r.base_cost << ", "
             << (r.base_cost > 0 ? 100.0 * (r.base_cost - r.optimizer.best_cost) / r.base_cost : 0.0)
-            << " % lower)\n"
+            << " % lower, on the tuning's own cases)\n"
             << "  evaluations " << r.optimizer.evaluations << "\n"
             << "  results     " << (r.out / "best.json").string() << "  (tuned gains; use with "
             << "quadtune simulate --gains)\n"
             << "              " << (r.out / "history.csv").string() << ", "
             << (r.out / "summary.json").string() << ", " << (r.out / "tune.log").string() << "\n";
   for (const std::string& n : r.constraint_notes) std::cout << "  constraint  " << n << "\n";
-  if (r.validation.contains("runs")) {
-    const auto& v = r.validation;
-    std::cout << "  validation  " << v["failures"].get<long>() << " of " << v["runs"].get<long>()
-              << " held-out runs failed (failure probability <= "
-              << std::setprecision(3) << 100.0 * v["failure_upper_95"].get<double>()
-              << std::setprecision(6) << " % at 95 %), seed "
-              << v["seed"].get<std::uint64_t>() << "\n"
-              << "              " << (r.out / "validation.html").string() << ", "
-              << (r.out / "validation.json").string() << "\n";
-  } else if (r.validation.contains("error")) {
-    std::cout << "  validation  could not run: " << r.validation["error"].get<std::string>() << "\n";
-  }
   return 0;
 }
 

@@ -66,9 +66,10 @@ int validate_loaded(const ValidateFlags& f, const JobFile& jf, ValidationExecuto
   if (!f.quiet)
     o.on_progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
 
-  ValidationResult r;
+  // The job's base gains fly the same draws in the same pass: a set is judged against them.
+  ValidationComparison c;
   try {
-    r = validate_gains(job, gains, o);
+    c = validate_against_base(job, gains, o, "the gains");
   } catch (const std::invalid_argument& e) {
     progress.finish();
     throw UsageError(f.gains_file + ": " + e.what());
@@ -78,22 +79,23 @@ int validate_loaded(const ValidateFlags& f, const JobFile& jf, ValidationExecuto
   std::error_code ec;
   fs::create_directories(f.out, ec);
   if (ec) throw UsageError("--out = " + f.out + ": cannot create the directory: " + ec.message());
-  write_validation(f.out, r);
+  write_validation(f.out, c);
 
+  const ValidationVerdict verdict = verdict_of(c);
   if (f.json) {
-    nlohmann::json j = validation_summary_json(r);
+    nlohmann::json j = validation_summary_json(c);
     j["validation_json"] = (fs::path(f.out) / "validation.json").string();
     j["validation_html"] = (fs::path(f.out) / "validation.html").string();
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "quadtune validate: " << r.controller << " gains " << f.gains_file << " on job "
-              << job.name << ": " << (r.failures.empty() ? "no run failed" : "some runs FAILED")
-              << "\n"
-              << validation_text(r) << "  results       "
+    std::cout << "quadtune validate: " << c.gains.controller << " gains " << f.gains_file << " on job "
+              << job.name << " against its base gains (" << job.base_gains_source << "): "
+              << (verdict.refused() ? "do NOT fly them" : "no run failed") << "\n"
+              << validation_text(c) << "  results       "
               << (fs::path(f.out) / "validation.json").string() << ", "
               << (fs::path(f.out) / "validation.html").string() << "\n";
   }
-  return r.failures.empty() ? 0 : 1;
+  return verdict.refused() ? 1 : 0;
 }
 
 int run_validate(const ValidateFlags& f) {
@@ -114,15 +116,19 @@ CommandRegistrar register_validate(35, [](Command& root, int& exit_code) {
   auto f = std::make_shared<ValidateFlags>();
   Command* cmd = root.add_subcommand(
       "validate",
-      "Monte-Carlo validation of a gain set on held-out draws of a job's uncertainty "
-      "(exit 0: no run failed, 1: some failed)");
+      "Monte-Carlo validation of a gain set on held-out draws of a job's uncertainty, beside "
+      "the job's base gains (exit 0: no run failed and not worse than the base, 1: otherwise)");
   cmd->footer(
-      "A failure is a run that diverged or whose solver failed; the failure probability is "
-      "reported with its one-sided 95 % Clopper-Pearson upper bound. Without [uncertainty] the "
-      "job's scenarios run under the paper's perturbation with fresh noise seeds. Writes "
-      "DIR/validation.json and a self-contained DIR/validation.html; every failed run is listed "
-      "with the `quadtune simulate --job ... --validation-run I` command that reproduces it. "
-      "See docs/jobs.md#validation.");
+      "A failure is a run that diverged or whose solver failed, that drew currents the motors "
+      "cannot give (a rotor speed outside [0, w_max]) for more than [validation] "
+      "max_infeasible_fraction of the flight (default 1 %), or, for PC, whose drawn true mass "
+      "breaks Theorem 1 ([validation] theorem1); the failure probability is reported with its "
+      "one-sided 95 % Clopper-Pearson upper bound. The job's base gains fly the same draws; "
+      "gains with a higher median L or more failures than the base are worse than it. Without "
+      "[uncertainty] the job's scenarios run under the paper's perturbation with fresh noise "
+      "seeds. Writes DIR/validation.json and a self-contained DIR/validation.html; every failed "
+      "run is listed with its reasons and the `quadtune simulate --job ... --validation-run I` "
+      "command that reproduces it. See docs/jobs.md#validation.");
   cmd->add_option("gains", f->gains_file, "gain-set JSON (e.g. a tuning run's best.json)")->required();
   cmd->add_option("--job", f->job_file, "the job file whose scenarios and uncertainty to draw from")
       ->required();

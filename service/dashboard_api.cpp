@@ -284,14 +284,34 @@ std::optional<json> job_detail_json(JobStore& store, std::int64_t id, double now
   if (validation.is_object()) {
     json v;
     for (const char* key : {"runs", "completed", "failures", "failure_upper_95", "median_L",
-                            "worst_L", "infeasible_fraction", "seed", "draws"}) {
+                            "worst_L", "infeasible_fraction", "seed", "draws", "failure_reasons",
+                            "limits"}) {
       v[key] = validation.value(key, json());
     }
     v["histogram_L"] = validation.value("histogram_L", json());
+    // The base gains on the same draws: their figures, not their run lists.
+    const json base = validation.value("base", json());
+    if (base.is_object()) {
+      json b;
+      for (const char* key : {"gains_file", "runs", "completed", "failures", "failure_upper_95",
+                              "median_L", "worst_L", "infeasible_fraction", "failure_reasons"})
+        b[key] = base.value(key, json());
+      v["base"] = std::move(b);
+    } else {
+      v["base"] = nullptr;
+    }
     o["validation"] = std::move(v);
   } else {
     o["validation"] = nullptr;
   }
+  // The verdict from the summary best.json carries, recomputed from its figures, as `status`,
+  // `results` and the exports read it (so the page and a download never disagree).
+  std::optional<ValidationVerdict> verdict;
+  if (best.is_object() && best.contains("validation")) verdict = verdict_of_summary(best["validation"]);
+  o["verdict"] = verdict ? verdict_summary_json(*verdict) : json();
+  std::optional<std::string> refusal;
+  if (verdict) refusal = export_refusal(ExportValidation{verdict, {}, false}, "best.json");
+  o["export_refused"] = refusal ? json(*refusal) : json();
 
   o["log_tail"] = dir.empty() ? std::string() : tail_of_file(dir / "tune.log", 40);
 
@@ -300,7 +320,10 @@ std::optional<json> job_detail_json(JobStore& store, std::int64_t id, double now
   const std::string base_href = "/jobs/" + std::to_string(job.id) + "/";
   if (!dir.empty() && fs::is_regular_file(dir / "best.json", ec)) {
     downloads.push_back({{"label", "best.json"}, {"href", base_href + "best.json"}});
+    // A set its validation refuses is not offered as an export: `quadtune export --force` is
+    // the deliberate way to get one.
     for (ExportFormat f : kExportFormats) {
+      if (refusal) break;
       const std::string name(export_format_table().name(f));
       downloads.push_back({{"label", name}, {"href", base_href + "export/" + name}});
     }
@@ -383,10 +406,17 @@ std::optional<Download> job_download(const JobRecord& job, std::string_view what
   const auto format = export_format_table().parse(std::string(what.substr(kExport.size())));
   std::error_code ec;
   if (!format || !fs::is_regular_file(dir / "best.json", ec)) return std::nullopt;
-  const std::string body = export_gain_set(read_gain_set(dir / "best.json"), *format);
+  // As `quadtune export` does: the verdict in the file, a refused set not at all.
+  const ExportSource src = read_export_source(dir / "best.json");
+  const std::string filename = stem + "-tuned" + std::string(extension_of(*format));
+  if (auto refusal = export_refusal(src.validation, "best.json"))
+    return Download{filename, "text/plain; charset=utf-8", "", *refusal};
+  ExportOptions o;
+  o.validation = src.validation;
+  const std::string body = export_gain_set(src.gains, *format, o);
   const std::string type = *format == ExportFormat::Json ? "application/json"
                                                          : "text/plain; charset=utf-8";
-  return Download{stem + "-tuned" + std::string(extension_of(*format)), type, body};
+  return Download{filename, type, body};
 }
 
 }  // namespace quadtune

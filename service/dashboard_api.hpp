@@ -4,9 +4,10 @@
 // unit-tested on a test store. The HTTP side (service/dashboard_routes.hpp) only routes to them.
 //
 //   /api/jobs             jobs_json: one page of the queue, newest first, with counts per status
-//   /api/jobs/N           job_detail_json: every field, the result (best L, tuned against base
-//                         gains, scenarios, validation summary and histogram), the log's end and
-//                         what can be downloaded
+//   /api/jobs/N           job_detail_json: every field, the validation's verdict against the
+//                         base gains, the result (best L, tuned against base gains, scenarios,
+//                         validation summary and histogram), the log's end and what can be
+//                         downloaded
 //   /api/jobs/N/history   history_json: best-so-far L against evaluations and each batch's
 //                         spread, downsampled to at most max_points points
 #include <cstddef>
@@ -52,6 +53,9 @@ struct Download {
   std::string filename;      ///< suggested name, e.g. "quick-pc-p2p-tuned.hpp"
   std::string content_type;  ///< e.g. "application/json"
   std::string body;
+  /// Not empty: the export is refused (its validation failed, or the set is worse than its
+  /// base gains) and this says why; the body is empty.
+  std::string refused = {};
 };
 
 /// `what`: "best.json", "history.csv", or "export/<format>" with a format of

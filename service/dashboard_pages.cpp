@@ -61,6 +61,8 @@ constexpr std::string_view kJobPage = R"html(<!DOCTYPE html>
 <span id="live" class="muted"></span></header>
 <main>
 <h1 id="title">job</h1>
+<section id="verdict" class="verdict" hidden><p id="verdict-headline"></p>
+<pre id="verdict-lines"></pre><ul id="verdict-warnings"></ul></section>
 <div id="summary" class="cards"></div>
 <p id="job-error" class="error" hidden></p>
 <div class="row"><button id="cancel" type="button" hidden>cancel this job</button>
@@ -74,7 +76,9 @@ box (quartiles) and whisker (min to max)</p>
 <th>weight</th><th>L (tuned)</th><th>diverged</th></tr></thead><tbody></tbody></table></section>
 <section><h2>Gains</h2><table id="gains" class="small"><thead><tr><th>gain</th><th>free</th>
 <th>base</th><th>tuned</th><th>change</th></tr></thead><tbody></tbody></table></section>
-<section id="validation-section" hidden><h2>Validation</h2><div id="validation" class="cards"></div>
+<section id="validation-section" hidden><h2>Validation</h2>
+<table id="validation" class="small"><thead><tr><th>held-out runs</th><th>tuned</th>
+<th>base</th></tr></thead><tbody></tbody></table>
 <svg id="histogram" class="plot" viewBox="0 0 900 220" role="img"
  aria-label="histogram of L over the held-out runs"></svg></section>
 <section id="downloads-section"><h2>Downloads</h2><ul id="downloads"></ul></section>
@@ -128,6 +132,11 @@ table.small { width: auto; min-width: 420px; }
 .card { border: 1px solid var(--line); border-radius: 6px; padding: 6px 12px; min-width: 120px; }
 .card .k { color: var(--muted); font-size: 12px; } .card .v { font-size: 16px; font-weight: 600; }
 .row { display: flex; gap: 12px; align-items: center; margin: 8px 0; }
+.verdict { border: 1px solid var(--line); border-left: 6px solid var(--ok); border-radius: 6px;
+  padding: 6px 14px; margin: 8px 0; }
+.verdict.refused { border-left-color: var(--bad); background: #fdf3f3; }
+.verdict p { font-weight: 600; margin: 4px 0; } .verdict pre { margin: 4px 0; white-space: pre-wrap; }
+.verdict ul { color: var(--bad); font-weight: 600; margin: 4px 0; padding-left: 18px; }
 svg.plot { width: 100%; max-width: 900px; height: auto; border: 1px solid var(--line);
   border-radius: 4px; background: #fff; }
 svg .axis { stroke: #9aa3ad; stroke-width: 1; } svg .grid { stroke: #eceff2; stroke-width: 1; }
@@ -441,19 +450,33 @@ function jobPage() {
       el('td', {class: 'num tuned', text: num(g.tuned)}),
       el('td', {class: 'num', text: g.tuned === null || !g.base ? '-' :
         num(100 * (g.tuned - g.base) / Math.abs(g.base), 3) + ' %'}))));
+    const vd = j.verdict;
+    $('#verdict').hidden = !vd;
+    if (vd) {
+      $('#verdict').className = 'verdict' + (vd.comparison.refused ? ' refused' : '');
+      $('#verdict-headline').textContent = 'validation ' + vd.comparison.headline;
+      $('#verdict-lines').textContent = vd.comparison.lines.join('\n');
+      $('#verdict-warnings').replaceChildren(...vd.comparison.warnings.map(w => el('li', {text: w})));
+    }
     const v = j.validation;
     $('#validation-section').hidden = !v;
     if (v) {
-      $('#validation').replaceChildren(card('held-out runs', String(v.runs)),
-        card('failures', String(v.failures)),
-        card('failure bound (95 %)', num(v.failure_upper_95, 3)),
-        card('median L', num(v.median_L)), card('worst L', num(v.worst_L)),
-        card('infeasible fraction', num(v.infeasible_fraction, 3)), card('seed', String(v.seed)));
+      const b = v.base || {};
+      const pct = x => x === null || x === undefined ? '-' : num(100 * x, 3) + ' %';
+      const rows = [['runs', v.runs, b.runs], ['failures', v.failures, b.failures],
+        ['failure bound (95 %)', pct(v.failure_upper_95), pct(b.failure_upper_95)],
+        ['median L', num(v.median_L), num(b.median_L)], ['worst L', num(v.worst_L), num(b.worst_L)],
+        ['infeasible samples', pct(v.infeasible_fraction), pct(b.infeasible_fraction)],
+        ['seed', v.seed, v.seed]];
+      $('#validation tbody').replaceChildren(...rows.map(r => el('tr', {},
+        el('td', {text: r[0]}), el('td', {class: 'num', text: r[1] === undefined ? '-' : String(r[1])}),
+        el('td', {class: 'num', text: v.base && r[2] !== undefined ? String(r[2]) : '-'}))));
       drawHistogram($('#histogram'), v.histogram_L);
     }
     $('#downloads').replaceChildren(...j.downloads.map(d =>
-      el('li', {}, el('a', {href: d.href, text: d.label}))));
-    $('#downloads-section').hidden = j.downloads.length === 0;
+      el('li', {}, el('a', {href: d.href, text: d.label}))),
+      ...(j.export_refused ? [el('li', {class: 'error', text: 'exports refused: ' + j.export_refused})] : []));
+    $('#downloads-section').hidden = j.downloads.length === 0 && !j.export_refused;
     $('#log').textContent = j.log_tail || '(no log yet)';
     $('#job-toml').textContent = j.job_toml;
     $('#problems').replaceChildren(...j.problems.map(p => el('li', {text: p})));

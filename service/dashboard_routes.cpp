@@ -254,6 +254,7 @@ HttpResponse Dashboard::get(const HttpRequest& req) {
     if (!job) return error_response(404, "no job " + std::to_string(*id));
     auto d = job_download(*job, what);
     if (!d) return error_response(404, "job " + std::to_string(*id) + " has no " + what + " (yet)");
+    if (!d->refused.empty()) return error_response(409, d->refused);
     HttpResponse r;
     r.content_type = d->content_type;
     r.body = std::move(d->body);

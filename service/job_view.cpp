@@ -1,6 +1,8 @@
 #include "service/job_view.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 namespace quadtune {
 
@@ -44,6 +46,20 @@ nlohmann::json job_record_json(const JobRecord& j, double now) {
   o["job_file"] = j.job_file;
   o["base_dir"] = j.base_dir;
   return o;
+}
+
+std::optional<ValidationVerdict> job_validation_verdict(const JobRecord& j) {
+  if (j.result_dir.empty()) return std::nullopt;
+  std::ifstream in(std::filesystem::path(j.result_dir) / "best.json", std::ios::binary);
+  if (!in) return std::nullopt;
+  const nlohmann::json best = nlohmann::json::parse(in, nullptr, false);
+  if (!best.is_object() || !best.contains("validation")) return std::nullopt;
+  return verdict_of_summary(best["validation"]);
+}
+
+nlohmann::json job_validation_json(const JobRecord& j) {
+  const auto v = job_validation_verdict(j);
+  return v ? verdict_summary_json(*v) : nlohmann::json(nullptr);
 }
 
 }  // namespace quadtune

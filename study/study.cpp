@@ -179,7 +179,8 @@ std::string robust_job_text(const StudyOptions& o, const std::string& profile, C
      << "wind_x = { dist = \"uniform\", range = [-1.5, 1.5] }\n"
      << "wind_y = { dist = \"uniform\", range = [-1.5, 1.5] }\n\n"
      << "[objective]\naggregate = \"cvar\"\ncvar_level = 0.75\n\n";
-  if (c == ControllerKind::PC) os << "[constraints]\ntheorem1 = true\n\n";
+  // At the drawn masses only, as when the committed study was made (docs/reproduce.md).
+  if (c == ControllerKind::PC) os << "[constraints]\ntheorem1 = true\ntheorem1_mass_range = false\n\n";
   os << "[optimizer]\nalgorithm = \"csa\"\nnests = " << o.nests << "\npa = " << o.pa << "\n\n"
      << "[budget]\nmax_evaluations = " << o.effective_robust_evaluations() << "\n\n"
      << "# The study validates every gain set on the same held-out draw (this seed); none here.\n"
@@ -471,6 +472,10 @@ StudyResult run_study(const StudyOptions& o) {
         vo.threads = o.threads;
         vo.gains_file = p.gains_file.string();
         vo.executor = o.validation_executor;
+        // The study counts what its findings define as a failure, a flight that did not end
+        // (docs/reproduce.md#robustness); the fragility table shows the infeasible fraction
+        // beside it, so the limits of `validate` and `tune` stay off here.
+        vo.limits = ValidationLimits{1.0, false, {}};
         if (vo.executor) vo.executor->begin_job(job, job_text_read);
         const ValidationResult vr = validate_gains(job, p.gains, vo);
         fs::create_directories(dir);

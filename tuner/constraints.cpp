@@ -20,10 +20,15 @@ const schema::Schema<ConstraintOptions>& constraint_options_schema() {
       {
           boolean("theorem1", &C::theorem1,
                   "PC only: enforce conditions (41)-(43) of the paper's Theorem 1 "
-                  "([controllers](controllers.md)) at the nominal mass and at every drawn mass. A "
-                  "violating candidate is not simulated; it costs `divergence_penalty x (3 + v)`, v "
-                  "its summed relative violation, so it ranks above every feasible candidate and "
-                  "the optimizer is led back"),
+                  "([controllers](controllers.md)) at the nominal mass, at every drawn mass and at "
+                  "both ends of the uncertainty set's mass range (a held-out draw may fall anywhere "
+                  "in it). A violating candidate is not simulated; it costs `divergence_penalty x "
+                  "(3 + v)`, v its summed relative violation, so it ranks above every feasible "
+                  "candidate and the optimizer is led back"),
+          boolean("theorem1_mass_range", &C::theorem1_mass_range,
+                  "with `theorem1`: also check the two ends of the set's mass range; `false` checks "
+                  "the nominal and the drawn masses only, as quadtune did before 2026-12-24 (the "
+                  "study's TG-R jobs set it, so that the committed study repeats)"),
           epsilon("epsilon1", &Theorem1Options::epsilon1),
           epsilon("epsilon2", &Theorem1Options::epsilon2),
           epsilon("epsilon3", &Theorem1Options::epsilon3),
@@ -53,6 +58,14 @@ const schema::Schema<ValidationOptions>& validation_options_schema() {
                   "Monte-Carlo runs on held-out draws after tuning"),
           optional_integer("seed", &V::seed, at_least(0), "the uncertainty seed + 1",
                            "the held-out draws' seed"),
+          number("max_infeasible_fraction", &V::max_infeasible_fraction,
+                 in_range({0.0, true}, {1.0, true}, "(1 = off)"), "",
+                 "a held-out run fails when more than this share of its samples needs a rotor "
+                 "speed outside [0, w_max] (a motor current above i(w_max), docs/model.md, or "
+                 "reverse thrust)"),
+          optional_boolean<V>("theorem1", member(&V::theorem1), "`true` for pc",
+                              "PC only: a held-out run fails when Theorem 1's conditions (41)-(43) "
+                              "do not hold at its drawn true mass ([constraints]' epsilons)"),
       },
       {}};
   return s;

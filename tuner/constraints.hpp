@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/controllers/controller_kind.hpp"
 #include "core/controllers/pc_controller.hpp"
 #include "core/sim_setup.hpp"
 #include "core/theorem1.hpp"
@@ -28,6 +29,9 @@ struct Schema;
 /// [constraints] in a job file (constraint_options_schema()).
 struct ConstraintOptions {
   bool theorem1 = false;
+  /// Also at both ends of the uncertainty set's mass range, where a held-out draw may fall
+  /// (off only to repeat a tuning made before it existed: the committed study's TG-R).
+  bool theorem1_mass_range = true;
   Theorem1Options theorem1_options;
   std::optional<double> max_infeasible_fraction;  ///< of a run's samples, in [0, 1)
   std::optional<double> max_peak_current;         ///< [A], > 0
@@ -62,15 +66,28 @@ struct RunMeasures {
 }
 
 /// [validation]: the Monte-Carlo check every tune ends with, and `quadtune validate`'s defaults.
+/// Besides diverging, a held-out run fails on the limits a flight must keep to be flown
+/// (docs/jobs.md#validation):
+/// - max_infeasible_fraction: a run whose share of samples at which some rotor would need a
+///   speed outside [0, w_max] (a current above the motors' i(w_max), or reverse thrust) is
+///   above this fails; the default 1 % tolerates the short saturation of a set-point step;
+/// - theorem1 (PC only; unset = on for PC): a run whose drawn true mass breaks conditions
+///   (41)-(43) of Theorem 1 fails, with [constraints]' epsilons.
 struct ValidationOptions {
   long runs = 200;                    ///< 0: no validation after tuning
   std::optional<std::uint64_t> seed;  ///< unset: the uncertainty seed + 1 (never the tuning draws)
+  double max_infeasible_fraction = 0.01;  ///< per run, in [0, 1]; 1: never fails
+  std::optional<bool> theorem1;           ///< unset: true for PC, which alone has it
   [[nodiscard]] std::optional<std::string> validate() const;
+  /// Whether Theorem 1 is checked for a job of `controller`.
+  [[nodiscard]] bool theorem1_for(ControllerKind controller) const {
+    return controller == ControllerKind::PC && theorem1.value_or(true);
+  }
 };
 
 /// The [constraints] table: theorem1 and its constants, the per-run limits.
 [[nodiscard]] const schema::Schema<ConstraintOptions>& constraint_options_schema();
-/// The [validation] table: runs, seed.
+/// The [validation] table: runs, seed, max_infeasible_fraction, theorem1.
 [[nodiscard]] const schema::Schema<ValidationOptions>& validation_options_schema();
 
 }  // namespace quadtune

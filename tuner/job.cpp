@@ -305,6 +305,15 @@ void read_constraints(TableReader r, ControllerKind controller, ConstraintOption
                std::string(controller_kind_name(controller)));
 }
 
+void read_validation(TableReader r, ControllerKind controller, ValidationOptions& v) {
+  read_table(r, validation_options_schema(), v);
+  // Either value would change nothing for another controller: refused, as everywhere.
+  if (v.theorem1 && controller != ControllerKind::PC)
+    r.fail(r.get("theorem1"), "theorem1",
+           "Theorem 1 gives conditions for the PC controller only; this job tunes " +
+               std::string(controller_kind_name(controller)) + " (leave the key out)");
+}
+
 }  // namespace
 
 GainSet JobSpec::gains_at(const Eigen::VectorXd& free_params) const {
@@ -391,7 +400,7 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   if (const toml::table* t = r.table("constraints"))
     read_constraints(TableReader(*t, "constraints", origin), job.controller, job.constraints);
   if (const toml::table* t = r.table("validation"))
-    read_table(TableReader(*t, "validation", origin), validation_options_schema(), job.validation);
+    read_validation(TableReader(*t, "validation", origin), job.controller, job.validation);
   if (const toml::table* t = r.table("optimizer")) {
     TableReader o(*t, "optimizer", origin);
     job.algorithm = read_optimizer_table(o, job.optimizer);

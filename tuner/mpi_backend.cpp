@@ -153,7 +153,7 @@ void put_record(Writer& w, const ValidationRunRecord& rec) {
   w.put_string(v.label);
   w.put<std::uint64_t>(v.scenario);
   w.put<RunStatus>(v.status);
-  w.put<std::uint8_t>(v.failed);
+  w.put<std::uint8_t>(v.completed);
   w.put_string(v.error);
   w.put_string(v.sentence);
   for (double x : {v.L, v.L_rms, v.objective, v.peak_current, v.infeasible_fraction, v.t_end}) w.put(x);
@@ -169,7 +169,7 @@ ValidationRunRecord get_record(Reader& r) {
   v.label = r.get_string();
   v.scenario = r.get<std::uint64_t>();
   v.status = r.get<RunStatus>();
-  v.failed = r.get<std::uint8_t>() != 0;
+  v.completed = r.get<std::uint8_t>() != 0;
   v.error = r.get_string();
   v.sentence = r.get_string();
   for (double* x : {&v.L, &v.L_rms, &v.objective, &v.peak_current, &v.infeasible_fraction, &v.t_end})
@@ -434,6 +434,7 @@ void MpiBackend::run(const ValidationPlan& plan, std::span<ValidationRunRecord> 
   w.put<std::uint64_t>(plan.seed());
   w.put<std::uint8_t>(plan.record_envelope());
   w.put<double>(plan.envelope_dt());
+  w.put<std::uint8_t>(plan.with_base());  // the base gains are the job's: each rank has them
   put_gains(w, plan.gains());
   for (int r = 1; r < ranks(); ++r) send(comm_, r, kMpiTagValidation, w.bytes());
   std::vector<long> chunk(static_cast<std::size_t>(ranks()));
@@ -583,9 +584,10 @@ int serve_mpi_worker(MPI_Comm comm, int threads, const MpiTaskHandler& tasks) {
           o.seed = r.get<std::uint64_t>();
           o.record_envelope = r.get<std::uint8_t>() != 0;
           o.envelope_dt = r.get<double>();
+          const bool with_base = r.get<std::uint8_t>() != 0;
           const GainSet gains = get_gains(r);
-          plan = std::make_unique<ValidationPlan>(job().job, gains, o);
-          records.assign(plan->runs(), ValidationRunRecord{});
+          plan = std::make_unique<ValidationPlan>(job().job, gains, o, with_base);
+          records.assign(plan->records(), ValidationRunRecord{});
           kind = Task::Validation;
           break;
         }

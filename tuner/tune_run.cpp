@@ -303,11 +303,15 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     vo.on_progress = o.on_validation_progress;
     vo.executor = o.validation_executor;
     try {
-      const ValidationResult v = validate_gains(job, res.best_gains, vo);
+      // Beside the base gains on the same draws: a tuned set is only as good as its start.
+      const ValidationComparison v = validate_against_base(job, res.best_gains, vo, "the tuned gains");
       write_validation(dir.path(), v);
       res.validation = validation_summary_json(v);
       log->info("validation: {} of {} held-out runs failed (upper bound {:.4g} at 95 %), seed {}",
-                v.failures.size(), v.runs, v.bound.upper, v.seed);
+                v.gains.failures.size(), v.gains.runs, v.gains.bound.upper, v.gains.seed);
+      const ValidationVerdict verdict = verdict_of(v);
+      log->info("validation: {}", verdict.headline());
+      for (const std::string& w : verdict.warnings()) log->warn("{}", w);
     } catch (const std::exception& e) {
       res.validation = {{"error", e.what()}};
       log->error("validation failed: {}", e.what());

@@ -9,7 +9,8 @@
 //   summary.json  the whole run: job, optimizer, stop reason and sentence, timings, counts
 //   job.toml      the job as it was submitted (a resume checks it did not change)
 //   tune.log      a log (spdlog)
-//   validation.json, validation.html   the held-out Monte-Carlo check of the best gains
+//   validation.json, validation.html   the held-out Monte-Carlo check of the best gains beside
+//                 the base gains on the same draws
 //                 ([validation] runs, default 200; 0: none; tuner/validation.hpp)
 #include <filesystem>
 #include <functional>
@@ -72,7 +73,7 @@ struct TuneResult {
   double base_cost = 0.0;                ///< the objective at the base gains
   bool interrupted = false;
   bool finished = false;                 ///< best.json written
-  nlohmann::json validation;             ///< validation_summary_json of the best gains; null if none
+  nlohmann::json validation;             ///< validation_summary_json of the best gains against the base; null if none
   long replayed_batches = 0;
   /// One line per constraint of the job: whether it binds at the best gains and how often it
   /// ruled candidates out (empty without [constraints]).

@@ -13,10 +13,19 @@ TuningObjective::TuningObjective(const JobSpec& job, int threads)
 TuningObjective::TuningObjective(const JobSpec& job, std::unique_ptr<SimulationBackend> backend)
     : job_(job), backend_(std::move(backend)), cases_(CaseSet::for_tuning(job)) {
   for (double w : cases_.weights()) weight_sum_ += w;
-  masses_.push_back(job.scenarios.front().scenario.vehicle.m);
-  for (const ScenarioCase& c : cases_.cases())
-    if (std::find(masses_.begin(), masses_.end(), c.sample.truth.m) == masses_.end())
-      masses_.push_back(c.sample.truth.m);
+  // Theorem 1 at the nominal mass, at every drawn mass, and at both ends of the mass range
+  // the set can draw: a held-out draw (validation) may be lighter or heavier than every
+  // tuning draw, and (41)-(42) tighten as the mass grows.
+  auto add_mass = [&](double m) {
+    if (std::find(masses_.begin(), masses_.end(), m) == masses_.end()) masses_.push_back(m);
+  };
+  add_mass(job.scenarios.front().scenario.vehicle.m);
+  for (const ScenarioCase& c : cases_.cases()) add_mass(c.sample.truth.m);
+  for (const UncertainParameter& p : job.uncertainty.parameters)
+    if (job.constraints.theorem1_mass_range && p.target->param == &QuadParams::m) {
+      add_mass(p.distribution.lower());
+      add_mass(p.distribution.upper());
+    }
   base_values_ = ordered_gain_values(job.base_gains);
   const std::vector<std::string> names = gain_names(job.controller);
   for (const std::string& free : job.space.names) {

@@ -48,7 +48,8 @@ class TuningObjective {
   [[nodiscard]] const std::vector<ScenarioCase>& cases() const { return cases_.cases(); }
   /// The candidate's cost from its outcomes, one per case in case order.
   [[nodiscard]] double combine(std::span<const RunOutcome> outcomes) const;
-  /// Summed relative violation of Theorem 1 at the nominal and every sampled mass (PC only).
+  /// Summed relative violation of Theorem 1 at the nominal mass, every sampled mass and the
+  /// ends of the uncertainty set's mass range (PC only).
   [[nodiscard]] double theorem1_violation_of(const PcGains& gains) const;
 
   [[nodiscard]] long simulations() const { return simulations_; }
@@ -62,7 +63,7 @@ class TuningObjective {
   const JobSpec& job_;
   std::unique_ptr<SimulationBackend> backend_;
   CaseSet cases_;
-  std::vector<double> masses_;        ///< Theorem 1 is checked at each
+  std::vector<double> masses_;        ///< Theorem 1 is checked at each (nominal, drawn, range ends)
   double weight_sum_ = 0.0;
   Eigen::VectorXd base_values_;       ///< every gain, in the controller's order
   std::vector<Eigen::Index> free_slots_;  ///< where each free gain sits in base_values_

@@ -113,7 +113,7 @@ class EvaluatePipe : public ::testing::Test {
     }
     vectors_ = {mid.dump(), third.dump(), third.dump(), mid.dump()};
   }
-  const std::string job_ = source_path("data/jobs/default-pc-p2p.toml");
+  const std::string job_ = source_path("data/jobs/paper-pc-p2p.toml");  // a fast nominal job
   std::vector<std::string> vectors_;
   TempDir dir_{"evaluate-pipe"};
 };

@@ -42,9 +42,10 @@ TEST(RobustEffectsCli, ADrawnRunIsRebuiltByItsListedCommandAndProgressIsShown) {
   const auto r = run_quadtune("validate " + source_path("data/gains/untuned/pc.json") + " --job " +
                               quote(d / "job.toml") + " --threads 2 --out " + quote(d / "out"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // Not a terminal: plain lines, the first at once and the last.
-  EXPECT_NE(r.err.find("validate effects: 0/6 runs"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("validate effects: 6/6 runs"), std::string::npos) << r.err;
+  // Not a terminal: plain lines, the first at once and the last; the job's base gains (the
+  // paper's) fly the same six draws in the same pass.
+  EXPECT_NE(r.err.find("validate effects: 0/12 runs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("validate effects: 12/12 runs"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos);
   const nlohmann::json j = nlohmann::json::parse(read_file(d / "out/validation.json"));
   const nlohmann::json& runs = j["run_list"];
@@ -69,8 +70,9 @@ TEST(RobustEffectsCli, TuneShowsTheValidationsProgressUnlessQuiet) {
   write_file(d / "job.toml", effects_job(kMild));
   const auto r = run_quadtune("tune " + quote(d / "job.toml") + " --threads 2 --out " + quote(d / "run"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("tune effects: validation 0/6 runs"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("tune effects: validation 6/6 runs"), std::string::npos) << r.err;
+  // Six runs of the tuned gains and six of the base gains.
+  EXPECT_NE(r.err.find("tune effects: validation 0/12 runs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tune effects: validation 12/12 runs"), std::string::npos) << r.err;
   const auto q = run_quadtune("tune " + quote(d / "job.toml") + " --threads 2 --quiet --out " +
                               quote(d / "quiet"));
   ASSERT_EQ(q.exit_code, 0) << q.err;

@@ -47,20 +47,29 @@ struct HttpReply {
   std::string head, body;
 };
 
-// Sends `raw` as it is and reads the reply until the server closes the connection.
-HttpReply raw_http(int port, const std::string& raw) {
-  HttpReply r;
+// A connection to 127.0.0.1:port whose reads and writes give up after 10 s; -1 if refused.
+int connect_loopback(int port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  timeval tv{10, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(port));
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     ::close(fd);
-    return r;
+    return -1;
   }
-  timeval tv{10, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  return fd;
+}
+
+// Sends `raw` as it is and reads the reply until the server closes the connection.
+HttpReply raw_http(int port, const std::string& raw) {
+  HttpReply r;
+  const int fd = connect_loopback(port);
+  if (fd < 0) return r;
   std::size_t sent = 0;
   while (sent < raw.size()) {
     const ssize_t n = ::send(fd, raw.data() + sent, raw.size() - sent, MSG_NOSIGNAL);
@@ -319,23 +328,6 @@ TEST_F(ServeTest, ATakenPortExits1AndSigtermEndsIt) {
 // Slow clients (app/http_server.hpp): every socket has a timeout and every loop a deadline,
 // so a server that stalls fails these tests instead of hanging them.
 
-// A connection to 127.0.0.1:port whose reads and writes give up after 10 s; -1 if refused.
-int connect_loopback(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return -1;
-  timeval tv{10, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 // A client that sends half a request line and then says nothing more.
 int open_slow_connection(int port) {

@@ -257,9 +257,33 @@ TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
   EXPECT_THAT(res.out, HasSubstr("job 2 'j2': done"));
   EXPECT_THAT(res.out, HasSubstr("best L"));
   EXPECT_THAT(res.out, HasSubstr((state_ / "runs" / "2-j2" / "best.json").string()));
+  // The held-out verdict against the base gains leads `results`, `status` and `status --json`.
+  const nlohmann::json v = read_json(state_ / "runs" / "2-j2" / "best.json").at("validation");
+  const std::string headline = v.at("comparison").at("headline");
+  EXPECT_THAT(res.out, HasSubstr("  validation   " + headline));
+  EXPECT_LT(res.out.find("validation"), res.out.find("best L"));
+  EXPECT_NE(cli({"status", "2"}).out.find("validation   " + headline), std::string::npos);
+  const auto listed = nlohmann::ordered_json::parse(cli({"status", "--json"}).out);
+  ASSERT_EQ(listed.size(), 5u);
+  for (const auto& j : listed) {
+    EXPECT_EQ(j.begin().key(), "validation");
+    EXPECT_TRUE(j["validation"].is_object()) << "every job is done and validated";
+  }
+  const auto one = nlohmann::ordered_json::parse(cli({"status", "2", "--json"}).out);
+  EXPECT_EQ(one.begin().key(), "validation");
+  EXPECT_EQ(one["validation"]["comparison"]["verdict"], v["comparison"]["verdict"]);
+  EXPECT_EQ(one["validation"]["base"]["median_L"], v["base"]["median_L"]);
+  // These one-generation sets fly the perturbed held-out runs asking the rotors for more than
+  // they give (as do the paper's base gains): `results --export` refuses them as `export` does.
+  ASSERT_TRUE(v["comparison"]["refused"].get<bool>()) << v.dump(2);
   const CliResult csv = cli({"results", "2", "--export", "csv"});
-  EXPECT_EQ(csv.code, 0) << csv.err;
-  EXPECT_FALSE(csv.out.empty());
+  EXPECT_EQ(csv.code, 1) << csv.err;
+  EXPECT_TRUE(csv.out.empty()) << csv.out;
+  EXPECT_THAT(csv.err, HasSubstr("refused"));
+  const CliResult forced = cli({"results", "2", "--export", "cpp", "--force"});
+  EXPECT_EQ(forced.code, 0) << forced.err;
+  EXPECT_THAT(forced.out, HasSubstr("// validation " + headline));
+  EXPECT_THAT(forced.out, HasSubstr("// exported with --force"));
   const CliResult bad = cli({"results", "2", "--export", "xml"});
   EXPECT_EQ(bad.code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml, cpp, ros2 or matlab"));

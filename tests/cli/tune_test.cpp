@@ -225,10 +225,14 @@ TEST_F(TuneJob, ResumeRefusesAMissingCheckpointAndAChangedJob) {
 }
 
 TEST_F(TuneJob, ExportWritesEveryFormat) {
-  const std::string best = (*dir_ / "quick2" / "best.json").string();
+  // --force: tuned on the nominal plant alone, quick-pc-p2p's gains do worse than its base on
+  // the perturbed held-out flights, which export refuses (validate_cli_test checks that); the
+  // formats are what this test is about.
+  const std::string best = (*dir_ / "quick2" / "best.json").string() + " --force";
   const auto json = run_quadtune("export " + best + " --format json");
   ASSERT_EQ(json.exit_code, 0) << json.err;
-  EXPECT_EQ(nlohmann::json::parse(json.out)["gains"], read_json(best)["gains"]);
+  EXPECT_EQ(nlohmann::json::parse(json.out)["gains"],
+            read_json(*dir_ / "quick2" / "best.json")["gains"]);
   const auto csv = run_quadtune("export " + best + " --format csv");
   EXPECT_EQ(csv.out.rfind("controller,gain,value\npc,kp_x,", 0), 0u) << csv.out;
   const auto yaml = run_quadtune("export " + best + " --format yaml");

@@ -135,6 +135,57 @@ TEST_F(DashboardApi, DoneJobHasTunedAgainstBaseGainsValidationAndDownloads) {
   EXPECT_TRUE(d["problems"].empty()) << d["problems"].dump();
 }
 
+/// best.json of the done job with a validation against its base: tuned median `median`,
+/// base median 62.9, `failures` tuned failures and none of the base.
+void write_validated_best(const fs::path& dir, double median, std::size_t failures) {
+  json best = quadtune::testing::tuned_best_json("tuned-one");
+  json reasons = {{"diverged", failures}};
+  best["validation"] = {{"runs", 200},        {"failures", failures},   {"completed", 200 - failures},
+                        {"failure_upper_95", failures ? 0.05 : 0.0149}, {"median_L", median},
+                        {"worst_L", median + 1}, {"infeasible_fraction", 0.01}, {"seed", 2},
+                        {"failure_reasons", reasons}, {"subject", "the tuned gains"},
+                        {"base", {{"runs", 200}, {"failures", 0}, {"completed", 200},
+                                  {"failure_upper_95", 0.0149}, {"median_L", 62.9},
+                                  {"worst_L", 63.9}, {"infeasible_fraction", 0.006}}}};
+  quadtune::testing::write_text_file(dir / "best.json", best.dump(2));
+}
+
+TEST_F(DashboardApi, AJobWorseThanItsBaseLeadsWithTheWarningAndOffersNoExport) {
+  auto store = reader();
+  const auto job = *store.get(s_.done);
+  write_validated_best(job.result_dir, 90.1, 0);
+  const json d = detail(s_.done);
+  ASSERT_TRUE(d["verdict"].is_object()) << d.dump();
+  const json& c = d["verdict"]["comparison"];
+  EXPECT_EQ(c["verdict"], "worse than base");
+  EXPECT_EQ(c["refused"], true);
+  ASSERT_EQ(c["warnings"].size(), 1u);
+  EXPECT_THAT(c["warnings"][0].get<std::string>(), HasSubstr("cost 43 % more than the base gains"));
+  EXPECT_EQ(c["lines"].size(), 2u);  // tuned and base side by side
+  EXPECT_THAT(d["export_refused"].get<std::string>(), HasSubstr("--force"));
+  std::vector<std::string> labels;
+  for (const json& x : d["downloads"]) labels.push_back(x["label"]);
+  EXPECT_THAT(labels, ::testing::ElementsAre("best.json", "history.csv"));
+  const auto cpp = quadtune::job_download(job, "export/cpp");
+  ASSERT_TRUE(cpp.has_value());
+  EXPECT_TRUE(cpp->body.empty());
+  EXPECT_THAT(cpp->refused, HasSubstr("do not fly them"));
+
+  // Better than its base and no failure: the exports carry the verdict in their header.
+  write_validated_best(job.result_dir, 55.0, 0);
+  const json ok = detail(s_.done);
+  EXPECT_EQ(ok["verdict"]["comparison"]["verdict"], "passed");
+  EXPECT_TRUE(ok["export_refused"].is_null());
+  const auto hpp = quadtune::job_download(job, "export/cpp");
+  ASSERT_TRUE(hpp.has_value() && hpp->refused.empty());
+  EXPECT_THAT(hpp->body, HasSubstr("// validation passed: 0 of 200 held-out runs failed"));
+  EXPECT_THAT(hpp->body, HasSubstr("//   base gains"));
+
+  // One failure refuses it as well, though its median is lower.
+  write_validated_best(job.result_dir, 55.0, 1);
+  EXPECT_EQ(detail(s_.done)["verdict"]["comparison"]["verdict"], "worse than base");
+}
+
 TEST_F(DashboardApi, FailedJobCarriesItsErrorAndNoResult) {
   const json d = detail(s_.failed);
   EXPECT_EQ(d["status"], "failed");
@@ -230,11 +281,16 @@ TEST_F(DashboardApi, DownloadsEveryExportFormatOfTheTunedGains) {
   EXPECT_EQ(json::parse(best->body)["cost"], 42.0);
   const quadtune::GainSet g =
       quadtune::read_gain_set(fs::path(job.result_dir) / "best.json");
+  // This best.json carries no validation: each export says so, as `quadtune export` writes it.
+  quadtune::ExportOptions o;
+  o.validation = quadtune::ExportValidation{};
   for (const char* f : {"json", "csv", "yaml", "cpp", "ros2", "matlab"}) {
     const auto d = quadtune::job_download(job, std::string("export/") + f);
     ASSERT_TRUE(d.has_value()) << f;
+    EXPECT_TRUE(d->refused.empty()) << f;
     const auto fmt = quadtune::export_format_table().parse(f);
-    EXPECT_EQ(d->body, quadtune::export_gain_set(g, *fmt)) << f;
+    EXPECT_EQ(d->body, quadtune::export_gain_set(g, *fmt, o)) << f;
+    if (*fmt != quadtune::ExportFormat::Csv) EXPECT_THAT(d->body, HasSubstr("carries no held-out validation")) << f;
   }
   EXPECT_EQ(quadtune::job_download(job, "export/cpp")->filename, "tuned-one-tuned.hpp");
   EXPECT_FALSE(quadtune::job_download(job, "export/pdf").has_value());

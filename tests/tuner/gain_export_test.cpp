@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/gain_set.hpp"
 
@@ -143,6 +146,98 @@ TEST(GainExport, MatlabScriptAssignsEveryGainAndTheStruct) {
     }
     EXPECT_EQ(text.find("tuned\nacross"), std::string::npos) << "a newline in a comment";
   }
+}
+
+ValidationFigures figures(std::size_t failures, double median) {
+  ValidationFigures f;
+  f.runs = 200;
+  f.failures = failures;
+  f.completed = 200;
+  f.failure_upper_95 = failures == 0 ? 0.0149 : 0.05;
+  f.median_L = median;
+  f.worst_L = median + 2;
+  f.infeasible_fraction = 0.01;
+  for (const std::string& kind : validation_failure_kinds())
+    f.reasons.emplace_back(kind, kind == "theorem1" ? failures : 0);
+  return f;
+}
+
+/// A tuned set on held-out draws: `median` against the base's 62.89, `failures` against none.
+ExportValidation validated(double median, std::size_t failures, bool forced = false) {
+  ExportValidation v;
+  v.verdict = validation_verdict(figures(failures, median), figures(0, 62.89), false, false, "the tuned gains");
+  v.forced = forced;
+  return v;
+}
+
+/// The lines of `text` before the first one that is not a comment behind `marker`, without it.
+std::vector<std::string> header_comments(const std::string& text, const std::string& marker) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(marker, 0) != 0) break;
+    out.push_back(line.substr(marker.size()));
+  }
+  return out;
+}
+
+bool any_contains(const std::vector<std::string>& lines, const std::string& part) {
+  return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; });
+}
+
+TEST(GainExport, ASetWorseThanItsBaseIsRefusedUnlessForcedAndThenCarriesTheWarning) {
+  const ExportValidation worse = validated(90.06, 0);
+  ASSERT_TRUE(worse.verdict->worse_than_base());
+  const auto refusal = export_refusal(worse, "runs/x/best.json");
+  ASSERT_TRUE(refusal);
+  EXPECT_NE(refusal->find("runs/x/best.json"), std::string::npos) << *refusal;
+  EXPECT_NE(refusal->find(worse.verdict->warnings()[0]), std::string::npos) << *refusal;
+  EXPECT_NE(refusal->find("--force"), std::string::npos) << *refusal;
+  // Any failure refuses a set, even one better than its base; a clean better set passes.
+  EXPECT_TRUE(export_refusal(validated(50.0, 1), "f"));
+  EXPECT_FALSE(export_refusal(validated(50.0, 0), "f"));
+  EXPECT_FALSE(export_refusal(ExportValidation{}, "f"));  // no validation: exported as before
+
+  // Forced: every format with comments says so in its header, and still reads back.
+  ExportOptions o;
+  o.validation = validated(90.06, 0, true);
+  const GainSet g = awkward(ControllerKind::PC);
+  const std::string warning = o.validation->verdict->warnings()[0];
+  for (const auto& [format, marker] : std::vector<std::pair<ExportFormat, std::string>>{
+           {ExportFormat::Cpp, "// "}, {ExportFormat::Ros2, "# "}, {ExportFormat::Matlab, "% "},
+           {ExportFormat::Yaml, "# "}}) {
+    const std::string text = export_gain_set(g, format, o);
+    const auto head = header_comments(text, format == ExportFormat::Yaml ? "# " : marker.substr(0, 1));
+    SCOPED_TRACE(std::string(export_format_table().name(format)));
+    EXPECT_TRUE(any_contains(head, "validation WORSE THAN THE BASE GAINS")) << text;
+    EXPECT_TRUE(any_contains(head, warning)) << text;
+    EXPECT_TRUE(any_contains(head, "exported with --force")) << text;
+    EXPECT_TRUE(any_contains(head, "base gains")) << text;
+  }
+  EXPECT_EQ(parse_yaml(export_gain_set(g, ExportFormat::Ros2, o)).size(), g.names.size() + 1);
+  // JSON: the verdict as metadata, which an export of the export reads back.
+  const nlohmann::json j = nlohmann::json::parse(export_gain_set(g, ExportFormat::Json, o));
+  EXPECT_EQ(j["validation"]["comparison"]["verdict"], "worse than base");
+  EXPECT_EQ(j["validation"]["exported_with_force"], true);
+  const auto back = verdict_of_summary(j["validation"]);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->warnings(), o.validation->verdict->warnings());
+  // CSV has no comments: its rows are as they were.
+  EXPECT_EQ(export_gain_set(g, ExportFormat::Csv, o), export_gain_set(g, ExportFormat::Csv));
+}
+
+TEST(GainExport, AGainSetWithoutValidationSaysSoInItsHeader) {
+  ExportOptions o;
+  o.validation = ExportValidation{};
+  const GainSet g = paper_gains(ControllerKind::PC);
+  const std::string cpp = export_gain_set(g, ExportFormat::Cpp, o);
+  EXPECT_TRUE(any_contains(header_comments(cpp, "//"), "carries no held-out validation")) << cpp;
+  // Everything but the header is today's export.
+  const std::string plain = export_gain_set(g, ExportFormat::Cpp);
+  EXPECT_NE(cpp.find(plain.substr(plain.find("#pragma once"))), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(export_gain_set(g, ExportFormat::Json, o));
+  EXPECT_TRUE(j["validation"].is_null());
+  EXPECT_EQ(parse_gain_set(j, "export").values, g.values);
 }
 
 }  // namespace

@@ -186,6 +186,36 @@ TEST(Theorem1Constraint, IsCheckedAtEveryDrawnMass) {
   }
 }
 
+TEST(Theorem1Constraint, IsCheckedAtTheEndsOfTheMassRangeTheSetCanDraw) {
+  // A held-out draw (validation) may be heavier than every tuning draw: gains that fail (41)
+  // only just below 1.25 m0, the top of the set's range, meet it at the nominal mass and at
+  // the one drawn mass, and are still ruled out.
+  const JobSpec j = parse_job_text(
+      job("[uncertainty]\nsamples = 1\nseed = 3\nm = { dist = \"uniform\", rel = 0.25 }\n"
+          "[constraints]\ntheorem1 = true\n"),
+      "r.toml", ".");
+  const TuningObjective o(j, 1);
+  const double m0 = QuadParams{}.m;
+  const double drawn = o.cases().front().sample.truth.m;
+  ASSERT_LT(drawn, 1.25 * m0 * (1.0 - 1e-6));
+  const Theorem1Options opt;
+  PcGains g;
+  double lo = 0.0, hi = 20.0;  // the smallest Kp that meets (41) at 1.25 m0
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    g.kp = Vec3::Constant(mid);
+    const double top[] = {1.25 * m0};
+    (theorem1_violation(g, top, opt) > 0.0 ? lo : hi) = mid;
+  }
+  g.kp = Vec3::Constant(0.5 * (lo + hi) - 1e-9);
+  const double seen[] = {m0, drawn};
+  if (theorem1_violation(g, seen, opt) > 0.0)
+    GTEST_SKIP() << "the paper's other gains already fail (41) at the nominal or drawn mass at this Kp";
+  EXPECT_GT(o.theorem1_violation_of(g), 0.0);
+  g.kp = Vec3::Constant(hi);
+  EXPECT_EQ(o.theorem1_violation_of(g), 0.0);
+}
+
 TEST(RobustJobErrors, NameTheKeyTheValueAndWhatWasExpected) {
   EXPECT_NE(error_of(job("[uncertainty]\nsamples = 0\n")).find("uncertainty.samples"), std::string::npos);
   EXPECT_NE(error_of(job("[uncertainty]\nsamples = 4\nm = { dist = \"beta\", rel = 0.1 }\n")).find("uncertainty.m.dist"),

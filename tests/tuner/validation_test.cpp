@@ -7,6 +7,8 @@
 
 #include "core/gain_set.hpp"
 #include "core/simd/lane_batch.hpp"
+#include "core/theorem1.hpp"
+#include "report/markdown_table.hpp"
 #include "tuner/clopper_pearson.hpp"
 #include "tuner/job.hpp"
 #include "tuner/validation.hpp"
@@ -187,6 +189,124 @@ TEST(Validation, RefusesGainsOfAnotherControllerAndNoRuns) {
   const GainSet wc = read_gain_set(std::filesystem::path(QUADTUNE_SOURCE_DIR) / "data/gains/untuned/wc.json");
   EXPECT_THROW((void)validate_gains(job, wc, options(3, 1)), std::invalid_argument);
   EXPECT_THROW((void)validate_gains(job, untuned_pc(), options(0, 1)), std::invalid_argument);
+}
+
+JobSpec light_job() {
+  JobSpec job = known_failures_job();
+  job.scenarios.pop_back();  // only the light ones: every run flies to the end
+  return job;
+}
+
+TEST(Validation, MotorCurrentBeyondTheRotorRangeForMoreThanTheLimitFails) {
+  // The paper's PC gains fly every held-out run to the end, but ask the rotors for speeds
+  // outside [0, w_max] for several per cent of each flight.
+  JobSpec job = light_job();
+  const GainSet paper = paper_gains(ControllerKind::PC);
+  job.validation.max_infeasible_fraction = 1.0;  // off: only divergence could fail a run
+  const ValidationResult off = validate_gains(job, paper, options(6, 2));
+  ASSERT_TRUE(off.failures.empty());
+  double lo = 1.0, hi = 0.0;
+  for (const ValidationRun& v : off.run) {
+    EXPECT_TRUE(v.completed);
+    lo = std::min(lo, v.infeasible_fraction);
+    hi = std::max(hi, v.infeasible_fraction);
+  }
+  ASSERT_GT(lo, 0.01) << "the case needs runs beyond the default limit";
+
+  job.validation.max_infeasible_fraction = 0.01;  // the default
+  const ValidationResult r = validate_gains(job, paper, options(6, 2));
+  ASSERT_EQ(r.failures.size(), r.runs);
+  for (const ValidationRun& v : r.run) {
+    EXPECT_TRUE(v.failed);
+    EXPECT_TRUE(v.completed);  // it flew: its L still counts in the median
+    ASSERT_EQ(v.reasons.size(), 1u);
+    EXPECT_EQ(v.reasons[0].kind, "infeasible_current");
+    EXPECT_NE(v.reasons[0].text.find("> limit 1 %"), std::string::npos) << v.reasons[0].text;
+  }
+  EXPECT_EQ(r.completed, r.runs);
+  EXPECT_EQ(r.median_L, off.median_L);
+  // The bound counts every failure, whatever its reason.
+  EXPECT_EQ(r.bound.upper, clopper_pearson_upper(r.runs, r.runs, 0.95));
+  const nlohmann::json j = validation_json(r);
+  EXPECT_EQ(j["failure_reasons"]["infeasible_current"], r.runs);
+  EXPECT_EQ(j["failed_runs"][0]["reasons"][0]["kind"], "infeasible_current");
+  EXPECT_EQ(j["comparison"]["refused"], true);
+
+  // A run fails only above the limit: at the largest run's fraction none does.
+  job.validation.max_infeasible_fraction = hi;
+  EXPECT_TRUE(validate_gains(job, paper, options(6, 2)).failures.empty());
+  job.validation.max_infeasible_fraction = lo;
+  const std::size_t above = static_cast<std::size_t>(std::count_if(
+      off.run.begin(), off.run.end(), [&](const ValidationRun& v) { return v.infeasible_fraction > lo; }));
+  EXPECT_EQ(validate_gains(job, paper, options(6, 2)).failures.size(), above);
+}
+
+TEST(Validation, PcGainsThatBreakTheorem1AtTheDrawnMassFail) {
+  JobSpec job = light_job();
+  job.validation.max_infeasible_fraction = 1.0;  // Theorem 1 alone
+  // Less damping than (42) asks of the heavier drawn vehicle: min(Kd) > m e2 grows with m, so
+  // a kd between 2 m_nominal and 2 m_drawn meets the theorem at the nominal mass only.
+  const double m_nominal = job.scenarios.front().scenario.vehicle.m;
+  const double m_drawn = m_nominal * job.scenarios.front().scenario.perturbation_factor;
+  ASSERT_GT(m_drawn, m_nominal);
+  GainSet g = untuned_pc();
+  for (const char* kd : {"kd_x", "kd_y", "kd_z"}) {
+    const auto it = std::find(g.names.begin(), g.names.end(), kd);
+    g.values[it - g.names.begin()] = m_nominal + m_drawn;  // e2 = 2: halfway between the bounds
+  }
+  const PcGains pc = PcGains::from_vector(ordered_gain_values(g));
+  ASSERT_TRUE(theorem1_met(check_theorem1(pc, m_nominal)));
+  ASSERT_FALSE(theorem1_met(check_theorem1(pc, m_drawn)));
+
+  const ValidationResult on = validate_gains(job, g, options(6, 2));
+  job.validation.theorem1 = false;
+  const ValidationResult off = validate_gains(job, g, options(6, 2));
+  EXPECT_TRUE(off.failures.empty());
+  ASSERT_EQ(on.failures.size(), on.runs);
+  for (const ValidationRun& v : on.run) {
+    EXPECT_DOUBLE_EQ(v.mass, m_drawn);
+    ASSERT_EQ(v.reasons.size(), 1u);
+    EXPECT_EQ(v.reasons[0].kind, "theorem1");
+    for (const Theorem1Condition& c : check_theorem1(pc, v.mass))
+      EXPECT_EQ(v.reasons[0].text.find("(" + c.id + ")") != std::string::npos, !c.met)
+          << c.id << ": " << v.reasons[0].text;
+    EXPECT_NE(v.reasons[0].text.find("at mass m = " + report::format_significant(m_drawn, 6) + " kg"),
+              std::string::npos)
+        << v.reasons[0].text;
+  }
+  EXPECT_EQ(on.median_L, off.median_L);  // the same flights, judged by one more rule
+}
+
+TEST(Validation, TheBaseGainsFlyTheSameDrawsInTheSamePass) {
+  JobSpec job = known_failures_job();  // base_gains = "paper"
+  const ValidationComparison c = validate_against_base(job, untuned_pc(), options(9, 2), "the tuned gains");
+  ASSERT_TRUE(c.base);
+  EXPECT_FALSE(c.same_as_base);
+  // Each set's runs are exactly those of its own validation.
+  const ValidationResult alone = validate_gains(job, untuned_pc(), options(9, 2));
+  ValidationRunOptions po = options(9, 2);
+  po.gains_file = "paper";
+  const ValidationResult base_alone = validate_gains(job, paper_gains(ControllerKind::PC), po);
+  EXPECT_EQ(validation_json(c.gains)["run_list"].dump(), validation_json(alone)["run_list"].dump());
+  EXPECT_EQ(validation_json(*c.base)["run_list"].dump(), validation_json(base_alone)["run_list"].dump());
+  // The paper's gains are reproduced without --gains (simulate's default).
+  EXPECT_TRUE(c.base->paper_gains);
+  EXPECT_EQ(reproduce_command(*c.base, 3).find("--gains"), std::string::npos) << reproduce_command(*c.base, 3);
+  // validation.json: the base block and the comparison, decided by the verdict.
+  const nlohmann::json j = validation_json(c);
+  EXPECT_EQ(j["base"]["failures"], c.base->failures.size());
+  EXPECT_EQ(j["base"]["median_L"], *c.base->median_L);
+  EXPECT_EQ(j["base"]["failed_runs"].size(), c.base->failures.size());
+  const ValidationVerdict v = verdict_of(c);
+  EXPECT_EQ(j["comparison"]["verdict"], v.name());
+  EXPECT_EQ(j["comparison"]["higher_median"], *c.gains.median_L > *c.base->median_L);
+  const std::string html = validation_html(c);
+  EXPECT_EQ(testing::xml_problem(html), "");
+  EXPECT_NE(html.find("Failures of the base gains"), std::string::npos);
+  // The base itself: nothing to compare, one set of runs.
+  const ValidationComparison same = validate_against_base(job, paper_gains(ControllerKind::PC), options(3, 1));
+  EXPECT_TRUE(same.same_as_base);
+  EXPECT_FALSE(same.base);
 }
 
 TEST(Validation, ReproduceCommandQuotesPathsTheShellWouldSplit) {
