@@ -58,10 +58,6 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-nlohmann::json optional_number(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 std::string percent_text(double fraction) {
   return report::format_significant(100.0 * fraction, 3) + " %";
 }
