@@ -222,7 +222,7 @@ target_link_libraries(quadtune_service PUBLIC quadtune_tuner SQLite::SQLite3)
 file(GLOB QUADTUNE_STUDY_SOURCES CONFIGURE_DEPENDS study/*.cpp)
 add_library(quadtune_study STATIC ${QUADTUNE_STUDY_SOURCES})
 quadtune_optimize(quadtune_study 1)
-
+quadtune_unity(quadtune_study)
 target_include_directories(quadtune_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_study PUBLIC quadtune_tuner quadtune_report)
 

@@ -6,14 +6,16 @@
 
 #include "report/markdown_table.hpp"
 #include "report/svg_plot.hpp"
+#include "study/study_text.hpp"
 
 namespace quadtune {
 namespace {
 
+using namespace study_text;
+
 using report::Panel;
 using report::Series;
 
-std::string task_name(TaskKind t) { return std::string(task_kind_name(t)); }
 
 Series make_series(std::string label, std::vector<double> x, std::vector<double> y,
                    std::string color) {
@@ -80,11 +82,11 @@ StudyFigure reference_figure(const StudyIndex& ix) {
   for (TaskKind task : {TaskKind::P2P, TaskKind::Helix}) {
     const ReferenceCurve* c = ix.reference(task);
     if (!c || c->t.empty()) continue;
-    Panel xy = make_panel(task_name(task) + ": x-y view", "x [m]", "y [m]", 420, 360);
+    Panel xy = make_panel(name(task) + ": x-y view", "x [m]", "y [m]", 420, 360);
     xy.options.equal_aspect = true;
     xy.options.legend = false;
     xy.series.push_back(make_series("", c->x, c->y, std::string(report::palette()[0])));
-    Panel z = time_panel(task_name(task) + ": z over time", "z [m]", 480, 360);
+    Panel z = time_panel(name(task) + ": z over time", "z [m]", 480, 360);
     z.options.legend = false;
     z.series.push_back(make_series("", c->t, c->z, std::string(report::palette()[0])));
     panels.push_back(std::move(xy));
@@ -102,7 +104,7 @@ StudyFigure convergence_figure(const StudyIndex& ix) {
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (const auto& p : ix.profiles())
     for (TaskKind task : ix.tasks()) {
-      Panel panel = make_panel(p + ", " + task_name(task), "evaluations", "best L / untuned L",
+      Panel panel = make_panel(p + ", " + name(task), "evaluations", "best L / untuned L",
                                500, 300);
       panel.options.x.margin = 0.0;
       // Lines start at the top left and fall towards the bottom right: no corner is free.
@@ -142,7 +144,7 @@ StudyFigure convergence_figure(const StudyIndex& ix) {
 
 StudyFigure cost_over_time_figure(const StudyIndex& ix, const std::string& profile,
                                   TaskKind task) {
-  StudyFigure f{"cost_" + profile + "_" + task_name(task), {}, {}};
+  StudyFigure f{"cost_" + profile + "_" + name(task), {}, {}};
   std::vector<Panel> panels;
   for (const auto& c : ix.cases()) {
     Panel panel = time_panel(c, "L(t)", 340, 250);
@@ -155,18 +157,18 @@ StudyFigure cost_over_time_figure(const StudyIndex& ix, const std::string& profi
     }
     if (!panel.series.empty()) panels.push_back(std::move(panel));
   }
-  f.svg = grid(panels, 3, "Running cost index L(t), " + profile + " profile, " + task_name(task));
+  f.svg = grid(panels, 3, "Running cost index L(t), " + profile + " profile, " + name(task));
   f.caption = std::string(task == TaskKind::P2P ? "Fig. 6" : "Fig. 8") +
               " of the paper: the running index L(t) (eq. 54 with the integrals up to t, "
               "divided by Ts, so L(Ts) = L), one panel per case, one line per controller; " +
-              profile + " profile, task " + task_name(task) + ".";
+              profile + " profile, task " + name(task) + ".";
   return f;
 }
 
 StudyFigure glance_figure(const StudyIndex& ix, const std::string& profile, TaskKind task) {
-  StudyFigure f{"glance_" + profile + "_" + task_name(task), {}, {}};
+  StudyFigure f{"glance_" + profile + "_" + name(task), {}, {}};
   report::PlotOptions o;
-  o.title = "L_rms per case, " + profile + " profile, " + task_name(task);
+  o.title = "L_rms per case, " + profile + " profile, " + name(task);
   o.x.label = "case (numbered in the caption)";
   o.x.min = 0.5;
   o.x.max = static_cast<double>(ix.cases().size()) + 0.5;
@@ -200,14 +202,14 @@ StudyFigure glance_figure(const StudyIndex& ix, const std::string& profile, Task
   for (std::size_t c = 0; c < ix.cases().size(); ++c)
     numbered += (c ? ", " : "") + std::to_string(c + 1) + " = " + ix.cases()[c];
   f.caption = "The cost index L_rms of each controller in each case (" + numbered +
-              "), task " + task_name(task) + ", " + profile +
+              "), task " + name(task) + ", " + profile +
               " profile; a missing point is a run that diverged. The tables below give the "
               "numbers.";
   return f;
 }
 
 StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, TaskKind task) {
-  StudyFigure f{"errors_" + profile + "_" + task_name(task), {}, {}};
+  StudyFigure f{"errors_" + profile + "_" + name(task), {}, {}};
   struct Channel {
     const char* name;
     const char* unit;
@@ -234,12 +236,12 @@ StudyFigure tgp_error_figure(const StudyIndex& ix, const std::string& profile, T
     panel.options.legend = panels.empty();
     if (!panel.series.empty()) panels.push_back(std::move(panel));
   }
-  f.svg = grid(panels, 3, "Tracking errors in TG-P, " + profile + " profile, " + task_name(task));
+  f.svg = grid(panels, 3, "Tracking errors in TG-P, " + profile + " profile, " + name(task));
   f.caption = std::string(task == TaskKind::P2P ? "Fig. 7" : "Fig. 9") +
               " of the paper: position errors [m] and attitude errors [rad] in TG-P (tuned "
               "gains, designed trajectory, perturbed vehicle with noise), true state against "
               "the reference the controller received; " + profile + " profile, task " +
-              task_name(task) + ". Colours: " + controller_colour_key() + ".";
+              name(task) + ". Colours: " + controller_colour_key() + ".";
   return f;
 }
 
@@ -253,7 +255,7 @@ StudyFigure pc_current_figure(const StudyIndex& ix) {
       if (!rec || rec->series.currents.size() != rec->series.t.size() ||
           rec->series.t.size() < 2)
         continue;
-      Panel panel = time_panel(p + ", " + task_name(task), "current [A]", 500, 300);
+      Panel panel = time_panel(p + ", " + name(task), "current [A]", 500, 300);
       panel.options.legend_position = report::LegendPosition::outside_right;
       const char* const motor[] = {"i1", "i2", "i3", "i4"};
       for (int m = 0; m < 4; ++m) {

@@ -8,12 +8,13 @@
 #include "report/svg_plot.hpp"
 #include "study/study_robust.hpp"
 #include "study/study_tables.hpp"
+#include "study/study_text.hpp"
 
 namespace quadtune {
 namespace {
 
-std::string num(double v, int digits = 6) { return report::format_significant(v, digits); }
-std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
+using namespace study_text;
+
 
 // " (diverged at t = 12.3 s)" for a run that diverged, else nothing: its index is the penalty.
 std::string diverged(const RunSummary& s) {

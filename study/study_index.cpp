@@ -1,14 +1,13 @@
 #include "study/study_index.hpp"
+#include "study/study_text.hpp"
 
 #include <algorithm>
 
 namespace quadtune {
 namespace {
 
-template <class T>
-void add_unique(std::vector<T>& v, const T& x) {
-  if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
-}
+using namespace study_text;
+
 
 // `seen` reordered so that the names of `preferred` come first, in that order.
 std::vector<std::string> ordered(const std::vector<std::string>& seen,

@@ -4,18 +4,13 @@
 
 #include "report/svg_plot.hpp"
 #include "study/study_findings.hpp"
+#include "study/study_text.hpp"
 
 namespace quadtune {
 namespace {
 
-std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
-std::string name(TaskKind t) { return std::string(task_kind_name(t)); }
-std::string num(double v, int digits = 6) { return report::format_significant(v, digits); }
+using namespace study_text;
 
-template <class T>
-void add_unique(std::vector<T>& v, const T& x) {
-  if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
-}
 
 // The profiles, tasks and controllers the validations cover, in the tables' order.
 struct Keys {

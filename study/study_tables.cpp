@@ -5,12 +5,13 @@
 
 #include "core/cost.hpp"
 #include "core/join.hpp"
+#include "study/study_text.hpp"
 
 namespace quadtune {
 namespace {
 
-std::string label(ControllerKind c) { return std::string(controller_kind_label(c)); }
-std::string name(TaskKind t) { return std::string(task_kind_name(t)); }
+using namespace study_text;
+
 
 // Cost-index layout shared by cost_index and cost_L: rows task x controller, one column per
 // (profile, case), so the two profiles stand side by side.
