@@ -162,9 +162,8 @@ void print_table(const std::vector<JobRecord>& jobs, double now) {
 void print_verdict(const JobRecord& j) {
   const auto v = job_validation_verdict(j);
   if (!v) return;
-  std::cout << "  validation   " << v->headline() << "\n";
-  for (const std::string& l : v->figure_lines()) std::cout << "               " << l << "\n";
-  for (const std::string& w : v->warnings()) std::cout << "  " << w << "\n";
+  for (const std::string& l : verdict_lines(*v, "  validation   ", std::string(15, ' '), "  "))
+    std::cout << l << "\n";
 }
 
 void print_detail(const JobRecord& j, int max_attempts, double now) {

@@ -114,13 +114,13 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   long point_lane_batches = 0, point_alone = 0;
   {
     const CaseSet& cs = objective.case_set();
-    std::vector<long> per_scenario(cs.scenarios().size(), 0);
-    for (std::size_t c = 0; c < cs.size(); ++c) ++per_scenario[cs.scenario_of(c)];
+    const std::vector<std::size_t> per_scenario = cs.cases_per_scenario();
     for (std::size_t sc = 0; sc < per_scenario.size(); ++sc) {
-      if (per_scenario[sc] >= 2 && lanes_enabled() && !lanes_unsupported(cs.setup(sc)))
-        point_lane_batches += ceil_div(per_scenario[sc], kLaneWidth);
+      const long n = static_cast<long>(per_scenario[sc]);
+      if (n >= 2 && lanes_enabled() && !lanes_unsupported(cs.setup(sc)))
+        point_lane_batches += ceil_div(n, kLaneWidth);
       else
-        point_alone += per_scenario[sc];
+        point_alone += n;
     }
   }
   if (lanes_enabled() && (population || point_lane_batches > 0)) {
@@ -231,9 +231,8 @@ int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backen
             << stop_reason_sentence(r.optimizer, job.budget) << "\n";
   // The held-out comparison with the base gains comes first: it says whether to fly them.
   if (const auto verdict = verdict_of_summary(r.validation)) {
-    std::cout << "  validation  " << verdict->headline() << "\n";
-    for (const std::string& l : verdict->figure_lines()) std::cout << "              " << l << "\n";
-    for (const std::string& w : verdict->warnings()) std::cout << "  " << w << "\n";
+    for (const std::string& l : verdict_lines(*verdict, "  validation  ", std::string(14, ' '), "  "))
+      std::cout << l << "\n";
     std::cout << "              " << (r.out / "validation.html").string() << ", "
               << (r.out / "validation.json").string() << "\n";
   } else if (r.validation.contains("error")) {

@@ -113,7 +113,7 @@ GainSet parse_gain_set(const nlohmann::json& j, const std::string& origin) {
                        optional_string(j, "source", origin));
 }
 
-GainSet read_gain_set(const std::filesystem::path& file) {
+nlohmann::json read_gain_set_json(const std::filesystem::path& file) {
   const std::string origin = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) fail(origin, "no such file");
@@ -130,7 +130,11 @@ GainSet read_gain_set(const std::filesystem::path& file) {
     if (const auto pos = what.find("] "); pos != std::string::npos) what.erase(0, pos + 2);
     fail(origin, "invalid JSON: " + what);
   }
-  return parse_gain_set(j, origin);
+  return j;
+}
+
+GainSet read_gain_set(const std::filesystem::path& file) {
+  return parse_gain_set(read_gain_set_json(file), file.string());
 }
 
 nlohmann::json to_json(const GainSet& g) {

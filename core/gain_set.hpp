@@ -50,6 +50,9 @@ Eigen::VectorXd ordered_gain_values(const GainSet& g);
 
 /// Reads and checks a gain-set file; throws GainSetError.
 GainSet read_gain_set(const std::filesystem::path& file);
+/// The JSON document of a gain-set file, with read_gain_set's errors for a file that is
+/// missing, unreadable or not JSON (for readers of its other fields, e.g. `validation`).
+nlohmann::json read_gain_set_json(const std::filesystem::path& file);
 
 /// Checks a parsed gain-set value; `origin` (a file name) starts every error message.
 GainSet parse_gain_set(const nlohmann::json& j, const std::string& origin);

@@ -85,6 +85,10 @@ bool looks_numeric(std::string_view cell) {
   return ec == std::errc{} && ptr == cell.data() + cell.size();
 }
 
+std::string format_percent(double fraction, int significant) {
+  return format_significant(100.0 * fraction, significant) + " %";
+}
+
 std::string format_significant(double v, int significant) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

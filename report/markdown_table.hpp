@@ -32,6 +32,9 @@ struct Table {
 /// infinities "inf" and "-inf". Locale-independent.
 [[nodiscard]] std::string format_significant(double v, int significant = 4);
 
+/// A fraction as a percentage with `significant` digits: 0.0123 -> "1.23 %".
+[[nodiscard]] std::string format_percent(double fraction, int significant = 3);
+
 /// True for text that format_significant or from_chars reads as a number (also "NaN", "inf").
 [[nodiscard]] bool looks_numeric(std::string_view cell);
 

@@ -44,7 +44,6 @@ Keys keys_of(const StudyResult& r) {
 
 bool seed_dependent(const std::string& set) { return set == "TG" || set == "TG-R"; }
 
-std::string percent(double fraction) { return num(100.0 * fraction, 3) + " %"; }
 
 std::string median_text(const ValidationRecord& v) {
   return v.median_L ? num(*v.median_L) : std::string("none (every run failed)");
@@ -64,7 +63,7 @@ std::string controller_line(const StudyResult& r, const std::string& p, Controll
       continue;
     }
     s += set + " " + std::to_string(v->failures) + " of " + std::to_string(v->runs) +
-         " failed (upper bound " + percent(v->failure_upper_95) + "), median L " + median_text(*v);
+         " failed (upper bound " + report::format_percent(v->failure_upper_95) + "), median L " + median_text(*v);
   }
   return s;
 }

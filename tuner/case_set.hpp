@@ -31,6 +31,12 @@ class CaseSet {
   /// Which job scenario (index into the set's scenarios) and which draw a case is.
   [[nodiscard]] std::size_t scenario_of(std::size_t c) const { return scenario_[c]; }
   [[nodiscard]] std::size_t draw_of(std::size_t c) const { return draw_[c]; }
+  /// How many cases each scenario has (they share its setup: what one lane batch can hold).
+  [[nodiscard]] std::vector<std::size_t> cases_per_scenario() const {
+    std::vector<std::size_t> n(scenarios_.size(), 0);
+    for (std::size_t s : scenario_) ++n[s];
+    return n;
+  }
   /// The scenarios the setups were built from (for reports and reproduction).
   [[nodiscard]] const std::vector<Scenario>& scenarios() const { return scenarios_; }
   [[nodiscard]] const SimSetup& setup(std::size_t s) const { return *setups_[s]; }

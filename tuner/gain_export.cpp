@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 
 #include <nlohmann/json.hpp>
@@ -85,10 +84,10 @@ std::optional<std::string> ExportOptions::validate() const {
 
 ExportSource read_export_source(const std::filesystem::path& file) {
   ExportSource src;
-  src.gains = read_gain_set(file);  // throws GainSetError for anything it cannot read
-  std::ifstream in(file, std::ios::binary);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  const nlohmann::json v = j.is_object() && j.contains("validation") ? j["validation"] : nlohmann::json();
+  // One read: the gains and the validation they carry (GainSetError for anything unreadable).
+  const nlohmann::json j = read_gain_set_json(file);
+  src.gains = parse_gain_set(j, file.string());
+  const nlohmann::json v = j.contains("validation") ? j["validation"] : nlohmann::json();
   src.validation.verdict = verdict_of_summary(v);
   if (!src.validation.verdict && v.is_object() && v.contains("error") && v["error"].is_string())
     src.validation.missing = "carries no held-out validation: it could not run (" +

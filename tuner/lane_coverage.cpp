@@ -10,8 +10,7 @@ std::vector<std::string> outside_lanes(const CaseSet& cases, const JobSpec& job)
   const auto count = [](std::size_t n) { return std::to_string(n) + (n == 1 ? " case" : " cases"); };
   if (!lanes_enabled())
     return {"every case (" + count(cases.size()) + ") runs one at a time: the lanes are off (--simd off)"};
-  std::vector<std::size_t> per_scenario(cases.scenarios().size(), 0);
-  for (std::size_t c = 0; c < cases.size(); ++c) ++per_scenario[cases.scenario_of(c)];
+  const std::vector<std::size_t> per_scenario = cases.cases_per_scenario();
   std::vector<std::string> out;
   for (std::size_t s = 0; s < per_scenario.size(); ++s) {
     if (per_scenario[s] == 0) continue;

@@ -58,10 +58,6 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::string percent_text(double fraction) {
-  return report::format_significant(100.0 * fraction, 3) + " %";
-}
-
 std::string mass_text(double m) { return report::format_significant(m, 6) + " kg"; }
 
 nlohmann::json run_json(const ValidationResult& r, std::size_t i, bool with_command) {
@@ -99,9 +95,9 @@ std::vector<ValidationFailureReason> failure_reasons(const ValidationRun& v, con
   else if (v.status == RunStatus::SolverFailed) out.push_back({"solver_failed", "solver failed: " + v.sentence});
   else if (!v.completed) out.push_back({"diverged", "diverged: " + v.sentence});
   if (v.infeasible_fraction > limits.max_infeasible_fraction)
-    out.push_back({"infeasible_current", "infeasible current " + percent_text(v.infeasible_fraction) +
+    out.push_back({"infeasible_current", "infeasible current " + report::format_percent(v.infeasible_fraction) +
                                              " of the flight > limit " +
-                                             percent_text(limits.max_infeasible_fraction)});
+                                             report::format_percent(limits.max_infeasible_fraction)});
   if (pc && v.mass > 0.0) {
     std::vector<std::string> unmet, sides;
     for (const Theorem1Condition& c : check_theorem1(*pc, v.mass, limits.theorem1_options)) {

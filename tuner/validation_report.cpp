@@ -14,7 +14,6 @@ namespace {
 
 std::string significant(double v, int digits = 4) { return report::format_significant(v, digits); }
 
-std::string percent(double fraction) { return report::format_significant(100.0 * fraction, 3) + " %"; }
 
 std::string optional_num(const std::optional<double>& v) { return v ? significant(*v, 6) : "none"; }
 
@@ -69,7 +68,7 @@ std::vector<std::string> run_row(const ValidationResult& r, std::size_t i) {
           status_of(v),
           significant(v.L, 6),
           significant(v.peak_current),
-          percent(v.infeasible_fraction),
+          report::format_percent(v.infeasible_fraction),
           significant(v.mass),
           significant(v.t_end)};
 }
@@ -122,7 +121,7 @@ std::string limits_text(const ValidationLimits& l) {
   if (l.max_infeasible_fraction < 1.0)
     s += ", or that flew with a rotor speed outside [0, w_max] (a motor current above the "
          "motors' i(w_max), or reverse thrust) for more than " +
-         percent(l.max_infeasible_fraction) + " of its samples";
+         report::format_percent(l.max_infeasible_fraction) + " of its samples";
   if (l.theorem1) s += ", or whose drawn true mass breaks a condition (41)-(43) of Theorem 1";
   return s + ". The bound is the one-sided Clopper-Pearson upper bound at 95 % confidence of all "
              "failures (docs/jobs.md#validation). Median and worst L are over the runs that flew "
@@ -169,13 +168,13 @@ std::string validation_html(const ValidationComparison& c) {
     if (bf) x.push_back(std::to_string(bf->reasons[k].second));
     rows.push_back(std::move(x));
   }
-  row("failure probability (estimate)", [](const ValidationResult& x) { return percent(x.bound.estimate); });
+  row("failure probability (estimate)", [](const ValidationResult& x) { return report::format_percent(x.bound.estimate); });
   row("failure probability, one-sided 95 % upper bound",
-      [](const ValidationResult& x) { return percent(x.bound.upper); });
+      [](const ValidationResult& x) { return report::format_percent(x.bound.upper); });
   row("completed runs", [](const ValidationResult& x) { return std::to_string(x.completed); });
   row("median L (completed runs)", [](const ValidationResult& x) { return optional_num(x.median_L); });
   row("worst L (completed runs)", [](const ValidationResult& x) { return optional_num(x.worst_L); });
-  row("infeasible samples", [](const ValidationResult& x) { return percent(x.infeasible_fraction); });
+  row("infeasible samples", [](const ValidationResult& x) { return report::format_percent(x.infeasible_fraction); });
   row("seed", [](const ValidationResult& x) { return std::to_string(x.seed); });
   html.add_table(header, rows);
   html.add_paragraph(limits_text(r.limits));
@@ -219,10 +218,10 @@ std::string validation_text(const ValidationComparison& c) {
     << (r.uncertainty ? "uncertainty set" : "paper's perturbation, fresh noise seeds")
     << (c.base ? "; the base gains on the same draws" : "") << ")\n"
     << "  failures      " << r.failures.size() << " of " << r.runs << "  (failure probability <= "
-    << percent(r.bound.upper) << ", one-sided 95 % Clopper-Pearson)\n"
+    << report::format_percent(r.bound.upper) << ", one-sided 95 % Clopper-Pearson)\n"
     << "  median L      " << optional_num(r.median_L) << "\n"
     << "  worst L       " << optional_num(r.worst_L) << "  (completed runs)\n"
-    << "  infeasible    " << percent(r.infeasible_fraction) << " of samples\n";
+    << "  infeasible    " << report::format_percent(r.infeasible_fraction) << " of samples\n";
   const std::size_t shown = std::min<std::size_t>(r.failures.size(), 10);
   for (std::size_t k = 0; k < shown; ++k) {
     const ValidationRun& v = r.run[r.failures[k]];

@@ -11,10 +11,6 @@ namespace quadtune {
 
 namespace {
 
-std::string verdict_percent(double fraction) {
-  return report::format_significant(100.0 * fraction, 3) + " %";
-}
-
 /// A relative change in whole percent once it is large, so that a sentence reads "43 %".
 std::string change_percent(double change) {
   const double p = 100.0 * std::abs(change);
@@ -44,7 +40,7 @@ std::string failures_clause(const ValidationFigures& f, const std::string& noun)
   const std::string reasons = reasons_text(f);
   return std::to_string(f.failures) + " of " + std::to_string(f.runs) + " " + noun + " failed (" +
          (reasons.empty() ? "" : reasons + "; ") + "failure probability <= " +
-         verdict_percent(f.failure_upper_95) + " at 95 %)";
+         report::format_percent(f.failure_upper_95) + " at 95 %)";
 }
 
 std::string advice(bool uncertainty) {
@@ -105,10 +101,10 @@ std::vector<std::string> ValidationVerdict::figure_lines() const {
   auto line = [w](std::string label, const ValidationFigures& f) {
     label.resize(w, ' ');
     std::string s = label + "  " + std::to_string(f.failures) + " of " + std::to_string(f.runs) +
-                    " failed (<= " + verdict_percent(f.failure_upper_95) + " at 95 %)";
+                    " failed (<= " + report::format_percent(f.failure_upper_95) + " at 95 %)";
     s += ", median L " + (f.median_L ? cost_text(*f.median_L) : std::string("none"));
     s += ", worst L " + (f.worst_L ? cost_text(*f.worst_L) : std::string("none"));
-    s += ", infeasible samples " + verdict_percent(f.infeasible_fraction);
+    s += ", infeasible samples " + report::format_percent(f.infeasible_fraction);
     return s;
   };
   std::vector<std::string> out{line(a, gains)};
@@ -219,10 +215,11 @@ std::optional<ValidationVerdict> verdict_of_summary(const nlohmann::json& s) {
                             s.value("uncertainty", false), s.value("subject", std::string("the gains")));
 }
 
-std::vector<std::string> verdict_lines(const ValidationVerdict& v) {
-  std::vector<std::string> out{"validation " + v.headline()};
-  for (const std::string& l : v.figure_lines()) out.push_back("  " + l);
-  for (const std::string& w : v.warnings()) out.push_back(w);
+std::vector<std::string> verdict_lines(const ValidationVerdict& v, const std::string& lead,
+                                       const std::string& indent, const std::string& warning_indent) {
+  std::vector<std::string> out{lead + v.headline()};
+  for (const std::string& l : v.figure_lines()) out.push_back(indent + l);
+  for (const std::string& w : v.warnings()) out.push_back(warning_indent + w);
   return out;
 }
 

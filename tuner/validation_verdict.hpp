@@ -91,8 +91,12 @@ struct ValidationVerdict {
 /// written before base comparisons existed gives a verdict without a base.
 [[nodiscard]] std::optional<ValidationVerdict> verdict_of_summary(const nlohmann::json& summary);
 
-/// The lines a terminal or a file header shows: the headline, the figure lines and the
-/// warnings.
-[[nodiscard]] std::vector<std::string> verdict_lines(const ValidationVerdict& v);
+/// The lines a terminal or a file header shows: `lead` + the headline, each figure line after
+/// `indent`, each warning after `warning_indent` (tune and status align them to their own
+/// columns; a file header takes the defaults).
+[[nodiscard]] std::vector<std::string> verdict_lines(const ValidationVerdict& v,
+                                                     const std::string& lead = "validation ",
+                                                     const std::string& indent = "  ",
+                                                     const std::string& warning_indent = "");
 
 }  // namespace quadtune
