@@ -25,7 +25,7 @@ find_package(Threads REQUIRED)
 # an MPI job. QUADTUNE_MPI = AUTO (the default) builds it when an MPI C library is found, and
 # looks again at every configure (so a build folder made before Open MPI was installed picks
 # it up); ON requires it; OFF builds without it (then --mpi says so and exits 2). Only the C
-# API is used, and the MPI sources (tuner/mpi_*.cpp, app/mpi_session.cpp) are compiled only
+# API is used, and the MPI sources (tuner/evaluation/mpi_*.cpp, app/mpi_session.cpp) are compiled only
 # with it.
 set(QUADTUNE_MPI AUTO CACHE STRING "Build the MPI back-end (tune/validate --mpi): AUTO, ON or OFF")
 set_property(CACHE QUADTUNE_MPI PROPERTY STRINGS AUTO ON OFF)
@@ -177,8 +177,8 @@ target_link_libraries(quadtune_core PUBLIC quadtune_trajgen Eigen3::Eigen nlohma
 # Only the dispatcher needs to know which kernels exist.
 set_source_files_properties(core/simd/lane_dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${QUADTUNE_LANE_KERNEL_DEFS}")
 
-file(GLOB QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
-file(GLOB QUADTUNE_TUNER_MPI_SOURCES CONFIGURE_DEPENDS tuner/mpi_*.cpp)
+file(GLOB_RECURSE QUADTUNE_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
+file(GLOB QUADTUNE_TUNER_MPI_SOURCES CONFIGURE_DEPENDS tuner/evaluation/mpi_*.cpp)
 list(REMOVE_ITEM QUADTUNE_TUNER_SOURCES ${QUADTUNE_TUNER_MPI_SOURCES})
 add_library(quadtune_tuner STATIC ${QUADTUNE_TUNER_SOURCES})
 quadtune_optimize(quadtune_tuner 2)
@@ -206,7 +206,7 @@ quadtune_unity(quadtune_report)
 target_include_directories(quadtune_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadtune_report PUBLIC nlohmann_json::nlohmann_json)
 # report/ depends on nothing of ours, so any layer may render with it: the tuner writes the
-# validation report of every tuning run (tuner/validation.hpp).
+# validation report of every tuning run (tuner/robust/validation.hpp).
 target_link_libraries(quadtune_tuner PUBLIC quadtune_report)
 
 # service/: the durable job store (SQLite) and the workers that drain it.
@@ -247,7 +247,7 @@ foreach(src ${QUADTUNE_APP_SOURCES})
   if(reads_switch)
     set_property(SOURCE ${src} APPEND PROPERTY COMPILE_DEFINITIONS QUADTUNE_MPI=$<BOOL:${QUADTUNE_WITH_MPI}>)
   endif()
-  file(STRINGS ${src} includes_mpi REGEX "#include \"(app/mpi_session|tuner/mpi_backend|tuner/mpi_c)\\.hpp\"")
+  file(STRINGS ${src} includes_mpi REGEX "#include \"(app/mpi_session|tuner/evaluation/mpi_backend|tuner/evaluation/mpi_c)\\.hpp\"")
   if(includes_mpi AND QUADTUNE_WITH_MPI)
     set_property(SOURCE ${src} APPEND PROPERTY INCLUDE_DIRECTORIES
       $<TARGET_PROPERTY:MPI::MPI_C,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -1,5 +1,5 @@
 // `quadtune bench-optimizers`: every algorithm at equal evaluation budget over K seeds on one
-// problem (tuner/optimizer_benchmark.hpp); writes DIR/optimizers.md (the table),
+// problem (tuner/benchmark/optimizer_benchmark.hpp); writes DIR/optimizers.md (the table),
 // DIR/ecdf.svg (fraction of (run, target) pairs reached against evaluations) and
 // DIR/optimizers.json (every run's trace, for scripts and the test).
 #include <chrono>
@@ -25,9 +25,9 @@
 #include "core/join.hpp"
 #include "report/markdown_table.hpp"
 #include "report/svg_plot.hpp"
-#include "tuner/optimizer_benchmark.hpp"
-#include "tuner/optimizer_suite.hpp"
-#include "tuner/test_functions.hpp"
+#include "tuner/benchmark/optimizer_benchmark.hpp"
+#include "tuner/benchmark/optimizer_suite.hpp"
+#include "tuner/benchmark/test_functions.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -8,7 +8,7 @@
 #include "app/flag_errors.hpp"
 #include "core/enums.hpp"
 #include "core/schema.hpp"
-#include "tuner/constraints.hpp"
+#include "tuner/robust/constraints.hpp"
 #include "core/gain_set.hpp"
 #include "core/params.hpp"
 #include "core/theorem1.hpp"

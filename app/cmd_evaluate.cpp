@@ -30,8 +30,8 @@
 #include "app/simd_flag.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
-#include "tuner/thread_backend.hpp"
-#include "tuner/tuning_objective.hpp"
+#include "tuner/evaluation/thread_backend.hpp"
+#include "tuner/evaluation/tuning_objective.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -6,8 +6,8 @@
 #include "app/command_registry.hpp"
 #include "app/exit_codes.hpp"
 #include "app/flag_errors.hpp"
-#include "tuner/checkpoint.hpp"
-#include "tuner/gain_export.hpp"
+#include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/jobs/gain_export.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -16,12 +16,12 @@
 #include "app/flag_errors.hpp"
 #include "core/schema.hpp"
 #include "core/join.hpp"
-#include "tuner/batch_evaluator.hpp"
-#include "tuner/cuckoo_search.hpp"
-#include "tuner/job_error.hpp"
-#include "tuner/table_reader.hpp"
-#include "tuner/optimizer_registry.hpp"
-#include "tuner/test_functions.hpp"
+#include "tuner/evaluation/batch_evaluator.hpp"
+#include "tuner/optimizers/cuckoo_search.hpp"
+#include "tuner/jobs/job_error.hpp"
+#include "tuner/jobs/table_reader.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/benchmark/test_functions.hpp"
 
 namespace quadtune::app {
 namespace {

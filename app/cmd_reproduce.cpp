@@ -12,7 +12,7 @@
 #include "service/job_store.hpp"
 #include "service/state_dir.hpp"
 #include "study/study.hpp"
-#include "tuner/validation.hpp"
+#include "tuner/robust/validation.hpp"
 
 namespace quadtune::app {
 namespace {

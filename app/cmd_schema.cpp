@@ -1,4 +1,4 @@
-// quadtune schema (hidden): the generated key tables of docs/jobs.md (tuner/job_docs.hpp).
+// quadtune schema (hidden): the generated key tables of docs/jobs.md (tuner/jobs/job_docs.hpp).
 //   quadtune schema --markdown          prints every table
 //   quadtune schema --update FILE       rewrites FILE's marked blocks in place
 #include <fstream>
@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "app/command_registry.hpp"
-#include "tuner/job_docs.hpp"
+#include "tuner/jobs/job_docs.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -31,10 +31,10 @@
 #include "service/job_view.hpp"
 #include "service/state_dir.hpp"
 #include "service/worker.hpp"
-#include "tuner/simulation_backend.hpp"
-#include "tuner/validation.hpp"
-#include "tuner/gain_export.hpp"
-#include "tuner/job.hpp"
+#include "tuner/evaluation/simulation_backend.hpp"
+#include "tuner/robust/validation.hpp"
+#include "tuner/jobs/gain_export.hpp"
+#include "tuner/jobs/job.hpp"
 
 namespace quadtune::app {
 namespace {

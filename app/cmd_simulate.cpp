@@ -14,9 +14,9 @@
 #include "core/run_summary.hpp"
 #include "core/simulation.hpp"
 #include "core/time_series.hpp"
-#include "tuner/case_set.hpp"
-#include "tuner/job.hpp"
-#include "tuner/validation.hpp"
+#include "tuner/evaluation/case_set.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/robust/validation.hpp"
 
 namespace quadtune::app {
 namespace {

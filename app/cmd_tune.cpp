@@ -18,13 +18,13 @@
 #include "app/stop_signal.hpp"
 #include "core/join.hpp"
 #include "core/simd/lane_batch.hpp"
-#include "tuner/case_set.hpp"
-#include "tuner/job.hpp"
-#include "tuner/lane_coverage.hpp"
-#include "tuner/optimizer_registry.hpp"
-#include "tuner/tune_run.hpp"
-#include "tuner/tuning_objective.hpp"
-#include "tuner/validation_verdict.hpp"
+#include "tuner/evaluation/case_set.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/evaluation/lane_coverage.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/jobs/tune_run.hpp"
+#include "tuner/evaluation/tuning_objective.hpp"
+#include "tuner/robust/validation_verdict.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -12,8 +12,8 @@
 #include "app/progress.hpp"
 #include "app/simd_flag.hpp"
 #include "core/gain_set.hpp"
-#include "tuner/job.hpp"
-#include "tuner/validation.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/robust/validation.hpp"
 
 namespace quadtune::app {
 namespace {

@@ -4,8 +4,8 @@
 #include "core/gain_set.hpp"
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
-#include "tuner/job.hpp"
-#include "tuner/run_directory.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/run_directory.hpp"
 
 namespace quadtune::app {
 

@@ -2,7 +2,7 @@
 // `tune` and `submit` load a job file the same way, so a job that is queued can run and both
 // report a bad file with the same message (exit 2).
 #include "app/command_registry.hpp"
-#include "tuner/job.hpp"
+#include "tuner/jobs/job.hpp"
 
 namespace quadtune::app {
 

@@ -1,6 +1,6 @@
 #include "app/mpi_session.hpp"
 
-#include "tuner/mpi_c.hpp"
+#include "tuner/evaluation/mpi_c.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "app/exit_codes.hpp"
-#include "tuner/thread_pool.hpp"
+#include "tuner/evaluation/thread_pool.hpp"
 
 namespace quadtune::app {
 

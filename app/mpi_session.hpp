@@ -9,8 +9,8 @@
 #include <functional>
 
 #include "app/mpi_flags.hpp"
-#include "tuner/job.hpp"
-#include "tuner/mpi_backend.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/evaluation/mpi_backend.hpp"
 
 namespace quadtune::app {
 

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <string>
 
-#include "tuner/tune_run.hpp"
+#include "tuner/jobs/tune_run.hpp"
 
 namespace quadtune::app {
 

@@ -11,8 +11,8 @@
 
 #include "bench/bench_common.hpp"
 #include "core/simd/lane_batch.hpp"
-#include "tuner/job.hpp"
-#include "tuner/tuning_objective.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/evaluation/tuning_objective.hpp"
 
 namespace quadtune::bench {
 namespace {

@@ -9,9 +9,9 @@
 
 #include <Eigen/Core>
 
-#include "tuner/case_set.hpp"
-#include "tuner/job.hpp"
-#include "tuner/tuning_objective.hpp"
+#include "tuner/evaluation/case_set.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/evaluation/tuning_objective.hpp"
 
 namespace quadtune::bench {
 namespace {

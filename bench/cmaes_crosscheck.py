@@ -12,7 +12,7 @@ and run, from the repository root, after building:
     nice -n 10 bench/cmaes_crosscheck.py --quadtune build/quadtune \
         --write bench/results/cmaes_crosscheck.md
 
-Both optimizers minimise the same functions on the same unit cube (tuner/test_functions.hpp:
+Both optimizers minimise the same functions on the same unit cube (tuner/benchmark/test_functions.hpp:
 x = lower + u (upper - lower), minimum moved by --shift of the half-width), from the cube's
 centre with sigma0 = 0.2 (unit-cube coordinates) and the default population
 4 + floor(3 ln n), without restarts (the reference has none of its own), until the best cost

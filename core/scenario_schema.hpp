@@ -4,7 +4,7 @@
 // and [cost] schemas they are Scenario::validate(), and the fields marked `json` are
 // scenario_to_json's record. Keys that need more than a scalar (waypoints, seeds, the
 // profile that sets other keys) are Custom fields: listed and documented here, read by hand
-// in tuner/job.cpp.
+// in tuner/jobs/job.cpp.
 #include "core/scenario.hpp"
 #include "core/schema.hpp"
 

@@ -3,7 +3,7 @@
 // file, its type, constraint, unit and doc. From the schema come
 //   - validate(): "<section>.<key> = <value>: must be <constraint>", the value in the one
 //     number format (core/format.hpp) — Ceres's OPTION_GT idea, with the job-file key path;
-//   - the TOML reader (tuner/table_reader.hpp: read_table), whose unknown-key message lists
+//   - the TOML reader (tuner/jobs/table_reader.hpp: read_table), whose unknown-key message lists
 //     the schema's keys;
 //   - the key tables of docs/jobs.md (markdown_table; `quadtune schema --markdown` prints
 //     them and a test keeps docs/jobs.md equal to them);

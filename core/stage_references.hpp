@@ -2,7 +2,7 @@
 // The reference at every solver stage of a fixed-step run, sampled once and shared
 // (docs/model.md#simulations-in-lanes). Every run of a setup evaluates the same reference at the
 // same stage times, so a tuning job samples it once per scenario when it builds its cases
-// (tuner/case_set.cpp) and every run of that scenario — each candidate, each draw, each lane
+// (tuner/evaluation/case_set.cpp) and every run of that scenario — each candidate, each draw, each lane
 // batch — reads it from here instead of searching the piecewise polynomials at every stage.
 // The stage times are those the integrator itself computes: the table is filled by running
 // bs3_step / rk4_step on a one-element probe that records the times it is called at, so a

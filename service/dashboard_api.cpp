@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "service/job_view.hpp"
-#include "tuner/gain_export.hpp"
-#include "tuner/job.hpp"
-#include "tuner/run_history.hpp"
+#include "tuner/jobs/gain_export.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/run_history.hpp"
 
 namespace quadtune {
 
@@ -59,7 +59,7 @@ double quantile_sorted(const std::vector<double>& v, double p) {
   return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-// "<points hash> <elapsed s> <n> <c_1..c_n>" per line (tuner/checkpoint.hpp). A running job's
+// "<points hash> <elapsed s> <n> <c_1..c_n>" per line (tuner/evaluation/checkpoint.hpp). A running job's
 // last line may be half written: a line that does not parse ends the read.
 std::vector<BatchSpread> read_spread(const fs::path& file) {
   std::vector<BatchSpread> out;

@@ -59,7 +59,7 @@ struct Download {
 };
 
 /// `what`: "best.json", "history.csv", or "export/<format>" with a format of
-/// tuner/gain_export.hpp (json, csv, yaml, cpp, ros2, matlab). nullopt when the job has no
+/// tuner/jobs/gain_export.hpp (json, csv, yaml, cpp, ros2, matlab). nullopt when the job has no
 /// such file yet (or `what` is none of these).
 std::optional<Download> job_download(const JobRecord& job, std::string_view what);
 

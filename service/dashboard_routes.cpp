@@ -15,8 +15,8 @@
 #include "service/dashboard_api.hpp"
 #include "service/dashboard_pages.hpp"
 #include "service/job_store.hpp"
-#include "tuner/job.hpp"
-#include "tuner/job_error.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/job_error.hpp"
 
 namespace quadtune {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/job_store.hpp"
-#include "tuner/validation_verdict.hpp"
+#include "tuner/robust/validation_verdict.hpp"
 
 namespace quadtune {
 
@@ -21,7 +21,7 @@ namespace quadtune {
 [[nodiscard]] nlohmann::json job_record_json(const JobRecord& job, double now);
 
 /// The verdict of a finished job's held-out validation against its base gains, from the
-/// `validation` its best.json carries (tuner/validation_verdict.hpp: recomputed from the
+/// `validation` its best.json carries (tuner/robust/validation_verdict.hpp: recomputed from the
 /// figures); nullopt when the job has no best.json or it carries no validation.
 [[nodiscard]] std::optional<ValidationVerdict> job_validation_verdict(const JobRecord& job);
 

@@ -20,10 +20,10 @@
 
 #include "service/job_store.hpp"
 #include "service/state_dir.hpp"
-#include "tuner/checkpoint.hpp"
-#include "tuner/job.hpp"
-#include "tuner/run_directory.hpp"
-#include "tuner/tune_run.hpp"
+#include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/run_directory.hpp"
+#include "tuner/jobs/tune_run.hpp"
 
 namespace quadtune {
 

@@ -8,11 +8,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "tuner/checkpoint.hpp"
-#include "tuner/job.hpp"
-#include "tuner/run_directory.hpp"
-#include "tuner/run_history.hpp"
-#include "tuner/validation.hpp"
+#include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/run_directory.hpp"
+#include "tuner/jobs/run_history.hpp"
+#include "tuner/robust/validation.hpp"
 
 namespace quadtune {
 

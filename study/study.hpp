@@ -11,7 +11,7 @@
 // The robust part (on unless StudyOptions::robust is false; docs/reproduce.md#robustness):
 // per profile in robust_profiles, controller and task, a robust tuning TG-R on the paper's
 // perturbed scenario crossed with an uncertainty set of robust_draws draws (Theorem 1 enforced
-// for PC), and a held-out Monte-Carlo validation (tuner/validation.hpp, validation_runs runs
+// for PC), and a held-out Monte-Carlo validation (tuner/robust/validation.hpp, validation_runs runs
 // from one held-out seed per controller and task) of the untuned, TG, TG-R and the paper's
 // gains, each written to DIR/validation/ and read back on resume. With seeds = K > 1 the TG
 // and TG-R tunings are repeated with K optimizer seeds, and every verdict counts the seeds it
@@ -28,7 +28,7 @@
 #include "core/gain_set.hpp"
 #include "core/scenario.hpp"
 #include "core/simulation.hpp"
-#include "tuner/tune_run.hpp"
+#include "tuner/jobs/tune_run.hpp"
 
 namespace quadtune {
 
@@ -112,7 +112,7 @@ struct CaseRecord {
 /// The gain sets a held-out validation compares, in table order.
 const std::vector<std::string>& study_validation_sets();  // untuned, TG, TG-R, PG
 
-/// The summary of one held-out validation (tuner/validation.hpp), as read back from its
+/// The summary of one held-out validation (tuner/robust/validation.hpp), as read back from its
 /// validation.json, so that a resumed study reports exactly what a fresh one does.
 struct ValidationRecord {
   std::string profile;

@@ -10,7 +10,7 @@
 #include "study/study_index.hpp"
 #include "study/study_robust.hpp"
 #include "study/study_tables.hpp"
-#include "tuner/checkpoint.hpp"
+#include "tuner/evaluation/checkpoint.hpp"
 
 namespace quadtune {
 namespace {

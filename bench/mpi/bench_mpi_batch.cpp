@@ -11,7 +11,7 @@
 // worker's compute). It then times each chunk of the batch alone at 1, 2, 4 and 8 pairs per
 // chunk; with those and the measured latency it projects the efficiency at 16 and 64 ranks by replaying the back-end's
 // schedule (bench/results/mpi.md, "Model"). Flag: --repeats N (default 5).
-#include "tuner/mpi_c.hpp"
+#include "tuner/evaluation/mpi_c.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -25,10 +25,10 @@
 #include <Eigen/Core>
 
 #include "bench/bench_common.hpp"
-#include "tuner/job.hpp"
-#include "tuner/mpi_backend.hpp"
-#include "tuner/thread_backend.hpp"
-#include "tuner/tuning_objective.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/evaluation/mpi_backend.hpp"
+#include "tuner/evaluation/thread_backend.hpp"
+#include "tuner/evaluation/tuning_objective.hpp"
 
 namespace {
 

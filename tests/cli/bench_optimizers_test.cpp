@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
-#include "tuner/optimizer_benchmark.hpp"
-#include "tuner/optimizer_registry.hpp"
-#include "tuner/optimizer_suite.hpp"
-#include "tuner/test_functions.hpp"
+#include "tuner/benchmark/optimizer_benchmark.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/benchmark/optimizer_suite.hpp"
+#include "tuner/benchmark/test_functions.hpp"
 
 namespace quadtune {
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "test_support.hpp"
-#include "tuner/job.hpp"
-#include "tuner/robust_aggregate.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/robust/robust_aggregate.hpp"
 
 namespace quadtune {
 namespace {

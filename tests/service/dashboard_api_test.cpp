@@ -13,8 +13,8 @@
 
 #include "dashboard_test_store.hpp"
 #include "service/job_store.hpp"
-#include "tuner/gain_export.hpp"
-#include "tuner/run_history.hpp"
+#include "tuner/jobs/gain_export.hpp"
+#include "tuner/jobs/run_history.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

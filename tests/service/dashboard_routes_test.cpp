@@ -17,7 +17,7 @@
 #include "dashboard_test_store.hpp"
 #include "service/dashboard_pages.hpp"
 #include "service/job_store.hpp"
-#include "tuner/job.hpp"
+#include "tuner/jobs/job.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

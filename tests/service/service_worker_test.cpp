@@ -21,8 +21,8 @@
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
 #include "test_support.hpp"
-#include "tuner/job.hpp"
-#include "tuner/tune_run.hpp"
+#include "tuner/jobs/job.hpp"
+#include "tuner/jobs/tune_run.hpp"
 
 namespace fs = std::filesystem;
 using quadtune::JobRecord;

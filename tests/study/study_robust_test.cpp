@@ -20,7 +20,7 @@
 #include "study/study_robust.hpp"
 #include "study/study_tables.hpp"
 #include "test_support.hpp"
-#include "tuner/run_directory.hpp"
+#include "tuner/jobs/run_directory.hpp"
 
 namespace quadtune {
 namespace {

@@ -2,7 +2,7 @@
 // A job store with one job of every status, as the dashboard's tests read it: a queued job, a
 // running one with history and a half-written evaluation log, a done one with best.json,
 // history, validation and a log, a failed one and a cancelled one. Run directories hold
-// files of the shapes tune writes (tuner/run_directory.hpp), made up but plausible.
+// files of the shapes tune writes (tuner/jobs/run_directory.hpp), made up but plausible.
 #include <cstdint>
 #include <filesystem>
 #include <fstream>

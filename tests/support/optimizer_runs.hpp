@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
-#include "tuner/optimizer.hpp"
+#include "tuner/optimizers/optimizer.hpp"
 
 namespace quadtune::testing {
 
@@ -30,7 +30,7 @@ struct BatchRecorder {
   }
 };
 
-/// A resumed run's objective (tuner/checkpoint.hpp): answers the batches `logged` recorded, in
+/// A resumed run's objective (tuner/evaluation/checkpoint.hpp): answers the batches `logged` recorded, in
 /// order, checking that each is asked again exactly, then evaluates `f` live.
 struct ReplayThenLive {
   const BatchRecorder& logged;

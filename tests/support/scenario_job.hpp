@@ -3,7 +3,7 @@
 // entry starts on line 6 of the text, which the tests' expected line numbers rely on.
 #include <string>
 
-#include "tuner/job.hpp"
+#include "tuner/jobs/job.hpp"
 
 namespace quadtune::testing {
 

@@ -1,0 +1,260 @@
+#include "tuner/optimizers/auto_search.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tuner/evaluation/batch_evaluator.hpp"
+#include "tuner/optimizers/cma_es.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/benchmark/test_functions.hpp"
+#include "optimizer_runs.hpp"
+
+namespace quadtune {
+namespace {
+
+using Batch = std::vector<Eigen::VectorXd>;
+
+using Recorder = testing::BatchRecorder;
+using testing::expect_same_optimizer_run;
+
+StopCriteria evals(long n) { return testing::evaluations_budget(n); }
+
+TestFunction shifted(const char* name, int dim) {
+  TestFunction f = make_test_function(name, dim);
+  f.shift = Eigen::VectorXd::Constant(dim, 0.15 * (f.upper - f.lower));
+  return f;
+}
+
+/// Half of the budget to the local phase: both phases run on a problem where Subplex does not
+/// converge, for the tests of how phases hand over (not of the default rule).
+AutoOptions half_local() {
+  AutoOptions o;
+  o.local_share = 0.5;
+  return o;
+}
+
+TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {
+  for (long budget : {300L, 1500L, 6000L}) {
+    const auto p = auto_plan({}, 15, budget);
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_EQ(p[0].algorithm, "LN_SBPLX");
+    EXPECT_EQ(p[0].evaluations, budget);
+    EXPECT_EQ(p[1].algorithm, "cmaes");
+    EXPECT_EQ(p[1].evaluations, 0) << "only what a converged Subplex leaves";
+  }
+}
+
+TEST(AutoPlan, ALocalShareSplitsALargeBudgetAboveTheFloor) {
+  AutoOptions o;
+  o.local_share = 0.5;
+  // 15 gains: the local floor is 20 (15 + 1) = 320 evaluations.
+  const auto p = auto_plan(o, 15, 1500);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].evaluations, 750);  // half of the budget beats the floor
+  EXPECT_EQ(p[1].evaluations, 750);
+  const auto q = auto_plan(o, 15, 500);
+  EXPECT_EQ(q[0].evaluations, 320);  // the floor beats half of the budget
+  EXPECT_EQ(q[1].evaluations, 180);
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].evaluations, 300);  // the floor is capped by the budget
+}
+
+TEST(AutoPlan, ARestBelowOneCmaesGenerationStaysWithTheLocalMethod) {
+  // lambda(15) = 4 + floor(3 ln 15) = 12; 330 - 320 = 10 < 12.
+  ASSERT_EQ(cmaes_default_lambda(15), 12);
+  AutoOptions o;
+  o.local_share = 0.1;
+  const auto p = auto_plan(o, 15, 330);
+  EXPECT_EQ(p[0].evaluations, 330);
+  EXPECT_EQ(p[1].evaluations, 0);
+  EXPECT_EQ(auto_plan(o, 15, 332)[0].evaluations, 320);
+}
+
+TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
+  // Rosenbrock in 10-D does not converge to xtol 1e-6 in 200 evaluations.
+  Recorder rec{shifted("rosenbrock", 10), {}, {}};
+  AutoSearch a({}, 1);
+  const OptimizerResult r = a.minimize(rec.objective(), 10, std::nullopt, evals(200), {});
+  EXPECT_EQ(r.evaluations, 200);
+  ASSERT_EQ(a.phases_run().size(), 1u);
+  EXPECT_EQ(a.phases_run()[0].algorithm, "LN_SBPLX");
+}
+
+TEST(AutoSearchRun, ASubplexThatConvergesEarlyHandsTheRestToCmaes) {
+  // The sphere in 4-D converges in a few hundred evaluations.
+  Recorder rec{shifted("sphere", 4), {}, {}};
+  AutoSearch a({}, 1);
+  const OptimizerResult r = a.minimize(rec.objective(), 4, std::nullopt, evals(5000), {});
+  ASSERT_EQ(a.phases_run().size(), 2u) << r.message;
+  EXPECT_LT(a.phases_run()[0].evaluations, 5000);
+  EXPECT_EQ(a.phases_run()[1].algorithm, "cmaes");
+  EXPECT_LE(a.phases_run()[0].evaluations + a.phases_run()[1].evaluations, 5000);
+  EXPECT_GT(a.phases_run()[1].evaluations, 0);
+}
+
+TEST(AutoPlan, AWallClockBudgetCapsOnlyTheLocalPhase) {
+  const auto p = auto_plan({}, 4, 0);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].evaluations, 100);
+  EXPECT_EQ(p[1].evaluations, 0);
+}
+
+TEST(AutoOptions, DefaultsAreValidAndBadValuesAreNamed) {
+  EXPECT_FALSE(AutoOptions{}.validate());
+  AutoOptions o;
+  o.local_algorithm = "GN_DIRECT";
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("auto.local_algorithm = GN_DIRECT: expected one of LN_"), std::string::npos);
+  o = {};
+  o.refine_sigma = 0.0;
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("refine_sigma"), std::string::npos);
+  EXPECT_THROW(AutoSearch(o, 1), std::invalid_argument);
+}
+
+TEST(AutoSearch, IsRegisteredAndIsTheDefaultAlgorithm) {
+  const OptimizerEntry* e = find_optimizer("AUTO");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->name, "auto");
+  EXPECT_TRUE(e->keys.empty());
+  EXPECT_EQ(make_optimizer("auto", {})->name(), "auto");
+  EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` |"), std::string::npos);
+}
+
+TEST(AutoSearch, GenerationsCountOnFromPhaseToPhaseAndEndTheRun) {
+  // 4-D: the local floor is 100 evaluations in records of 15, then CMA-ES generations of 8
+  // until 12 generations in all.
+  StopCriteria g;
+  g.max_generations = 12;
+  AutoSearch a({}, 1);
+  Recorder r{shifted("rosenbrock", 4), {}, {}};
+  const OptimizerResult res = a.minimize(r.objective(), 4, std::nullopt, g, {});
+  EXPECT_EQ(res.reason, StopReason::MaxGenerations) << res.message;
+  EXPECT_EQ(res.generations, 12);
+  ASSERT_EQ(a.phases_run().size(), 2u) << res.message;
+  EXPECT_EQ(a.phases_run()[0].evaluations, 100);
+  EXPECT_GT(a.phases_run()[1].evaluations, 0);
+  EXPECT_EQ(a.phases_run()[1].evaluations % cmaes_default_lambda(4), 0);
+
+  // Fewer generations than the local phase has: the run ends in it.
+  g.max_generations = 1;
+  Recorder one{shifted("rosenbrock", 4), {}, {}};
+  const OptimizerResult short_run = a.minimize(one.objective(), 4, std::nullopt, g, {});
+  EXPECT_EQ(short_run.reason, StopReason::MaxGenerations);
+  EXPECT_EQ(short_run.evaluations, 15);
+  EXPECT_EQ(a.phases_run().size(), 1u);
+}
+
+TEST(AutoSearch, RunsTheLocalPhaseFromX0ThenCmaesFromItsBestWithinTheBudget) {
+  Recorder r{shifted("rosenbrock", 4), {}, {}};
+  AutoSearch a(half_local(), 5);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.3);
+  const OptimizerResult res = a.minimize(r.objective(), 4, x0, evals(600), {});
+  ASSERT_EQ(a.phases_run().size(), 2u);
+  EXPECT_EQ(a.phases_run()[0].algorithm, "LN_SBPLX");
+  EXPECT_EQ(a.phases_run()[1].algorithm, "cmaes");
+  EXPECT_LE(a.phases_run()[0].evaluations, 300);  // max(20 * 5, 0.5 * 600)
+  EXPECT_EQ(a.phases_run()[0].evaluations + a.phases_run()[1].evaluations, res.evaluations);
+  EXPECT_LE(res.evaluations, 600);
+  EXPECT_EQ(r.batches.front().front(), x0);  // the local method starts at x0
+  // The local phase asks one point at a time; CMA-ES whole generations.
+  const long local = a.phases_run()[0].evaluations;
+  long seen = 0;
+  std::size_t b = 0;
+  for (; seen < local; ++b) {
+    EXPECT_EQ(r.batches[b].size(), 1u);
+    seen += static_cast<long>(r.batches[b].size());
+  }
+  ASSERT_LT(b, r.batches.size());
+  EXPECT_EQ(r.batches[b].size(), static_cast<std::size_t>(cmaes_default_lambda(4)));
+  // The history is one sequence: evaluations and generations increase, best never rises.
+  for (std::size_t i = 1; i < res.history.size(); ++i) {
+    EXPECT_GT(res.history[i].evaluations, res.history[i - 1].evaluations);
+    EXPECT_GT(res.history[i].generation, res.history[i - 1].generation);
+    EXPECT_LE(res.history[i].best, res.history[i - 1].best);
+  }
+  EXPECT_EQ(res.history.back().evaluations, res.evaluations);
+  EXPECT_EQ(res.history.back().best, res.best_cost);
+  EXPECT_EQ(r.f(res.best_unit), res.best_cost);
+  EXPECT_NE(res.message.find("auto: LN_SBPLX: "), std::string::npos) << res.message;
+}
+
+TEST(AutoSearch, CmaesRefinesWhatTheLocalPhaseLeft) {
+  // Rastrigin: the local method stalls in a local minimum; the CMA-ES phase goes on from it.
+  Recorder r{shifted("rastrigin", 4), {}, {}};
+  AutoSearch a({}, 2);
+  const OptimizerResult res = a.minimize(r.objective(), 4, std::nullopt, evals(3000), {});
+  double after_local = INFINITY;
+  long seen = 0;
+  for (std::size_t b = 0; b < r.batches.size() && seen < a.phases_run()[0].evaluations; ++b) {
+    for (double c : r.costs[b]) after_local = std::min(after_local, c);
+    seen += static_cast<long>(r.batches[b].size());
+  }
+  EXPECT_LT(res.best_cost, after_local);
+}
+
+TEST(AutoSearch, SameSeedSameRunAtOneAndTwoThreads) {
+  const TestFunction f = shifted("rastrigin", 6);
+  BatchEvaluator one([&](const Eigen::VectorXd& u) { return f(u); }, {1, 1e12});
+  BatchEvaluator two([&](const Eigen::VectorXd& u) { return f(u); }, {2, 1e12});
+  AutoSearch a({}, 11);
+  const OptimizerResult x = a.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
+  const OptimizerResult y = a.minimize(two.objective(), 6, std::nullopt, evals(1500), {});
+  expect_same_optimizer_run(x, y);
+  AutoSearch other({}, 12);
+  const OptimizerResult z = other.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
+  // The seed reaches the CMA-ES phase: its generations differ.
+  ASSERT_FALSE(z.history.empty());
+  EXPECT_NE(z.history.back().median, x.history.back().median);
+}
+
+TEST(AutoSearch, AResumedRunReplaysToTheUninterruptedResult) {
+  const TestFunction f = shifted("rosenbrock", 4);
+  AutoSearch a(half_local(), 7);
+  Recorder full{f, {}, {}};
+  const OptimizerResult whole = a.minimize(full.objective(), 4, std::nullopt, evals(1200), {});
+  // Interrupted in the CMA-ES phase, past the local one's batches.
+  const std::size_t cut_at = full.batches.size() - 5;
+  Recorder first{f, {}, {}};
+  RunHooks stop;
+  stop.should_stop = [&] { return first.batches.size() >= cut_at; };
+  const OptimizerResult cut = a.minimize(first.objective(), 4, std::nullopt, evals(1200), stop);
+  ASSERT_EQ(cut.reason, StopReason::Interrupted);
+  ASSERT_EQ(a.phases_run().size(), 2u);
+
+  testing::ReplayThenLive replay{first, f};
+  const OptimizerResult resumed = a.minimize(replay.objective(), 4, std::nullopt, evals(1200), {});
+  EXPECT_GT(replay.live, 0);
+  expect_same_optimizer_run(resumed, whole);
+}
+
+TEST(AutoSearch, TheTargetEndsTheWholeRunInTheLocalPhase) {
+  StopCriteria t = evals(5000);
+  t.target_cost = 1e-2;
+  Recorder r{shifted("sphere", 3), {}, {}};
+  AutoSearch a({}, 3);
+  const OptimizerResult res = a.minimize(r.objective(), 3, std::nullopt, t, {});
+  EXPECT_EQ(res.reason, StopReason::TargetReached);
+  EXPECT_EQ(a.phases_run().size(), 1u);
+  EXPECT_LE(res.best_cost, 1e-2);
+}
+
+TEST(AutoSearch, AThrowingObjectiveFailsTheRunWithThePhaseNamed) {
+  AutoSearch a({}, 3);
+  long n = 0;
+  const OptimizerResult res = a.minimize(
+      [&](const Batch& p, std::vector<double>& c) {
+        if (++n == 50) throw std::runtime_error("simulator exploded");
+        for (std::size_t i = 0; i < p.size(); ++i) c[i] = p[i].squaredNorm();
+      },
+      3, std::nullopt, evals(500), {});
+  EXPECT_EQ(res.reason, StopReason::Failed);
+  EXPECT_NE(res.message.find("LN_SBPLX"), std::string::npos) << res.message;
+  EXPECT_NE(res.message.find("simulator exploded"), std::string::npos) << res.message;
+  EXPECT_EQ(a.phases_run().size(), 1u);
+}
+
+}  // namespace
+}  // namespace quadtune

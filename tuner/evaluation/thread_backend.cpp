@@ -1,0 +1,126 @@
+#include "tuner/evaluation/thread_backend.hpp"
+
+#include <stdexcept>
+#include <vector>
+
+#include "core/simd/lane_batch.hpp"
+#include "tuner/evaluation/guarded.hpp"
+
+namespace quadtune {
+
+namespace {
+
+/// The outcome of a run the lanes simulated, as run_pair would make it of the same summary.
+RunOutcome outcome_of(const RunSummary& r, const SimSetup& setup) {
+  RunOutcome o;
+  const Guarded g = guarded(
+      [&] {
+        o.diverged = r.diverged;
+        o.simulated = true;
+        o.infeasible_fraction =
+            r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
+        o.peak_current = r.peak_current;
+        o.peak_tilt = r.peak_tilt;
+        return r.objective;
+      },
+      failure_penalty(setup.divergence));
+  o.cost = g.cost;
+  o.failed = g.failure != Guarded::None;
+  return o;
+}
+
+/// Up to kLaneWidth (candidate, case) pairs of one setup and one controller kind.
+struct LaneTask {
+  std::vector<std::size_t> pairs;  // indices k = candidate * S + case
+};
+
+}  // namespace
+
+void ThreadBackend::run(std::span<const Candidate> candidates,
+                        std::span<const ScenarioCase> scenarios, std::span<RunOutcome> out) {
+  if (out.size() != candidates.size() * scenarios.size())
+    throw std::invalid_argument("ThreadBackend::run: out has the wrong size");
+  run_range(candidates, scenarios, 0, out.size(), out);
+}
+
+void ThreadBackend::run_range(std::span<const Candidate> candidates,
+                              std::span<const ScenarioCase> scenarios, std::size_t begin,
+                              std::size_t end, std::span<RunOutcome> out_range) {
+  const std::size_t S = scenarios.size();
+  if (begin > end || end > candidates.size() * S || out_range.size() != end - begin)
+    throw std::invalid_argument("ThreadBackend::run_range: the range or out has the wrong size");
+  // Indexed by k as in run(); only [begin, end) is touched.
+  auto out = [&](std::size_t k) -> RunOutcome& { return out_range[k - begin]; };
+  if (!lanes_enabled()) {
+    pool_.for_each(end - begin, [&](std::size_t i) {
+      const std::size_t k = begin + i;
+      out(k) = run_pair(candidates[k / S], scenarios[k % S]);
+    });
+    return;
+  }
+
+  // Pairs the lanes can take, grouped by setup and controller kind, in index order, eight to a
+  // task; the rest run one by one. Which pairs share a batch does not change any result (each
+  // lane is its scalar run, bit for bit), so the grouping is free to favour full batches.
+  std::vector<LaneTask> tasks;
+  std::vector<std::size_t> single;
+  struct Group {
+    const SimSetup* setup;
+    ControllerKind kind;
+    std::size_t task;  // the task being filled
+  };
+  std::vector<Group> groups;
+  for (std::size_t k = begin; k < end; ++k) {
+    const Candidate& c = candidates[k / S];
+    const ScenarioCase& sc = scenarios[k % S];
+    if (c.fixed_cost || !c.controller || lanes_unsupported(*sc.setup)) {
+      single.push_back(k);
+      continue;
+    }
+    const ControllerKind kind = kind_of(*c.controller);
+    std::size_t g = 0;
+    while (g < groups.size() && !(groups[g].setup == sc.setup && groups[g].kind == kind)) ++g;
+    if (g == groups.size()) {
+      groups.push_back({sc.setup, kind, tasks.size()});
+      tasks.emplace_back();
+    } else if (tasks[groups[g].task].pairs.size() == static_cast<std::size_t>(kLaneWidth)) {
+      groups[g].task = tasks.size();
+      tasks.emplace_back();
+    }
+    tasks[groups[g].task].pairs.push_back(k);
+  }
+  // A lone pair runs on the scalar path, to the same bits: a batch costs about the same however
+  // few of its lanes are filled, so one run in lanes is slower than the scalar run (1.4x with
+  // AVX-512, bench/results/lanes.md#one-run-at-a-time). Optimizers that evaluate one point at
+  // a time (NLopt's local methods, auto's local phase) send nothing else.
+  std::erase_if(tasks, [&](const LaneTask& t) {
+    if (t.pairs.size() != 1) return false;
+    single.push_back(t.pairs.front());
+    return true;
+  });
+
+  pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {
+    if (t >= tasks.size()) {
+      const std::size_t k = single[t - tasks.size()];
+      out(k) = run_pair(candidates[k / S], scenarios[k % S]);
+      return;
+    }
+    const std::vector<std::size_t>& pairs = tasks[t].pairs;
+    LaneRun runs[kLaneWidth];
+    RunSummary sums[kLaneWidth];
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      runs[i] = {&*candidates[pairs[i] / S].controller, &scenarios[pairs[i] % S].sample};
+    const SimSetup& setup = *scenarios[pairs[0] % S].setup;
+    try {
+      simulate_lanes(setup, std::span<const LaneRun>(runs, pairs.size()),
+                     std::span<RunSummary>(sums, pairs.size()));
+    } catch (...) {
+      // The scalar path, with its guard, says what went wrong run by run.
+      for (std::size_t k : pairs) out(k) = run_pair(candidates[k / S], scenarios[k % S]);
+      return;
+    }
+    for (std::size_t i = 0; i < pairs.size(); ++i) out(pairs[i]) = outcome_of(sums[i], setup);
+  });
+}
+
+}  // namespace quadtune

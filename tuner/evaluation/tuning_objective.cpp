@@ -1,0 +1,134 @@
+#include "tuner/evaluation/tuning_objective.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "tuner/evaluation/thread_backend.hpp"
+
+namespace quadtune {
+
+TuningObjective::TuningObjective(const JobSpec& job, int threads)
+    : TuningObjective(job, std::make_unique<ThreadBackend>(threads)) {}
+
+TuningObjective::TuningObjective(const JobSpec& job, std::unique_ptr<SimulationBackend> backend)
+    : job_(job), backend_(std::move(backend)), cases_(CaseSet::for_tuning(job)) {
+  for (double w : cases_.weights()) weight_sum_ += w;
+  // Theorem 1 at the nominal mass, at every drawn mass, and at both ends of the mass range
+  // the set can draw: a held-out draw (validation) may be lighter or heavier than every
+  // tuning draw, and (41)-(42) tighten as the mass grows.
+  auto add_mass = [&](double m) {
+    if (std::find(masses_.begin(), masses_.end(), m) == masses_.end()) masses_.push_back(m);
+  };
+  add_mass(job.scenarios.front().scenario.vehicle.m);
+  for (const ScenarioCase& c : cases_.cases()) add_mass(c.sample.truth.m);
+  for (const UncertainParameter& p : job.uncertainty.parameters)
+    if (job.constraints.theorem1_mass_range && p.target->param == &QuadParams::m) {
+      add_mass(p.distribution.lower());
+      add_mass(p.distribution.upper());
+    }
+  base_values_ = ordered_gain_values(job.base_gains);
+  const std::vector<std::string> names = gain_names(job.controller);
+  for (const std::string& free : job.space.names) {
+    const auto it = std::find(names.begin(), names.end(), free);
+    if (it == names.end()) throw std::invalid_argument("free gain " + free + " is not a gain of the controller");
+    free_slots_.push_back(it - names.begin());
+  }
+}
+
+TuningObjective::~TuningObjective() = default;
+
+Candidate TuningObjective::candidate_at(const Eigen::VectorXd& params) const {
+  Eigen::VectorXd v = base_values_;
+  for (size_t i = 0; i < free_slots_.size(); ++i) v[free_slots_[i]] = params[static_cast<Eigen::Index>(i)];
+  Candidate c;
+  try {
+    // Every case of a job shares the nominal model and the controller options.
+    const SimSetup& s = cases_.setup(0);
+    c.controller.emplace(make_controller(job_.controller, v, ControllerContext{s.nominal, s.controller}));
+  } catch (const std::exception& e) {
+    c.error = e.what();
+    return c;
+  }
+  if (job_.constraints.theorem1) {
+    const double violation = theorem1_violation_of(std::get<PcController>(*c.controller).gains());
+    if (violation > 0.0) c.fixed_cost = theorem1_penalty(cases_.setup(0).divergence, violation);
+  }
+  return c;
+}
+
+double TuningObjective::theorem1_violation_of(const PcGains& gains) const {
+  return theorem1_violation(gains, masses_, job_.constraints.theorem1_options);
+}
+
+double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
+  // A candidate with any run that diverged, failed or broke a limit costs the largest such
+  // penalty: a robust objective must not average a crash away.
+  bool ruled_out = false;
+  double worst = 0.0;
+  std::vector<double> costs(outcomes.size());
+  for (size_t s = 0; s < outcomes.size(); ++s) {
+    const RunOutcome& o = outcomes[s];
+    double c = o.cost;
+    bool bad = o.diverged || o.failed || !o.simulated;
+    if (!bad && job_.constraints.any_run_limit()) {
+      const double e = run_excess(job_.constraints, {o.infeasible_fraction, o.peak_current, o.peak_tilt});
+      if (e > 0.0) {
+        c = run_limit_penalty(cases_.cases()[s].setup->divergence, e);
+        bad = true;
+      }
+    }
+    if (bad) {
+      worst = ruled_out ? std::max(worst, c) : c;
+      ruled_out = true;
+    }
+    costs[s] = c;
+  }
+  if (ruled_out) return worst;
+  if (job_.aggregate.kind == AggregateKind::Mean) {
+    // The weighted mean summed in case order, divided once: the form every earlier result has.
+    double sum = 0.0;
+    for (size_t s = 0; s < costs.size(); ++s) sum += cases_.weights()[s] * costs[s];
+    return sum / weight_sum_;
+  }
+  return aggregate(job_.aggregate, costs, cases_.weights());
+}
+
+void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
+                               std::vector<double>& costs) {
+  const size_t n = unit_points.size(), S = cases_.size();
+  costs.assign(n, 0.0);
+  candidates_.clear();
+  for (const Eigen::VectorXd& u : unit_points) candidates_.push_back(candidate_at(job_.space.to_params(u)));
+  outcomes_.assign(n * S, RunOutcome{});
+  backend_->run(candidates_, cases_.cases(), outcomes_);
+  for (size_t i = 0; i < n; ++i) {
+    const std::span<const RunOutcome> row(outcomes_.data() + i * S, S);
+    costs[i] = combine(row);
+    theorem1_rejected_ += candidates_[i].fixed_cost ? 1 : 0;
+    for (const RunOutcome& o : row) {
+      diverged_ += o.diverged ? 1 : 0;
+      failed_ += o.failed ? 1 : 0;
+      if (o.simulated && !o.diverged && !o.failed && job_.constraints.any_run_limit() &&
+          run_excess(job_.constraints, {o.infeasible_fraction, o.peak_current, o.peak_tilt}) > 0.0)
+        ++limit_penalised_;
+    }
+  }
+  simulations_ += static_cast<long>(n * S);
+}
+
+double TuningObjective::cost_of_params(const Eigen::VectorXd& params) const {
+  const Candidate c = candidate_at(params);
+  std::vector<RunOutcome> row;
+  for (const ScenarioCase& sc : cases_.cases()) row.push_back(run_pair(c, sc));
+  return combine(row);
+}
+
+std::vector<RunSummary> TuningObjective::summaries_of_params(const Eigen::VectorXd& params) const {
+  const Candidate c = candidate_at(params);
+  if (!c.controller) throw std::invalid_argument(c.error);
+  std::vector<RunSummary> out;
+  for (const ScenarioCase& sc : cases_.cases()) out.push_back(simulate(*sc.setup, sc.sample, *c.controller));
+  return out;
+}
+
+}  // namespace quadtune

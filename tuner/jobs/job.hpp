@@ -1,0 +1,84 @@
+#pragma once
+// A tuning job as a job file (TOML) describes it: vehicle, controller and which gains are
+// free, task, scenarios, cost, optimizer, budget, seed, output. docs/jobs.md documents every
+// key; parse_job_file() checks all of them before anything runs, and its errors name the file,
+// the line, the key and what was expected.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/controllers/controller_kind.hpp"
+#include "core/gain_set.hpp"
+#include "core/scenario.hpp"
+#include "tuner/robust/constraints.hpp"
+#include "tuner/jobs/job_error.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/robust/robust_aggregate.hpp"
+#include "tuner/optimizers/search_space.hpp"
+#include "tuner/optimizers/stop_criteria.hpp"
+#include "tuner/robust/uncertainty_set.hpp"
+
+namespace quadtune {
+
+/// One scenario of the objective; the objective is the weighted mean of their costs.
+struct JobScenario {
+  std::string label;   ///< e.g. "perturbed seed 3"
+  Scenario scenario;
+  double weight = 1.0;
+};
+
+struct JobSpec {
+  std::filesystem::path file;     ///< where it was read from (for messages)
+  std::filesystem::path base_dir; ///< what its relative paths were resolved against
+  std::string name;
+  std::uint64_t seed = 1;         ///< optimizer seed
+  std::filesystem::path output;   ///< output directory
+
+  ControllerKind controller = ControllerKind::PC;
+  GainSet base_gains;             ///< every gain; the free ones start here
+  std::string base_gains_source;  ///< "paper" or the file it came from
+  SearchSpace space;              ///< the free gains and their bounds
+
+  std::vector<JobScenario> scenarios;
+  UncertaintySet uncertainty;     ///< [uncertainty]: crossed with the scenarios (empty: none)
+  AggregateOptions aggregate;     ///< [objective]: how a candidate's case costs become one
+  ConstraintOptions constraints;  ///< [constraints]
+  ValidationOptions validation;   ///< [validation]: the held-out check after tuning
+
+  std::string algorithm = "auto";  ///< canonical name of an optimizer_registry() entry
+  OptimizerOptions optimizer;      ///< its options as [optimizer] set them (seed: see `seed`)
+  StopCriteria budget;
+  long checkpoint_every = 1;      ///< batches between checkpoints (a stop always checkpoints)
+
+  /// The full gain vector for a point of the search space (free gains replaced).
+  GainSet gains_at(const Eigen::VectorXd& free_params) const;
+};
+
+/// A job file as read once from disk: its checked contents and its exact text (which a run
+/// copies to job.toml and the service stores at submit).
+struct JobFile {
+  JobSpec spec;
+  std::string text;
+};
+
+/// Reads and checks a job file; relative paths inside it are relative to its folder.
+JobFile load_job_file(const std::filesystem::path& file);
+JobSpec parse_job_file(const std::filesystem::path& file);
+
+/// The files a job refers to (its base_gains file), as text, by the path the job resolves
+/// (JobSpec::base_gains_source): an MPI rank parses the job with the contents rank 0 read, so
+/// it needs no access to those files (app/mpi_session.hpp).
+using ReferencedFiles = std::map<std::string, std::string>;
+
+/// The same from text already read (the service stores the job's text at submit);
+/// `origin` names it in messages, `base_dir` resolves relative paths. With `referenced`, a
+/// file the job refers to is taken from it, never read from disk.
+JobSpec parse_job_text(const std::string& text, const std::string& origin,
+                       const std::filesystem::path& base_dir,
+                       const ReferencedFiles* referenced = nullptr);
+
+}  // namespace quadtune

@@ -1,0 +1,158 @@
+#include "tuner/optimizers/auto_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "core/join.hpp"
+#include "tuner/optimizers/cma_es.hpp"
+#include "tuner/optimizers/nlopt_optimizer.hpp"
+
+namespace quadtune {
+
+namespace {
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool is_local_nlopt(const std::string& name) {
+  const auto& names = nlopt_local_algorithm_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+/// Reasons after which the next phase still runs: the phase, not the run, is over.
+bool phase_only(StopReason r) {
+  return r == StopReason::MaxEvaluations || r == StopReason::Converged || r == StopReason::Stagnation;
+}
+
+}  // namespace
+
+std::optional<std::string> AutoOptions::validate() const {
+  if (!is_local_nlopt(local_algorithm))
+    return "auto.local_algorithm = " + local_algorithm + ": expected one of " + join(nlopt_local_algorithm_names());
+  if (local_per_dim < 1) return "auto.local_per_dim = " + std::to_string(local_per_dim) + ": must be at least 1";
+  if (!(local_share > 0.0 && local_share <= 1.0))
+    return "auto.local_share = " + std::to_string(local_share) + ": must be in (0, 1]";
+  if (!(local_xtol_rel >= 0.0 && local_xtol_rel < 1.0))
+    return "auto.local_xtol_rel = " + std::to_string(local_xtol_rel) + ": must be in [0, 1)";
+  if (!(refine_sigma > 0.0 && refine_sigma <= 1.0))
+    return "auto.refine_sigma = " + std::to_string(refine_sigma) + ": must be in (0, 1]";
+  return std::nullopt;
+}
+
+std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
+  const long floor_local = static_cast<long>(o.local_per_dim) * (dim + 1);
+  if (budget <= 0) return {{o.local_algorithm, floor_local}, {"cmaes", 0}};
+  const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
+  long local = std::min(budget, std::max(floor_local, share));
+  // A rest below one CMA-ES generation would be lost: the local phase takes it.
+  if (budget - local < cmaes_default_lambda(dim)) local = budget;
+  // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
+  return {{o.local_algorithm, local}, {"cmaes", budget - local}};
+}
+
+AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
+  if (auto err = options_.validate()) throw std::invalid_argument(*err);
+}
+
+OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
+                                     const std::optional<Eigen::VectorXd>& x0_unit, const StopCriteria& stop,
+                                     const RunHooks& hooks) {
+  check_minimize_arguments(dim, x0_unit, stop);
+  const double start = steady_seconds();
+  phases_run_.clear();
+
+  OptimizerResult total;
+  total.best_cost = std::numeric_limits<double>::infinity();
+  total.reason = StopReason::MaxEvaluations;
+  std::vector<std::string> notes;
+
+  const std::vector<AutoPhase> plan = auto_plan(options_, dim, stop.max_evaluations);
+  for (std::size_t p = 0; p < plan.size(); ++p) {
+    const AutoPhase& phase = plan[p];
+    StopCriteria s = stop;
+    // Generations continue from phase to phase (a local "generation" is a record of its
+    // evaluations), so the budget's count is of the whole run.
+    if (stop.max_generations > 0) {
+      s.max_generations = stop.max_generations - total.generations;
+      if (s.max_generations <= 0) {
+        total.reason = StopReason::MaxGenerations;
+        break;
+      }
+    }
+    if (stop.max_evaluations > 0) {
+      // Phase 2 gets what phase 1 left (it may have converged early).
+      s.max_evaluations = p + 1 == plan.size() ? stop.max_evaluations - total.evaluations
+                                               : std::min(phase.evaluations, stop.max_evaluations - total.evaluations);
+    } else {
+      s.max_evaluations = phase.evaluations;
+    }
+    if (stop.wall_seconds > 0.0) {
+      const double left = stop.wall_seconds - (steady_seconds() - start);
+      if (left <= 0.0) {
+        total.reason = StopReason::WallClock;
+        break;
+      }
+      s.wall_seconds = left;
+    }
+    std::unique_ptr<Optimizer> opt;
+    if (phase.algorithm == "cmaes") {
+      CmaesOptions c;
+      c.sigma0 = options_.refine_sigma;
+      c.restarts = CmaesRestarts::Bipop;
+      // Less than one generation left (a local phase that used the whole budget leaves 0).
+      if (stop.max_evaluations > 0 && s.max_evaluations < cmaes_first_lambda(c, dim)) break;
+      opt = std::make_unique<CmaesSearch>(c, seed_);
+    } else {
+      NloptOptions n;
+      n.xtol_rel = options_.local_xtol_rel;
+      opt = std::make_unique<NloptOptimizer>(phase.algorithm, n, seed_);
+    }
+    if (s.max_evaluations == 0 && s.wall_seconds == 0.0 && s.max_generations == 0) break;  // nothing would end it
+
+    const long eval_offset = total.evaluations;
+    const long gen_offset = total.generations;
+    RunHooks h;
+    h.should_stop = hooks.should_stop;
+    h.on_batch = [&](const BatchRecord& rec, const OptimizerResult& so_far) {
+      BatchRecord r = rec;
+      r.generation += gen_offset;
+      r.evaluations += eval_offset;
+      if (so_far.best_cost < total.best_cost) {
+        total.best_cost = so_far.best_cost;
+        total.best_unit = so_far.best_unit;
+      }
+      r.best = total.best_cost;
+      r.elapsed_s = steady_seconds() - start;
+      total.evaluations = r.evaluations;
+      total.generations = gen_offset + so_far.generations;
+      total.elapsed_s = r.elapsed_s;
+      total.history.push_back(r);
+      if (hooks.on_batch) hooks.on_batch(r, total);
+    };
+    const std::optional<Eigen::VectorXd> from =
+        total.best_unit.size() == dim ? std::optional<Eigen::VectorXd>(total.best_unit) : x0_unit;
+    const OptimizerResult r = opt->minimize(objective, dim, from, s, h);
+
+    total.evaluations = eval_offset + r.evaluations;
+    total.generations = gen_offset + r.generations;
+    if (r.best_cost < total.best_cost) {
+      total.best_cost = r.best_cost;
+      total.best_unit = r.best_unit;
+    }
+    total.reason = r.reason;
+    phases_run_.push_back({phase.algorithm, r.evaluations});
+    notes.push_back(phase.algorithm + ": " + std::to_string(r.evaluations) + " evaluations (" +
+                    stop_reason_name(r.reason) + (r.message.empty() ? "" : ": " + r.message) + ")");
+    if (!phase_only(r.reason)) break;
+  }
+  total.elapsed_s = steady_seconds() - start;
+  total.message = "auto: " + join(notes, "; ");
+  return total;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,299 @@
+#include "tuner/optimizers/optimizer_registry.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/enum_table.hpp"
+#include "core/join.hpp"
+#include "core/schema.hpp"
+#include "tuner/jobs/table_reader.hpp"
+
+namespace quadtune {
+
+namespace {
+
+// ---- cuckoo search ---------------------------------------------------------------------
+
+void read_cuckoo(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : cuckoo_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.cuckoo);
+}
+
+std::optional<std::pair<std::string, std::string>> check_cuckoo(const OptimizerOptions& o) {
+  if (auto v = cuckoo_options_schema().first_violation(o.cuckoo)) return std::make_pair(v->key, v->message);
+  return std::nullopt;
+}
+
+std::optional<std::string> cuckoo_budget(const OptimizerOptions& o, const StopCriteria& b) {
+  if (b.max_evaluations > 0 && b.max_evaluations < o.cuckoo.nests)
+    return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
+           ": below one population of " + std::to_string(o.cuckoo.nests) + " nests";
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_cuckoo(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<CuckooSearch>(o.cuckoo, o.seed);
+}
+
+/// n + 2 n G after G generations (cuckoo_search.hpp), capped by max_evaluations.
+long cuckoo_planned(const OptimizerOptions& o, const StopCriteria& b) {
+  long plan = b.max_evaluations;
+  if (b.max_generations > 0) {
+    const long by_gen = o.cuckoo.nests * (1 + 2 * b.max_generations);
+    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
+  }
+  return plan;
+}
+
+// ---- CMA-ES ----------------------------------------------------------------------------
+
+void read_cmaes(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : cmaes_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.cmaes);
+}
+
+std::optional<std::pair<std::string, std::string>> check_cmaes(const OptimizerOptions& o) {
+  if (auto v = cmaes_options_schema().first_violation(o.cmaes)) return std::make_pair(v->key, v->message);
+  return std::nullopt;
+}
+
+std::optional<std::string> cmaes_budget(const OptimizerOptions& o, const StopCriteria& b) {
+  const int lambda = cmaes_first_lambda(o.cmaes, o.dim > 0 ? o.dim : 1);
+  if (b.max_evaluations > 0 && b.max_evaluations < lambda)
+    return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
+           ": below one CMA-ES generation of lambda = " + std::to_string(lambda) + " points";
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_cmaes(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<CmaesSearch>(o.cmaes, o.seed);
+}
+
+/// Whole generations: max_evaluations, or unknown (restarts change lambda).
+long cmaes_planned(const OptimizerOptions& o, const StopCriteria& b) {
+  long plan = b.max_evaluations;
+  if (b.max_generations > 0 && o.cmaes.restarts == CmaesRestarts::None) {
+    const long by_gen = static_cast<long>(cmaes_first_lambda(o.cmaes, o.dim > 0 ? o.dim : 1)) * b.max_generations;
+    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
+  }
+  return plan;
+}
+
+// ---- auto ------------------------------------------------------------------------------
+
+void read_nothing(const OptimizerEntry&, TableReader&, OptimizerOptions&) {}
+
+std::optional<std::pair<std::string, std::string>> check_auto(const OptimizerOptions& o) {
+  if (auto err = o.portfolio.validate()) return std::make_pair(std::string("algorithm"), *err);
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<AutoSearch>(o.portfolio, o.seed);
+}
+
+/// max_evaluations, or unknown (wall clock only).
+long auto_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
+
+// ---- NLopt -----------------------------------------------------------------------------
+
+void read_nlopt(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : nlopt_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.nlopt);
+}
+
+std::optional<std::pair<std::string, std::string>> check_nlopt(const OptimizerOptions& o) {
+  if (auto v = nlopt_options_schema().first_violation(o.nlopt)) return std::make_pair(v->key, v->message);
+  return std::nullopt;
+}
+
+std::unique_ptr<Optimizer> make_nlopt(const OptimizerEntry& e, const OptimizerOptions& o) {
+  return std::make_unique<NloptOptimizer>(e.name, o.nlopt, o.seed);
+}
+
+/// NLopt counts evaluations only: max_evaluations (maxeval) or unknown.
+long nlopt_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
+
+struct NloptDoc {
+  const char* name;
+  const char* doc;
+};
+constexpr NloptDoc kNloptDocs[] = {
+    {"GN_DIRECT", "DIRECT, global, deterministic (Jones et al. 1993)"},
+    {"GN_DIRECT_L", "DIRECT-L, locally biased DIRECT (Gablonsky & Kelley 2001)"},
+    {"GN_DIRECT_L_RAND", "DIRECT-L with randomized tie-breaking"},
+    {"GN_CRS2_LM", "controlled random search with local mutation (Kaelo & Ali 2006)"},
+    {"GN_ISRES", "improved stochastic ranking evolution strategy (Runarsson & Yao 2005)"},
+    {"GN_ESCH", "evolutionary algorithm (da Silva Santos et al. 2010)"},
+    {"GN_MLSL_LDS", "multi-level single-linkage on a low-discrepancy sequence, local_algorithm from each start"},
+    {"LN_SBPLX", "Subplex, Nelder-Mead on subspaces (Rowan 1990), from the base gains"},
+    {"LN_NELDERMEAD", "Nelder-Mead simplex, from the base gains"},
+    {"LN_BOBYQA", "BOBYQA quadratic model (Powell 2009), from the base gains"},
+    {"LN_COBYLA", "COBYLA linear approximations (Powell 1994), from the base gains"},
+    {"LN_PRAXIS", "principal-axis method (Brent 1972), from the base gains"},
+    {"LN_NEWUOA_BOUND", "NEWUOA with bounds (Powell 2004), from the base gains"},
+};
+
+std::vector<OptimizerEntry> build_registry() {
+  std::vector<OptimizerEntry> v;
+  v.push_back({"auto", {}, "auto",
+               "a portfolio: LN_SBPLX from the base gains, then BIPOP-CMA-ES from its best, the budget split "
+               "by dimension and size; docs/optimizers.md#auto",
+               {}, &read_nothing, &check_auto, nullptr, &make_auto, &auto_planned});
+  v.push_back({"csa", {"cuckoo"}, "cuckoo search",
+               "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",
+               {"nests", "pa", "beta", "alpha"}, &read_cuckoo, &check_cuckoo, &cuckoo_budget,
+               &make_cuckoo, &cuckoo_planned});
+  v.push_back({"cmaes", {"cma-es"}, "CMA-ES",
+               "CMA-ES with IPOP/BIPOP restarts and mirrored bounds (Hansen 2016), population-parallel; "
+               "docs/optimizers.md#cma-es",
+               {"sigma0", "lambda", "restarts", "max_restarts", "tol_fun", "tol_x"}, &read_cmaes, &check_cmaes,
+               &cmaes_budget, &make_cmaes, &cmaes_planned});
+  for (const std::string& name : nlopt_algorithm_names()) {
+    OptimizerEntry e;
+    e.name = name;
+    e.family = "NLopt";
+    for (const auto& d : kNloptDocs)
+      if (name == d.name) e.doc = std::string("NLopt ") + d.doc;
+    e.keys = {"xtol_rel", "ftol_rel"};
+    if (name == "GN_CRS2_LM" || name == "GN_ISRES" || name == "GN_ESCH" || name == "GN_MLSL_LDS")
+      e.keys.push_back("population");
+    if (name == "GN_MLSL_LDS") e.keys.push_back("local_algorithm");
+    e.read = &read_nlopt;
+    e.check = &check_nlopt;
+    e.make = &make_nlopt;
+    e.planned_evaluations = &nlopt_planned;
+    v.push_back(std::move(e));
+  }
+  return v;
+}
+
+/// Who reads `key`: "csa (cuckoo search)", "the NLopt algorithms", or a list of names.
+std::string owners_of(const std::string& key) {
+  std::vector<std::string> owners;
+  std::vector<std::string> families;
+  for (const auto& e : optimizer_registry()) {
+    if (!e.reads(key)) continue;
+    owners.push_back(e.name);
+    if (std::find(families.begin(), families.end(), e.family) == families.end()) families.push_back(e.family);
+  }
+  if (owners.size() == 1) {
+    const OptimizerEntry* e = find_optimizer(owners[0]);
+    return owners[0] + " (" + e->family + ")";
+  }
+  if (families.size() == 1) {
+    const long in_family = std::count_if(optimizer_registry().begin(), optimizer_registry().end(),
+                                         [&](const OptimizerEntry& e) { return e.family == families[0]; });
+    if (in_family == static_cast<long>(owners.size())) return "the " + families[0] + " algorithms";
+  }
+  return join(owners);
+}
+
+}  // namespace
+
+bool OptimizerEntry::reads(std::string_view key) const {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+std::optional<std::string> OptimizerOptions::validate() const {
+  if (auto err = cuckoo.validate()) return err;
+  if (auto err = cmaes.validate()) return err;
+  if (auto err = portfolio.validate()) return err;
+  return nlopt.validate();
+}
+
+const std::vector<OptimizerEntry>& optimizer_registry() {
+  static const std::vector<OptimizerEntry> r = build_registry();
+  return r;
+}
+
+const OptimizerEntry* find_optimizer(std::string_view name) {
+  for (const auto& e : optimizer_registry()) {
+    if (equal_ignoring_case(name, e.name)) return &e;
+    for (const auto& a : e.aliases)
+      if (equal_ignoring_case(name, a)) return &e;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> optimizer_names() {
+  std::vector<std::string> names;
+  for (const auto& e : optimizer_registry()) {
+    names.push_back(e.name);
+    names.insert(names.end(), e.aliases.begin(), e.aliases.end());
+  }
+  return names;
+}
+
+std::unique_ptr<Optimizer> make_optimizer(const std::string& algorithm, const OptimizerOptions& options) {
+  const OptimizerEntry* e = find_optimizer(algorithm);
+  if (!e) throw std::invalid_argument("algorithm = " + algorithm + ": expected one of " + join(optimizer_names()));
+  return e->make(*e, options);
+}
+
+long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
+                         const StopCriteria& budget) {
+  const OptimizerEntry* e = find_optimizer(algorithm);
+  return e ? e->planned_evaluations(options, budget) : 0;
+}
+
+std::string read_optimizer_table(TableReader& r, OptimizerOptions& options) {
+  const std::string name = r.string("algorithm").value_or("auto");
+  const OptimizerEntry* e = find_optimizer(name);
+  if (!e) {
+    std::vector<std::string> canonical;
+    for (const auto& x : optimizer_registry()) canonical.push_back(x.name);
+    r.fail(r.get("algorithm"), "algorithm",
+           "\"" + name + "\" is not offered; expected one of " + join(canonical));
+  }
+  e->read(*e, r, options);
+  for (const std::string& k : r.unasked()) {
+    const bool someone = std::any_of(optimizer_registry().begin(), optimizer_registry().end(),
+                                     [&](const OptimizerEntry& x) { return x.reads(k); });
+    if (someone)
+      r.fail(r.peek(k), k, "belongs to " + owners_of(k) + ", not " + e->name +
+                               "; remove it or choose an algorithm that reads it");
+  }
+  r.reject_unknown();
+  if (auto v = e->check(options)) r.fail_at(r.peek(v->first), v->second);
+  return e->name;
+}
+
+std::string optimizer_markdown() {
+  std::string out = "| key | type | default | allowed | read by | meaning |\n|---|---|---|---|---|---|\n";
+  std::vector<std::string> names;
+  for (const auto& e : optimizer_registry()) names.push_back("`" + e.name + "`");
+  out += "| `algorithm` | string | `\"auto\"` | " + join(names) +
+         " | | the optimizer (below); names ignore case, `\"cuckoo\"` = `\"csa\"`, `\"cma-es\"` = `\"cmaes\"` |\n";
+  const OptimizerOptions defaults;
+  auto rows = [&](const auto& schema, const auto& values) {
+    for (const auto& f : schema.fields) {
+      if (!f.in_file) continue;
+      std::string type = f.type == schema::Type::Integer                                   ? "integer"
+                         : f.type == schema::Type::String || f.type == schema::Type::Enum ? "string"
+                                                                                          : "number";
+      std::string allowed = f.type == schema::Type::String ? "" : f.constraint.text(f.type == schema::Type::Integer);
+      if (f.type == schema::Type::Enum) {
+        std::vector<std::string> names;
+        for (auto n : std::get<schema::EnumRef<std::decay_t<decltype(values)>>>(f.access).names())
+          names.push_back("`\"" + std::string(n) + "\"`");
+        allowed = join(names);
+      }
+      if (f.key == "local_algorithm") {
+        std::vector<std::string> loc;
+        for (const auto& n : nlopt_local_algorithm_names()) loc.push_back("`" + n + "`");
+        allowed = join(loc);
+      }
+      out += "| `" + std::string(f.key) + "` | " + type + " | `" + f.value_text(values, true) + "` | " +
+             allowed + " | " + owners_of(std::string(f.key)) + " | " + std::string(f.doc) + " |\n";
+    }
+  };
+  rows(cuckoo_options_schema(), defaults.cuckoo);
+  rows(cmaes_options_schema(), defaults.cmaes);
+  rows(nlopt_options_schema(), defaults.nlopt);
+  out += "\n| algorithm | meaning |\n|---|---|\n";
+  for (const auto& e : optimizer_registry()) out += "| `" + e.name + "` | " + e.doc + " |\n";
+  return out;
+}
+
+}  // namespace quadtune

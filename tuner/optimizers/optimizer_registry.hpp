@@ -1,0 +1,89 @@
+#pragma once
+// Every optimizer quadtune offers, in one table. An entry has its name and aliases, a doc
+// line, the [optimizer] keys it reads (from its options schema), a validation, a factory
+// and the evaluations it plans for a budget. The job reader, `optimize-test`, the optimizer
+// benchmark and the tuning run all go through it, so a new optimizer (CMA-ES, `auto`) is its
+// own file plus one entry in optimizer_registry.cpp (and its options member below).
+//
+// Names are matched ignoring ASCII case (the rule of core/enum_table.hpp); the canonical
+// name is what runs report. A key of [optimizer] that another entry reads is refused with
+// the entry it belongs to, so `pa = 7` under `algorithm = "LN_SBPLX"` is an error.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tuner/optimizers/auto_search.hpp"
+#include "tuner/optimizers/cma_es.hpp"
+#include "tuner/optimizers/cuckoo_search.hpp"
+#include "tuner/optimizers/nlopt_optimizer.hpp"
+#include "tuner/optimizers/optimizer.hpp"
+#include "tuner/optimizers/stop_criteria.hpp"
+
+namespace quadtune {
+
+class TableReader;
+
+/// The options of every optimizer; an entry reads and uses its own member.
+struct OptimizerOptions {
+  std::uint64_t seed = 1;  ///< the run's seed: the result is a function of it alone
+  int dim = 0;             ///< the problem's dimension when known (the job reader sets it), for budget checks
+  CuckooOptions cuckoo;
+  NloptOptions nlopt;
+  CmaesOptions cmaes;
+  AutoOptions portfolio;  ///< `auto` (no job-file keys: its rules are fixed and documented)
+
+  /// Validates every option set (whichever algorithm is chosen).
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+struct OptimizerEntry {
+  std::string name;                  ///< canonical: "csa", "LN_SBPLX"
+  std::vector<std::string> aliases;  ///< also accepted: "cuckoo"
+  std::string family;                ///< "cuckoo search", "NLopt": names the owner in messages
+  std::string doc;                   ///< one line for docs and --help
+  std::vector<std::string> keys;     ///< the [optimizer] keys it reads, besides `algorithm`
+
+  /// Reads `keys` from the [optimizer] table into the options (types checked).
+  void (*read)(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) = nullptr;
+  /// Its options' first violation: key (for the line) and message.
+  std::optional<std::pair<std::string, std::string>> (*check)(const OptimizerOptions& o) = nullptr;
+  /// A budget it cannot honour ("below one population"); nullopt when fine.
+  std::optional<std::string> (*check_budget)(const OptimizerOptions& o, const StopCriteria& b) = nullptr;
+  /// Builds it; throws std::invalid_argument for invalid options.
+  std::unique_ptr<Optimizer> (*make)(const OptimizerEntry& e, const OptimizerOptions& o) = nullptr;
+  /// Evaluations the run will take under the budget; 0 when unknown (wall clock only).
+  long (*planned_evaluations)(const OptimizerOptions& o, const StopCriteria& b) = nullptr;
+
+  [[nodiscard]] bool reads(std::string_view key) const;
+};
+
+/// auto, csa, cmaes, then the NLopt algorithms (nlopt_algorithm_names() order).
+[[nodiscard]] const std::vector<OptimizerEntry>& optimizer_registry();
+
+/// The entry named `name` or one of its aliases, ignoring ASCII case; null when none.
+[[nodiscard]] const OptimizerEntry* find_optimizer(std::string_view name);
+
+/// "csa, cuckoo, GN_DIRECT, ...": every name and alias, for messages.
+[[nodiscard]] std::vector<std::string> optimizer_names();
+
+/// Throws std::invalid_argument for an unknown name ("algorithm = foo: expected one of csa,
+/// cuckoo, GN_DIRECT, ...") or invalid options (their validate() message).
+[[nodiscard]] std::unique_ptr<Optimizer> make_optimizer(const std::string& algorithm,
+                                                        const OptimizerOptions& options);
+
+/// The evaluations a run of `algorithm` plans under `budget` (0 = unknown); unknown names give 0.
+[[nodiscard]] long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
+                                       const StopCriteria& budget);
+
+/// Reads the [optimizer] table: `algorithm` (default "auto") and the chosen entry's keys.
+/// A key another entry reads fails as "<file>:<line>:<col>: optimizer.<key>: belongs to
+/// <owner>, not <algorithm>"; others are unknown keys. Returns the canonical name.
+std::string read_optimizer_table(TableReader& r, OptimizerOptions& options);
+
+/// The docs/jobs.md table of [optimizer]: every key, its owner, default, allowed values.
+[[nodiscard]] std::string optimizer_markdown();
+
+}  // namespace quadtune
