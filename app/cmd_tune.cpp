@@ -40,13 +40,6 @@ struct TuneFlags {
   MpiFlags mpi;
 };
 
-/// Points per batch, which bounds the parallelism: a population, or 1 (NLopt).
-long batch_size(const JobSpec& job) {
-  if (job.algorithm == "csa") return job.optimizer.cuckoo.nests;
-  if (job.algorithm == "cmaes") return cmaes_first_lambda(job.optimizer.cmaes, job.space.dim());
-  return 1;  // NLopt; auto's local phase (its CMA-ES phase is shown in the plan)
-}
-
 std::string duration_text(double s) {
   std::ostringstream os;
   os << std::setprecision(3);
@@ -62,7 +55,12 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   TuningObjective objective(job, f.threads);
   const long cases = static_cast<long>(objective.case_set().size());
   const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
-  const long batch = batch_size(job);
+  // The phases of the run, each with the batch size that bounds its parallelism: one for every
+  // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
+  const std::vector<OptimizerPhase> phases =
+      planned_phases(job.algorithm, job.optimizer, job.space.dim(), job.budget);
+  // Points per batch of the first phase (auto: its local phase; its CMA-ES phase is in the plan).
+  const long batch = phases.front().batch;
   // The base gains, in the order of the job's free gains.
   Eigen::VectorXd base(job.space.dim());
   for (int i = 0; i < job.space.dim(); ++i) {
@@ -72,21 +70,6 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   }
   const Eigen::VectorXd unit = job.space.to_unit(base).cwiseMax(0.0).cwiseMin(1.0);
   const Eigen::VectorXd params = job.space.to_params(unit);
-  // The phases of the run, each with the batch size that bounds its parallelism: one for every
-  // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
-  struct Phase {
-    std::string what;
-    long evaluations;
-    long batch;
-  };
-  std::vector<Phase> phases;
-  if (job.algorithm == "auto") {
-    for (const AutoPhase& p : auto_plan(job.optimizer.portfolio, job.space.dim(), job.budget.max_evaluations))
-      phases.push_back({p.algorithm, p.evaluations,
-                        p.algorithm == "cmaes" ? cmaes_default_lambda(job.space.dim()) : 1L});
-  } else {
-    phases.push_back({job.algorithm, planned, batch});
-  }
   // Seconds per call of `once`, called until `min_calls` calls and >= 0.2 s (or 20 calls).
   const auto seconds_per_call = [](long min_calls, const auto& once) {
     long calls = 0;
@@ -107,7 +90,7 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   // of two scalar ones (docs/model.md#simulations-in-lanes): time a full lane batch as well, so
   // that a population phase is not estimated at the scalar price. 0: lanes off.
   double lane_batch_s = 0.0;  // one batch of kLaneWidth runs of one case
-  const bool population = std::any_of(phases.begin(), phases.end(), [](const Phase& p) { return p.batch > 1; });
+  const bool population = std::any_of(phases.begin(), phases.end(), [](const OptimizerPhase& p) { return p.batch > 1; });
   // One point's cases go to the lanes too, grouped by scenario (its draws share a setup): a
   // scenario of n >= 2 cases is ceil(n / kLaneWidth) lane batches; one of a single case, or one
   // the lanes refuse, runs its cases one at a time.
@@ -135,10 +118,10 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   std::cout << "quadtune tune --dry-run: " << job.name << " (nothing run, nothing written)\n"
             << "  algorithm    " << job.algorithm << ", seed " << job.seed << ", " << job.space.dim()
             << " free gains, batches of " << batch << "\n";
-  if (phases.size() > 1 || job.algorithm == "auto") {
+  if (phases.size() > 1) {
     std::vector<std::string> parts;
-    for (const Phase& p : phases)
-      parts.push_back(p.what + (p.evaluations > 0 ? " for " + std::to_string(p.evaluations) + " evaluations"
+    for (const OptimizerPhase& p : phases)
+      parts.push_back(p.algorithm + (p.evaluations > 0 ? " for " + std::to_string(p.evaluations) + " evaluations"
                                 : planned > 0       ? " for what the phase before leaves if it ends early"
                                                     : " until it ends") +
                       " (batches of " + std::to_string(p.batch) + ")");
@@ -151,7 +134,7 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   for (const std::string& line : outside) std::cout << "  lanes        " << line << "\n";
   if (planned > 0) {
     double est = 0.0;
-    for (const Phase& p : phases) {
+    for (const OptimizerPhase& p : phases) {
       if (p.batch > 1 && lane_batch_s > 0.0) {
         // Each generation: ceil(batch / kLaneWidth) lane batches per case, on the threads.
         const long rounds = ceil_div(ceil_div(p.batch, kLaneWidth) * cases, objective.threads());
@@ -230,13 +213,13 @@ int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backen
   std::cout << "quadtune tune: " << job.name << " finished: "
             << stop_reason_sentence(r.optimizer, job.budget) << "\n";
   // The held-out comparison with the base gains comes first: it says whether to fly them.
-  if (const auto verdict = verdict_of_summary(r.validation)) {
-    for (const std::string& l : verdict_lines(*verdict, "  validation  ", std::string(14, ' '), "  "))
+  if (r.validation) {
+    for (const std::string& l : verdict_lines(r.validation->verdict, "  validation  ", std::string(14, ' '), "  "))
       std::cout << l << "\n";
     std::cout << "              " << (r.out / "validation.html").string() << ", "
               << (r.out / "validation.json").string() << "\n";
-  } else if (r.validation.contains("error")) {
-    std::cout << "  validation  could not run: " << r.validation["error"].get<std::string>() << "\n";
+  } else if (r.validation_error) {
+    std::cout << "  validation  could not run: " << *r.validation_error << "\n";
   }
   std::cout << "  best cost   " << r.optimizer.best_cost << "  (base gains: " << r.base_cost << ", "
             << (r.base_cost > 0 ? 100.0 * (r.base_cost - r.optimizer.best_cost) / r.base_cost : 0.0)

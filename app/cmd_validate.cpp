@@ -81,9 +81,10 @@ int validate_loaded(const ValidateFlags& f, const JobFile& jf, ValidationExecuto
   if (ec) throw UsageError("--out = " + f.out + ": cannot create the directory: " + ec.message());
   write_validation(f.out, c);
 
-  const ValidationVerdict verdict = verdict_of(c);
+  const ValidationSummary summary = validation_summary(c);
+  const ValidationVerdict& verdict = summary.verdict;
   if (f.json) {
-    nlohmann::json j = validation_summary_json(c);
+    nlohmann::json j = to_json(summary);
     j["validation_json"] = (fs::path(f.out) / "validation.json").string();
     j["validation_html"] = (fs::path(f.out) / "validation.html").string();
     std::cout << j.dump(2) << "\n";

@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_jobs.hpp"
 #include "service/dashboard_routes.hpp"
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
@@ -27,11 +28,7 @@ constexpr long kHistoryRows = 100'000;
 constexpr int kCostsPerBatch = 10;
 
 std::string job_text(const std::string& name) {
-  return "name = \"" + name +
-         "\"\nseed = 3\n[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\n"
-         "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n[[scenarios]]\n"
-         "plant = \"nominal\"\n[optimizer]\nalgorithm = \"csa\"\nnests = 5\n"
-         "[budget]\nmax_generations = 10000\n";
+  return quadtune::bench::pc_p2p_t_job().name(name).seed(3).algorithm("csa").nests(5).max_generations(10000).toml();
 }
 
 // A store of kJobs jobs of every status, made in one transaction (a submit per job would

@@ -3,7 +3,9 @@
 // gains with eight noise seeds, one at a time (simulate) or as one batch (simulate_lanes) at
 // each instruction set, forced through Highway's own switch (hwy::SetSupportedTargetsForTest:
 // the process then sees a machine with that target as its best). A target this machine lacks
-// is skipped. Counter sims_per_s: simulations per second of wall time on one thread.
+// is skipped. Counter sims_per_s: simulations per second of wall time on one thread. The
+// "effects" cases are the perturbed plant with the rotor lag, a measurement delay and Dryden
+// turbulence on, each run with its own time constant, delay, gust intensity and gust seed.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -27,9 +29,16 @@ struct Eight {
   std::vector<LaneRun> runs;
 };
 
-Eight eight(ControllerKind kind, PlantCase plant) {
+enum class Plant { Nominal, Perturbed, Effects };
+
+Eight eight(ControllerKind kind, Plant plant) {
   Scenario s = p2p_t_nominal();
-  s.plant = plant;
+  s.plant = plant == Plant::Nominal ? PlantCase::Nominal : PlantCase::Perturbed;
+  if (plant == Plant::Effects) {
+    s.rotor_time_constant = 0.01;
+    s.measurement_delay = 0.001;
+    s.turbulence_w20 = 4.0;
+  }
   Eight e;
   e.setup = s.setup();
   const ControllerContext ctx{e.setup.nominal, e.setup.controller};
@@ -37,13 +46,22 @@ Eight eight(ControllerKind kind, PlantCase plant) {
     e.controllers.push_back(make_controller(paper_gains(kind), ctx));
     PlantSample smp = s.sample();
     smp.noise_seed = 1 + static_cast<std::uint64_t>(i);
+    if (plant == Plant::Effects) {
+      // Values the paper's gains fly with to the end (WC loses its margin beyond about 1 ms of
+      // delay, PC beyond about 50 ms of lag: docs/model.md), so that every lane runs 25 s.
+      const bool wc = kind == ControllerKind::WC;  // the most delay-sensitive of the four
+      smp.rotor_time_constant = wc ? 0.004 + 0.0005 * i : 0.01 + 0.001 * i;
+      smp.measurement_delay = wc ? 0.0 : 0.001 * (i % 2);
+      smp.turbulence_w20 = 1.0 + 0.5 * i;
+      smp.turbulence_seed = 100 + static_cast<std::uint64_t>(i);
+    }
     e.samples.push_back(smp);
   }
   for (int i = 0; i < kLaneWidth; ++i) e.runs.push_back({&e.controllers[i], &e.samples[i]});
   return e;
 }
 
-void BM_Scalar(benchmark::State& state, ControllerKind kind, PlantCase plant) {
+void BM_Scalar(benchmark::State& state, ControllerKind kind, Plant plant) {
   const Eight e = eight(kind, plant);
   for (auto _ : state)
     for (int i = 0; i < kLaneWidth; ++i)
@@ -62,7 +80,7 @@ std::int64_t machine_with_best(LaneTarget t) {
   }
 }
 
-void BM_Lanes(benchmark::State& state, ControllerKind kind, PlantCase plant, LaneTarget target) {
+void BM_Lanes(benchmark::State& state, ControllerKind kind, Plant plant, LaneTarget target) {
   hwy::SetSupportedTargetsForTest(0);  // the real machine
   if (lane_target_unavailable(target)) {
     state.SkipWithError("this machine lacks the target");
@@ -87,14 +105,14 @@ void BM_Lanes(benchmark::State& state, ControllerKind kind, PlantCase plant, Lan
 }
 
 #define QT_LANES_CASE(K, P, NAME)                                                               \
-  BENCHMARK_CAPTURE(BM_Scalar, NAME, ControllerKind::K, PlantCase::P)->Unit(benchmark::kMillisecond); \
-  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx512, ControllerKind::K, PlantCase::P, LaneTarget::Avx512)     \
+  BENCHMARK_CAPTURE(BM_Scalar, NAME, ControllerKind::K, Plant::P)->Unit(benchmark::kMillisecond); \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx512, ControllerKind::K, Plant::P, LaneTarget::Avx512)     \
       ->Unit(benchmark::kMillisecond);                                                          \
-  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx2, ControllerKind::K, PlantCase::P, LaneTarget::Avx2)         \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_avx2, ControllerKind::K, Plant::P, LaneTarget::Avx2)         \
       ->Unit(benchmark::kMillisecond);                                                          \
-  BENCHMARK_CAPTURE(BM_Lanes, NAME##_sse4, ControllerKind::K, PlantCase::P, LaneTarget::Sse4)         \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_sse4, ControllerKind::K, Plant::P, LaneTarget::Sse4)         \
       ->Unit(benchmark::kMillisecond);                                                          \
-  BENCHMARK_CAPTURE(BM_Lanes, NAME##_baseline, ControllerKind::K, PlantCase::P,                       \
+  BENCHMARK_CAPTURE(BM_Lanes, NAME##_baseline, ControllerKind::K, Plant::P,                       \
                     LaneTarget::Baseline)                                                       \
       ->Unit(benchmark::kMillisecond)
 
@@ -106,6 +124,10 @@ QT_LANES_CASE(PC, Perturbed, PC_perturbed);
 QT_LANES_CASE(WC, Perturbed, WC_perturbed);
 QT_LANES_CASE(MC, Perturbed, MC_perturbed);
 QT_LANES_CASE(SC, Perturbed, SC_perturbed);
+QT_LANES_CASE(PC, Effects, PC_effects);
+QT_LANES_CASE(WC, Effects, WC_effects);
+QT_LANES_CASE(MC, Effects, MC_effects);
+QT_LANES_CASE(SC, Effects, SC_effects);
 
 }  // namespace
 }  // namespace quadtune::bench

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "bench/bench_common.hpp"
+#include "bench/bench_jobs.hpp"
 #include "core/simd/lane_batch.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
@@ -17,34 +18,14 @@
 namespace quadtune::bench {
 namespace {
 
-constexpr const char* kJob = R"(
-name = "bench-population"
-seed = 1
-output = "runs/bench-population"
-
-[controller]
-kind = "pc"
-base_gains = "paper"
-
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-
-[[scenarios]]
-plant = "nominal"
-
-[optimizer]
-algorithm = "csa"
-
-[budget]
-max_evaluations = 30
-)";
+JobSpec population_job() {
+  return pc_p2p_t_job().name("bench-population").algorithm("csa").max_evaluations(30).spec("bench_population.toml");
+}
 
 
 /// One population of n candidates per iteration on `threads` threads.
 void evaluate_population(benchmark::State& state, int n, int threads) {
-  static const JobSpec job = parse_job_text(kJob, "bench_population.toml", ".");
+  static const JobSpec job = population_job();
   TuningObjective objective(job, threads);
   const std::vector<Eigen::VectorXd> points = bench::centre_candidates(n, job.space.dim());
   std::vector<double> costs;

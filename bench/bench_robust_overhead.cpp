@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "bench/bench_jobs.hpp"
 #include "tuner/evaluation/case_set.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
@@ -16,33 +17,19 @@
 namespace quadtune::bench {
 namespace {
 
-constexpr const char* kJob = R"(
-name = "bench-robust"
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-plant = "perturbed"
-[uncertainty]
-samples = 16
-seed = 3
-m = { dist = "uniform", rel = 0.2 }
-Ixx = { dist = "uniform", rel = 0.2 }
-Iyy = { dist = "uniform", rel = 0.2 }
-wind_x = { dist = "uniform", range = [-1, 1] }
-[objective]
-aggregate = "cvar"
-cvar_level = 0.75
-[budget]
-max_evaluations = 100
-)";
-
+// The perturbed plant crossed with 16 draws of mass, inertia and wind; CVaR of the worst quarter.
 const JobSpec& job() {
-  static const JobSpec j = parse_job_text(kJob, "bench_robust.toml", ".");
+  static const JobSpec j = pc_p2p_t_job()
+                               .name("bench-robust")
+                               .scenario("perturbed")
+                               .uncertainty(16, 3)
+                               .uniform("m", 0.2)
+                               .uniform("Ixx", 0.2)
+                               .uniform("Iyy", 0.2)
+                               .uniform_range("wind_x", -1, 1)
+                               .cvar(0.75)
+                               .max_evaluations(100)
+                               .spec("bench_robust.toml");
   return j;
 }
 

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Compare `quadtune simulate --json` of two builds over the runs a hot-path change must not move.
 
-usage: bench/equal_results.py BEFORE_QUADTUNE AFTER_QUADTUNE [--runs quick|full]
+usage: bench/equal_results.py BEFORE_QUADTUNE AFTER_QUADTUNE [--runs quick|full|nominal|effects]
 
 72 runs (full): 4 controllers x p2p/helix x NT/T x nominal/perturbed x default/paper profile,
-plus the untuned gains x nominal/perturbed with clipped actuators. Prints the largest relative
+plus the untuned gains x nominal/perturbed with clipped actuators. nominal: the 36 nominal ones.
+effects: 24 runs of the perturbed plant without noise, with a rotor lag, a delay or both
+(results that do not depend on the noise draws). Prints the largest relative
 difference of L, L_rms and the objective, of any numeric field, and the largest absolute one
 among fields below 1e-9 (rounding-level RMS errors); exits 1 if a status, step count or
 counter differs. `wall_s` is ignored.
@@ -18,14 +20,25 @@ from concurrent.futures import ThreadPoolExecutor
 
 def runs(kind):
     ctrls = ["pc", "wc", "mc", "sc"]
+    if kind == "effects":
+        # The effects whose results do not depend on the noise draws: the perturbed plant
+        # without noise, with the rotor lag, a delay, both.
+        for c, task, extra in itertools.product(
+                ctrls, ["p2p", "helix"], [["--rotor-tau=0.01"], ["--delay=0.001"], ["--rotor-tau=0.005", "--delay=0.001"]]):
+            yield [f"--controller={c}", f"--task={task}", "--traj=T", "--scenario=perturbed", "--noise=off", *extra]
+        return
     for c, task, traj, sc, prof in itertools.product(
             ctrls, ["p2p", "helix"], ["NT", "T"], ["nominal", "perturbed"], ["default", "paper"]):
         if kind == "quick" and (task, traj, prof) != ("p2p", "T", "default"):
             continue
+        if kind == "nominal" and sc != "nominal":
+            continue
         yield [f"--controller={c}", f"--task={task}", f"--traj={traj}", f"--scenario={sc}",
                f"--profile={prof}"]
-    if kind == "full":
+    if kind in ("full", "nominal"):
         for c, sc in itertools.product(ctrls, ["nominal", "perturbed"]):
+            if kind == "nominal" and sc != "nominal":
+                continue
             yield [f"--controller={c}", f"--gains=data/gains/untuned/{c}.json", "--actuator=clipped",
                    f"--scenario={sc}", "--traj=NT"]
 

@@ -1,6 +1,6 @@
 #pragma once
 // atan for the outer loops' attitude command, one code for double and for lanes
-// (core/simd/lanes.hpp), so that each lane gives the scalar path's bits on every target.
+// (core/lanes.hpp), so that each lane gives the scalar path's bits on every target.
 //
 // The algorithm and coefficients are fdlibm's s_atan.c (Sun Microsystems, 1993), error below
 // 1 ulp: |x| is reduced to |t| < 7/16 by one of four argument transforms chosen by interval,
@@ -16,9 +16,15 @@
 // x - x (s1 + s2) does, and odd symmetry is applied by negation (exact). It is to replace
 // std::atan, whose result depends on the C library; the two differ in the last bit for a
 // fraction of arguments (tests/core/atan_test.cpp).
+//
+// For float and Lanes<W, float> it is the same sequence in float (every constant is T(c), which
+// is c itself for double, so the double operations are unchanged), with the coefficients
+// rounded to float and atan's value at each interval's point split into a float hi and lo:
+// within 1 ulp of the correctly rounded atan, one ulp off for 5 % of arguments in
+// [7/16, 39/16) and under 0.5 % elsewhere (tests/core/lanes_float_test.cpp).
 #include <cmath>
 
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 
 namespace quadtune {
 
@@ -39,37 +45,48 @@ inline T atan_kernel(T x) {
   const MaskOf<T> i0 = a >= T(0.4375), i1 = a >= T(0.6875), i2 = a >= T(1.1875),
                   i3 = a >= T(2.4375);
   // num / den of the interval's transform (a / 1 below 7/16).
-  T num = select(i0, T(2.0 * a - one), a);
-  T den = select(i0, T(2.0 + a), one);
+  T num = select(i0, T(T(2.0) * a - one), a);
+  T den = select(i0, T(T(2.0) + a), one);
   num = select(i1, T(a - one), num);
   den = select(i1, T(a + one), den);
-  num = select(i2, T(a - 1.5), num);
-  den = select(i2, T(one + 1.5 * a), den);
+  num = select(i2, T(a - T(1.5)), num);
+  den = select(i2, T(one + T(1.5) * a), den);
   num = select(i3, T(-1.0), num);
   den = select(i3, a, den);
   const T t = num / den;
-  T hi = select(i0, T(atanhi[0]), zero), lo = select(i0, T(atanlo[0]), zero);
-  hi = select(i1, T(atanhi[1]), hi);
-  lo = select(i1, T(atanlo[1]), lo);
-  hi = select(i2, T(atanhi[2]), hi);
-  lo = select(i2, T(atanlo[2]), lo);
-  hi = select(i3, T(atanhi[3]), hi);
-  lo = select(i3, T(atanlo[3]), lo);
+  // atan of the interval's point as hi + lo in T's precision: hi rounded to S, and lo what
+  // that rounding dropped plus fdlibm's lo. For double that is fdlibm's pair bit for bit
+  // (hi - hi = 0); for float, lo carries the half ulp that float(hi) loses, which would
+  // otherwise put every third result beyond |x| = 7/16 an ulp off.
+  using S = decltype(lane(x, 0));
+  auto hi_of = [&](int k) { return T(static_cast<S>(atanhi[k])); };
+  auto lo_of = [&](int k) {
+    return T(static_cast<S>((atanhi[k] - static_cast<S>(atanhi[k])) + atanlo[k]));
+  };
+  T hi = select(i0, hi_of(0), zero), lo = select(i0, lo_of(0), zero);
+  hi = select(i1, hi_of(1), hi);
+  lo = select(i1, lo_of(1), lo);
+  hi = select(i2, hi_of(2), hi);
+  lo = select(i2, lo_of(2), lo);
+  hi = select(i3, hi_of(3), hi);
+  lo = select(i3, lo_of(3), lo);
 
   const T z = t * t, w = z * z;
-  const T s1 = z * (aT0 + w * (aT2 + w * (aT4 + w * (aT6 + w * (aT8 + w * aT10)))));
-  const T s2 = w * (aT1 + w * (aT3 + w * (aT5 + w * (aT7 + w * aT9))));
+  const T s1 =
+      z * (T(aT0) + w * (T(aT2) + w * (T(aT4) + w * (T(aT6) + w * (T(aT8) + w * T(aT10))))));
+  const T s2 = w * (T(aT1) + w * (T(aT3) + w * (T(aT5) + w * (T(aT7) + w * T(aT9)))));
   const T r = hi - ((t * (s1 + s2) - lo) - t);
   // |x| < 2^-27 (and +-0): atan x = x, as fdlibm returns; NaN propagates through r.
   return select(a < T(0x1p-27), x, select(x < zero, T(-r), r));
 }
 
-/// The closed loop's atan: the kernel above for double and for lanes alike (the C library's
-/// atan picks its code by the CPU at run time, and differs from this in the last bit for a
-/// fraction of arguments, tests/core/atan_test.cpp).
+/// The closed loop's atan: the kernel above for double, float and their lanes alike (the C
+/// library's atan picks its code by the CPU at run time, and differs from this in the last bit
+/// for a fraction of arguments, tests/core/atan_test.cpp).
 inline double atan_of(double x) { return atan_kernel(x); }
-template <int W>
-inline Lanes<W> atan_of(Lanes<W> x) {
+inline float atan_of(float x) { return atan_kernel(x); }
+template <int W, class S>
+inline Lanes<W, S> atan_of(Lanes<W, S> x) {
   return atan_kernel(x);
 }
 

@@ -18,7 +18,7 @@
 #include "core/rotor_lag.hpp"
 #include "core/rotor_mixer.hpp"
 #include "core/sim_setup.hpp"
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 #include "core/simulation.hpp"
 #include "trajgen/reference.hpp"
 
@@ -46,14 +46,14 @@ struct StageInfoOf {
   ActuatorOutputOf<T> act;
   Vec4Of<T> currents = Vec4Of<T>::Zero();
   T Pm = 0.0, Pe = 0.0;
-  Vec4Of<T> rotor_target = Vec4Of<T>::Zero();  ///< rotor lag: the w^2 the rotors are driven toward
+  Vec4Of<T> rotor_target = Vec4Of<T>::Zero();  ///< rotor lag: the w^2 (or w) the rotors are driven toward
 };
 
 /// kLag: the rotor lag's four states are part of the ODE (a different state size, so a
 /// different instantiation: the run without them is today's code, unchanged).
 ///
 /// Controller is a controller over the number type T = Controller::Number: double for one run,
-/// Lanes<W> for W runs in lockstep (core/simd/lanes.hpp). Everything per run (the true
+/// Lanes<W> for W runs in lockstep (core/lanes.hpp). Everything per run (the true
 /// vehicle, the wind, the rotor time constant, the noise, the gains inside the controller) is
 /// of type T; everything the setup fixes (the reference, the switches, the nominal model) is
 /// shared.
@@ -66,10 +66,10 @@ class ClosedLoop {
   using SimState = Eigen::Matrix<T, kLag ? sim_index::size_rotor_lag : sim_index::size, 1>;
   using StageInfo = StageInfoOf<T>;
 
-  /// wind_I is the sample's wind (ignored without drag); inv_tau is 1 / the rotor time
-  /// constant (only with the lag).
+  /// wind_I is the sample's wind (ignored without drag); inv_tau and inv_tau_down are 1 / the
+  /// rotor time constants (only with the lag; the squared-speed lag reads inv_tau alone).
   ClosedLoop(const SimSetup& s, const QuadParamsOf<T>& truth, const V3& wind_I, const T& inv_tau,
-             const Controller& c)
+             const T& inv_tau_down, const Controller& c)
       : s_(s),
         c_(c),
         truth_(truth),
@@ -78,7 +78,9 @@ class ClosedLoop {
         task_(*s.reference),
         feedforward_(s.feedforward == FeedForward::Full),
         delayed_(s.terms.delay),
-        inv_tau_(kLag ? inv_tau : T(0.0)) {}
+        speed_lag_(s.terms.rotor_lag_state == RotorLagState::Speed),
+        inv_tau_(kLag ? inv_tau : T(0.0)),
+        inv_tau_down_(kLag ? inv_tau_down : T(0.0)) {}
 
   double duration() const { return task_.duration(); }
 
@@ -157,12 +159,19 @@ class ClosedLoop {
     [[maybe_unused]] Vec4Of<T> rotor_dot;
     if constexpr (kLag) {
       // The rotors are driven toward the commanded w^2 (unclipped in the ideal mode, as the
-      // ideal mode applies the command itself; clipped in the clipped mode) and the plant
-      // receives the wrench of the lagged w^2. Feasibility still judges the command.
+      // ideal mode applies the command itself; clipped in the clipped mode), or toward its
+      // speeds, and the plant receives the wrench of the lagged rotors. Feasibility still
+      // judges the command.
       const Vec4Of<T> lag = x.template segment<4>(sim_index::rotor_w_sq);
       rotor_target = rotor_lag_target(truth_, s_.actuator, out.command, act);
-      rotor_dot = rotor_lag_rate(rotor_target, lag, inv_tau_);
-      apply_rotor_lag(truth_, s_.actuator, lag, act);
+      if (speed_lag_) {
+        rotor_target = rotor_speed_target(rotor_target);
+        rotor_dot = rotor_speed_lag_rate(rotor_target, lag, inv_tau_, inv_tau_down_);
+        apply_rotor_speed_lag(truth_, s_.actuator, lag, act);
+      } else {
+        rotor_dot = rotor_lag_rate(rotor_target, lag, inv_tau_);
+        apply_rotor_lag(truth_, s_.actuator, lag, act);
+      }
     }
     const RigidStateDerivativeOf<T> d = plant_.derivative(rs, act.applied, act.w, trig);
 
@@ -228,7 +237,9 @@ class ClosedLoop {
   V3 noise_eta_ = V3::Zero();
   Mask noisy_attitude_{};
   bool delayed_ = false;
+  bool speed_lag_ = false;
   T inv_tau_ = 0.0;
+  T inv_tau_down_ = 0.0;
   MeasurementOf<T> held_y_;
   EulerTrigOf<T> held_trig_{V3(V3::Zero())};
 };

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "core/params.hpp"
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -26,7 +26,7 @@ struct Schema;
 
 /// What the controller sees (docs/model.md#4-simulation): noisy pose, true velocity and body rates;
 /// eta_dot = W(eta_true)^-1 zeta computed by the simulation from the true attitude.
-/// T is double for one simulation, Lanes<W> for W in lockstep (core/simd/lanes.hpp).
+/// T is double for one simulation, Lanes<W> for W in lockstep (core/lanes.hpp).
 template <class T>
 struct MeasurementOf {
   Vec3Of<T> r_I = Vec3Of<T>::Zero();

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 
 namespace quadtune {
 
@@ -38,7 +38,7 @@ struct CostOptions {
 [[nodiscard]] const schema::Schema<CostOptions>& cost_options_schema();
 
 /// The running integrals at some time t (all from 0 to t).
-/// T is double, or Lanes<W> for W runs (core/simd/lanes.hpp).
+/// T is double, or Lanes<W> for W runs (core/lanes.hpp).
 template <class T>
 struct CostIntegralsOf {
   T tracking = 0.0;  ///< int t ||r~|| dt [m s^2]

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/rng.hpp"
+
 namespace quadtune {
 
 namespace {
@@ -74,19 +76,20 @@ DrydenParameters dryden_parameters(const DrydenOptions& o) {
   return p;
 }
 
+namespace {
+
 // Companion form of H(s) = K beta (beta + sqrt(3) s) / (s + beta)^2, beta = V / L, driven by
 // unit-intensity white noise n:  x1' = x2,  x2' = -beta^2 x1 - 2 beta x2 + n,
 // y = K (beta^2 x1 + sqrt(3) beta x2). Its stationary covariance is diagonal,
 // P = diag(1 / (4 beta^3), 1 / (4 beta)), so var y = K^2 beta and K = sigma / sqrt(beta).
-DrydenTurbulence::Second DrydenTurbulence::make_second(double sigma, double L, double V,
-                                                       double dt) {
-  Second f;
+DrydenCoefficients::Second make_second(double sigma, double L, double V, double dt) {
+  DrydenCoefficients::Second f;
   const double beta = V / L;
   const double K = sigma / std::sqrt(beta);
   f.c1 = K * beta * beta;
   f.c2 = K * std::sqrt(3.0) * beta;
-  f.p11 = 1.0 / (4.0 * beta * beta * beta);
-  f.p22 = 1.0 / (4.0 * beta);
+  f.sd1 = std::sqrt(1.0 / (4.0 * beta * beta * beta));
+  f.sd2 = std::sqrt(1.0 / (4.0 * beta));
   // Double pole: e^{A dt} = e^{-beta dt} (I + (A + beta I) dt).
   const double e = std::exp(-beta * dt);
   f.phi[0][0] = e * (1.0 + beta * dt);
@@ -109,57 +112,23 @@ DrydenTurbulence::Second DrydenTurbulence::make_second(double sigma, double L, d
   return f;
 }
 
-void DrydenTurbulence::start(Second& f, Rng& rng) {
-  f.x1 = std::sqrt(f.p11) * rng.normal();
-  f.x2 = std::sqrt(f.p22) * rng.normal();
-}
+}  // namespace
 
-double DrydenTurbulence::advance(Second& f, Rng& rng) {
-  const double n1 = rng.normal();
-  const double n2 = rng.normal();
-  const double x1 = f.phi[0][0] * f.x1 + f.phi[0][1] * f.x2 + f.chol[0][0] * n1;
-  const double x2 = f.phi[1][0] * f.x1 + f.phi[1][1] * f.x2 + f.chol[1][0] * n1 + f.chol[1][1] * n2;
-  f.x1 = x1;
-  f.x2 = x2;
-  return f.c1 * f.x1 + f.c2 * f.x2;
-}
-
-DrydenTurbulence::DrydenTurbulence(const DrydenOptions& options) : options_(options) {
-  if (auto err = options_.validate()) throw std::invalid_argument(*err);
-  params_ = dryden_parameters(options_);
-  const double V = params_.airspeed;
-  a_u_ = std::exp(-V * options_.dt / params_.L_u);
+DrydenCoefficients dryden_coefficients(const DrydenOptions& options) {
+  if (auto err = options.validate()) throw std::invalid_argument(*err);
+  DrydenCoefficients c;
+  c.params = dryden_parameters(options);
+  const DrydenParameters& p = c.params;
+  const double V = p.airspeed;
+  c.a_u = std::exp(-V * options.dt / p.L_u);
   // sqrt(1 - a^2) through expm1: exact stationary variance even when a is within 1e-6 of 1.
-  b_u_ = params_.sigma_u * std::sqrt(-std::expm1(-2.0 * V * options_.dt / params_.L_u));
-  v_ = make_second(params_.sigma_v, params_.L_v, V, options_.dt);
-  w_ = make_second(params_.sigma_w, params_.L_w, V, options_.dt);
-  cos_h_ = std::cos(options_.heading);
-  sin_h_ = std::sin(options_.heading);
-  reset();
-}
-
-void DrydenTurbulence::reset() {
-  rng_u_.reseed(derive_seed(options_.seed, {kDrydenStream, 0}));
-  rng_v_.reseed(derive_seed(options_.seed, {kDrydenStream, 1}));
-  rng_w_.reseed(derive_seed(options_.seed, {kDrydenStream, 2}));
-  k_ = 0;
-  u_ = params_.sigma_u * rng_u_.normal();
-  start(v_, rng_v_);
-  start(w_, rng_w_);
-  uvw_ = Vec3(u_, v_.c1 * v_.x1 + v_.c2 * v_.x2, w_.c1 * w_.x1 + w_.c2 * w_.x2);
-  update_output();
-}
-
-void DrydenTurbulence::step() {
-  u_ = a_u_ * u_ + b_u_ * rng_u_.normal();
-  uvw_ = Vec3(u_, advance(v_, rng_v_), advance(w_, rng_w_));
-  ++k_;
-  update_output();
-}
-
-void DrydenTurbulence::update_output() {
-  gust_I_ = Vec3(cos_h_ * uvw_.x() - sin_h_ * uvw_.y(), sin_h_ * uvw_.x() + cos_h_ * uvw_.y(),
-                 uvw_.z());
+  c.b_u = p.sigma_u * std::sqrt(-std::expm1(-2.0 * V * options.dt / p.L_u));
+  c.v = make_second(p.sigma_v, p.L_v, V, options.dt);
+  c.w = make_second(p.sigma_w, p.L_w, V, options.dt);
+  c.cos_h = std::cos(options.heading);
+  c.sin_h = std::sin(options.heading);
+  for (std::uint64_t j = 0; j < 3; ++j) c.seed[j] = derive_seed(options.seed, {kDrydenStream, j});
+  return c;
 }
 
 }  // namespace quadtune

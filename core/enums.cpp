@@ -56,6 +56,17 @@ const EnumTable<ActuatorMode>& actuator_table() {
   return t;
 }
 
+const EnumTable<RotorLagState>& rotor_lag_state_table() {
+  static const EnumTable<RotorLagState> t({
+      {RotorLagState::SquaredSpeed, "squared_speed",
+       "d(w^2)/dt = (w_cmd^2 - w^2) / rotor_time_constant: the wrench lags linearly"},
+      {RotorLagState::Speed, "speed",
+       "dw/dt = (w_cmd - w) / tau, tau = rotor_time_constant speeding up, "
+       "rotor_time_constant_down slowing down"},
+  });
+  return t;
+}
+
 const EnumTable<IntegratorMethod>& integrator_table() {
   static const EnumTable<IntegratorMethod> t(
       {

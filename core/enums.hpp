@@ -18,6 +18,7 @@ namespace quadtune {
 [[nodiscard]] const EnumTable<Profile>& profile_table();
 [[nodiscard]] const EnumTable<FeedForward>& feedforward_table();
 [[nodiscard]] const EnumTable<ActuatorMode>& actuator_table();
+[[nodiscard]] const EnumTable<RotorLagState>& rotor_lag_state_table();
 [[nodiscard]] const EnumTable<IntegratorMethod>& integrator_table();
 [[nodiscard]] const EnumTable<ElectricalTerm>& electrical_term_table();
 [[nodiscard]] const EnumTable<Objective>& objective_table();

@@ -7,11 +7,14 @@
 #include <system_error>
 #include <nlohmann/json.hpp>
 
+#include "core/controllers/any_controller.hpp"
 #include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"
 #include "core/enums.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
+#include "core/scenario.hpp"
+#include "core/simulation.hpp"
 
 namespace quadtune {
 
@@ -164,6 +167,17 @@ GainSet paper_gains(ControllerKind kind) {
       "reduction analysis, ISA Transactions, doi:10.1016/j.isatra.2019.08.045: published "
       "tuned gains";
   return make_gain_set(kind, controller_traits(kind).paper_gains(), "paper", kSource);
+}
+
+AnyController make_controller(const GainSet& g, const ControllerContext& context) {
+  return make_controller(g.controller, ordered_gain_values(g), context);
+}
+
+RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink) {
+  const SimSetup setup = scenario.setup();  // validates
+  const AnyController controller =
+      make_controller(gains, ControllerContext{setup.nominal, setup.controller});
+  return simulate(setup, scenario.sample(), controller, sink);
 }
 
 }  // namespace quadtune

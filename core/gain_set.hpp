@@ -15,9 +15,15 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/controllers/any_controller_fwd.hpp"
 #include "core/controllers/controller_kind.hpp"
 
 namespace quadtune {
+
+struct ControllerContext;
+struct RunSummary;
+struct Scenario;
+class SampleSink;
 
 inline constexpr std::string_view kGainSetSchema = "quadtune-gains/1";
 
@@ -65,5 +71,16 @@ void write_gain_set(const std::filesystem::path& file, const GainSet& g);
 
 /// The paper's tuned gains (the Gains structs' defaults); equal to data/gains/paper/*.json.
 GainSet paper_gains(ControllerKind kind);
+
+/// The controller of `g.controller` with the gains looked up by name (any order); the
+/// controller layer's make_controller(kind, values, context) takes them in vector order.
+/// Throws std::invalid_argument when a gain is missing, unknown or invalid, or the context
+/// is invalid. (Include core/controllers/any_controller.hpp to use the result.)
+AnyController make_controller(const GainSet& g, const ControllerContext& context);
+
+/// One run as a user describes it (core/simulation.hpp has the run itself): validates the
+/// scenario and the gains (std::invalid_argument), then runs simulate(scenario.setup(),
+/// scenario.sample(), controller). (Include core/simulation.hpp to use the result.)
+RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink = nullptr);
 
 }  // namespace quadtune

@@ -13,7 +13,7 @@ template <class S>
 struct Schema;
 }
 
-/// T is double for one vehicle, Lanes<W> for W of them (the lane path, core/simd/lanes.hpp).
+/// T is double for one vehicle, Lanes<W> for W of them (the lane path, core/lanes.hpp).
 template <class T>
 struct QuadParamsOf {
   T m = 0.285;        ///< mass [kg]

@@ -14,7 +14,7 @@
 
 namespace quadtune {
 
-/// T is double for one simulation, Lanes<W> for W in lockstep (core/simd/lanes.hpp).
+/// T is double for one simulation, Lanes<W> for W in lockstep (core/lanes.hpp).
 template <class T>
 struct PlantOptionsOf {
   bool aero_drag = false;                 ///< f_aero, tau_aero on (perturbed cases)

@@ -19,6 +19,8 @@ std::optional<std::string> PlantSample::validate() const {
     return bad("noise_variance", noise_variance, "must be a finite number >= 0");
   if (!(rotor_time_constant >= 0.0) || !std::isfinite(rotor_time_constant))
     return bad("rotor_time_constant", rotor_time_constant, "must be a finite number >= 0 [s]");
+  if (!(rotor_time_constant_down >= 0.0) || !std::isfinite(rotor_time_constant_down))
+    return bad("rotor_time_constant_down", rotor_time_constant_down, "must be a finite number >= 0 [s]");
   if (!(measurement_delay >= 0.0) || !(measurement_delay <= kMaxMeasurementDelay))
     return bad("measurement_delay", measurement_delay, "must lie in [0, 0.1] s");
   if (!(turbulence_w20 >= 0.0) || !std::isfinite(turbulence_w20))

@@ -22,8 +22,12 @@ struct PlantSample {
   Vec3 wind_I = Vec3::Zero();        ///< constant wind [m/s]; acts through drag
   std::uint64_t noise_seed = 1;      ///< measurement-noise stream
   double noise_variance = 1e-6;      ///< of x, y, z [m^2] and phi, theta, psi [rad^2]
-  /// Rotor lag: the time constant of d(w^2)/dt = (w_cmd^2 - w^2) / tau [s] (term rotor_lag).
+  /// Rotor lag (term rotor_lag): the time constant of d(w^2)/dt = (w_cmd^2 - w^2) / tau, or of
+  /// the speed lag while a rotor speeds up [s] (docs/model.md#rotor-lag).
   double rotor_time_constant = 0.0;
+  /// The speed lag's time constant while a rotor slows down [s]; 0: rotor_time_constant (the
+  /// squared-speed lag has one time constant and ignores this).
+  double rotor_time_constant_down = 0.0;
   /// Delay of the measured position, velocity, attitude and rates [s], rounded to whole
   /// steps; at most kMaxMeasurementDelay (term delay).
   double measurement_delay = 0.0;
@@ -35,6 +39,11 @@ struct PlantSample {
   Vec3 initial_attitude_offset = Vec3::Zero();  ///< (phi, theta, psi) [rad]
 
   [[nodiscard]] std::optional<std::string> validate() const;
+
+  /// The time constant of a rotor slowing down under the speed lag.
+  [[nodiscard]] double rotor_time_constant_slowing() const {
+    return rotor_time_constant_down > 0.0 ? rotor_time_constant_down : rotor_time_constant;
+  }
 
   /// The Dryden model this sample's gusts come from, sampled every dt
   /// (docs/model.md#dryden-turbulence): W20, the seed, the mean wind's heading, the airspeed

@@ -1,10 +1,10 @@
 #pragma once
 // Sums, dot products and norms of the hot loop's small vectors, written out in one fixed order.
 // Eigen reduces a double vector in the order of its SIMD packets and a vector of any other
-// scalar in another order; the lane path (core/simd/lanes.hpp) needs every lane to add in the
+// scalar in another order; the lane path (core/lanes.hpp) needs every lane to add in the
 // scalar path's order, so both use these. The order is the one Eigen's SSE2 packets give for
 // doubles (pairs first), which the scalar results were computed with.
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {

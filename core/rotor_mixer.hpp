@@ -11,7 +11,7 @@
 
 #include "core/params.hpp"
 #include "core/reductions.hpp"
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {

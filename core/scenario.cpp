@@ -24,6 +24,7 @@ DisturbanceTerms Scenario::terms() const {
   // A zero variance is no noise: the run then takes the noise-free path exactly.
   t.noise = noise.enabled.value_or(p) && noise.variance > 0.0;
   t.rotor_lag = rotor_time_constant > 0.0;
+  t.rotor_lag_state = rotor_lag_state;
   t.delay = measurement_delay > 0.0;
   t.turbulence = turbulence_w20 > 0.0;
   return t;
@@ -55,6 +56,7 @@ PlantSample Scenario::sample() const {
   p.noise_seed = seed;
   p.noise_variance = noise.variance;
   p.rotor_time_constant = rotor_time_constant;
+  p.rotor_time_constant_down = rotor_time_constant_down;
   p.measurement_delay = measurement_delay;
   p.turbulence_w20 = turbulence_w20;
   p.turbulence_seed = turbulence_seed.value_or(seed);

@@ -58,6 +58,8 @@ struct Scenario {
   /// Effects the paper's plant does not have (docs/model.md); each is on when its magnitude
   /// is > 0, and off (today's plant, bit for bit) at the default 0.
   double rotor_time_constant = 0.0;       ///< first-order rotor lag tau_m [s]; >= step when on
+  RotorLagState rotor_lag_state = RotorLagState::SquaredSpeed;  ///< what the lag acts on
+  double rotor_time_constant_down = 0.0;  ///< speed lag while slowing [s]; 0: rotor_time_constant
   double measurement_delay = 0.0;         ///< delay of the measurements [s], in [0, 0.1]
   double turbulence_w20 = 0.0;            ///< Dryden turbulence W20 [m/s]; needs drag on
   std::optional<std::uint64_t> turbulence_seed;  ///< gust stream; unset: `seed`

@@ -76,6 +76,15 @@ std::optional<schema::Violation> scenario_rules(const Scenario& s, const schema:
     return sc.violation(s, "rotor_time_constant",
                         "must be 0 (instant rotors) or >= the step " + format_number(s.step) +
                             ": a faster lag is a stiff state the fixed-step integrators cannot follow");
+  if (s.rotor_time_constant_down > 0.0 && s.rotor_lag_state != RotorLagState::Speed)
+    return sc.violation(s, "rotor_time_constant_down",
+                        "belongs to the speed lag; set rotor_lag = \"speed\" (the squared-speed "
+                        "lag has one time constant)");
+  if (s.rotor_time_constant_down > 0.0 && !(s.rotor_time_constant_down >= s.step))
+    return sc.violation(s, "rotor_time_constant_down",
+                        "must be 0 (the same as rotor_time_constant) or >= the step " +
+                            format_number(s.step) +
+                            ": a faster lag is a stiff state the fixed-step integrators cannot follow");
   for (int i = 0; i < 2; ++i)
     if (!(std::abs(s.initial_attitude_offset[i]) < kPi / 2.0))
       return sc.violation(s, "initial_attitude_offset", "roll and pitch must be in (-pi/2, pi/2)");
@@ -127,9 +136,24 @@ const schema::Schema<Scenario>& scenario_entry_schema() {
                                   "drag = true)")
               .in_json(Json::WhenSet),
           number("rotor_time_constant", &S::rotor_time_constant, non_negative(), "s",
-                 "first-order lag of the rotors' squared speeds; 0 = instant rotors "
-                 "(docs/model.md#rotor-lag)")
+                 "first-order lag of the rotors (of their speeds while speeding up with "
+                 "`rotor_lag = \"speed\"`); 0 = instant rotors (docs/model.md#rotor-lag)")
               .docs("", "0, or >= `[simulation] step`")
+              .in_json(Json::WhenSet),
+          enumeration<S, RotorLagState>("rotor_lag", [](S& x) -> RotorLagState& { return x.rotor_lag_state; },
+                                        &rotor_lag_state_table,
+                                        "what the rotor lag acts on (docs/model.md#rotor-lag); refused "
+                                        "without `rotor_time_constant`")
+              .only_when([](const S& x) { return x.rotor_time_constant > 0.0; },
+                         "chooses the rotor lag's form, which is off in this scenario (set "
+                         "rotor_time_constant > 0)")
+              .in_json(Json::WhenSet),
+          number("rotor_time_constant_down", &S::rotor_time_constant_down, non_negative(), "s",
+                 "the speed lag's time constant while a rotor slows down; 0 = "
+                 "`rotor_time_constant` (docs/model.md#rotor-lag)")
+              .docs("", "0, or >= `[simulation] step`")
+              .only_when([](const S& x) { return x.rotor_lag_state == RotorLagState::Speed; },
+                         "belongs to the speed lag (set rotor_lag = \"speed\")")
               .in_json(Json::WhenSet),
           number("measurement_delay", &S::measurement_delay,
                  in_range({0.0, true}, {kMaxMeasurementDelay, true}), "s",

@@ -8,7 +8,8 @@
 
 namespace quadtune::schema {
 
-/// Adds the `json` fields of `s` to `j` (Json::WhenSet ones only when set or non-zero).
+/// Adds the `json` fields of `s` to `j` (Json::WhenSet ones only when set, non-zero or, for an
+/// enum, not the default).
 template <class S>
 void add_to_json(const Schema<S>& schema, const S& s, nlohmann::json& j) {
   S& m = const_cast<S&>(s);
@@ -20,7 +21,9 @@ void add_to_json(const Schema<S>& schema, const S& s, nlohmann::json& j) {
         [&](const auto& r) {
           using R = std::decay_t<decltype(r)>;
           if constexpr (std::is_same_v<R, EnumRef<S>>) {
-            j[name] = r.name_of(s);
+            // WhenSet: only a value other than the struct's default (a record without the
+            // feature reads as before the feature existed).
+            if (always || r.name_of(s) != r.name_of(S{})) j[name] = r.name_of(s);
           } else if constexpr (std::is_same_v<R, std::monostate>) {
             // a Custom field has no value to write
           } else {

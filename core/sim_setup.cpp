@@ -40,6 +40,12 @@ std::optional<std::string> SimSetup::validate_sample(const PlantSample& p) const
            ": must be >= the step (" + format_number(step) +
            " s) when the rotor lag is on; a faster lag is a stiff state the fixed-step "
            "integrators cannot follow (docs/model.md#rotor-lag)";
+  if (terms.rotor_lag && terms.rotor_lag_state == RotorLagState::Speed &&
+      !(p.rotor_time_constant_slowing() >= step))
+    return "sample.rotor_time_constant_down = " + format_number(p.rotor_time_constant_slowing()) +
+           ": must be >= the step (" + format_number(step) +
+           " s) when the rotor lag is on; a faster lag is a stiff state the fixed-step "
+           "integrators cannot follow (docs/model.md#rotor-lag)";
   if (terms.turbulence)
     if (auto e = p.turbulence_options(step).validate()) return e;
   return std::nullopt;

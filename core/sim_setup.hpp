@@ -15,6 +15,7 @@
 #include "core/integrators/integrator.hpp"
 #include "core/params.hpp"
 #include "core/plant_sample.hpp"
+#include "core/rotor_lag.hpp"
 #include "core/rotor_mixer.hpp"
 #include "trajgen/task.hpp"
 
@@ -33,9 +34,11 @@ struct DisturbanceTerms {
   bool drag = false;        ///< aerodynamic drag force and torque, with the sample's wind
   bool gyroscopic = false;  ///< rotor gyroscopic torque
   bool noise = false;       ///< measurement noise on position and attitude
-  /// First-order lag of the rotors' squared speeds, time constant from the sample; adds four
-  /// states to the ODE (docs/model.md#rotor-lag).
+  /// First-order lag of the rotors, time constants from the sample; adds four states to the
+  /// ODE (docs/model.md#rotor-lag).
   bool rotor_lag = false;
+  /// What the lag acts on: the squared speeds (one time constant) or the speeds (up and down).
+  RotorLagState rotor_lag_state = RotorLagState::SquaredSpeed;
   /// The controller sees the grid sample of the sample's delay ago, held over the step's
   /// stages (docs/model.md#measurement-delay).
   bool delay = false;

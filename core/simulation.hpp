@@ -101,16 +101,10 @@ struct RunSummary {
   double wall_s = 0.0;
 };
 
-struct GainSet;
-
 /// Runs one closed-loop simulation: the hot path. Nothing is validated here: a SimSetup from
 /// Scenario::setup(), a PlantSample that passed validate() and a controller that its
 /// constructor checked are what it expects (a tuner validates each once, not per run).
 RunSummary simulate(const SimSetup& setup, const PlantSample& sample,
                     const AnyController& controller, SampleSink* sink = nullptr);
-
-/// One run as a user describes it: validates the scenario and the gains (std::invalid_argument),
-/// then runs simulate(scenario.setup(), scenario.sample(), controller).
-RunSummary simulate(const Scenario& scenario, const GainSet& gains, SampleSink* sink = nullptr);
 
 }  // namespace quadtune

@@ -11,7 +11,7 @@ using Vec4 = Eigen::Matrix<double, 4, 1>;
 using Mat3 = Eigen::Matrix<double, 3, 3>;
 using Mat4 = Eigen::Matrix<double, 4, 4>;
 
-// The same over a number type T: double for one simulation, Lanes<W> (core/simd/lanes.hpp)
+// The same over a number type T: double for one simulation, Lanes<W> (core/lanes.hpp)
 // for W simulations in lockstep. The hot loop is written once over T.
 template <class T>
 using Vec2Of = Eigen::Matrix<T, 2, 1>;

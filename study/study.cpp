@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "study/study_jobs.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/jobs/run_directory.hpp"
@@ -97,26 +98,11 @@ std::uint64_t draws_seed(const StudyOptions& o, int index) {
   return o.seed * 1000 + 200 + 2 * static_cast<std::uint64_t>(index);
 }
 
-/// The tuning job of one (profile, controller, task), as a job file a user can rerun alone.
+/// The tuning job of one (profile, controller, task), as a job file a user can rerun alone
+/// (study/study_jobs.hpp).
 std::string job_text(const StudyOptions& o, const std::string& profile, ControllerKind c, TaskKind t,
-                     std::uint64_t seed, int repeat = 1) {
-  std::ostringstream os;
-  os << "# quadtune reproduce: tuning of " << controller_kind_label(c) << " on " << task_kind_name(t)
-     << "-T, " << profile << " profile" << (o.quick ? " (quick budget)" : "");
-  if (repeat > 1) os << ", optimizer seed " << repeat << " of " << o.seeds;
-  os << ".\n"
-     << "# Rerun alone with: quadtune tune <this file> --out DIR\n"
-     << "name = \"" << job_name(profile, c, t) << repeat_suffix(repeat) << "\"\n"
-     << "seed = " << seed << "\n\n"
-     << "[controller]\nkind = \"" << controller_kind_name(c) << "\"\n"
-     << "base_gains = \"../gains/untuned/" << controller_kind_name(c) << ".json\"\n\n"
-     << "[task]\nkind = \"" << task_kind_name(t) << "\"\ntraj = \"T\"\nprofile = \"" << profile << "\"\n\n"
-     << "[[scenarios]]\nplant = \"nominal\"\n\n"
-     << "[optimizer]\nalgorithm = \"csa\"\nnests = " << o.nests << "\npa = " << o.pa << "\n\n"
-     << "[budget]\nmax_generations = " << o.effective_generations() << "\n\n"
-     << "# The study scores every gain set on its own cases; no per-tuning validation.\n"
-     << "[validation]\nruns = 0\n";
-  return os.str();
+                     const GainSet& untuned, std::uint64_t seed, int repeat = 1) {
+  return study_tg_job_text(o, {profile, c, t, job_name(profile, c, t) + repeat_suffix(repeat), seed, repeat, untuned});
 }
 
 /// Evaluations of a TG tuning: cuckoo search scores its nests, then two candidates per nest
@@ -126,66 +112,20 @@ long tg_evaluations(const StudyOptions& o) { return o.nests + 2L * o.nests * o.e
 /// TG's job with algorithm = "auto" at TG's evaluation count (TG-A): the same problem, the
 /// same start, another optimizer.
 std::string auto_job_text(const StudyOptions& o, const std::string& profile, ControllerKind c, TaskKind t,
-                          std::uint64_t seed, int repeat) {
-  std::string text = job_text(o, profile, c, t, seed, repeat);
-  auto swap = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    if (at == std::string::npos) throw std::logic_error("auto_job_text: no " + from);
-    text.replace(at, from.size(), to);
-  };
-  // A table's lines, up to the blank line that ends it.
-  auto table = [&](const std::string& header) {
-    const std::size_t at = text.find(header);
-    if (at == std::string::npos) throw std::logic_error("auto_job_text: no " + header);
-    return text.substr(at, text.find("\n\n", at) - at);
-  };
-  swap("# quadtune reproduce: tuning of", "# quadtune reproduce: tuning by auto (TG-A, the comparison) of");
-  swap("name = \"" + job_name(profile, c, t) + repeat_suffix(repeat) + "\"",
-       "name = \"" + job_name(profile, c, t) + "-auto" + repeat_suffix(repeat) + "\"");
-  swap(table("[optimizer]\n"), "[optimizer]\nalgorithm = \"auto\"");
-  swap(table("[budget]\n"), "[budget]\nmax_evaluations = " + std::to_string(tg_evaluations(o)));
-  return text;
+                          const GainSet& untuned, std::uint64_t seed, int repeat) {
+  return study_auto_job_text(
+      o, {profile, c, t, job_name(profile, c, t) + "-auto" + repeat_suffix(repeat), seed, repeat, untuned},
+      tg_evaluations(o));
 }
 
-/// The robust tuning job (TG-R) of one (profile, controller, task): the paper's perturbed
-/// scenario (TG-P's: drag, gyroscopic torque, sensor noise) crossed with robust_draws draws of
-/// the true vehicle and a constant wind, whose mass and inertia range (+-25 %) contains the
-/// paper's x1.2; CVaR of the worst quarter; Theorem 1 for PC. Its [validation] seed is the
-/// held-out draw every gain set of this controller and task is validated on.
+/// The robust tuning job (TG-R) of one (profile, controller, task); its [validation] seed is
+/// the held-out draw every gain set of this controller and task is validated on.
 std::string robust_job_text(const StudyOptions& o, const std::string& profile, ControllerKind c,
-                            TaskKind t, int index, int repeat) {
-  const std::uint64_t u = draws_seed(o, index);
-  std::ostringstream os;
-  os << "# quadtune reproduce: robust tuning (TG-R) of " << controller_kind_label(c) << " on "
-     << task_kind_name(t) << "-T, " << profile << " profile" << (o.quick ? " (quick budget)" : "");
-  if (repeat > 1) os << ", optimizer seed " << repeat << " of " << o.seeds;
-  os << ".\n"
-     << "# The paper's perturbed plant crossed with " << o.robust_draws
-     << " draws of the true vehicle and a wind (docs/reproduce.md#robustness).\n"
-     << "# Rerun alone with: quadtune tune <this file> --out DIR\n"
-     << "name = \"" << job_name(profile, c, t) << "-robust" << repeat_suffix(repeat) << "\"\n"
-     << "seed = " << tgr_seed(o, index, repeat) << "\n\n"
-     << "[controller]\nkind = \"" << controller_kind_name(c) << "\"\n"
-     << "base_gains = \"../gains/untuned/" << controller_kind_name(c) << ".json\"\n\n"
-     << "[task]\nkind = \"" << task_kind_name(t) << "\"\ntraj = \"T\"\nprofile = \"" << profile << "\"\n\n"
-     << "[[scenarios]]\nlabel = \"perturbed\"\nplant = \"perturbed\"\nseed = " << o.seed << "\n\n"
-     << "[uncertainty]\nsamples = " << o.robust_draws << "\nseed = " << u << "\n"
-     << "m = { dist = \"uniform\", rel = 0.25 }\n"
-     << "Ixx = { dist = \"uniform\", rel = 0.25 }\n"
-     << "Iyy = { dist = \"uniform\", rel = 0.25 }\n"
-     << "Izz = { dist = \"uniform\", rel = 0.25 }\n"
-     << "b = { dist = \"normal\", rel_sd = 0.05 }\n"
-     << "k1e = { dist = \"uniform\", rel = 0.5 }\n"
-     << "wind_x = { dist = \"uniform\", range = [-1.5, 1.5] }\n"
-     << "wind_y = { dist = \"uniform\", range = [-1.5, 1.5] }\n\n"
-     << "[objective]\naggregate = \"cvar\"\ncvar_level = 0.75\n\n";
-  // At the drawn masses only, as when the committed study was made (docs/reproduce.md).
-  if (c == ControllerKind::PC) os << "[constraints]\ntheorem1 = true\ntheorem1_mass_range = false\n\n";
-  os << "[optimizer]\nalgorithm = \"csa\"\nnests = " << o.nests << "\npa = " << o.pa << "\n\n"
-     << "[budget]\nmax_evaluations = " << o.effective_robust_evaluations() << "\n\n"
-     << "# The study validates every gain set on the same held-out draw (this seed); none here.\n"
-     << "[validation]\nruns = 0\nseed = " << (u + 1) << "\n";
-  return os.str();
+                            TaskKind t, const GainSet& untuned, int index, int repeat) {
+  return study_robust_job_text(o,
+                               {profile, c, t, job_name(profile, c, t) + "-robust" + repeat_suffix(repeat),
+                                tgr_seed(o, index, repeat), repeat, untuned},
+                               draws_seed(o, index));
 }
 
 TuningRecord load_record(const fs::path& run_dir) {
@@ -281,16 +221,17 @@ bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::str
 }
 
 ValidationRecord read_validation_record(const fs::path& dir) {
-  const nlohmann::json j = nlohmann::json::parse(read_text(dir / "validation.json"));
+  const ValidationSummary summary = read_validation_summary(dir / "validation.json");
+  const ValidationFigures& f = summary.verdict.gains;
   ValidationRecord v;
-  v.runs = j.at("runs").get<std::size_t>();
-  v.failures = j.at("failures").get<std::size_t>();
-  v.completed = j.at("completed").get<std::size_t>();
-  v.failure_upper_95 = j.at("failure_upper_95").get<double>();
-  if (!j.at("median_L").is_null()) v.median_L = j.at("median_L").get<double>();
-  if (!j.at("worst_L").is_null()) v.worst_L = j.at("worst_L").get<double>();
-  v.infeasible_fraction = j.at("infeasible_fraction").get<double>();
-  v.seed = j.at("seed").get<std::uint64_t>();
+  v.runs = f.runs;
+  v.failures = f.failures;
+  v.completed = f.completed;
+  v.failure_upper_95 = f.failure_upper_95;
+  v.median_L = f.median_L;
+  v.worst_L = f.worst_L;
+  v.infeasible_fraction = f.infeasible_fraction;
+  v.seed = summary.seed;
   v.dir = dir;
   return v;
 }
@@ -394,18 +335,19 @@ StudyResult run_study(const StudyOptions& o) {
   // TG with the first seed: the study as it always was; then its repeats; then TG-A; then TG-R.
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots)
-      if (!tune(s, repeat, "TG", "", job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+      if (!tune(s, repeat, "TG", "",
+                job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
                 "tuning", repeat == 1 ? res.tunings : res.repeats))
         return stopped();
   for (int repeat = 1; repeat <= o.seeds && o.compare_auto; ++repeat)
     for (const StudySlot& s : slots)
       if (!tune(s, repeat, "TG-A", "-auto",
-                auto_job_text(o, s.profile, s.controller, s.task, tg_seed(o, s.index, repeat), repeat),
+                auto_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
                 "tuning by auto (TG-A) of", res.auto_tunings))
         return stopped();
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots)
-      if (robust_slot(s) && !tune(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, s.index, repeat),
+      if (robust_slot(s) && !tune(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), s.index, repeat),
                                   "robust tuning (TG-R) of", res.robust))
         return stopped();
 

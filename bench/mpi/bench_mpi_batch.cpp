@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "bench/bench_common.hpp"
+#include "bench/bench_jobs.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/mpi_backend.hpp"
 #include "tuner/evaluation/thread_backend.hpp"
@@ -34,23 +35,7 @@ namespace {
 
 using namespace quadtune;
 
-constexpr const char* kJob = R"(
-name = "bench-mpi"
-seed = 1
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-plant = "nominal"
-[optimizer]
-algorithm = "csa"
-[budget]
-max_evaluations = 64
-)";
+std::string mpi_job_text() { return bench::pc_p2p_t_job().name("bench-mpi").algorithm("csa").max_evaluations(64).toml(); }
 
 double now_s() {
   using namespace std::chrono;
@@ -112,7 +97,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
   }
-  const JobSpec job = parse_job_text(kJob, "bench_mpi_batch.toml", ".");
+  const std::string job_text = mpi_job_text();
+  const JobSpec job = parse_job_text(job_text, "bench_mpi_batch.toml", ".");
   // A ping-pong of one chunk's two messages (the request, 24 bytes; the result of 8 pairs,
   // 8 outcomes of 40 bytes + 32) between ranks 0 and 1, before the back-end starts: the message
   // part of a chunk's latency. The minimum is the machine's; the median shows the load.
@@ -149,7 +135,7 @@ int main(int argc, char** argv) {
 
   std::vector<MpiRankInfo> ranks(static_cast<std::size_t>(size), MpiRankInfo{1, "local"});
   MpiBackend backend(comm, ranks, 1, MpiBackendOptions{});
-  backend.begin_job(job, kJob);
+  backend.begin_job(job, job_text);
   backend.run(candidates, cases, reference);  // warm-up (first-touch, lane dispatch)
   backend.reset_stats();
   std::vector<double> batch_s;

@@ -3,14 +3,8 @@
 #include <type_traits>
 
 #include "core/controllers/controller_traits.hpp"
-#include "core/gain_set.hpp"
 
 namespace quadtune {
-
-AnyController make_controller(const GainSet& gains, const ControllerContext& context) {
-  const Eigen::VectorXd v = ordered_gain_values(gains);
-  return make_controller(gains.controller, v, context);
-}
 
 AnyController make_controller(ControllerKind kind, const Eigen::VectorXd& values,
                               const ControllerContext& context) {

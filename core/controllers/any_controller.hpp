@@ -1,11 +1,13 @@
 #pragma once
 // One of the four controllers, chosen at run time without virtual calls: the simulation
-// std::visit's once and runs its loop on the concrete type.
+// std::visit's once and runs its loop on the concrete type. A gain set (core/gain_set.hpp)
+// becomes one through its own make_controller there.
 #include <variant>
 
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/any_controller_fwd.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/controllers/mc_controller.hpp"
 #include "core/controllers/pc_controller.hpp"
@@ -14,16 +16,8 @@
 
 namespace quadtune {
 
-struct GainSet;
-
-using AnyController = std::variant<PcController, WcController, McController, ScController>;
-
-/// The controller of `gains.controller` with the gains looked up by name (any order).
-/// Throws std::invalid_argument when a gain is missing, unknown or invalid, or the context
-/// is invalid.
-AnyController make_controller(const GainSet& gains, const ControllerContext& context);
-
 /// The tuner's form: `values` in the order of the Gains struct's names().
+/// Throws std::invalid_argument for a wrong count or an invalid gain, or an invalid context.
 AnyController make_controller(ControllerKind kind, const Eigen::VectorXd& values,
                               const ControllerContext& context);
 

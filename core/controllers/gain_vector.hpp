@@ -2,9 +2,9 @@
 // What the four Gains structs share: their flat (name, value) form for the tuner and the
 // gain-set files and the check that every gain is a finite number >= 0 (messages use
 // core/format.hpp, the shortest text that reads back to the same double). Each Gains struct
-// describes itself once, in a GainTable (its .cpp), and names(), to_vector(), from_vector()
-// and validate() are read off that table, so a gain cannot be named in one place and
-// forgotten in another.
+// describes itself once, in a GainTable (its controller's .cpp), and names(), docs(),
+// to_vector(), from_vector() and validate() (GainsBase) are read off that table, so a gain
+// cannot be named in one place and forgotten in another.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -15,7 +15,6 @@
 
 #include <Eigen/Core>
 
-#include "core/controller.hpp"
 #include "core/format.hpp"
 
 namespace quadtune {
@@ -38,36 +37,34 @@ struct GainField {
 
 /// A Gains struct's gains in the order of its flat vector.
 template <class Gains, class Vec, std::size_t N>
-struct GainTable {
-  std::string_view prefix;  ///< "pc": starts every message
-  std::array<GainField<Gains, Vec>, N> fields;
-
-  constexpr std::array<std::string_view, N> names() const {
-    std::array<std::string_view, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = fields[i].name;
-    return out;
+class GainTable {
+ public:
+  /// `prefix` ("pc") starts every message.
+  constexpr GainTable(std::string_view prefix, const std::array<GainField<Gains, Vec>, N>& fields)
+      : prefix_(prefix), fields_(fields) {
+    for (std::size_t i = 0; i < N; ++i) {
+      names_[i] = fields[i].name;
+      docs_[i] = fields[i].doc;
+    }
   }
 
-  constexpr std::array<std::string_view, N> docs() const {
-    std::array<std::string_view, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = fields[i].doc;
-    return out;
-  }
+  constexpr const std::array<std::string_view, N>& names() const { return names_; }
+  constexpr const std::array<std::string_view, N>& docs() const { return docs_; }
 
   /// Every component of every member named exactly once; with sizeof(Gains) == N doubles
   /// (checked next to each table) no component is left out either.
   constexpr bool covers_each_component_once() const {
     for (std::size_t i = 0; i < N; ++i) {
-      if (fields[i].index < 0 || fields[i].index >= Vec::SizeAtCompileTime) return false;
+      if (fields_[i].index < 0 || fields_[i].index >= Vec::SizeAtCompileTime) return false;
       for (std::size_t j = 0; j < i; ++j)
-        if (fields[j].member == fields[i].member && fields[j].index == fields[i].index)
+        if (fields_[j].member == fields_[i].member && fields_[j].index == fields_[i].index)
           return false;
     }
     return true;
   }
 
   double get(const Gains& g, std::size_t i) const {
-    return (g.*(fields[i].member))[fields[i].index];
+    return (g.*(fields_[i].member))[fields_[i].index];
   }
 
   Eigen::VectorXd to_vector(const Gains& g) const {
@@ -78,10 +75,10 @@ struct GainTable {
 
   /// Throws std::invalid_argument when v.size() != N.
   Gains from_vector(const Eigen::VectorXd& v) const {
-    require_gain_count(prefix, N, v);
+    require_gain_count(prefix_, N, v);
     Gains g;
     for (std::size_t i = 0; i < N; ++i)
-      (g.*(fields[i].member))[fields[i].index] = v[static_cast<Eigen::Index>(i)];
+      (g.*(fields_[i].member))[fields_[i].index] = v[static_cast<Eigen::Index>(i)];
     return g;
   }
 
@@ -90,29 +87,55 @@ struct GainTable {
     for (std::size_t i = 0; i < N; ++i) {
       const double x = get(g, i);
       if (!(std::isfinite(x) && x >= 0.0))
-        return std::string(prefix) + "." + std::string(fields[i].name) + " = " +
+        return std::string(prefix_) + "." + std::string(fields_[i].name) + " = " +
                format_number(x) + ": must be a finite number >= 0";
     }
     return std::nullopt;
   }
+
+ private:
+  std::string_view prefix_;
+  std::array<GainField<Gains, Vec>, N> fields_;
+  std::array<std::string_view, N> names_{};
+  std::array<std::string_view, N> docs_{};
 };
 
-}  // namespace quadtune
+/// The argument by which GainsBase finds a Gains struct's table: each controller header
+/// declares `const GainTable<G, ...>& gain_table(GainsTag<G>)` for its G = XxGainsOf<double>
+/// and its .cpp defines it, so argument-dependent lookup finds the one of each struct.
+template <class Gains>
+struct GainsTag {};
 
-namespace quadtune {
+/// What every Gains struct offers besides its members, read off its table. A Gains struct
+/// derives from GainsBase<itself, N>: an empty base, so the members keep their offsets and the
+/// struct stays N numbers in a row (the lane kernels copy it member by member). Only the
+/// struct of doubles has a table; on a struct of lanes (W candidates' gains side by side) only
+/// `size` and paper() exist, and a call of the others does not compile.
+template <class Gains, std::size_t N>
+struct GainsBase {
+  static constexpr std::size_t size = N;
+
+  /// The gain names (the gain-set keys) in the order of to_vector().
+  static const std::array<std::string_view, N>& names() { return table().names(); }
+  /// What each gain is, with its unit; same order.
+  static const std::array<std::string_view, N>& docs() { return table().docs(); }
+  /// The paper's tuned gains: the members' defaults.
+  static Gains paper() { return Gains{}; }
+
+  Eigen::VectorXd to_vector() const { return table().to_vector(self()); }
+  /// Throws std::invalid_argument when v.size() != size.
+  static Gains from_vector(const Eigen::VectorXd& v) { return table().from_vector(v); }
+  /// "pc.kp_x = -1: must be a finite number >= 0" for the first bad gain, or nullopt.
+  [[nodiscard]] std::optional<std::string> validate() const { return table().validate(self()); }
+
+ private:
+  static const auto& table() { return gain_table(GainsTag<Gains>{}); }
+  const Gains& self() const { return static_cast<const Gains&>(*this); }
+};
 
 /// Throws std::invalid_argument with the message of a failed validate().
 inline void throw_if_invalid(const std::optional<std::string>& error) {
   if (error) throw std::invalid_argument(*error);
-}
-
-/// What every controller's constructor checks: its gains, then the shared options and the
-/// nominal model it believes in.
-inline void check_controller_inputs(const std::optional<std::string>& gains_error,
-                                    const ControllerContext& context) {
-  throw_if_invalid(gains_error);
-  throw_if_invalid(context.options.validate());
-  throw_if_invalid(context.nominal.validate());
 }
 
 }  // namespace quadtune

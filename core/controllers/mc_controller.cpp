@@ -1,11 +1,6 @@
 #include "core/controllers/mc_controller.hpp"
 
-#include <cmath>
-
-#include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
-#include "core/controllers/outer_loop.hpp"
-#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -36,22 +31,9 @@ constexpr GainTable<McGains, Vec3, McGains::size> kTable{
       {"kdo_psi", &McGains::kdo, 2, kDo}}}};
 static_assert(kTable.covers_each_component_once() &&
               sizeof(McGains) == sizeof(double) * McGains::size);
-constexpr auto kNames = kTable.names();
-constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
-template <>
-const std::array<std::string_view, McGains::size>& McGains::names() { return kNames; }
-template <>
-const std::array<std::string_view, McGains::size>& McGains::docs() { return kDocs; }
-template <>
-Eigen::VectorXd McGains::to_vector() const { return kTable.to_vector(*this); }
-template <>
-McGains McGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
-template <>
-std::optional<std::string> McGains::validate() const { return kTable.validate(*this); }
-
-
+const GainTable<McGains, Vec3, McGains::size>& gain_table(GainsTag<McGains>) { return kTable; }
 
 }  // namespace quadtune

@@ -9,84 +9,46 @@
 //   tau_bar  = I^ (eta_d_ddot + KpoM e_o + KioM xi_eta + KdoM e_o_dot)
 // The attitude law is scaled by I^ [assumption, docs/controllers.md: read without it, the published
 // gains put a pole near -38000 rad/s].
-#include <array>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <type_traits>
-
-#include <Eigen/Core>
-
 #include "core/controller.hpp"
+#include "core/controllers/controller_base.hpp"
 #include "core/controllers/gain_vector.hpp"
 #include "core/controllers/outer_loop.hpp"
-#include "core/reductions.hpp"
-#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
+#include "core/reductions.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
 namespace quadtune {
 
-/// Diagonal gains of MC; the defaults are the paper's tuned values.
+/// Diagonal gains of MC; the defaults are the paper's tuned values. Vector order (names()):
+/// kp_x kp_y kp_z ki_x ki_y ki_z kd_x kd_y kd_z kpo_phi kpo_theta kpo_psi kio_phi kio_theta
+/// kio_psi kdo_phi kdo_theta kdo_psi.
 template <class T>
-struct McGainsOf {
+struct McGainsOf : GainsBase<McGainsOf<T>, 18> {
   Vec3Of<T> kp = Vec3Of<T>(19.7999, 9.4806, 28.5796);      ///< KpM [1/s^2]
   Vec3Of<T> ki = Vec3Of<T>(0.1024, 0.095, 0.0921);         ///< KiM [1/s^3]
   Vec3Of<T> kd = Vec3Of<T>(10.7832, 10.1723, 32.632);      ///< KdM [1/s]
   Vec3Of<T> kpo = Vec3Of<T>(2018.5, 4733.5, 282.335);      ///< KpoM [1/s^2]
   Vec3Of<T> kio = Vec3Of<T>(0.1038, 0.1013, 5.0128);       ///< KioM [1/s^3]
   Vec3Of<T> kdo = Vec3Of<T>(88.9676, 195.9768, 108.8706);  ///< KdoM [1/s]
-
-  static constexpr std::size_t size = 18;
-  /// kp_x kp_y kp_z ki_x ki_y ki_z kd_x kd_y kd_z kpo_phi kpo_theta kpo_psi
-  /// kio_phi kio_theta kio_psi kdo_phi kdo_theta kdo_psi — the order of to_vector().
-  static const std::array<std::string_view, size>& names();
-  /// What each gain is, with its unit; same order.
-  static const std::array<std::string_view, size>& docs();
-  static McGainsOf paper() { return McGainsOf{}; }
-
-  Eigen::VectorXd to_vector() const;
-  /// Throws std::invalid_argument when v.size() != 18.
-  static McGainsOf from_vector(const Eigen::VectorXd& v);
-
-  [[nodiscard]] std::optional<std::string> validate() const;
 };
 using McGains = McGainsOf<double>;
-template <> const std::array<std::string_view, McGains::size>& McGains::names();
-template <> const std::array<std::string_view, McGains::size>& McGains::docs();
-template <> Eigen::VectorXd McGains::to_vector() const;
-template <> McGains McGains::from_vector(const Eigen::VectorXd& v);
-template <> std::optional<std::string> McGains::validate() const;
+/// MC's gain table (mc_controller.cpp).
+const GainTable<McGains, Vec3, McGains::size>& gain_table(GainsTag<McGains>);
 
 template <class T>
-class McControllerOf {
+class McControllerOf : public ControllerBase<McControllerOf<T>, McGainsOf, T, ControllerKind::MC> {
+  using Base = ControllerBase<McControllerOf<T>, McGainsOf, T, ControllerKind::MC>;
+
  public:
-  using Gains = McGainsOf<T>;
-  using Number = T;
-  static constexpr ControllerKind kind = ControllerKind::MC;
-
-  /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
-  McControllerOf(const Gains& gains, const ControllerContext& context)
-      : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
-  }
-
-  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
-                                const ControllerStateOf<T>& s) const {
-    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
-  }
-  /// The same with sin/cos of y.eta already taken (core/controller.hpp).
+  using Base::Base;
+  using Base::compute;
+  /// The law, with sin/cos of y.eta already taken (core/controller.hpp).
   ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
                                 const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const Gains& gains() const { return g_; }
-  const ControllerContext& context() const { return ctx_; }
-
  private:
-  Gains g_;
-  ControllerContext ctx_;
-  Mat3 I_hat_;
+  using Base::g_, Base::ctx_, Base::I_hat_;
 };
 
 using McController = McControllerOf<double>;

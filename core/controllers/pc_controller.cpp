@@ -1,12 +1,6 @@
 #include "core/controllers/pc_controller.hpp"
 
-#include <algorithm>
-#include <cmath>
-
-#include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
-#include "core/controllers/outer_loop.hpp"
-#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -34,20 +28,9 @@ constexpr GainTable<PcGains, Vec3, PcGains::size> kTable{
       {"k_psi", &PcGains::k, 2, kK}}}};
 static_assert(kTable.covers_each_component_once() &&
               sizeof(PcGains) == sizeof(double) * PcGains::size);
-constexpr auto kNames = kTable.names();
-constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
-template <>
-const std::array<std::string_view, PcGains::size>& PcGains::names() { return kNames; }
-template <>
-const std::array<std::string_view, PcGains::size>& PcGains::docs() { return kDocs; }
-template <>
-Eigen::VectorXd PcGains::to_vector() const { return kTable.to_vector(*this); }
-template <>
-PcGains PcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
-template <>
-std::optional<std::string> PcGains::validate() const { return kTable.validate(*this); }
+const GainTable<PcGains, Vec3, PcGains::size>& gain_table(GainsTag<PcGains>) { return kTable; }
 
 }  // namespace quadtune

@@ -16,54 +16,31 @@
 //   tau_o   = M^_o(eta) (eta_d_ddot + Lambda eta~_dot) + C^_o(eta, eta_dot) (eta_d_dot + Lambda eta~) + K s
 //   tau_bar = W(eta)^-T tau_o
 // with M^_o, C^_o at the measured eta and eta_dot (C_o from the Christoffel symbols).
-#include <array>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <type_traits>
-
-#include <Eigen/Core>
-
 #include "core/controller.hpp"
+#include "core/controllers/controller_base.hpp"
 #include "core/controllers/gain_vector.hpp"
 #include "core/controllers/outer_loop.hpp"
-#include "core/reductions.hpp"
-#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
+#include "core/reductions.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
 namespace quadtune {
 
 /// Diagonal gains of PC; the defaults are the paper's tuned values. T is double, or Lanes<W>
-/// for W candidates' gains side by side (core/simd/lanes.hpp).
+/// for W candidates' gains side by side (core/lanes.hpp). Vector order (names()): kp_x kp_y
+/// kp_z kd_x kd_y kd_z ki_x ki_y ki_z lambda_phi lambda_theta lambda_psi k_phi k_theta k_psi.
 template <class T>
-struct PcGainsOf {
+struct PcGainsOf : GainsBase<PcGainsOf<T>, 15> {
   Vec3Of<T> kp = Vec3Of<T>(9.3026, 5.4638, 13.6632);      ///< position P [N/m]
   Vec3Of<T> kd = Vec3Of<T>(6.3434, 6.3917, 6.4503);       ///< position D [N s/m]
   Vec3Of<T> ki = Vec3Of<T>(0.0926, 0.0197, 0.0959);       ///< position I [N/(m s)]
   Vec3Of<T> lambda = Vec3Of<T>(21.2403, 19.8394, 10.8302);///< sliding-surface slope [1/s]
   Vec3Of<T> k = Vec3Of<T>(0.4723, 0.4801, 2.3441);        ///< surface gain [N m s/rad]
-
-  static constexpr std::size_t size = 15;
-  /// kp_x kp_y kp_z kd_x kd_y kd_z ki_x ki_y ki_z lambda_phi lambda_theta lambda_psi
-  /// k_phi k_theta k_psi — the order of to_vector().
-  static const std::array<std::string_view, size>& names();
-  /// What each gain is, with its unit; same order.
-  static const std::array<std::string_view, size>& docs();
-  static PcGainsOf paper() { return PcGainsOf{}; }
-  Eigen::VectorXd to_vector() const;
-  /// Throws std::invalid_argument when v.size() != 15.
-  static PcGainsOf from_vector(const Eigen::VectorXd& v);
-  /// "pc.kp_x = -1: must be a finite number >= 0", or nullopt.
-  [[nodiscard]] std::optional<std::string> validate() const;
 };
 using PcGains = PcGainsOf<double>;
-template <> const std::array<std::string_view, PcGains::size>& PcGains::names();
-template <> const std::array<std::string_view, PcGains::size>& PcGains::docs();
-template <> Eigen::VectorXd PcGains::to_vector() const;
-template <> PcGains PcGains::from_vector(const Eigen::VectorXd& v);
-template <> std::optional<std::string> PcGains::validate() const;
+/// PC's gain table (pc_controller.cpp).
+const GainTable<PcGains, Vec3, PcGains::size>& gain_table(GainsTag<PcGains>);
 
 namespace detail {
 
@@ -134,35 +111,18 @@ class PcInnerModel {
 }  // namespace detail
 
 template <class T>
-class PcControllerOf {
+class PcControllerOf : public ControllerBase<PcControllerOf<T>, PcGainsOf, T, ControllerKind::PC> {
+  using Base = ControllerBase<PcControllerOf<T>, PcGainsOf, T, ControllerKind::PC>;
+
  public:
-  using Gains = PcGainsOf<T>;
-  using Number = T;
-  static constexpr ControllerKind kind = ControllerKind::PC;
-
-  /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid
-  /// (the lane form is gathered from controllers that were checked one by one).
-  PcControllerOf(const Gains& gains, const ControllerContext& context)
-      : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
-  }
-
-  /// Allocation-free; one sin/cos per angle.
-  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
-                                const ControllerStateOf<T>& s) const {
-    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
-  }
-  /// The same with sin/cos of y.eta already taken (core/controller.hpp).
+  using Base::Base;
+  using Base::compute;
+  /// The law, with sin/cos of y.eta already taken (core/controller.hpp).
   ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
                                 const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const Gains& gains() const { return g_; }
-  const ControllerContext& context() const { return ctx_; }
-
  private:
-  Gains g_;
-  ControllerContext ctx_;
-  Mat3 I_hat_;
+  using Base::g_, Base::ctx_, Base::I_hat_;
 };
 using PcController = PcControllerOf<double>;
 

@@ -1,14 +1,6 @@
 #include "core/controllers/sc_controller.hpp"
 
-#include <algorithm>
-#include <cmath>
-
-#include <Eigen/Geometry>
-
-#include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
-#include "core/controllers/outer_loop.hpp"
-#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -45,23 +37,9 @@ constexpr GainTable<ScGains, Vec6, ScGains::size> kTable{
       {"abar_psi", &ScGains::abar, 5, kAbar}}}};
 static_assert(kTable.covers_each_component_once() &&
               sizeof(ScGains) == sizeof(double) * ScGains::size);
-constexpr auto kNames = kTable.names();
-constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
-template <>
-const std::array<std::string_view, ScGains::size>& ScGains::names() { return kNames; }
-template <>
-const std::array<std::string_view, ScGains::size>& ScGains::docs() { return kDocs; }
-template <>
-Eigen::VectorXd ScGains::to_vector() const { return kTable.to_vector(*this); }
-template <>
-ScGains ScGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
-template <>
-std::optional<std::string> ScGains::validate() const { return kTable.validate(*this); }
-
-
-
+const GainTable<ScGains, Vec6, ScGains::size>& gain_table(GainsTag<ScGains>) { return kTable; }
 
 }  // namespace quadtune

@@ -15,20 +15,14 @@
 // writes it (PC, WC and MC use psi_d).
 // sgn is the true sign (sgn(0) = 0) by default; options.sign_boundary = w > 0 replaces it by
 // the boundary layer sat(s / w).
-#include <array>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <type_traits>
-
 #include <Eigen/Core>
 
 #include "core/controller.hpp"
+#include "core/controllers/controller_base.hpp"
 #include "core/controllers/gain_vector.hpp"
 #include "core/controllers/outer_loop.hpp"
-#include "core/reductions.hpp"
-#include "core/controllers/controller_kind.hpp"
 #include "core/kinematics.hpp"
+#include "core/reductions.hpp"
 #include "core/types.hpp"
 #include "trajgen/reference.hpp"
 
@@ -39,69 +33,39 @@ template <class T>
 using Vec6Of = Eigen::Matrix<T, 6, 1>;
 
 /// Gains of SC per channel (x, y, z, phi, theta, psi); the defaults are the paper's values.
+/// Vector order (names()): k3_x k3_y k3_z k3_phi k3_theta k3_psi, then q_*, lbar_*, abar_* with
+/// the same suffixes.
 template <class T>
-struct ScGainsOf {
+struct ScGainsOf : GainsBase<ScGainsOf<T>, 24> {
   Vec6Of<T> k3 = (Vec6Of<T>() << 3.3354, 1.7149, 1.4739, 23.7404, 48.6369, 47.6822).finished();  ///< [1/s]
   Vec6Of<T> q = (Vec6Of<T>() << 0.2891, 0.3232, 0.4972, 52.6812, 51.2313, 10.5882).finished();   ///< [m/s^2 | rad/s^2]
   Vec6Of<T> lbar = (Vec6Of<T>() << 2.795, 3.8763, 8.5806, 87.8798, 78.4185, 28.87).finished();   ///< [1/s]
   Vec6Of<T> abar = (Vec6Of<T>() << 0.0009, 0.0011, 0.0011, 0.0368, 0.02, 0.0583).finished();     ///< [1/s^2]
-
-  static constexpr std::size_t size = 24;
-  /// k3_x k3_y k3_z k3_phi k3_theta k3_psi, then q_*, lbar_*, abar_* with the same suffixes —
-  /// the order of to_vector().
-  static const std::array<std::string_view, size>& names();
-  /// What each gain is, with its unit; same order.
-  static const std::array<std::string_view, size>& docs();
-  static ScGainsOf paper() { return ScGainsOf{}; }
-
-  Eigen::VectorXd to_vector() const;
-  /// Throws std::invalid_argument when v.size() != 24.
-  static ScGainsOf from_vector(const Eigen::VectorXd& v);
-
-  [[nodiscard]] std::optional<std::string> validate() const;
 };
 using ScGains = ScGainsOf<double>;
-template <> const std::array<std::string_view, ScGains::size>& ScGains::names();
-template <> const std::array<std::string_view, ScGains::size>& ScGains::docs();
-template <> Eigen::VectorXd ScGains::to_vector() const;
-template <> ScGains ScGains::from_vector(const Eigen::VectorXd& v);
-template <> std::optional<std::string> ScGains::validate() const;
+/// SC's gain table (sc_controller.cpp).
+const GainTable<ScGains, Vec6, ScGains::size>& gain_table(GainsTag<ScGains>);
 
 template <class T>
-class ScControllerOf {
+class ScControllerOf : public ControllerBase<ScControllerOf<T>, ScGainsOf, T, ControllerKind::SC> {
+  using Base = ControllerBase<ScControllerOf<T>, ScGainsOf, T, ControllerKind::SC>;
+
  public:
-  using Gains = ScGainsOf<T>;
-  using Number = T;
-  static constexpr ControllerKind kind = ControllerKind::SC;
-
-  /// Throws std::invalid_argument when the gains, the options or the nominal model are invalid.
-  ScControllerOf(const Gains& gains, const ControllerContext& context)
-      : g_(gains), ctx_(context), I_hat_(context.nominal.inertia()) {
-    if constexpr (std::is_same_v<T, double>) check_controller_inputs(g_.validate(), ctx_);
-  }
-
-  ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
-                                const ControllerStateOf<T>& s) const {
-    return compute(y, ref, s, EulerTrigOf<T>(y.eta));
-  }
-  /// The same with sin/cos of y.eta already taken (core/controller.hpp).
+  using Base::Base;
+  using Base::compute;
+  /// The law, with sin/cos of y.eta already taken (core/controller.hpp).
   ControllerOutputOf<T> compute(const MeasurementOf<T>& y, const Reference& ref,
                                 const ControllerStateOf<T>& s, const EulerTrigOf<T>& trig_y) const;
 
-  const Gains& gains() const { return g_; }
-  const ControllerContext& context() const { return ctx_; }
-
  private:
+  using Base::g_, Base::ctx_, Base::I_hat_;
+
   // sgn or the boundary layer sat(s / w) (docs/controllers.md).
   T sgn(T s) const {
     const double w = ctx_.options.sign_boundary;
     if (w > 0.0) return clamp_of(T(s / w), T(-1.0), T(1.0));
     return select(s > T(0.0), T(1.0), select(s < T(0.0), T(-1.0), T(0.0)));
   }
-
-  Gains g_;
-  ControllerContext ctx_;
-  Mat3 I_hat_;
 };
 
 using ScController = ScControllerOf<double>;

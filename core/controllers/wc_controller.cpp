@@ -1,11 +1,6 @@
 #include "core/controllers/wc_controller.hpp"
 
-#include <cmath>
-
-#include "core/command_filter.hpp"
 #include "core/controllers/gain_vector.hpp"
-#include "core/controllers/outer_loop.hpp"
-#include "core/sin_cos.hpp"
 
 namespace quadtune {
 
@@ -36,22 +31,9 @@ constexpr GainTable<WcGains, Vec3, WcGains::size> kTable{
       {"kd_psi", &WcGains::kd_att, 2, kDatt}}}};
 static_assert(kTable.covers_each_component_once() &&
               sizeof(WcGains) == sizeof(double) * WcGains::size);
-constexpr auto kNames = kTable.names();
-constexpr auto kDocs = kTable.docs();
 
 }  // namespace
 
-template <>
-const std::array<std::string_view, WcGains::size>& WcGains::names() { return kNames; }
-template <>
-const std::array<std::string_view, WcGains::size>& WcGains::docs() { return kDocs; }
-template <>
-Eigen::VectorXd WcGains::to_vector() const { return kTable.to_vector(*this); }
-template <>
-WcGains WcGains::from_vector(const Eigen::VectorXd& v) { return kTable.from_vector(v); }
-template <>
-std::optional<std::string> WcGains::validate() const { return kTable.validate(*this); }
-
-
+const GainTable<WcGains, Vec3, WcGains::size>& gain_table(GainsTag<WcGains>) { return kTable; }
 
 }  // namespace quadtune

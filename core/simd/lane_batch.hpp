@@ -25,7 +25,7 @@ struct LaneRun {
 };
 
 /// Why a setup cannot run in lanes (the scalar path runs it), or nullopt when it can: lanes
-/// integrate with BS3 or RK4, without rotor lag, measurement delay or turbulence.
+/// integrate with BS3 or RK4, with every effect; DP45 steps each run alone.
 [[nodiscard]] std::optional<std::string> lanes_unsupported(const SimSetup& setup);
 
 /// Runs runs[i] into out[i]: 1 <= runs.size() <= kLaneWidth, every controller of one kind and

@@ -81,10 +81,9 @@ Kernel kernel_for(LaneTarget t) {
 }  // namespace
 
 std::optional<std::string> lanes_unsupported(const SimSetup& s) {
+  // Every effect runs in the lanes (core/simulation_driver.hpp); only DP45's step control is
+  // per run, and a batch of runs with different step sizes is not a lockstep.
   if (s.method == IntegratorMethod::DP45) return "the adaptive DP45 solver steps each run alone";
-  if (s.terms.rotor_lag) return "the rotor lag is not in the lane path";
-  if (s.terms.delay) return "the measurement delay is not in the lane path";
-  if (s.terms.turbulence) return "turbulence is not in the lane path";
   return std::nullopt;
 }
 

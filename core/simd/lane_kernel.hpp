@@ -1,6 +1,6 @@
 #pragma once
-// One lane kernel: gathers a batch into lanes and runs the driver (core/simd/lane_run.hpp) for
-// its controller kind (docs/model.md#simulations-in-lanes). Included once by each per-target
+// One lane kernel: gathers a batch into lanes and runs the driver (core/simulation_driver.hpp)
+// for its controller kind (docs/model.md#simulations-in-lanes). Included once by each per-target
 // file (core/simd/lane_kernel_*.cpp), which names the instruction set (QUADTUNE_LANE_ISA, the
 // lane types' namespace) and the kernel (QUADTUNE_LANE_KERNEL) before including it, and which
 // the build compiles for that instruction set. Nothing here may be an inline function outside
@@ -14,7 +14,7 @@
 #include <cstring>
 #include <variant>
 
-#include "core/simd/lane_run.hpp"
+#include "core/simulation_driver.hpp"
 #include "core/simd/lane_targets.hpp"
 
 // The structs this kernel shares with the rest of the program (SimSetup, Sample, RunSummary)
@@ -61,8 +61,12 @@ void run_kind(const SimSetup& setup, std::span<const LaneRun> runs, const QuadPa
     set_lane(gains, controller_of<One>(runs[static_cast<std::size_t>(i) < runs.size() ? i : 0]).gains(),
              i);
   const Lane controller(gains, controller_of<One>(runs[0]).context());
-  lanes_detail::run_lanes(setup, controller, truth, samples, sinks, static_cast<int>(runs.size()),
-                          out);
+  // The rotor lag changes the state's size: one instantiation each.
+  const int n = static_cast<int>(runs.size());
+  if (setup.terms.rotor_lag)
+    driver::drive<Lane, true>(setup, controller, truth, samples, sinks, n, out);
+  else
+    driver::drive<Lane, false>(setup, controller, truth, samples, sinks, n, out);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <thread>
 
+#include "job_builder.hpp"
 #include "test_support.hpp"
 
 namespace quadtune {
@@ -23,20 +24,17 @@ using testing::TempDir;
 using testing::write_file;
 
 // 15 PC gains: lambda = 12, so 20 generations.
-const char* kCmaesJob = R"(name = "cmaes-killable"
-seed = 3
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[optimizer]
-algorithm = "cmaes"
-[budget]
-max_evaluations = 240
-)";
+std::string cmaes_job() {
+  return testing::JobBuilder()
+      .name("cmaes-killable")
+      .seed(3)
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .algorithm("cmaes")
+      .max_evaluations(240)
+      .toml();
+}
 
 nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(read_file(p)); }
 
@@ -59,10 +57,10 @@ class CmaesJob : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("cmaes");
-    write_file(*dir_ / "job.toml", kCmaesJob);
-    const testing::RunInputs inputs{{}, kCmaesJob};
+    write_file(*dir_ / "job.toml", cmaes_job());
+    const testing::RunInputs inputs{{}, cmaes_job()};
     const auto shared = testing::shared_run("cmaes-reference", inputs, [](const std::filesystem::path& d) {
-      write_file(d / "job.toml", kCmaesJob);
+      write_file(d / "job.toml", cmaes_job());
       const auto r = run_quadtune("tune " + (d / "job.toml").string() + " --out " + (d / "ref").string() +
                                   " --threads 2 --quiet");
       ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "job_builder.hpp"
 #include "test_support.hpp"
 
 namespace quadtune {
@@ -74,8 +75,7 @@ TEST(ExitCodes, ARunWhoseOptimizerFailsIs1) {
   // (Should the job reader learn to refuse this up front, it becomes bad input, 2: then pick
   // another run-time failure here.)
   TempDir d("exit-failed");
-  write_file(d / "job.toml", "[controller]\nkind = \"pc\"\nfree = [\"k_phi\"]\n"
-                             "[optimizer]\nalgorithm = \"LN_NEWUOA_BOUND\"\n[budget]\nmax_evaluations = 5\n");
+  testing::JobBuilder().free({"k_phi"}).algorithm("LN_NEWUOA_BOUND").max_evaluations(5).write(d / "job.toml");
   const auto r = run_quadtune("tune " + (d / "job.toml").string() + " --out " + (d / "out").string() +
                               " --quiet --threads 1");
   EXPECT_EQ(r.exit_code, 1) << r.err;

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "job_builder.hpp"
 #include "test_support.hpp"
 
 namespace quadtune {
@@ -66,55 +67,42 @@ TEST(Mpi, OutsideAnMpiLauncherOrWithoutMpiTheFlagExits2AndWritesNothing) {
 #if QUADTUNE_MPI
 
 // Two scenarios (20 pairs per batch of 10 nests: several chunks), a base-gain file beside the
-// job (which only rank 0 reads), and a validation of 20 runs with its envelope.
-const char* kJob = R"(name = "mpi-small"
-seed = 3
-[controller]
-kind = "pc"
-base_gains = "pc.json"
-bounds_factor = 10
-scale = "log"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-plant = "nominal"
-[[scenarios]]
-plant = "perturbed"
-seed = 4
-[optimizer]
-algorithm = "csa"
-nests = 10
-[budget]
-max_generations = 3
-[validation]
-runs = 20
-)";
+// job in `dir` (which only rank 0 reads), and a validation of 20 runs with its envelope.
+std::string small_job(const fs::path& dir) {
+  JobTomlOptions beside;
+  beside.base_dir = dir;
+  return testing::JobBuilder()
+      .name("mpi-small")
+      .seed(3)
+      .base_gains_file(dir / "pc.json")
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .scenario("nominal")
+      .scenario("perturbed", [](Scenario& s) { s.seed = 4; })
+      .algorithm("csa")
+      .nests(10)
+      .max_generations(3)
+      .validation_runs(20)
+      .toml(beside);
+}
 
 // Long enough (10 generations) for a kill to land mid-run.
-const char* kLongJob = R"(name = "mpi-long"
-seed = 5
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-plant = "nominal"
-[[scenarios]]
-plant = "perturbed"
-seed = 2
-[optimizer]
-algorithm = "csa"
-nests = 10
-[budget]
-max_generations = 12
-[validation]
-runs = 8
-)";
+std::string long_job() {
+  return testing::JobBuilder()
+      .name("mpi-long")
+      .seed(5)
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .scenario("nominal")
+      .scenario("perturbed", [](Scenario& s) { s.seed = 2; })
+      .algorithm("csa")
+      .nests(10)
+      .max_generations(12)
+      .validation_runs(8)
+      .toml();
+}
 
 /// `mpirun -np N quadtune ARGS` as a shell command; `tag` marks the ranks' environment. Not
 /// bound to a core each (Open MPI's default at two ranks), so that --threads 2 gets two.
@@ -203,13 +191,13 @@ class MpiRun : public ::testing::Test {
     dir_ = new TempDir("mpi");
     auto inputs = [](const fs::path& d) {
       write_file(d / "pc.json", read_file(source_path("data/gains/untuned/pc.json")));
-      write_file(d / "small.toml", kJob);
-      write_file(d / "long.toml", kLongJob);
+      write_file(d / "small.toml", small_job(d));
+      write_file(d / "long.toml", long_job());
     };
     inputs(dir_->path());
     // The plain runs every MPI run must equal, made once per build and shared by the test
     // processes. Each is made as `out` (best.json and validation.json name it) and renamed.
-    const testing::RunInputs in{{source_path("data/gains/untuned/pc.json")}, std::string(kJob) + kLongJob};
+    const testing::RunInputs in{{source_path("data/gains/untuned/pc.json")}, small_job(dir_->path()) + long_job()};
     const auto shared = testing::shared_run("mpi-plain", in, [&](const fs::path& d) {
       inputs(d);
       const auto r = run_shell(in_dir(d, plain("tune small.toml --out out --threads 2 --quiet")));
@@ -271,7 +259,7 @@ TEST_F(MpiRun, AKilledRankEndsTheJobAndResumeOnTwoRanksGivesThePlainResult) {
   kill(rank1, SIGKILL);
   int status = 0;
   waitpid(job, &status, 0);
-  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the kill; make kLongJob longer";
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the kill; make long_job() longer";
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);  // Open MPI tore the job down
   const long batches = checkpoint_batches(out());
   EXPECT_GE(batches, 3);
@@ -296,7 +284,7 @@ TEST_F(MpiRun, SigtermToMpirunStopsTuneAfterACheckpointAndThePlainResumeGivesThe
   kill(launcher, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
-  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the signal; make kLongJob longer";
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the signal; make long_job() longer";
   const std::string err = read_file(logs / "err");
   EXPECT_NE(err.find("quadtune tune: interrupted after "), std::string::npos) << err;
   EXPECT_NE(err.find("checkpoint written in out"), std::string::npos) << err;
@@ -320,7 +308,7 @@ TEST_F(MpiRun, AHungRankIsCaughtByTheChunkTimeoutAndThePlainResumeGivesThePlainR
   int status = 0;
   waitpid(pid, &status, 0);
   kill(rank1, SIGKILL);  // should Open MPI have left it stopped
-  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the hang; make kLongJob longer";
+  ASSERT_FALSE(fs::exists(out() / "best.json")) << "the run finished before the hang; make long_job() longer";
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0);
   const std::string err = read_file(logs / "err");
   EXPECT_NE(err.find("quadtune: error: MPI rank 1 (host "), std::string::npos) << err;
@@ -331,7 +319,7 @@ TEST_F(MpiRun, AHungRankIsCaughtByTheChunkTimeoutAndThePlainResumeGivesThePlainR
 }
 
 TEST_F(MpiRun, AnInvalidJobGivesRankZerosMessageOnceExit2AndNothingWritten) {
-  write_file(*dir_ / "bad.toml", std::string(kJob) + "\n[cost]\ncolour = 3\n");
+  write_file(*dir_ / "bad.toml", small_job(dir_->path()) + "\n[cost]\ncolour = 3\n");
   fs::remove_all(out());
   const auto r = run(mpirun(3, "tune bad.toml --out out --mpi --quiet"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -355,7 +343,7 @@ TEST_F(MpiRun, AnExistingRunIsRefusedOnRankZeroBeforeAnyRankEvaluates) {
 TEST_F(MpiRun, AWorkerUnderMpiDrainsTwoJobsExactlyOnceWithThePlainWorkersResults) {
   // Two jobs with different cases, so that ranks that kept the first job would give the second
   // wrong costs; the first refers to a gain file only rank 0 reads.
-  std::string second = kJob;
+  std::string second = small_job(dir_->path());
   second.replace(second.find("mpi-small"), 9, "mpi-other");
   second.replace(second.find("seed = 3"), 8, "seed = 8");
   second.replace(second.find("seed = 4"), 8, "seed = 6");  // another perturbed plant: other cases
@@ -433,7 +421,7 @@ TEST_F(MpiRun, AJobWhoseMpiWorkerLostARankGoesBackToTheQueueAndThePlainWorkerRes
   kill(rank1, SIGKILL);
   int status = 0;
   waitpid(w, &status, 0);
-  ASSERT_FALSE(fs::exists(run_dir / "best.json")) << "the job finished before the kill; make kLongJob longer";
+  ASSERT_FALSE(fs::exists(run_dir / "best.json")) << "the job finished before the kill; make long_job() longer";
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);  // Open MPI tore the worker down
   // The job still holds the dead worker's lease; once it runs out, the next worker takes the
   // job and resumes it from the checkpoint.

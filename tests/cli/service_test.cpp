@@ -24,6 +24,7 @@
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
+#include "job_builder.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -46,14 +47,16 @@ void write_text(const fs::path& p, const std::string& text) {
 // A small job: PC controller, p2p, `generations` generations of 5 nests, i.e.
 // 5 + 10 * generations evaluations.
 std::string job_text(const std::string& name, int generations, int seed = 3) {
-  return "name = \"" + name + "\"\nseed = " + std::to_string(seed) +
-         "\n"
-         "[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\n"
-         "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
-         "[[scenarios]]\nplant = \"nominal\"\n"
-         "[optimizer]\nalgorithm = \"csa\"\nnests = 5\n"
-         "[budget]\nmax_generations = " +
-         std::to_string(generations) + "\n";
+  return quadtune::testing::JobBuilder()
+      .name(name)
+      .seed(static_cast<std::uint64_t>(seed))
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .algorithm("csa")
+      .nests(5)
+      .max_generations(generations)
+      .toml();
 }
 
 // A quadtune child process with stdout and stderr in files.

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/gain_set.hpp"
+#include "job_builder.hpp"
 #include "test_support.hpp"
 
 namespace quadtune {
@@ -23,21 +24,20 @@ using testing::TempDir;
 using testing::write_file;
 
 // A job slower than the quick one (210 evaluations), so that a signal can land mid-run.
-const char* kKillableJob = R"(name = "killable"
-seed = 7
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[optimizer]
-algorithm = "csa"
-nests = 10
-[budget]
-max_generations = 10
-)";
+const std::string& killable_job() {
+  static const std::string text = testing::JobBuilder()
+                                      .name("killable")
+                                      .seed(7)
+                                      .controller("pc")
+                                      .task("p2p")
+                                      .traj("T")
+                                      .profile("paper")
+                                      .algorithm("csa")
+                                      .nests(10)
+                                      .max_generations(10)
+                                      .toml();
+  return text;
+}
 
 nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(read_file(p)); }
 
@@ -74,7 +74,7 @@ long checkpoint_batches(const std::filesystem::path& out) {
 /// A run that wrote best.json finished before the signal reached it (a loaded machine, or a
 /// faster build); the test then says so instead of failing on the exit status.
 constexpr const char* kEndedBeforeTheSignal =
-    "the run finished before the signal reached it; make kKillableJob longer";
+    "the run finished before the signal reached it; make killable_job() longer";
 
 /// Starts a run, waits until `batches` batches are checkpointed, sends `sig`, returns the
 /// exit status.
@@ -93,11 +93,11 @@ class TuneJob : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("tune");
-    write_file(*dir_ / "killable.toml", kKillableJob);
+    write_file(*dir_ / "killable.toml", killable_job());
     // The two reference runs are made once per build and shared by the test processes.
-    const testing::RunInputs inputs{{source_path("data/jobs/quick-pc-p2p.toml")}, kKillableJob};
+    const testing::RunInputs inputs{{source_path("data/jobs/quick-pc-p2p.toml")}, killable_job()};
     const auto shared = testing::shared_run("tune-reference", inputs, [](const std::filesystem::path& d) {
-      write_file(d / "killable.toml", kKillableJob);
+      write_file(d / "killable.toml", killable_job());
       const auto r = run_quadtune("tune " + source_path("data/jobs/quick-pc-p2p.toml") + " --out " +
                                   (d / "quick2").string() + " --threads 2 --quiet");
       ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -218,7 +218,7 @@ TEST_F(TuneJob, ResumeRefusesAMissingCheckpointAndAChangedJob) {
 
   const auto out = *dir_ / "changed";
   interrupt_run((*dir_ / "killable.toml").string(), out, SIGINT, 1);
-  write_file(*dir_ / "changed.toml", std::string(kKillableJob) + "\n# edited\n");
+  write_file(*dir_ / "changed.toml", killable_job() + "\n# edited\n");
   const auto r = run_quadtune("tune " + (*dir_ / "changed.toml").string() + " --out " + out.string() + " --resume --quiet");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("the job file differs"), std::string::npos) << r.err;
@@ -295,37 +295,31 @@ TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
 namespace quadtune {
 namespace {
 
-// A scenario the lanes refuse (a rotor lag) runs one run at a time, 2-7x slower: the dry run,
-// the progress and tune.log say so, with the lanes' own reason.
+// A job the lanes refuse (the adaptive DP45 solver, a [simulation] key every scenario shares)
+// runs one run at a time, 2-7x slower: the dry run, the progress and tune.log say so for each
+// scenario, with the lanes' own reason.
 TEST(TuneLanes, ADryRunTheProgressAndTheLogNameTheCasesOutsideTheLanes) {
   TempDir dir("tune-lanes");
-  write_file(dir / "job.toml", R"(name = "laggy"
-[controller]
-kind = "pc"
-base_gains = "paper"
-[optimizer]
-algorithm = "csa"
-nests = 5
-[budget]
-max_evaluations = 15
-[validation]
-runs = 0
-[[scenarios]]
-label = "calm"
-[[scenarios]]
-label = "laggy"
-rotor_time_constant = 0.02
-)");
+  testing::JobBuilder()
+      .name("adaptive")
+      .algorithm("csa")
+      .nests(5)
+      .max_evaluations(15)
+      .validation_runs(0)
+      .shared([](Scenario& s) { s.method = IntegratorMethod::DP45; })
+      .scenario("nominal").label("calm")
+      .scenario("nominal", [](Scenario& s) { s.rotor_time_constant = 0.02; }).label("laggy")
+      .write(dir / "job.toml");
   const std::string job = (dir / "job.toml").string();
   const std::string line = "scenario \"laggy\" (1 case) runs one run at a time, outside the SIMD lanes: ";
   const auto dry = run_quadtune("tune " + job + " --dry-run --out " + (dir / "dry").string());
   ASSERT_EQ(dry.exit_code, 0) << dry.err;
-  EXPECT_NE(dry.out.find("  lanes        " + line), std::string::npos) << dry.out;
-  EXPECT_EQ(dry.out.find("\"calm\""), std::string::npos) << "the lanes take the calm scenario";
+  EXPECT_NE(dry.out.find("  lanes        scenario \"calm\" (1 case) runs one run at a time"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find(line), std::string::npos) << dry.out;
 
   const auto run = run_quadtune("tune " + job + " --out " + (dir / "run").string() + " --threads 1");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const auto note = run.err.find("tune laggy: note: " + line);
+  const auto note = run.err.find("tune adaptive: note: " + line);
   ASSERT_NE(note, std::string::npos) << run.err;
   EXPECT_LT(note, run.err.find(" gen ")) << "before the first progress line";
   EXPECT_NE(read_file(dir / "run" / "tune.log").find(line), std::string::npos);

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "known_failures_job.hpp"
 #include "test_support.hpp"
 #include "xml_wellformed.hpp"
 
@@ -17,34 +18,6 @@ using testing::run_quadtune;
 using testing::source_path;
 using testing::TempDir;
 using testing::write_file;
-
-// As in validation_test: scenario "heavy" (every third run) cannot fly, the others complete.
-const char* kKnownFailuresJob = R"(name = "known-failures"
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-label = "light"
-plant = "nominal"
-[[scenarios]]
-label = "light again"
-plant = "nominal"
-seed = 5
-[[scenarios]]
-label = "heavy"
-plant = "perturbed"
-perturbation_factor = 5
-actuator = "clipped"
-[optimizer]
-algorithm = "csa"
-nests = 5
-[budget]
-max_generations = 1
-)";
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 
@@ -61,7 +34,8 @@ std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 TEST(ValidateCli, ExitsOneListsEveryFailureAndItsCommandReproducesTheRun) {
   TempDir d("validate");
-  write_file(d / "job.toml", kKnownFailuresJob);
+  // Scenario "heavy" (every third run) cannot fly, the others complete.
+  testing::known_failures_job_builder().write(d / "job.toml");
   const std::string gains = source_path("data/gains/untuned/pc.json");
   const auto r = run_quadtune("validate " + gains + " --job " + quote(d / "job.toml") +
                               " --runs 9 --seed 11 --threads 2 --out " + quote(d / "out"));

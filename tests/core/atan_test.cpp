@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/atan.hpp"
-#include "core/simd/lanes.hpp"
+#include "core/lanes.hpp"
 
 namespace quadtune {
 namespace {

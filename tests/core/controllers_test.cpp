@@ -1,19 +1,24 @@
 // The four control laws of docs/controllers.md, evaluated directly (no simulation loop): hover
 // equilibrium, sign conventions, the model-based inner loops against Newton–Euler, guards,
-// SC's sign function, gains as vectors.
+// SC's sign function, gains as vectors, and the shell the four share.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/controller.hpp"
 #include "core/enums.hpp"
 #include "core/controllers/any_controller.hpp"
+#include "core/controllers/controller_traits.hpp"
 #include "core/euler_lagrange.hpp"
 #include "core/gain_set.hpp"
 #include "core/kinematics.hpp"
@@ -485,6 +490,130 @@ TEST(AnyController, MakesEachKindAndLooksGainsUpByName) {
             compute(paper_controller(ControllerKind::PC), y, ref, s).command.tau_B);
   g.names[0] = "kp_q";
   EXPECT_THROW(make_controller(g, default_context()), std::invalid_argument);
+}
+
+// The shell the four controllers share (core/controllers/controller_base.hpp) and the flat form
+// of their gains (core/controllers/gain_vector.hpp).
+
+/// A Gains struct's numbers as they lie in memory, the way the lane kernels copy them.
+template <class G>
+std::vector<double> numbers_in_memory(const G& g) {
+  static_assert(sizeof(G) == G::size * sizeof(double));
+  std::vector<double> v(G::size);
+  std::memcpy(v.data(), &g, sizeof(G));
+  return v;
+}
+
+std::vector<double> as_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+TEST(ControllerShell, GainsAreTheirNumbersInMemberOrderForDoublesAndLanes) {
+  // The lane kernels copy a Gains struct of doubles into one of lanes number k by number k.
+  using L = Lanes<4>;
+  static_assert(sizeof(PcGainsOf<L>) == PcGains::size * sizeof(L));
+  static_assert(sizeof(WcGainsOf<L>) == WcGains::size * sizeof(L));
+  static_assert(sizeof(McGainsOf<L>) == McGains::size * sizeof(L));
+  static_assert(sizeof(ScGainsOf<L>) == ScGains::size * sizeof(L));
+  // PC, MC and SC list their gains member by member, so memory order is vector order.
+  EXPECT_EQ(numbers_in_memory(PcGains{}), as_std(PcGains::paper().to_vector()));
+  EXPECT_EQ(numbers_in_memory(McGains{}), as_std(McGains::paper().to_vector()));
+  EXPECT_EQ(numbers_in_memory(ScGains{}), as_std(ScGains::paper().to_vector()));
+  // WC lists them by axis; in memory they are kp, ki, kd, kp_att, kd_att.
+  const WcGains wc;
+  std::vector<double> members;
+  for (const Vec3* m : {&wc.kp, &wc.ki, &wc.kd, &wc.kp_att, &wc.kd_att})
+    members.insert(members.end(), m->data(), m->data() + 3);
+  EXPECT_EQ(numbers_in_memory(wc), members);
+}
+
+TEST(ControllerShell, EachControllerNamesItsKindGainsAndNumber) {
+  static_assert(PcController::kind == ControllerKind::PC && WcController::kind == ControllerKind::WC &&
+                McController::kind == ControllerKind::MC && ScController::kind == ControllerKind::SC);
+  static_assert(std::is_same_v<PcController::Gains, PcGains> &&
+                std::is_same_v<WcController::Gains, WcGains> &&
+                std::is_same_v<McController::Gains, McGains> &&
+                std::is_same_v<ScController::Gains, ScGains>);
+  static_assert(std::is_same_v<McController::Number, double> &&
+                std::is_same_v<ScControllerOf<Lanes<4>>::Number, Lanes<4>> &&
+                std::is_same_v<PcControllerOf<Lanes<4>>::Gains, PcGainsOf<Lanes<4>>>);
+  McGains g;
+  g.kio[2] = 4.5;
+  ControllerContext ctx;
+  ctx.options.tilt_max = 0.5;
+  const McController c(g, ctx);
+  EXPECT_EQ(c.gains().to_vector(), g.to_vector());
+  EXPECT_EQ(c.context().options.tilt_max, 0.5);
+}
+
+TEST(ControllerShell, ComputeWithoutTrigIsTheLawAtTheMeasuredAngles) {
+  const Measurement y = tilted_measurement();
+  Reference ref;
+  ref.pos = Vec3(0.4, 0.3, 1.1);
+  ref.vel = Vec3(0.1, -0.2, 0.05);
+  ref.psi = 0.2;
+  ControllerState s;
+  s.xi = Vec3(0.01, -0.02, 0.03);
+  s.xi_eta = Vec3(-0.01, 0.02, 0.005);
+  s.att_d = Vec2(0.05, -0.04);
+  for (ControllerKind k : kAllControllerKinds) {
+    SCOPED_TRACE(label(k));
+    std::visit(
+        [&](const auto& c) {
+          const ControllerOutput a = c.compute(y, ref, s);
+          const ControllerOutput b = c.compute(y, ref, s, EulerTrig(y.eta));
+          EXPECT_EQ(a.command.F, b.command.F);
+          EXPECT_EQ(a.command.tau_B, b.command.tau_B);
+          EXPECT_EQ(a.att_cmd, b.att_cmd);
+          EXPECT_EQ(a.att_d_ddot, b.att_d_ddot);
+          EXPECT_EQ(a.xi_dot, b.xi_dot);
+          EXPECT_EQ(a.xi_eta_dot, b.xi_eta_dot);
+        },
+        paper_controller(k));
+  }
+}
+
+TEST(ControllerShell, ConstructorChecksGainsThenOptionsThenNominalModel) {
+  ControllerContext bad_options;
+  bad_options.options.tilt_max = 2.0;
+  ControllerContext bad_model;
+  bad_model.nominal.m = -1.0;
+  for (ControllerKind k : kAllControllerKinds) {
+    SCOPED_TRACE(label(k));
+    const ControllerTraits& t = controller_traits(k);
+    Eigen::VectorXd v = t.paper_gains();
+    v[0] = -1.0;
+    const std::string bad_gain =
+        std::string(t.name) + "." + std::string(t.gain_names[0]) + " = -1: must be a finite number >= 0";
+    for (const ControllerContext& ctx : {bad_options, bad_model}) {
+      try {
+        (void)make_controller(k, v, ctx);
+        FAIL() << "no throw";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), bad_gain);
+      }
+    }
+    try {
+      (void)make_controller(k, t.paper_gains(), bad_options);
+      FAIL() << "no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), *bad_options.options.validate());
+    }
+    try {
+      (void)make_controller(k, t.paper_gains(), bad_model);
+      FAIL() << "no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), *bad_model.nominal.validate());
+    }
+  }
+}
+
+TEST(ControllerShell, LaneControllersCheckNothing) {
+  // They are gathered from controllers that were checked one by one (core/simd/lane_kernel.hpp).
+  using L = Lanes<4>;
+  ControllerContext ctx;
+  ctx.options.tilt_max = 2.0;
+  PcGainsOf<L> g;
+  g.kp[0] = L(-1.0);
+  EXPECT_NO_THROW(PcControllerOf<L>(g, ctx));
 }
 
 }  // namespace

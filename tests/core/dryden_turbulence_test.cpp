@@ -1,9 +1,12 @@
 // Dryden turbulence (docs/robust.md#dryden-turbulence): parameters from the specification's
 // formulas, the sampled series against the spectrum's variance and autocorrelation,
-// determinism from the seed, and no allocation per step.
+// determinism from the seed, no allocation per step, and every lane of the lane form equal to
+// the scalar run of its options bit for bit.
 #include "core/dryden_turbulence.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -247,6 +250,83 @@ TEST(Dryden, CalmAirGivesNoGust) {
   for (int k = 0; k < 100; ++k) {
     EXPECT_EQ(t.gust_I(), Vec3::Zero());
     t.step();
+  }
+}
+
+// Eight runs as different as a batch can make them: seeds, intensities (calm air in two lanes),
+// altitudes (one below the floor), airspeeds (hover, raised to the floor), headings, steps.
+DrydenOptions lane_options(int i) {
+  const double w20[8] = {7.72, 0.0, 3.0, 12.0, 1.5, 20.0, 5.0, 0.0};
+  const double altitude[8] = {10.0, 5.0, 1.0, 50.0, 300.0, 3.048, 20.0, 8.0};
+  const double airspeed[8] = {10.0, 2.0, 0.0, 25.0, 0.5, 40.0, 3.0, 7.0};
+  const double heading[8] = {0.0, 1.0, -2.5, kPi / 2.0, 3.0, -0.3, 6.0, 0.7};
+  DrydenOptions o;
+  o.w20 = w20[i];
+  o.altitude = altitude[i];
+  o.airspeed = airspeed[i];
+  o.heading = heading[i];
+  o.dt = i % 3 == 0 ? 1e-3 : (i % 3 == 1 ? 1e-2 : 0.1);
+  o.seed = derive_seed(77, {static_cast<std::uint64_t>(i)});
+  return o;
+}
+
+template <int W>
+void expect_lanes_equal_scalar_runs() {
+  DrydenOptions options[W];
+  std::vector<DrydenTurbulence> scalar;
+  for (int i = 0; i < W; ++i) {
+    options[i] = lane_options(i);
+    scalar.emplace_back(options[i]);
+  }
+  DrydenTurbulenceOf<Lanes<W>> lanes(options);
+  for (int i = 0; i < W; ++i) {
+    EXPECT_EQ(lanes.parameters(i).L_u, scalar[i].parameters().L_u);
+    EXPECT_EQ(lanes.parameters(i).sigma_w, scalar[i].parameters().sigma_w);
+  }
+  auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  long mismatches = 0;
+  auto compare = [&] {
+    for (int i = 0; i < W; ++i)
+      for (int c = 0; c < 3; ++c)
+        mismatches += !same(lanes.gust_I()[c][i], scalar[i].gust_I()[c]) +
+                      !same(lanes.gust_wind_axes()[c][i], scalar[i].gust_wind_axes()[c]);
+  };
+  compare();
+  for (int k = 0; k < 3000; ++k) {
+    lanes.step();
+    for (auto& t : scalar) t.step();
+    compare();
+  }
+  EXPECT_EQ(lanes.index(), 3000u);
+  lanes.reset();
+  for (auto& t : scalar) t.reset();
+  compare();
+  for (int k = 0; k < 101; ++k) {
+    lanes.step();
+    for (auto& t : scalar) t.step();
+    compare();
+  }
+  EXPECT_EQ(mismatches, 0) << "W = " << W;
+  // The calm lane is calm in the lanes too.
+  EXPECT_EQ(lanes.gust_I()[0][1], 0.0);
+  EXPECT_NE(lanes.gust_I()[0][0], 0.0);
+}
+
+TEST(Dryden, EveryLaneEqualsTheScalarRunOfItsOptions) {
+  expect_lanes_equal_scalar_runs<2>();
+  expect_lanes_equal_scalar_runs<4>();
+  expect_lanes_equal_scalar_runs<8>();
+}
+
+TEST(Dryden, LaneConstructorNamesTheUnusableLanesKey) {
+  DrydenOptions options[4] = {lane_options(0), lane_options(1), lane_options(2), lane_options(3)};
+  options[2].key = "scenarios[2].turbulence";
+  options[2].w20 = -1.0;
+  try {
+    DrydenTurbulenceOf<Lanes<4>> lanes(options);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "scenarios[2].turbulence.w20 = -1: must be finite and >= 0");
   }
 }
 

@@ -230,17 +230,117 @@ TEST(Lanes, EachLanesSinkReceivesTheScalarRunsSamples) {
   set_lane_target(LaneTarget::Auto);
 }
 
-TEST(Lanes, RefuseWhatTheLanePathDoesNotModel) {
+TEST(Lanes, RefuseOnlyTheAdaptiveSolverWhoseStepsArePerRun) {
   Scenario s;
   EXPECT_FALSE(lanes_unsupported(s.setup()));
   s.method = IntegratorMethod::DP45;
   EXPECT_TRUE(lanes_unsupported(s.setup()));
   s = Scenario{};
+  s.plant = PlantCase::Perturbed;
   s.rotor_time_constant = 0.02;
-  EXPECT_TRUE(lanes_unsupported(s.setup()));
-  s = Scenario{};
   s.measurement_delay = 0.005;
-  EXPECT_TRUE(lanes_unsupported(s.setup()));
+  s.turbulence_w20 = 6.0;
+  EXPECT_FALSE(lanes_unsupported(s.setup())) << *lanes_unsupported(s.setup());
+}
+
+/// The perturbed plant with every effect on, each lane with its own vehicle, wind, rotor time
+/// constant, delay, gust intensity and streams; gains from grid_batch (lane 3 scaled up so that
+/// it diverges early).
+Batch effects_batch(const Scenario& s, ControllerKind k, std::uint64_t seed) {
+  const SimSetup setup = s.setup();
+  Batch b = grid_batch(s, k, seed);
+  const ControllerContext ctx{setup.nominal, setup.controller};
+  b.controllers[3] = make_controller(k, paper_gains(k).values * 40.0, ctx);
+  for (int i = 0; i < kLaneWidth; ++i) {
+    PlantSample& smp = b.samples[static_cast<std::size_t>(i)];
+    smp.truth = setup.nominal.scaled_mass_inertia(0.9 + 0.03 * i);
+    smp.wind_I = Vec3(0.5 * (i % 4), -0.3 * i, 0.1);
+    smp.rotor_time_constant = 0.01 + 0.005 * i;
+    smp.rotor_time_constant_down = 0.02 + 0.003 * i;  // read by the speed lag only
+    smp.measurement_delay = 0.002 * (i % 5);  // lane 0 undelayed beside delayed ones
+    smp.turbulence_w20 = i == 2 ? 0.0 : 1.5 * i;
+    smp.turbulence_seed = seed * 31 + static_cast<std::uint64_t>(i);
+    smp.noise_variance = i == 5 ? 0.0 : 1e-6 * (1 + i % 3);
+  }
+  return b;
+}
+
+TEST(Lanes, EqualTheScalarPathWithRotorLagDelayTurbulenceAndNoiseInEveryLane) {
+  for (ControllerKind k : kAllControllerKinds) {
+    for (IntegratorMethod m : {IntegratorMethod::BS3, IntegratorMethod::RK4}) {
+      Scenario s;
+      s.plant = PlantCase::Perturbed;
+      s.method = m;
+      s.rotor_time_constant = 0.02;
+      s.measurement_delay = 0.004;
+      s.turbulence_w20 = 4.0;
+      const SimSetup setup = s.setup();
+      ASSERT_TRUE(setup.terms.rotor_lag && setup.terms.delay && setup.terms.turbulence);
+      const Batch b = effects_batch(s, k, 40 + static_cast<std::uint64_t>(m));
+      const std::string name = std::string(controller_kind_name(k)) +
+                               (m == IntegratorMethod::RK4 ? " rk4" : " bs3");
+      int diverged = 0;
+      for (std::size_t i = 0; i < b.controllers.size(); ++i)
+        diverged += simulate(setup, b.samples[i], b.controllers[i]).diverged ? 1 : 0;
+      EXPECT_GE(diverged, 1) << name << ": the case must contain a diverging lane";
+      expect_lanes_equal_scalar(setup, b, "every effect, " + name);
+      for (int n : {1, 3, 5}) {  // partly filled batches: the last real lane is n - 1
+        Batch part;
+        part.controllers.assign(b.controllers.end() - n, b.controllers.end());
+        part.samples.assign(b.samples.end() - n, b.samples.end());
+        expect_lanes_equal_scalar(setup, part, "every effect, " + name + ", partial " + std::to_string(n));
+      }
+    }
+  }
+}
+
+TEST(Lanes, EachEffectAloneEqualsTheScalarPath) {
+  // One effect at a time: the rotor lag without the others (a different state size), the
+  // delay alone (a ring per lane), turbulence alone (its own streams per lane), the speed lag
+  // with its up and down time constants.
+  for (int effect = 0; effect < 4; ++effect) {
+    Scenario s;
+    s.plant = PlantCase::Perturbed;
+    if (effect == 0) s.rotor_time_constant = 0.03;
+    if (effect == 3) {  // the speed lag, up and down (each lane its own, from effects_batch)
+      s.rotor_time_constant = 0.0125;
+      s.rotor_lag_state = RotorLagState::Speed;
+      s.rotor_time_constant_down = 0.025;
+    }
+    if (effect == 1) s.measurement_delay = 0.01;
+    if (effect == 2) s.turbulence_w20 = 8.0;
+    const SimSetup setup = s.setup();
+    Batch b = effects_batch(s, ControllerKind::SC, 90 + static_cast<std::uint64_t>(effect));
+    expect_lanes_equal_scalar(setup, b, "effect " + std::to_string(effect));
+  }
+}
+
+TEST(Lanes, ARunGivesTheSameSamplesAloneAndInTheLastLaneOfABatchWithEveryEffect) {
+  Scenario s;
+  s.plant = PlantCase::Perturbed;
+  s.rotor_time_constant = 0.02;
+  s.measurement_delay = 0.006;
+  s.turbulence_w20 = 5.0;
+  const SimSetup setup = s.setup();
+  const Batch b = effects_batch(s, ControllerKind::PC, 5);
+  KeepSamples alone;
+  const RunSummary one = simulate(setup, b.samples.back(), b.controllers.back(), &alone);
+  for (LaneTarget t : targets_here()) {
+    set_lane_target(t);
+    std::vector<KeepSamples> lanes(b.controllers.size());
+    std::vector<LaneRun> runs;
+    for (std::size_t i = 0; i < b.controllers.size(); ++i)
+      runs.push_back({&b.controllers[i], &b.samples[i], &lanes[i]});
+    std::vector<RunSummary> out(runs.size());
+    simulate_lanes(setup, runs, out);
+    SCOPED_TRACE(std::string("target ") + lane_target_in_use());
+    expect_same_run(out.back(), one);
+    ASSERT_EQ(lanes.back().count, alone.count);
+    for (std::size_t k = 0; k < alone.samples.size(); ++k)
+      expect_same_sample(lanes.back().samples[k], alone.samples[k]);
+    expect_same_sample(lanes.back().last, alone.last);
+  }
+  set_lane_target(LaneTarget::Auto);
 }
 
 TEST(Lanes, AutoIsTheBestTargetHighwayReportsAndAMissingOneIsRefused) {

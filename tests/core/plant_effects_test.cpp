@@ -193,6 +193,74 @@ TEST(RotorLag, ALagFasterThanTheStepIsRefused) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The speed lag: w itself lags, faster up than down.
+
+TEST(RotorSpeedLag, SpeedsUpWithTauUpAndSlowsDownWithTauDown) {
+  const double tau_up = 0.0125, tau_down = 0.025, h = 1e-4;
+  using S = StateVec<4>;
+  const Vec4 target(800.0, 800.0, 200.0, 200.0);  // rotors 0, 1 speed up from 500; 2, 3 slow down
+  auto f = [&](double, const S& x) -> S {
+    return rotor_speed_lag_rate(target, Vec4(x), 1.0 / tau_up, 1.0 / tau_down);
+  };
+  S x = S::Constant(500.0);
+  for (long i = 0; i < std::lround(tau_up / h); ++i) x = bs3_step(f, i * h, h, x);
+  EXPECT_NEAR((x[0] - 500.0) / 300.0, 1.0 - std::exp(-1.0), 1e-6);  // 63 % after tau_up
+  x = S::Constant(500.0);
+  for (long i = 0; i < std::lround(tau_down / h); ++i) x = bs3_step(f, i * h, h, x);
+  EXPECT_NEAR((500.0 - x[2]) / 300.0, 1.0 - std::exp(-1.0), 1e-6);  // 63 % after tau_down
+  // At the target the rate is zero from both sides: a continuous right-hand side.
+  const Vec4 at = rotor_speed_lag_rate(target, target, 1.0 / tau_up, 1.0 / tau_down);
+  EXPECT_EQ(at, Vec4::Zero());
+}
+
+TEST(RotorSpeedLag, TargetsTheSpeedsOfTheCommandAndAppliesTheLaggedSpeeds) {
+  const QuadParams p;
+  EXPECT_EQ(rotor_speed_target(Vec4(-5.0, 0.0, 4.0, 9.0)), Vec4(0.0, 0.0, 2.0, 3.0));
+  const Vec4 lagged(-1.0, 0.5 * p.w_max, 1.2 * p.w_max, 0.25 * p.w_max);
+  ActuatorOutput ideal, clipped;
+  apply_rotor_speed_lag(p, ActuatorMode::Ideal, lagged, ideal);
+  apply_rotor_speed_lag(p, ActuatorMode::Clipped, lagged, clipped);
+  EXPECT_EQ(ideal.w, Vec4(0.0, 0.5 * p.w_max, 1.2 * p.w_max, 0.25 * p.w_max));
+  EXPECT_EQ(clipped.w, Vec4(0.0, 0.5 * p.w_max, p.w_max, 0.25 * p.w_max));
+  EXPECT_EQ(clipped.w_sq, clipped.w.cwiseAbs2());
+  EXPECT_DOUBLE_EQ(clipped.applied.F, mix(p, clipped.w_sq).F);
+}
+
+TEST(RotorSpeedLag, InTheClosedLoopEqualTimeConstantsTrackLikeTheSquaredSpeedLag) {
+  // About an operating point the two forms agree to first order; a slower down constant
+  // changes the run.
+  Scenario s;
+  s.rotor_time_constant = 0.01;
+  const RunSummary squared = run_of(s, ControllerKind::PC).go();
+  s.rotor_lag_state = RotorLagState::Speed;
+  const Case r = run_of(s, ControllerKind::PC);
+  ASSERT_EQ(r.setup.terms.rotor_lag_state, RotorLagState::Speed);
+  const RunSummary speed = r.go();
+  ASSERT_FALSE(speed.diverged) << speed.sentence;
+  EXPECT_NEAR(speed.terms.L, squared.terms.L, 0.02 * squared.terms.L);
+  EXPECT_NE(speed.terms.L, squared.terms.L);
+  s.rotor_time_constant_down = 0.03;
+  const RunSummary slow_down = run_of(s, ControllerKind::PC).go();
+  ASSERT_FALSE(slow_down.diverged) << slow_down.sentence;
+  EXPECT_GT(slow_down.rms_pos.norm(), speed.rms_pos.norm());
+}
+
+TEST(RotorSpeedLag, TheDownConstantNeedsTheSpeedLagAndAStepItCanFollow) {
+  Scenario s;
+  s.rotor_time_constant = 0.02;
+  s.rotor_time_constant_down = 0.03;  // squared-speed lag: the key means nothing there
+  auto e = s.validate();
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("rotor_time_constant_down"), std::string::npos) << *e;
+  s.rotor_lag_state = RotorLagState::Speed;
+  EXPECT_FALSE(s.validate()) << *s.validate();
+  s.rotor_time_constant_down = 2e-4;
+  e = s.validate();
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("rotor_time_constant_down"), std::string::npos) << *e;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Measurement delay.
 
 TEST(Delay, TheControllerSeesTheGridSampleDOverHStepsBack) {

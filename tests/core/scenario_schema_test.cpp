@@ -138,6 +138,8 @@ TEST(ScenarioJson, EveryFieldMarkedJsonIsWritten) {
   s.drag = s.gyroscopic = s.noise.enabled = true;
   s.wind_I = Vec3(1.0, 0.0, 0.0);
   s.rotor_time_constant = 0.02;
+  s.rotor_lag_state = RotorLagState::Speed;
+  s.rotor_time_constant_down = 0.03;
   s.measurement_delay = 0.01;
   s.turbulence_w20 = 1.0;
   s.initial_position_offset = s.initial_attitude_offset = Vec3(0.1, 0.1, 0.1);

@@ -20,6 +20,7 @@
 #include "service/job_store.hpp"
 #include "service/sqlite_db.hpp"
 #include "service/state_dir.hpp"
+#include "job_builder.hpp"
 #include "test_support.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/jobs/tune_run.hpp"
@@ -42,13 +43,16 @@ nlohmann::json read_json(const fs::path& p) {
 }
 
 std::string job_text(const std::string& name, int generations) {
-  return "name = \"" + name +
-         "\"\nseed = 5\n"
-         "[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\n"
-         "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
-         "[optimizer]\nalgorithm = \"csa\"\nnests = 5\n"
-         "[budget]\nmax_generations = " +
-         std::to_string(generations) + "\n";
+  return quadtune::testing::JobBuilder()
+      .name(name)
+      .seed(5)
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .algorithm("csa")
+      .nests(5)
+      .max_generations(generations)
+      .toml();
 }
 
 class WorkerTest : public ::testing::Test {

@@ -11,20 +11,24 @@
 #include <nlohmann/json.hpp>
 
 #include "core/gain_set.hpp"
+#include "job_builder.hpp"
 #include "service/job_store.hpp"
 
 namespace quadtune::testing {
 
 /// A valid job file: PC on p2p from the paper's gains, `nests` nests of cuckoo search.
 inline std::string dashboard_job_text(const std::string& name, int generations = 5) {
-  return "name = \"" + name +
-         "\"\nseed = 3\n"
-         "[controller]\nkind = \"pc\"\nbase_gains = \"paper\"\nfree = [\"kp_x\", \"kd_x\"]\n"
-         "[task]\nkind = \"p2p\"\ntraj = \"T\"\nprofile = \"paper\"\n"
-         "[[scenarios]]\nplant = \"nominal\"\n"
-         "[optimizer]\nalgorithm = \"csa\"\nnests = 5\n"
-         "[budget]\nmax_generations = " +
-         std::to_string(generations) + "\n";
+  return JobBuilder()
+      .name(name)
+      .seed(3)
+      .free({"kp_x", "kd_x"})
+      .task("p2p")
+      .traj("T")
+      .profile("paper")
+      .algorithm("csa")
+      .nests(5)
+      .max_generations(generations)
+      .toml();
 }
 
 /// Written to a temporary file and renamed, so a server reading it meanwhile (the browser

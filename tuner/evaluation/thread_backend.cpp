@@ -5,6 +5,7 @@
 
 #include "core/simd/lane_batch.hpp"
 #include "tuner/evaluation/guarded.hpp"
+#include "tuner/evaluation/lane_groups.hpp"
 
 namespace quadtune {
 
@@ -28,11 +29,6 @@ RunOutcome outcome_of(const RunSummary& r, const SimSetup& setup) {
   o.failed = g.failure != Guarded::None;
   return o;
 }
-
-/// Up to kLaneWidth (candidate, case) pairs of one setup and one controller kind.
-struct LaneTask {
-  std::vector<std::size_t> pairs;  // indices k = candidate * S + case
-};
 
 }  // namespace
 
@@ -59,45 +55,23 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
     return;
   }
 
-  // Pairs the lanes can take, grouped by setup and controller kind, in index order, eight to a
-  // task; the rest run one by one. Which pairs share a batch does not change any result (each
-  // lane is its scalar run, bit for bit), so the grouping is free to favour full batches.
-  std::vector<LaneTask> tasks;
-  std::vector<std::size_t> single;
-  struct Group {
-    const SimSetup* setup;
-    ControllerKind kind;
-    std::size_t task;  // the task being filled
-  };
-  std::vector<Group> groups;
+  // Pairs the lanes can take, grouped by setup and controller kind, eight to a task; the rest,
+  // and a pair alone in its group, run one by one (tuner/evaluation/lane_groups.hpp). Optimizers
+  // that evaluate one point at a time (NLopt's local methods, auto's local phase) send pairs of
+  // one candidate: its cases of one scenario still share the lanes.
+  std::vector<LaneKey> keys(end - begin);
   for (std::size_t k = begin; k < end; ++k) {
     const Candidate& c = candidates[k / S];
     const ScenarioCase& sc = scenarios[k % S];
-    if (c.fixed_cost || !c.controller || lanes_unsupported(*sc.setup)) {
-      single.push_back(k);
-      continue;
-    }
-    const ControllerKind kind = kind_of(*c.controller);
-    std::size_t g = 0;
-    while (g < groups.size() && !(groups[g].setup == sc.setup && groups[g].kind == kind)) ++g;
-    if (g == groups.size()) {
-      groups.push_back({sc.setup, kind, tasks.size()});
-      tasks.emplace_back();
-    } else if (tasks[groups[g].task].pairs.size() == static_cast<std::size_t>(kLaneWidth)) {
-      groups[g].task = tasks.size();
-      tasks.emplace_back();
-    }
-    tasks[groups[g].task].pairs.push_back(k);
+    const bool lanes = !c.fixed_cost && c.controller && !lanes_unsupported(*sc.setup);
+    keys[k - begin] = {sc.setup, lanes ? kind_of(*c.controller) : ControllerKind::PC, lanes};
   }
-  // A lone pair runs on the scalar path, to the same bits: a batch costs about the same however
-  // few of its lanes are filled, so one run in lanes is slower than the scalar run (1.4x with
-  // AVX-512, bench/results/lanes.md#one-run-at-a-time). Optimizers that evaluate one point at
-  // a time (NLopt's local methods, auto's local phase) send nothing else.
-  std::erase_if(tasks, [&](const LaneTask& t) {
-    if (t.pairs.size() != 1) return false;
-    single.push_back(t.pairs.front());
-    return true;
-  });
+  LaneGroups groups = group_for_lanes(keys);
+  std::vector<std::vector<std::size_t>>& tasks = groups.tasks;
+  std::vector<std::size_t>& single = groups.alone;
+  for (auto& t : tasks)
+    for (std::size_t& k : t) k += begin;
+  for (std::size_t& k : single) k += begin;
 
   pool_.for_each(tasks.size() + single.size(), [&](std::size_t t) {
     if (t >= tasks.size()) {
@@ -105,7 +79,7 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
       out(k) = run_pair(candidates[k / S], scenarios[k % S]);
       return;
     }
-    const std::vector<std::size_t>& pairs = tasks[t].pairs;
+    const std::vector<std::size_t>& pairs = tasks[t];
     LaneRun runs[kLaneWidth];
     RunSummary sums[kLaneWidth];
     for (std::size_t i = 0; i < pairs.size(); ++i)

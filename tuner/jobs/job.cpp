@@ -1,9 +1,11 @@
 #include "tuner/jobs/job.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
@@ -172,25 +174,7 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
     if (free.empty()) r.fail(r.get("free"), "free", "expected at least one gain name");
   }
 
-  const double factor = table.bounds_factor;
-  const Scale scale = table.scale;
-
-  Eigen::VectorXd base_values(static_cast<Eigen::Index>(free.size()));
-  for (size_t i = 0; i < free.size(); ++i) {
-    const auto it = std::find(all.begin(), all.end(), free[i]);
-    base_values[static_cast<Eigen::Index>(i)] =
-        job.base_gains.values[static_cast<Eigen::Index>(it - all.begin())];
-  }
-  Eigen::VectorXd lo = base_values / factor, hi = base_values * factor;
-  std::vector<Scale> scales(free.size(), scale);
-  for (size_t i = 0; i < free.size(); ++i) {
-    // A zero base gain has no log neighbourhood: it gets a linear range [0, 1] unless given.
-    if (base_values[static_cast<Eigen::Index>(i)] <= 0.0) {
-      lo[static_cast<Eigen::Index>(i)] = 0.0;
-      hi[static_cast<Eigen::Index>(i)] = 1.0;
-      scales[i] = Scale::Linear;
-    }
-  }
+  job.space = default_search_space(job.base_gains, free, table.bounds_factor, table.scale);
   if (const toml::table* bt = r.table("bounds")) {
     TableReader b(*bt, r.key("bounds"), r.origin());
     for (size_t i = 0; i < free.size(); ++i) {
@@ -203,16 +187,10 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
         b.fail(b.get(free[i]), free[i],
                "lower bound " + format_number(l) + " is not below upper bound " + format_number(u));
       if (l < 0.0) b.fail(b.get(free[i]), free[i], "gains are >= 0: expected lower >= 0");
-      lo[static_cast<Eigen::Index>(i)] = l;
-      hi[static_cast<Eigen::Index>(i)] = u;
-      if (scales[i] == Scale::Log && l <= 0.0) scales[i] = Scale::Linear;
+      set_gain_bounds(job.space, i, l, u);
     }
     b.reject_unknown("the free gains' names, each = [lower, upper]");
   }
-  job.space.names = free;
-  job.space.lower = lo;
-  job.space.upper = hi;
-  job.space.scales = scales;
   if (auto e = job.space.validate()) r.fail(nullptr, "bounds", *e);
 
   if (const toml::table* ot = r.table("options"))
@@ -289,10 +267,7 @@ void read_uncertainty(TableReader r, const Scenario& base, UncertaintySet& u) {
   read_fields(r, sc, u);
   for (const UncertainTarget& t : uncertain_targets()) {
     if (!r.has(t.key)) continue;
-    double nominal = 0.0;
-    if (t.param) nominal = base.vehicle.*t.param;
-    else if (t.field == SampleField::NoiseVariance) nominal = base.noise.variance;
-    u.parameters.push_back(read_distribution(r, t.key, t, nominal));
+    u.parameters.push_back(read_distribution(r, t.key, t, uncertainty_nominal(t, base)));
   }
   r.reject_unknown(schema_keys(sc));
 }
@@ -315,6 +290,61 @@ void read_validation(TableReader r, ControllerKind controller, ValidationOptions
 }
 
 }  // namespace
+
+SearchSpace default_search_space(const GainSet& base, const std::vector<std::string>& free,
+                                 double bounds_factor, Scale scale) {
+  SearchSpace space;
+  space.names = free;
+  const auto n = static_cast<Eigen::Index>(free.size());
+  space.lower.resize(n);
+  space.upper.resize(n);
+  space.scales.assign(free.size(), scale);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::string& name = free[static_cast<std::size_t>(i)];
+    const auto it = std::find(base.names.begin(), base.names.end(), name);
+    if (it == base.names.end())
+      throw std::invalid_argument("\"" + name + "\" is not a gain of " +
+                                  std::string(controller_kind_name(base.controller)));
+    const double g0 = base.values[static_cast<Eigen::Index>(it - base.names.begin())];
+    space.lower[i] = g0 / bounds_factor;
+    space.upper[i] = g0 * bounds_factor;
+    // A zero base gain has no log neighbourhood: it gets a linear range [0, 1] unless given.
+    if (g0 <= 0.0) {
+      space.lower[i] = 0.0;
+      space.upper[i] = 1.0;
+      space.scales[static_cast<std::size_t>(i)] = Scale::Linear;
+    }
+  }
+  return space;
+}
+
+void set_gain_bounds(SearchSpace& space, std::size_t i, double lower, double upper) {
+  space.lower[static_cast<Eigen::Index>(i)] = lower;
+  space.upper[static_cast<Eigen::Index>(i)] = upper;
+  if (space.scales[i] == Scale::Log && lower <= 0.0) space.scales[i] = Scale::Linear;
+}
+
+double uncertainty_nominal(const UncertainTarget& target, const Scenario& base) {
+  if (target.param) return base.vehicle.*target.param;
+  if (target.field == SampleField::NoiseVariance) return base.noise.variance;
+  return 0.0;
+}
+
+UncertainParameter uncertain_parameter(std::string_view key, DistributionOptions options,
+                                       const Scenario& base, std::optional<double> mean) {
+  const UncertainTarget* target = nullptr;
+  for (const UncertainTarget& t : uncertain_targets())
+    if (key == t.key) target = &t;
+  if (!target) throw std::invalid_argument("uncertainty." + std::string(key) + ": not a key of [uncertainty]");
+  options.key = "uncertainty." + std::string(key);
+  options.positive = target->positive;
+  const bool absolute_normal = options.kind == DistributionKind::Normal && !options.relative;
+  options.nominal = absolute_normal && mean ? *mean : uncertainty_nominal(*target, base);
+  UncertainParameter p;
+  p.target = target;
+  p.distribution = Distribution(options);
+  return p;
+}
 
 GainSet JobSpec::gains_at(const Eigen::VectorXd& free_params) const {
   GainSet g = base_gains;
@@ -383,6 +413,8 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
           throw JobError(origin + ": uncertainty." + k + ": wind acts through the drag model, which is off in scenario '" + js.label + "' (set drag = true there)");
         if (k == "noise_variance" && !terms.noise)
           throw JobError(origin + ": uncertainty." + k + ": measurement noise is off in scenario '" + js.label + "' (set noise = true there)");
+        if (k == "rotor_time_constant_down" && terms.rotor_lag_state != RotorLagState::Speed)
+          throw JobError(origin + ": uncertainty." + k + ": belongs to the speed lag, which scenario '" + js.label + "' does not have (set rotor_lag = \"speed\" there)");
         if (k == "turbulence" && !terms.drag)
           throw JobError(origin + ": uncertainty." + k + ": the gusts act through the drag model, which is off in scenario '" + js.label + "' (set drag = true there)");
       }

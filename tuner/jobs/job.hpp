@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,6 +59,27 @@ struct JobSpec {
   /// The full gain vector for a point of the search space (free gains replaced).
   GainSet gains_at(const Eigen::VectorXd& free_params) const;
 };
+
+/// The search space [controller] gives without [controller.bounds]: each free gain (in the
+/// order given) in [g0 / bounds_factor, bounds_factor g0] around its base value g0 on `scale`;
+/// a gain whose base value is <= 0 has no log neighbourhood and gets [0, 1], linear. The job
+/// reader and the writer (tuner/jobs/job_writer.hpp) share it, so that what a file leaves out
+/// means the same to both.
+SearchSpace default_search_space(const GainSet& base, const std::vector<std::string>& free,
+                                 double bounds_factor, Scale scale);
+/// [controller.bounds] for free gain `i`: its bounds replaced; a lower bound <= 0 makes a
+/// log-scaled gain linear.
+void set_gain_bounds(SearchSpace& space, std::size_t i, double lower, double upper);
+
+/// The value a relative [uncertainty] distribution of `target` is relative to in a job whose
+/// scenarios start from `base`: its [vehicle] value, the noise variance, or 0 (wind, effects).
+double uncertainty_nominal(const UncertainTarget& target, const Scenario& base);
+/// An [uncertainty] entry as the job reader builds it from `key = { ... }`: `options` with
+/// its key path, the target's positivity and the nominal value filled in (an absolute normal
+/// keeps `mean` when given). Throws std::invalid_argument for a key that is not a target, or
+/// for options that validate() refuses.
+UncertainParameter uncertain_parameter(std::string_view key, DistributionOptions options,
+                                       const Scenario& base, std::optional<double> mean = {});
 
 /// A job file as read once from disk: its checked contents and its exact text (which a run
 /// copies to job.toml and the service stores at submit).

@@ -98,6 +98,14 @@ nlohmann::json robust_json(const JobSpec& job) {
   return j;
 }
 
+/// best.json's and summary.json's `validation`: the summary, {"error": why} when it could not
+/// run, or null when the job asked for none.
+nlohmann::json tune_validation_json(const TuneResult& r) {
+  if (r.validation) return to_json(*r.validation);
+  if (r.validation_error) return {{"error", *r.validation_error}};
+  return nullptr;
+}
+
 }  // namespace
 
 nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
@@ -117,7 +125,7 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   j["scenarios"] = runs_json(job, r);
   // Only robust jobs carry these, so a nominal job's best.json reads as it always has.
   if (!job.uncertainty.empty() || job.aggregate.kind != AggregateKind::Mean) j["robust"] = robust_json(job);
-  if (!r.validation.is_null()) j["validation"] = r.validation;
+  if (r.validation || r.validation_error) j["validation"] = tune_validation_json(r);
   return j;
 }
 
@@ -306,17 +314,18 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
       // Beside the base gains on the same draws: a tuned set is only as good as its start.
       const ValidationComparison v = validate_against_base(job, res.best_gains, vo, "the tuned gains");
       write_validation(dir.path(), v);
-      res.validation = validation_summary_json(v);
+      res.validation = validation_summary(v);
       log->info("validation: {} of {} held-out runs failed (upper bound {:.4g} at 95 %), seed {}",
                 v.gains.failures.size(), v.gains.runs, v.gains.bound.upper, v.gains.seed);
-      const ValidationVerdict verdict = verdict_of(v);
+      const ValidationVerdict& verdict = res.validation->verdict;
       log->info("validation: {}", verdict.headline());
       for (const std::string& w : verdict.warnings()) log->warn("{}", w);
     } catch (const std::exception& e) {
-      res.validation = {{"error", e.what()}};
+      res.validation.reset();
+      res.validation_error = e.what();
       log->error("validation failed: {}", e.what());
     }
-    summary["validation"] = res.validation;
+    summary["validation"] = tune_validation_json(res);
   }
   dir.write_summary(summary);
   dir.write_best(best_json(job, res));

@@ -14,6 +14,7 @@
 //                 ([validation] runs, default 200; 0: none; tuner/robust/validation.hpp)
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "tuner/optimizers/optimizer.hpp"
 #include "tuner/jobs/run_directory.hpp"
 #include "tuner/evaluation/simulation_backend.hpp"
+#include "tuner/robust/validation_summary.hpp"
 
 namespace quadtune {
 
@@ -73,7 +75,11 @@ struct TuneResult {
   double base_cost = 0.0;                ///< the objective at the base gains
   bool interrupted = false;
   bool finished = false;                 ///< best.json written
-  nlohmann::json validation;             ///< validation_summary_json of the best gains against the base; null if none
+  /// The held-out validation of the best gains against the base (tuner/robust/validation_summary.hpp);
+  /// none when the job asks for none ([validation] runs = 0) or it could not run.
+  std::optional<ValidationSummary> validation;
+  /// Why the validation could not run; none when it ran or was not asked for.
+  std::optional<std::string> validation_error;
   long replayed_batches = 0;
   /// One line per constraint of the job: whether it binds at the best gains and how often it
   /// ruled candidates out (empty without [constraints]).

@@ -12,6 +12,13 @@ namespace quadtune {
 
 namespace {
 
+/// The options with the problem's dimension, which the plans of CMA-ES read.
+OptimizerOptions in_dimension(const OptimizerOptions& o, int dim) {
+  OptimizerOptions d = o;
+  d.dim = dim;
+  return d;
+}
+
 // ---- cuckoo search ---------------------------------------------------------------------
 
 void read_cuckoo(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
@@ -43,6 +50,12 @@ long cuckoo_planned(const OptimizerOptions& o, const StopCriteria& b) {
     plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
   }
   return plan;
+}
+
+/// One phase: the whole run asks for one population of nests at a time.
+std::vector<OptimizerPhase> cuckoo_phases(const OptimizerEntry& e, const OptimizerOptions& o, int,
+                                          const StopCriteria& b) {
+  return {{e.name, cuckoo_planned(o, b), o.cuckoo.nests}};
 }
 
 // ---- CMA-ES ----------------------------------------------------------------------------
@@ -79,6 +92,12 @@ long cmaes_planned(const OptimizerOptions& o, const StopCriteria& b) {
   return plan;
 }
 
+/// One phase, batches of the first run's lambda (restarts change it later).
+std::vector<OptimizerPhase> cmaes_phases(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
+                                         const StopCriteria& b) {
+  return {{e.name, cmaes_planned(in_dimension(o, dim), b), cmaes_first_lambda(o.cmaes, dim)}};
+}
+
 // ---- auto ------------------------------------------------------------------------------
 
 void read_nothing(const OptimizerEntry&, TableReader&, OptimizerOptions&) {}
@@ -94,6 +113,19 @@ std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptio
 
 /// max_evaluations, or unknown (wall clock only).
 long auto_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
+
+/// auto_plan's phases, each in the batches of its own entry at that entry's default options
+/// (AutoSearch runs CMA-ES at its default lambda and the local method one point at a time).
+std::vector<OptimizerPhase> auto_phases(const OptimizerEntry&, const OptimizerOptions& o, int dim,
+                                        const StopCriteria& b) {
+  std::vector<OptimizerPhase> out;
+  for (const AutoPhase& p : auto_plan(o.portfolio, dim, b.max_evaluations)) {
+    const OptimizerEntry* e = find_optimizer(p.algorithm);
+    const long batch = e ? e->phases(*e, OptimizerOptions{}, dim, b).front().batch : 1;
+    out.push_back({p.algorithm, p.evaluations, batch});
+  }
+  return out;
+}
 
 // ---- NLopt -----------------------------------------------------------------------------
 
@@ -113,6 +145,12 @@ std::unique_ptr<Optimizer> make_nlopt(const OptimizerEntry& e, const OptimizerOp
 
 /// NLopt counts evaluations only: max_evaluations (maxeval) or unknown.
 long nlopt_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
+
+/// One phase, one point at a time (our adapter evaluates NLopt's points as they come).
+std::vector<OptimizerPhase> nlopt_phases(const OptimizerEntry& e, const OptimizerOptions& o, int,
+                                         const StopCriteria& b) {
+  return {{e.name, nlopt_planned(o, b), 1}};
+}
 
 struct NloptDoc {
   const char* name;
@@ -139,16 +177,16 @@ std::vector<OptimizerEntry> build_registry() {
   v.push_back({"auto", {}, "auto",
                "a portfolio: LN_SBPLX from the base gains, then BIPOP-CMA-ES from its best, the budget split "
                "by dimension and size; docs/optimizers.md#auto",
-               {}, &read_nothing, &check_auto, nullptr, &make_auto, &auto_planned});
+               {}, &read_nothing, &check_auto, nullptr, &make_auto, &auto_planned, &auto_phases});
   v.push_back({"csa", {"cuckoo"}, "cuckoo search",
                "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",
                {"nests", "pa", "beta", "alpha"}, &read_cuckoo, &check_cuckoo, &cuckoo_budget,
-               &make_cuckoo, &cuckoo_planned});
+               &make_cuckoo, &cuckoo_planned, &cuckoo_phases});
   v.push_back({"cmaes", {"cma-es"}, "CMA-ES",
                "CMA-ES with IPOP/BIPOP restarts and mirrored bounds (Hansen 2016), population-parallel; "
                "docs/optimizers.md#cma-es",
                {"sigma0", "lambda", "restarts", "max_restarts", "tol_fun", "tol_x"}, &read_cmaes, &check_cmaes,
-               &cmaes_budget, &make_cmaes, &cmaes_planned});
+               &cmaes_budget, &make_cmaes, &cmaes_planned, &cmaes_phases});
   for (const std::string& name : nlopt_algorithm_names()) {
     OptimizerEntry e;
     e.name = name;
@@ -163,6 +201,7 @@ std::vector<OptimizerEntry> build_registry() {
     e.check = &check_nlopt;
     e.make = &make_nlopt;
     e.planned_evaluations = &nlopt_planned;
+    e.phases = &nlopt_phases;
     v.push_back(std::move(e));
   }
   return v;
@@ -235,6 +274,13 @@ long planned_evaluations(const std::string& algorithm, const OptimizerOptions& o
                          const StopCriteria& budget) {
   const OptimizerEntry* e = find_optimizer(algorithm);
   return e ? e->planned_evaluations(options, budget) : 0;
+}
+
+std::vector<OptimizerPhase> planned_phases(const std::string& algorithm, const OptimizerOptions& options,
+                                           int dim, const StopCriteria& budget) {
+  const OptimizerEntry* e = find_optimizer(algorithm);
+  if (!e) throw std::invalid_argument("algorithm = " + algorithm + ": expected one of " + join(optimizer_names()));
+  return e->phases(*e, options, dim, budget);
 }
 
 std::string read_optimizer_table(TableReader& r, OptimizerOptions& options) {

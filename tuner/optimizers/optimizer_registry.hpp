@@ -1,7 +1,8 @@
 #pragma once
 // Every optimizer quadtune offers, in one table. An entry has its name and aliases, a doc
-// line, the [optimizer] keys it reads (from its options schema), a validation, a factory
-// and the evaluations it plans for a budget. The job reader, `optimize-test`, the optimizer
+// line, the [optimizer] keys it reads (from its options schema), a validation, a factory,
+// the evaluations it plans for a budget and the phases a run goes through (what
+// `tune --dry-run` shows and times). The job reader, `optimize-test`, the optimizer
 // benchmark and the tuning run all go through it, so a new optimizer (CMA-ES, `auto`) is its
 // own file plus one entry in optimizer_registry.cpp (and its options member below).
 //
@@ -39,6 +40,14 @@ struct OptimizerOptions {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
+/// One phase of a run: the algorithm that runs, for how many evaluations, asking for points in
+/// batches of `batch` (which bounds the phase's parallelism).
+struct OptimizerPhase {
+  std::string algorithm;  ///< canonical: "csa", "LN_SBPLX", "cmaes" (auto's second phase)
+  long evaluations = 0;   ///< planned; 0 when unknown (a wall-clock budget, or what the phase before leaves)
+  long batch = 1;         ///< points per batch: a population, or 1 (NLopt)
+};
+
 struct OptimizerEntry {
   std::string name;                  ///< canonical: "csa", "LN_SBPLX"
   std::vector<std::string> aliases;  ///< also accepted: "cuckoo"
@@ -56,6 +65,10 @@ struct OptimizerEntry {
   std::unique_ptr<Optimizer> (*make)(const OptimizerEntry& e, const OptimizerOptions& o) = nullptr;
   /// Evaluations the run will take under the budget; 0 when unknown (wall clock only).
   long (*planned_evaluations)(const OptimizerOptions& o, const StopCriteria& b) = nullptr;
+  /// The phases of a run in dimension `dim` under the budget, in order; one for every entry
+  /// but a portfolio (auto: its local phase, then CMA-ES).
+  std::vector<OptimizerPhase> (*phases)(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
+                                        const StopCriteria& b) = nullptr;
 
   [[nodiscard]] bool reads(std::string_view key) const;
 };
@@ -77,6 +90,12 @@ struct OptimizerEntry {
 /// The evaluations a run of `algorithm` plans under `budget` (0 = unknown); unknown names give 0.
 [[nodiscard]] long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
                                        const StopCriteria& budget);
+
+/// The phases a run of `algorithm` in dimension `dim` plans under `budget` (OptimizerEntry::phases);
+/// throws std::invalid_argument for an unknown name, as make_optimizer.
+[[nodiscard]] std::vector<OptimizerPhase> planned_phases(const std::string& algorithm,
+                                                         const OptimizerOptions& options, int dim,
+                                                         const StopCriteria& budget);
 
 /// Reads the [optimizer] table: `algorithm` (default "auto") and the chosen entry's keys.
 /// A key another entry reads fails as "<file>:<line>:<col>: optimizer.<key>: belongs to

@@ -52,6 +52,7 @@ constexpr UncertainTarget kTargets[] = {
     {"initial_phi", nullptr, SampleField::InitialPhi, false, "rad"},
     {"initial_theta", nullptr, SampleField::InitialTheta, false, "rad"},
     {"initial_psi", nullptr, SampleField::InitialPsi, false, "rad"},
+    {"rotor_time_constant_down", nullptr, SampleField::RotorTimeConstantDown, false, "s"},
 };
 }  // namespace
 
@@ -75,6 +76,7 @@ void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
     case SampleField::InitialPhi: s.initial_attitude_offset[0] = v; break;
     case SampleField::InitialTheta: s.initial_attitude_offset[1] = v; break;
     case SampleField::InitialPsi: s.initial_attitude_offset[2] = v; break;
+    case SampleField::RotorTimeConstantDown: s.rotor_time_constant_down = v; break;
   }
 }
 
@@ -94,6 +96,7 @@ double sample_field(const PlantSample& s, const UncertainTarget& t) {
     case SampleField::InitialPhi: return s.initial_attitude_offset[0];
     case SampleField::InitialTheta: return s.initial_attitude_offset[1];
     case SampleField::InitialPsi: return s.initial_attitude_offset[2];
+    case SampleField::RotorTimeConstantDown: return s.rotor_time_constant_down;
   }
   return 0.0;
 }
@@ -145,6 +148,11 @@ const schema::Schema<UncertaintySet>& uncertainty_schema() {
                t.field == SampleField::InitialZ)
         sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", "", t.unit,
                                       "offset of the start position (`initial_position_offset`)"));
+      else if (t.field == SampleField::RotorTimeConstantDown)
+        sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "", ">= `[simulation] step`",
+                                      t.unit, "the speed lag's time constant while slowing down "
+                                              "(scenarios with rotor_lag = \"speed\"; "
+                                              "docs/model.md#rotor-lag)"));
       else
         sc.fields.push_back(custom<U>(t.key, "distribution (absolute)", "",
                                       t.field == SampleField::InitialPsi ? "" : "in (-pi/2, pi/2)",

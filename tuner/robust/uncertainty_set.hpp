@@ -35,6 +35,7 @@ enum class SampleField {
   Turbulence,         ///< W20; switches the turbulence on (and draws a gust seed per draw)
   InitialX, InitialY, InitialZ,          ///< initial_position_offset
   InitialPhi, InitialTheta, InitialPsi,  ///< initial_attitude_offset
+  RotorTimeConstantDown,  ///< the speed lag's slowing time constant (a speed-lag scenario's key)
 };
 
 namespace schema {

@@ -16,6 +16,7 @@
 #include "report/markdown_table.hpp"
 #include "tuner/evaluation/case_set.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/evaluation/lane_groups.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/benchmark/optimizer_benchmark.hpp"  // quantile (type 7)
 #include "tuner/evaluation/thread_pool.hpp"
@@ -241,25 +242,25 @@ ValidationPlan::ValidationPlan(const JobSpec& job, const GainSet& gains,
     st_->strides.push_back(std::max(1L, std::lround(o.envelope_dt / setup.step)));
   }
   // Runs of one scenario share a setup: eight at a time go through the lanes (bit-identical
-  // to one at a time, docs/model.md#simulations-in-lanes), in index order, the base's runs
-  // after the gains' in the same batches.
-  std::vector<std::vector<std::size_t>>& batches = st_->batches;
-  std::vector<std::pair<const SimSetup*, std::size_t>> open;  // setup, its batch not yet full
-  for (std::size_t k = 0; k < records(); ++k) {
+  // to one at a time, docs/model.md#simulations-in-lanes; the rules of
+  // tuner/evaluation/lane_groups.hpp), the base's runs after the gains' in the same batches
+  // (both sets are of the job's controller). A run alone is a batch of its own; the batches
+  // are in the order of their first record.
+  const bool lanes = lanes_enabled();
+  std::vector<LaneKey> keys(records());
+  for (std::size_t k = 0; k < keys.size(); ++k) {
     const SimSetup* setup = cs.cases()[k % runs].setup;
-    if (!lanes_enabled() || lanes_unsupported(*setup)) {
-      batches.push_back({k});
-      continue;
-    }
-    auto it = std::find_if(open.begin(), open.end(), [&](const auto& p) { return p.first == setup; });
-    if (it == open.end()) {
-      open.emplace_back(setup, batches.size());
-      batches.push_back({k});
-      continue;
-    }
-    batches[it->second].push_back(k);
-    if (batches[it->second].size() == static_cast<std::size_t>(kLaneWidth)) open.erase(it);
+    keys[k] = {setup, st_->gains[k / runs].controller, lanes && !lanes_unsupported(*setup)};
   }
+  LaneGroups groups = group_for_lanes(keys);
+  std::vector<std::vector<std::size_t>>& batches = st_->batches;
+  std::size_t next_alone = 0;
+  for (std::vector<std::size_t>& task : groups.tasks) {
+    for (; next_alone < groups.alone.size() && groups.alone[next_alone] < task.front(); ++next_alone)
+      batches.push_back({groups.alone[next_alone]});
+    batches.push_back(std::move(task));
+  }
+  for (; next_alone < groups.alone.size(); ++next_alone) batches.push_back({groups.alone[next_alone]});
 }
 
 ValidationPlan::~ValidationPlan() = default;
@@ -509,30 +510,18 @@ ValidationComparison alone(const ValidationResult& r) {
   return c;
 }
 
-nlohmann::json limits_json(const ValidationLimits& l) {
-  nlohmann::json j;
-  j["max_infeasible_fraction"] = l.max_infeasible_fraction;
-  j["theorem1"] = l.theorem1;
-  if (l.theorem1)
-    j["theorem1_epsilon"] = {l.theorem1_options.epsilon1, l.theorem1_options.epsilon2,
-                             l.theorem1_options.epsilon3};
-  return j;
-}
-
 }  // namespace
 
-nlohmann::json validation_summary_json(const ValidationComparison& c) {
-  const ValidationResult& r = c.gains;
-  nlohmann::json j = verdict_summary_json(verdict_of(c));
-  j["seed"] = r.seed;
-  j["limits"] = limits_json(r.limits);
-  if (c.base) j["base"]["gains_file"] = c.base->paper_gains ? std::string("paper") : c.base->gains_file;
-  return j;
+ValidationSummary validation_summary(const ValidationComparison& c) {
+  ValidationSummary s;
+  s.verdict = verdict_of(c);
+  s.seed = c.gains.seed;
+  s.limits = c.gains.limits;
+  if (c.base) s.base_gains_file = c.base->paper_gains ? std::string("paper") : c.base->gains_file;
+  return s;
 }
 
-nlohmann::json validation_summary_json(const ValidationResult& r) {
-  return validation_summary_json(alone(r));
-}
+ValidationSummary validation_summary(const ValidationResult& r) { return validation_summary(alone(r)); }
 
 nlohmann::json validation_json(const ValidationComparison& c) {
   const ValidationResult& r = c.gains;
@@ -544,7 +533,7 @@ nlohmann::json validation_json(const ValidationComparison& c) {
   j["controller"] = r.controller;
   j["draws"] = r.uncertainty ? "uncertainty set (held-out Latin hypercube from the seed)"
                              : "the job's scenarios under the paper's perturbation, fresh noise seeds";
-  j.update(validation_summary_json(c));
+  j.update(to_json(validation_summary(c)));
   j["failure_probability"] = {{"estimate", r.bound.estimate},
                               {"upper", r.bound.upper},
                               {"confidence", r.bound.confidence},

@@ -39,20 +39,13 @@
 #include "core/simulation.hpp"
 #include "core/theorem1.hpp"
 #include "tuner/robust/clopper_pearson.hpp"
+#include "tuner/robust/validation_summary.hpp"  // ValidationLimits, ValidationSummary
 #include "tuner/robust/validation_verdict.hpp"
 
 namespace quadtune {
 
 struct JobSpec;
 class ValidationExecutor;
-
-/// The limits a held-out run that flew to the end is held to (ValidationOptions, resolved
-/// for the job's controller).
-struct ValidationLimits {
-  double max_infeasible_fraction = 0.01;  ///< 1: off
-  bool theorem1 = false;                  ///< PC: conditions (41)-(43) at the drawn mass
-  Theorem1Options theorem1_options;       ///< [constraints]' epsilons
-};
 
 /// The job's limits: [validation] max_infeasible_fraction and theorem1 (on for PC unless
 /// set false), Theorem 1 with the epsilons of [constraints].
@@ -243,12 +236,11 @@ struct ValidationComparison {
 /// The same for run `run` of a result (the paper's gains: without --gains, simulate's default).
 [[nodiscard]] std::string reproduce_command(const ValidationResult& r, std::size_t run);
 
-/// The summary best.json carries: the figures (runs, failures, completed, failure_upper_95,
-/// median_L, worst_L, infeasible_fraction, failure_reasons), seed, limits, uncertainty,
-/// subject, `base` (the base gains' figures, or null), same_as_base and `comparison`
-/// (comparison_json of the verdict).
-[[nodiscard]] nlohmann::json validation_summary_json(const ValidationComparison& c);
-[[nodiscard]] nlohmann::json validation_summary_json(const ValidationResult& r);
+/// The summary best.json carries and validation.json begins with
+/// (tuner/robust/validation_summary.hpp; to_json writes it): the verdict of the gains against
+/// the base, the seed, the limits and the base's gains file.
+[[nodiscard]] ValidationSummary validation_summary(const ValidationComparison& c);
+[[nodiscard]] ValidationSummary validation_summary(const ValidationResult& r);
 
 /// validation.json: the summary, the definitions, failures with their reasons and
 /// reproduction commands, the worst runs, the histogram, the envelope and every run; `base`

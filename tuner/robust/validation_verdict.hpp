@@ -17,7 +17,7 @@
 
 namespace quadtune {
 
-/// The figures of one gain set's validation, as validation_summary_json writes them.
+/// The figures of one gain set's validation, as figures_json writes them.
 struct ValidationFigures {
   std::size_t runs = 0;
   std::size_t failures = 0;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/simd/lane_batch.hpp"
+#include "job_builder.hpp"
 #include "test_support.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
@@ -20,26 +21,19 @@
 namespace quadtune {
 namespace {
 
-const char* kTwoScenarioJob = R"(
-name = "seam"
-[controller]
-kind = "wc"
-free = ["kpx", "kdx"]
-[task]
-kind = "p2p"
-traj = "T"
-[[scenarios]]
-plant = "nominal"
-weight = 1
-[[scenarios]]
-plant = "perturbed"
-seed = 3
-weight = 3
-[budget]
-max_evaluations = 100
-)";
-
-JobSpec two_scenario_job() { return parse_job_text(kTwoScenarioJob, "seam.toml", "."); }
+// WC with two free gains on a nominal and a perturbed scenario, the second weighted 3.
+JobSpec two_scenario_job() {
+  return testing::JobBuilder()
+      .name("seam")
+      .controller("wc")
+      .free({"kpx", "kdx"})
+      .task("p2p")
+      .traj("T")
+      .scenario("nominal")
+      .scenario("perturbed", [](Scenario& s) { s.seed = 3; }).weight(3)
+      .max_evaluations(100)
+      .spec("seam.toml");
+}
 
 std::vector<Eigen::VectorXd> points(int n, int dim) {
   std::vector<Eigen::VectorXd> p;

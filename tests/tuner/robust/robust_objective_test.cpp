@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "core/theorem1.hpp"
+#include "job_builder.hpp"
 #include "tuner/evaluation/case_set.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
@@ -13,15 +15,27 @@
 namespace quadtune {
 namespace {
 
+// Bad input for the error tests: a PC job on the perturbed plant, then `extra`.
 std::string job(const std::string& extra, const std::string& kind = "pc") {
   return "seed = 5\n[controller]\nkind = \"" + kind + "\"\n[task]\nkind = \"p2p\"\ntraj = \"T\"\n"
          "[budget]\nmax_evaluations = 100\n[[scenarios]]\nplant = \"perturbed\"\n" + extra;
 }
 
-const char* kSet =
-    "[uncertainty]\nsamples = 6\nseed = 11\nm = { dist = \"uniform\", rel = 0.25 }\n"
-    "Ixx = { dist = \"normal\", rel_sd = 0.05 }\nwind_x = { dist = \"uniform\", range = [-1, 1] }\n"
-    "b = { dist = \"list\", rel_values = [0.9, 1.1] }\n";
+// PC on p2p-T, the perturbed plant crossed with six draws of its mass, inertia, thrust
+// coefficient and a wind.
+testing::JobBuilder robust_set() {
+  return testing::JobBuilder()
+      .seed(5)
+      .task("p2p")
+      .traj("T")
+      .max_evaluations(100)
+      .scenario("perturbed")
+      .uncertainty(6, 11)
+      .uniform("m", 0.25)
+      .normal("Ixx", 0.05)
+      .uniform_range("wind_x", -1, 1)
+      .list("b", {0.9, 1.1}, true);
+}
 
 std::string error_of(const std::string& text) {
   try {
@@ -33,14 +47,12 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(UncertaintySet, EveryScenarioIsCrossedWithTheDrawsAndTheDrawsAreFixedByTheSetsSeed) {
-  const JobSpec a = parse_job_text(job(kSet), "r.toml", ".");
+  const JobSpec a = robust_set().spec("r.toml");
   ASSERT_EQ(a.uncertainty.samples, 6u);
   const CaseSet ca = CaseSet::for_tuning(a);
   ASSERT_EQ(ca.size(), 6u);
   // Another optimizer seed faces the very same draws (common random numbers).
-  std::string other = job(kSet);
-  other.replace(other.find("seed = 5"), 8, "seed = 9");
-  const CaseSet cb = CaseSet::for_tuning(parse_job_text(other, "r.toml", "."));
+  const CaseSet cb = CaseSet::for_tuning(robust_set().seed(9).spec("r.toml"));
   for (size_t i = 0; i < 6; ++i) {
     EXPECT_EQ(ca.cases()[i].sample.truth.m, cb.cases()[i].sample.truth.m);
     EXPECT_EQ(ca.cases()[i].sample.wind_I, cb.cases()[i].sample.wind_I);
@@ -61,14 +73,12 @@ TEST(UncertaintySet, EveryScenarioIsCrossedWithTheDrawsAndTheDrawsAreFixedByTheS
     }
   }
   // Another set seed, other draws.
-  std::string reseeded = job(kSet);
-  reseeded.replace(reseeded.find("seed = 11"), 9, "seed = 12");
-  const CaseSet cc = CaseSet::for_tuning(parse_job_text(reseeded, "r.toml", "."));
+  const CaseSet cc = CaseSet::for_tuning(robust_set().uncertainty(6, 12).spec("r.toml"));
   EXPECT_NE(ca.cases()[0].sample.truth.m, cc.cases()[0].sample.truth.m);
 }
 
 TEST(UncertaintySet, ValidationDrawsAreHeldOutFromTheTuningDraws) {
-  const JobSpec j = parse_job_text(job(kSet), "r.toml", ".");
+  const JobSpec j = robust_set().spec("r.toml");
   const CaseSet tuning = CaseSet::for_tuning(j);
   const CaseSet held = CaseSet::for_validation(j, 50, j.uncertainty.seed + 1);
   ASSERT_EQ(held.size(), 50u);
@@ -77,9 +87,7 @@ TEST(UncertaintySet, ValidationDrawsAreHeldOutFromTheTuningDraws) {
 }
 
 TEST(UncertaintySet, WithoutASetValidationUsesThePapersPerturbationWithFreshNoise) {
-  const JobSpec j = parse_job_text(
-      "[controller]\nkind = \"wc\"\n[budget]\nmax_evaluations = 100\n[[scenarios]]\nplant = \"nominal\"\n",
-      "r.toml", ".");
+  const JobSpec j = testing::JobBuilder().controller("wc").max_evaluations(100).spec("r.toml");
   const CaseSet held = CaseSet::for_validation(j, 4, 99);
   ASSERT_EQ(held.size(), 4u);
   EXPECT_TRUE(held.setup(0).terms.noise);
@@ -96,21 +104,29 @@ RunOutcome ok(double c) {
 
 TEST(RobustObjective, EachAggregateOnHandMadeOutcomes) {
   const std::vector<RunOutcome> row{ok(1), ok(2), ok(3), ok(4), ok(10), ok(4)};
-  auto with = [&](const std::string& table) {
-    const JobSpec j = parse_job_text(job(std::string(kSet) + table), "r.toml", ".");
+  auto with = [&](std::function<void(AggregateOptions&)> objective) {
+    const JobSpec j = robust_set().objective(std::move(objective)).spec("r.toml");
     TuningObjective o(j, 1);
     return o.combine(row);
   };
-  EXPECT_DOUBLE_EQ(with(""), 4.0);
-  EXPECT_DOUBLE_EQ(with("[objective]\naggregate = \"worst\"\n"), 10.0);
+  EXPECT_DOUBLE_EQ(with([](AggregateOptions&) {}), 4.0);
+  EXPECT_DOUBLE_EQ(with([](AggregateOptions& a) { a.kind = AggregateKind::Worst; }), 10.0);
   // CVaR at 2/3: the mean of the worst third of six equally weighted cases, {10, 4}.
-  EXPECT_DOUBLE_EQ(with("[objective]\naggregate = \"cvar\"\ncvar_level = 0.6666666666666667\n"), 7.0);
+  EXPECT_DOUBLE_EQ(with([](AggregateOptions& a) {
+                     a.kind = AggregateKind::CVaR;
+                     a.alpha = 0.6666666666666667;
+                   }),
+                   7.0);
   // mean + 2 std: the squared deviations from 4 sum to 50, the population std is sqrt(50 / 6).
-  EXPECT_DOUBLE_EQ(with("[objective]\naggregate = \"mean_plus_std\"\nkappa = 2\n"), 4.0 + 2 * std::sqrt(50.0 / 6.0));
+  EXPECT_DOUBLE_EQ(with([](AggregateOptions& a) {
+                     a.kind = AggregateKind::MeanPlusStd;
+                     a.kappa = 2;
+                   }),
+                   4.0 + 2 * std::sqrt(50.0 / 6.0));
 }
 
 TEST(RobustObjective, ACandidateThatDivergesInAnyCaseCostsItsLargestPenalty) {
-  const JobSpec j = parse_job_text(job(kSet), "r.toml", ".");
+  const JobSpec j = robust_set().spec("r.toml");
   TuningObjective o(j, 1);
   std::vector<RunOutcome> row{ok(1), ok(2), ok(3), ok(4), ok(5), ok(6)};
   row[2].cost = 1.5e6;
@@ -121,7 +137,7 @@ TEST(RobustObjective, ACandidateThatDivergesInAnyCaseCostsItsLargestPenalty) {
 }
 
 TEST(RobustObjective, ARunBeyondALimitCostsAPenaltyAboveEveryRunWithinIt) {
-  const JobSpec j = parse_job_text(job(std::string(kSet) + "[constraints]\nmax_peak_current = 2\n"), "r.toml", ".");
+  const JobSpec j = robust_set().constraints([](ConstraintOptions& c) { c.max_peak_current = 2; }).spec("r.toml");
   TuningObjective o(j, 1);
   std::vector<RunOutcome> row{ok(1), ok(2), ok(3), ok(4), ok(5), ok(6)};
   for (auto& r : row) r.peak_current = 1.9;
@@ -134,7 +150,7 @@ TEST(RobustObjective, ARunBeyondALimitCostsAPenaltyAboveEveryRunWithinIt) {
 }
 
 TEST(Theorem1Constraint, AViolatingCandidateIsRuledOutAboveEveryFeasibleOne) {
-  const JobSpec j = parse_job_text(job(std::string(kSet) + "[constraints]\ntheorem1 = true\n"), "r.toml", ".");
+  const JobSpec j = robust_set().constraints([](ConstraintOptions& c) { c.theorem1 = true; }).spec("r.toml");
   TuningObjective o(j, 1);
   PcGains good;  // the paper's gains meet (41)-(43)
   EXPECT_EQ(o.theorem1_violation_of(good), 0.0);
@@ -190,10 +206,16 @@ TEST(Theorem1Constraint, IsCheckedAtTheEndsOfTheMassRangeTheSetCanDraw) {
   // A held-out draw (validation) may be heavier than every tuning draw: gains that fail (41)
   // only just below 1.25 m0, the top of the set's range, meet it at the nominal mass and at
   // the one drawn mass, and are still ruled out.
-  const JobSpec j = parse_job_text(
-      job("[uncertainty]\nsamples = 1\nseed = 3\nm = { dist = \"uniform\", rel = 0.25 }\n"
-          "[constraints]\ntheorem1 = true\n"),
-      "r.toml", ".");
+  const JobSpec j = testing::JobBuilder()
+                         .seed(5)
+                         .task("p2p")
+                         .traj("T")
+                         .max_evaluations(100)
+                         .scenario("perturbed")
+                         .uncertainty(1, 3)
+                         .uniform("m", 0.25)
+                         .constraints([](ConstraintOptions& c) { c.theorem1 = true; })
+                         .spec("r.toml");
   const TuningObjective o(j, 1);
   const double m0 = QuadParams{}.m;
   const double drawn = o.cases().front().sample.truth.m;

@@ -12,44 +12,17 @@
 #include "tuner/robust/clopper_pearson.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/robust/validation.hpp"
+#include "known_failures_job.hpp"
+#include "test_support.hpp"
 #include "xml_wellformed.hpp"
 
 namespace quadtune {
 namespace {
 
-// Three scenarios; validation run i is on scenario i mod 3. Without [uncertainty] each runs
-// under the perturbed preset: "heavy" (5x the mass and inertia, clipped rotors) cannot fly and
-// leaves the position limit within seconds, the two light ones complete. So exactly a third of
-// the runs fail, whatever the noise seeds.
-const char* kKnownFailuresJob = R"(name = "known-failures"
-[controller]
-kind = "pc"
-base_gains = "paper"
-[task]
-kind = "p2p"
-traj = "T"
-profile = "paper"
-[[scenarios]]
-label = "light"
-plant = "nominal"
-[[scenarios]]
-label = "light again"
-plant = "nominal"
-seed = 5
-[[scenarios]]
-label = "heavy"
-plant = "perturbed"
-perturbation_factor = 5
-actuator = "clipped"
-[optimizer]
-algorithm = "csa"
-nests = 5
-[budget]
-max_generations = 1
-)";
-
+// Three scenarios; validation run i is on scenario i mod 3, and "heavy" cannot fly: exactly a
+// third of the runs fail, whatever the noise seeds (known_failures_job.hpp).
 JobSpec known_failures_job() {
-  return parse_job_text(kKnownFailuresJob, "known-failures.toml", QUADTUNE_SOURCE_DIR);
+  return testing::known_failures_job_builder().spec("known-failures.toml", QUADTUNE_SOURCE_DIR);
 }
 
 GainSet untuned_pc() {
@@ -94,7 +67,7 @@ TEST(Validation, AKnownFailureRateGivesItsCountAndTheClopperPearsonBound) {
   EXPECT_LT(*r.worst_L, 1e3);
   EXPECT_LE(*r.median_L, *r.worst_L);
   // Summary as best.json carries it.
-  const nlohmann::json s = validation_summary_json(r);
+  const nlohmann::json s = to_json(validation_summary(r));
   for (const char* k : {"runs", "failures", "failure_upper_95", "median_L", "worst_L",
                         "infeasible_fraction", "seed"})
     EXPECT_TRUE(s.contains(k)) << k;
@@ -307,6 +280,58 @@ TEST(Validation, TheBaseGainsFlyTheSameDrawsInTheSamePass) {
   const ValidationComparison same = validate_against_base(job, paper_gains(ControllerKind::PC), options(3, 1));
   EXPECT_TRUE(same.same_as_base);
   EXPECT_FALSE(same.base);
+}
+
+TEST(Validation, ValidationJsonReadsBackAsTheSummaryItBeginsWith) {
+  const JobSpec job = known_failures_job();
+  const ValidationComparison c = validate_against_base(job, untuned_pc(), options(6, 2), "the tuned gains");
+  testing::TempDir dir("validation-read-back");
+  write_validation(dir.path(), c);
+  const ValidationSummary back = read_validation_summary(dir / "validation.json");
+  const nlohmann::json summary = to_json(validation_summary(c));
+  EXPECT_EQ(to_json(back).dump(2), summary.dump(2));
+  // The file holds the summary's keys as written (its `base` adds the base's run lists).
+  const nlohmann::json file = nlohmann::json::parse(testing::read_file(dir / "validation.json"));
+  for (const auto& item : summary.items()) {
+    if (item.key() == "base") continue;
+    EXPECT_EQ(file[item.key()], item.value()) << item.key();
+  }
+  for (const auto& item : summary["base"].items()) EXPECT_EQ(file["base"][item.key()], item.value()) << item.key();
+  EXPECT_EQ(back.base_gains_file, "paper");
+  EXPECT_EQ(back.verdict.gains.failures, c.gains.failures.size());
+}
+
+TEST(Validation, ThePlansBatchesAreLaneGroupsOfOneScenarioInTheOrderOfTheirFirstRecord) {
+  // 20 runs of each set over three scenarios: both sets' runs of a scenario share batches.
+  const JobSpec job = known_failures_job();
+  for (const LaneTarget target : {LaneTarget::Auto, LaneTarget::Off}) {
+    set_lane_target(target);
+    const ValidationPlan plan(job, untuned_pc(), options(20, 1), true);
+    std::vector<int> seen(plan.records(), 0);
+    std::size_t previous_first = 0;
+    for (std::size_t b = 0; b < plan.batches(); ++b) {
+      const std::vector<std::size_t>& batch = plan.batch(b);
+      ASSERT_FALSE(batch.empty());
+      EXPECT_LE(batch.size(), static_cast<std::size_t>(kLaneWidth));
+      if (target == LaneTarget::Off) {
+        EXPECT_EQ(batch.size(), 1u);
+      }
+      if (b > 0) {
+        EXPECT_GT(batch.front(), previous_first);
+      }
+      previous_first = batch.front();
+      for (std::size_t k : batch) {
+        ++seen[k];
+        EXPECT_EQ((k % 20) % 3, (batch.front() % 20) % 3) << "one scenario to a batch";
+      }
+    }
+    EXPECT_EQ(seen, std::vector<int>(plan.records(), 1));
+    // With the lanes: scenario 0 has 7 runs of each set, so 8 + 6 records.
+    if (target == LaneTarget::Auto) {
+      EXPECT_EQ(plan.batch(0), (std::vector<std::size_t>{0, 3, 6, 9, 12, 15, 18, 20}));
+    }
+  }
+  set_lane_target(LaneTarget::Auto);
 }
 
 TEST(Validation, ReproduceCommandQuotesPathsTheShellWouldSplit) {
