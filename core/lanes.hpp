@@ -118,7 +118,7 @@ struct Lanes {
   static_assert(std::is_same_v<S, double> || std::is_same_v<S, float>,
                 "Lanes hold doubles or floats");
   using V = typename LaneVectorTypes<W, S>::D;
-  using Scalar = S;
+  using Element = S;  // not "Scalar": Eigen reads a nested Scalar as the mark of one of its expressions
   static constexpr int width = W;
   V v;
 

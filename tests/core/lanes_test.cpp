@@ -199,6 +199,17 @@ void expect_same_sample(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.tilt_limit, b.tilt_limit);
 }
 
+/// The batch in lanes at the current target, lane i's samples into sinks[i].
+std::vector<RunSummary> run_with_sinks(const SimSetup& setup, const Batch& b,
+                                       std::vector<KeepSamples>& sinks) {
+  std::vector<LaneRun> runs;
+  for (std::size_t i = 0; i < b.controllers.size(); ++i)
+    runs.push_back({&b.controllers[i], &b.samples[i], &sinks[i]});
+  std::vector<RunSummary> out(runs.size());
+  simulate_lanes(setup, runs, out);
+  return out;
+}
+
 TEST(Lanes, EachLanesSinkReceivesTheScalarRunsSamples) {
   // Perturbed PC with random gains: noise in every lane, some lanes diverge (their samples
   // stop where the scalar run's do). At every target: the samples are structs the kernels
@@ -213,12 +224,8 @@ TEST(Lanes, EachLanesSinkReceivesTheScalarRunsSamples) {
   for (LaneTarget t : targets_here()) {
     set_lane_target(t);
     std::vector<KeepSamples> lanes(b.controllers.size());
-    std::vector<LaneRun> runs;
-    for (std::size_t i = 0; i < b.controllers.size(); ++i)
-      runs.push_back({&b.controllers[i], &b.samples[i], &lanes[i]});
-    std::vector<RunSummary> out(runs.size());
-    simulate_lanes(setup, runs, out);
-    for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::vector<RunSummary> out = run_with_sinks(setup, b, lanes);
+    for (std::size_t i = 0; i < out.size(); ++i) {
       SCOPED_TRACE("lane " + std::to_string(i) + ", target " + lane_target_in_use());
       EXPECT_EQ(lanes[i].announced, scalar[i].announced);
       ASSERT_EQ(lanes[i].count, scalar[i].count);
@@ -328,11 +335,7 @@ TEST(Lanes, ARunGivesTheSameSamplesAloneAndInTheLastLaneOfABatchWithEveryEffect)
   for (LaneTarget t : targets_here()) {
     set_lane_target(t);
     std::vector<KeepSamples> lanes(b.controllers.size());
-    std::vector<LaneRun> runs;
-    for (std::size_t i = 0; i < b.controllers.size(); ++i)
-      runs.push_back({&b.controllers[i], &b.samples[i], &lanes[i]});
-    std::vector<RunSummary> out(runs.size());
-    simulate_lanes(setup, runs, out);
+    const std::vector<RunSummary> out = run_with_sinks(setup, b, lanes);
     SCOPED_TRACE(std::string("target ") + lane_target_in_use());
     expect_same_run(out.back(), one);
     ASSERT_EQ(lanes.back().count, alone.count);
@@ -358,7 +361,9 @@ TEST(Lanes, AutoIsTheBestTargetHighwayReportsAndAMissingOneIsRefused) {
   EXPECT_EQ(lane_target_in_use(), "sse4") << "a refused target changes nothing";
   hwy::SetSupportedTargetsForTest(0);  // back to what the machine has
   set_lane_target(LaneTarget::Auto);
-  if ((hwy::SupportedTargets() & HWY_AVX3) != 0) EXPECT_EQ(lane_target_in_use(), "avx512");
+  if ((hwy::SupportedTargets() & HWY_AVX3) != 0) {
+    EXPECT_EQ(lane_target_in_use(), "avx512");
+  }
   set_lane_target(LaneTarget::Off);
   EXPECT_FALSE(lanes_enabled());
   set_lane_target(LaneTarget::Auto);
