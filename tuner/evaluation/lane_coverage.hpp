@@ -14,7 +14,8 @@ class CaseSet;
 struct JobSpec;
 
 /// One sentence per job scenario whose cases run outside the lanes, e.g.
-/// `scenario "gusty" (8 cases): one run at a time, turbulence is not in the lane path`, or a
+/// `scenario "check" (8 cases) runs one run at a time, outside the SIMD lanes: the adaptive DP45
+/// solver steps each run alone`, or a
 /// single sentence for every case under `--simd off`. Empty when every case runs in lanes.
 /// `cases` is the job's tuning case set (its scenarios are the job's, in order).
 [[nodiscard]] std::vector<std::string> outside_lanes(const CaseSet& cases, const JobSpec& job);
