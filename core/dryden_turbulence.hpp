@@ -91,7 +91,7 @@ inline namespace QUADTUNE_LANE_ISA {
 template <class T>
 class DrydenTurbulenceOf {
  public:
-  static constexpr int kLanes = NormalStreamOf<T>::width;
+  static constexpr int kLanes = lane_count<T>;
   using V3 = Vec3Of<T>;
 
   /// One run (T = double). Throws std::invalid_argument with validate()'s message.
@@ -106,11 +106,11 @@ class DrydenTurbulenceOf {
       const DrydenCoefficients c = dryden_coefficients(per_lane[i]);
       params_[i] = c.params;
       for (int j = 0; j < 3; ++j) seed_[j][i] = c.seed[j];
-      set(a_u_, i, c.a_u);
-      set(b_u_, i, c.b_u);
-      set(sigma_u_, i, c.params.sigma_u);
-      set(cos_h_, i, c.cos_h);
-      set(sin_h_, i, c.sin_h);
+      set_lane(a_u_, i, c.a_u);
+      set_lane(b_u_, i, c.b_u);
+      set_lane(sigma_u_, i, c.params.sigma_u);
+      set_lane(cos_h_, i, c.cos_h);
+      set_lane(sin_h_, i, c.sin_h);
       set_second(v_, i, c.v);
       set_second(w_, i, c.w);
     }
@@ -166,25 +166,18 @@ class DrydenTurbulenceOf {
     T x1, x2;
   };
 
-  static void set(T& x, int i, double v) {
-    if constexpr (kLanes == 1) {
-      x = v;
-    } else {
-      x.set(i, v);
-    }
-  }
   static void set_second(Second& f, int i, const DrydenCoefficients::Second& c) {
-    set(f.phi00, i, c.phi[0][0]);
-    set(f.phi01, i, c.phi[0][1]);
-    set(f.phi10, i, c.phi[1][0]);
-    set(f.phi11, i, c.phi[1][1]);
-    set(f.chol00, i, c.chol[0][0]);
-    set(f.chol10, i, c.chol[1][0]);
-    set(f.chol11, i, c.chol[1][1]);
-    set(f.sd1, i, c.sd1);
-    set(f.sd2, i, c.sd2);
-    set(f.c1, i, c.c1);
-    set(f.c2, i, c.c2);
+    set_lane(f.phi00, i, c.phi[0][0]);
+    set_lane(f.phi01, i, c.phi[0][1]);
+    set_lane(f.phi10, i, c.phi[1][0]);
+    set_lane(f.phi11, i, c.phi[1][1]);
+    set_lane(f.chol00, i, c.chol[0][0]);
+    set_lane(f.chol10, i, c.chol[1][0]);
+    set_lane(f.chol11, i, c.chol[1][1]);
+    set_lane(f.sd1, i, c.sd1);
+    set_lane(f.sd2, i, c.sd2);
+    set_lane(f.c1, i, c.c1);
+    set_lane(f.c2, i, c.c2);
   }
   static void start(Second& f, NormalStreamOf<T>& rng) {
     T n1, n2;

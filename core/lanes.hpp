@@ -338,6 +338,25 @@ inline long lane(const LaneCount<W>& c, int i) {
   return c.v[i];
 }
 
+/// How many runs a number type carries: 1 for double and float, W for Lanes<W, S>.
+template <class T>
+inline constexpr int lane_count = 1;
+template <int W, class S>
+inline constexpr int lane_count<Lanes<W, S>> = W;
+
+/// Lane i of a number or a mask set to v (the scalar types have one lane).
+inline void set_lane(double& x, int, double v) { x = v; }
+inline void set_lane(float& x, int, float v) { x = v; }
+inline void set_lane(bool& m, int, bool v) { m = v; }
+template <int W, class S>
+inline void set_lane(Lanes<W, S>& x, int i, S v) {
+  x.set(i, v);
+}
+template <int W, class S>
+inline void set_lane(LaneMask<W, S>& m, int i, bool v) {
+  m.set(i, v);
+}
+
 // Found by argument-dependent lookup from Eigen's numext::sqrt/abs (norm(), cwiseSqrt()).
 template <int W, class S>
 inline Lanes<W, S> sqrt(Lanes<W, S> x) {

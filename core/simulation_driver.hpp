@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
-#include <type_traits>
 #include <vector>
 
 #include "core/closed_loop.hpp"
@@ -41,21 +40,6 @@ inline namespace QUADTUNE_LANE_ISA {
 namespace driver {
 
 namespace ix = sim_index;
-
-/// How many runs a T carries: 1 for double, W for Lanes<W>.
-template <class T>
-constexpr int width_of() {
-  if constexpr (std::is_arithmetic_v<T>) return 1;
-  else return T::width;
-}
-
-/// Lane i of a number or a mask set to v (the scalar types have one lane).
-inline void set_lane(double& x, int, double v) { x = v; }
-inline void set_lane(bool& m, int, bool v) { m = v; }
-template <class L>
-inline void set_lane(L& x, int i, decltype(x[0]) v) {
-  x.set(i, v);
-}
 
 /// Lane i of a fixed-size vector, as the scalar run's vector.
 template <class T, int N>
@@ -110,7 +94,7 @@ inline constexpr std::uint64_t kNoiseStream = 0x6E6F697365ull;  // "noise"
 template <class T>
 class NoiseDraws {
  public:
-  static constexpr int W = width_of<T>();
+  static constexpr int W = lane_count<T>;
 
   NoiseDraws(const SimSetup& s, const PlantSample* const* samples) {
     for (int i = 0; i < W; ++i) {
@@ -150,7 +134,7 @@ class NoiseDraws {
 template <class T>
 class DelayRing {
  public:
-  static constexpr int W = width_of<T>();
+  static constexpr int W = lane_count<T>;
 
   DelayRing(const SimSetup& s, const PlantSample* const* samples) : on_(s.terms.delay) {
     if (!on_) return;
@@ -203,7 +187,7 @@ class DelayRing {
 template <class T>
 class Gusts {
  public:
-  static constexpr int W = width_of<T>();
+  static constexpr int W = lane_count<T>;
 
   Gusts(const SimSetup& s, const PlantSample* const* samples)
       : on_(s.terms.turbulence && s.terms.drag) {
@@ -235,7 +219,7 @@ void drive(const SimSetup& s, const Controller& controller,
            const QuadParamsOf<typename Controller::Number>& truth,
            const PlantSample* const* samples, SampleSink* const* sinks, int n, RunSummary* out) {
   using T = typename Controller::Number;
-  constexpr int W = width_of<T>();
+  constexpr int W = lane_count<T>;
   using Mask = MaskOf<T>;
   using Loop = ClosedLoop<Controller, kLag>;
   using SimState = typename Loop::SimState;
@@ -308,12 +292,16 @@ void drive(const SimSetup& s, const Controller& controller,
   double dp45_h = h;
   long dp45_evals = 0;
 
-  auto stop_lane = [&](int i, RunStatus status, double t) {
+  // Lane i's end as the state is now: where and why it stopped, its integrals and steps.
+  auto record_end = [&](int i, RunStatus status, double t) {
     end[i].status = status;
     end[i].t_end = t;
     end[i].integrals =
         CostIntegrals{lane(x[ix::cost_tracking], i), lane(x[ix::cost_pm_sq], i), lane(x[ix::cost_pe], i)};
     end[i].steps = lane(steps, i);
+  };
+  auto stop_lane = [&](int i, RunStatus status, double t) {
+    record_end(i, status, t);
     set_lane(active, i, false);
     for (int j = 0; j < x.size(); ++j) set_lane(x[j], i, 0.0);  // the rest state
   };
@@ -385,12 +373,7 @@ void drive(const SimSetup& s, const Controller& controller,
   }
 
   for (int i = 0; i < W; ++i) {
-    if (!lane(active, i)) continue;
-    end[i].status = RunStatus::Completed;
-    end[i].t_end = Ts;
-    end[i].integrals =
-        CostIntegrals{lane(x[ix::cost_tracking], i), lane(x[ix::cost_pm_sq], i), lane(x[ix::cost_pe], i)};
-    end[i].steps = lane(steps, i);
+    if (lane(active, i)) record_end(i, RunStatus::Completed, Ts);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   for (int i = 0; i < n; ++i) {
