@@ -235,6 +235,9 @@ quadtune_optimize(quadtune 1)
 # The files that read the MPI switch (below) have source properties, so CMake compiles them
 # alone, outside the batches; a change to the switch recompiles them only.
 quadtune_unity(quadtune)
+# cpp-httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen's product kernels in any
+# file of the same batch that follows: the two files that include it compile alone.
+set_source_files_properties(app/cmd_serve.cpp app/http_server.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(quadtune PRIVATE quadtune_service quadtune_study quadtune_report quadtune_tuner CLI11::CLI11)
 # The MPI switch reaches only the app files that read it (QUADTUNE_MPI) and Open MPI's headers
 # only those that include them, found here by their text, so that installing Open MPI

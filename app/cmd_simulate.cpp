@@ -7,6 +7,7 @@
 #include "app/job_loading.hpp"
 #include "app/flag_errors.hpp"
 #include "app/scenario_flags.hpp"
+#include "app/simulate_px4.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/enums.hpp"
 #include "core/format.hpp"
@@ -35,7 +36,31 @@ struct SimulateFlags {
   std::uint64_t validation_seed = 0;
   bool run_given = false, runs_given = false, seed_given = false, controller_given = false;
   std::vector<std::string> scenario_flags_given;
+  // --controller px4 (app/simulate_px4.hpp): the flags only it reads.
+  Px4SimulateFlags px4;
+  bool px4_flags_given = false;
 };
+
+/// The px4 run from the shared flags: --task, --wind, --delay, --drag and --step mean the same
+/// there; the paper model's other scenario flags are refused.
+int run_px4(const SimulateFlags& f) {
+  Px4SimulateFlags p = f.px4;
+  p.gains_file = f.gains_file;
+  p.json = f.json;
+  p.csv_file = f.csv_file;
+  for (const std::string& flag : f.scenario_flags_given) {
+    if (flag == "--task") p.task = f.scenario.task;
+    else if (flag == "--wind") p.wind = f.scenario.wind;
+    else if (flag == "--delay") p.delay = f.scenario.delay;
+    else if (flag == "--drag") p.drag = f.scenario.drag;
+    else if (flag == "--step") p.step = f.scenario.step;
+    else if (flag == "--airframe" || flag == "--duration" || flag == "--hover-thrust" || flag == "--quantize-esc" ||
+             flag == "--verbose")
+      continue;
+    else p.foreign_flags.push_back(flag);
+  }
+  return run_px4_simulate(p);
+}
 
 GainSet read_gains_or_usage_error(const std::string& file, ControllerKind kind,
                                   const std::string& expected_from) {
@@ -136,6 +161,9 @@ int run_validation_case(const SimulateFlags& f) {
 }
 
 int run_simulate(const SimulateFlags& f) {
+  if (f.controller == "px4" && f.job_file.empty()) return run_px4(f);
+  if (f.px4_flags_given)
+    throw UsageError("--airframe, --duration, --hover-thrust, --quantize-esc and --verbose need --controller px4");
   if (!f.job_file.empty()) return run_validation_case(f);
   if (f.run_given || f.runs_given || f.seed_given)
     throw UsageError("--validation-run, --validation-runs and --validation-seed need --job JOB.toml");
@@ -170,9 +198,20 @@ CommandRegistrar register_simulate(20, [](Command& root, int& exit_code) {
   auto flags = std::make_shared<SimulateFlags>();
   Command* cmd = root.add_subcommand(
       "simulate", "Run one closed-loop simulation and print its cost and errors");
-  cmd->add_option("--controller", flags->controller, "pc | wc | mc | sc")->capture_default_str();
+  cmd->add_option("--controller", flags->controller, "pc | wc | mc | sc | px4 (PX4 v1.16.2's cascade, docs/px4.md)")
+      ->capture_default_str();
   cmd->add_option("--gains", flags->gains_file,
-                  "gain-set JSON (data/gains/...; default: the paper's published gains)");
+                  "gain-set JSON (data/gains/...; default: the paper's published gains); with --controller px4 a "
+                  "QGroundControl .params file (default: the x500's PX4 parameters)");
+  cmd->add_option("--airframe", flags->px4.airframe,
+                  "px4: the airframe flown, a preset (quadtune airframes) or a TOML file with an [airframe] table")
+      ->capture_default_str();
+  cmd->add_option("--duration", flags->px4.duration, "px4: run length [s] (default: the task's)");
+  cmd->add_option("--hover-thrust", flags->px4.hover,
+                  "px4: auto (MPC_USE_HTE decides) | trim (the true vehicle's) | param (MPC_THR_HOVER)")
+      ->capture_default_str();
+  cmd->add_flag("--quantize-esc", flags->px4.quantize_esc, "px4: round speed commands to integers as gz's bridge does");
+  cmd->add_flag("--verbose", flags->px4.verbose, "px4: list the parameters of --gains that are not read");
   flags->scenario.add_to(cmd);
   cmd->add_option("--csv", flags->csv_file, "write the full time series to this CSV file");
   cmd->add_flag("--json", flags->json, "print exactly one JSON object on stdout");
@@ -192,11 +231,17 @@ CommandRegistrar register_simulate(20, [](Command& root, int& exit_code) {
     flags->run_given = cmd->count("--validation-run") > 0;
     // Every other option given is a scenario flag, which --job replaces.
     flags->scenario_flags_given.clear();
+    flags->px4_flags_given = false;
     for (const GivenOption& opt : cmd->given_options()) {
       const std::string& name = opt.name;
       if (name.starts_with("--validation") || name == "--controller" || name == "--gains" ||
           name == "--csv" || name == "--json" || name == "--job")
         continue;
+      if (name == "--airframe" || name == "--duration" || name == "--hover-thrust" || name == "--quantize-esc" ||
+          name == "--verbose") {
+        flags->px4_flags_given = true;
+        continue;
+      }
       flags->scenario_flags_given.push_back(name);
     }
     exit_code = run_simulate(*flags);
