@@ -8,6 +8,8 @@
 #include "app/flag_errors.hpp"
 #include "app/scenario_flags.hpp"
 #include "app/simulate_px4.hpp"
+#include "core/px4/px4_gains.hpp"
+#include "core/px4/px4_report.hpp"
 #include "core/controllers/controller_kind.hpp"
 #include "core/enums.hpp"
 #include "core/format.hpp"
@@ -76,6 +78,54 @@ GainSet read_gains_or_usage_error(const std::string& file, ControllerKind kind,
   return gains;
 }
 
+/// Run I of a px4 job's validation set: its drawn airframe, wind and delay, with the gains.
+int run_px4_validation_case(const SimulateFlags& f, const JobSpec& job, const GainSet& gains, const CaseSet& cs,
+                            std::size_t i, long runs) {
+  const Px4Case& c = *cs.cases()[i].px4;
+  px4::CascadeSettings settings;
+  try {
+    settings = px4::cascade_settings(px4::params_of(gains), c.run.step_us);
+  } catch (const std::exception& e) {
+    throw UsageError((f.gains_file.empty() ? std::string("x500 defaults") : f.gains_file) + ": " + e.what());
+  }
+  std::vector<px4::Px4Sample> rows;
+  const px4::Px4Metrics m = px4::simulate_px4(
+      c.airframe, settings, c.run,
+      f.csv_file.empty() ? std::function<void(const px4::Px4Sample&)>{} : [&](const px4::Px4Sample& s) { rows.push_back(s); },
+      std::max(1, 10000 / c.run.step_us));
+  if (!f.csv_file.empty()) px4::write_px4_csv(f.csv_file, rows);
+  nlohmann::json drawn = nlohmann::json::object();
+  for (const UncertainParameter& p : job.uncertainty.parameters) {
+    const UncertainTarget& t = *p.target;
+    if (t.airframe) drawn[t.key] = c.airframe.*t.airframe;
+    else if (t.field == SampleField::WindX) drawn[t.key] = c.run.wind_ned.x();
+    else if (t.field == SampleField::WindY) drawn[t.key] = c.run.wind_ned.y();
+    else if (t.field == SampleField::WindZ) drawn[t.key] = c.run.wind_ned.z();
+    else if (t.field == SampleField::MeasurementDelay) drawn[t.key] = c.run.delay;
+  }
+  if (f.json) {
+    nlohmann::json j;
+    j["controller"] = "px4";
+    j["gains"] = f.gains_file.empty() ? std::string("x500 defaults") : f.gains_file;
+    j["job"] = job.name;
+    j["job_file"] = f.job_file;
+    j["label"] = cs.labels()[i];
+    j["task"] = px4::task_name(c.run.task);
+    j["validation_run"] = f.validation_run;
+    j["validation_runs"] = runs;
+    j["drawn"] = drawn;
+    j["wind_ned"] = {c.run.wind_ned.x(), c.run.wind_ned.y(), c.run.wind_ned.z()};
+    j["delay"] = c.run.delay;
+    j.update(px4::metrics_to_json(m));
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "quadtune simulate: validation run " << f.validation_run << " of " << runs << " of job " << job.name
+              << " (" << cs.labels()[i] << ")\n  drawn " << drawn.dump() << "\n"
+              << px4::metrics_to_text(m);
+  }
+  return 0;
+}
+
 /// Rebuilds run I of the job's validation set exactly (the same CaseSet as `validate`) and
 /// simulates it.
 int run_validation_case(const SimulateFlags& f) {
@@ -104,6 +154,7 @@ int run_validation_case(const SimulateFlags& f) {
   const CaseSet cs = CaseSet::for_validation(job, static_cast<std::size_t>(runs), seed);
   const auto i = static_cast<std::size_t>(f.validation_run - 1);
   const ScenarioCase& c = cs.cases()[i];
+  if (c.px4) return run_px4_validation_case(f, job, gains, cs, i, runs);
   const Scenario& s = cs.scenarios()[cs.scenario_of(i)];
   std::optional<AnyController> controller;
   try {

@@ -8,7 +8,9 @@
 #include <toml++/toml.h>
 
 #include "app/command_registry.hpp"
+#include "core/gain_set.hpp"
 #include "core/px4/airframe.hpp"
+#include "core/px4/px4_gains.hpp"
 #include "core/px4/cascade_settings.hpp"
 #include "core/px4/parameters.hpp"
 #include "core/px4/params_file.hpp"
@@ -54,7 +56,20 @@ int run_px4_simulate(const Px4SimulateFlags& f) {
   px4::ParamSet params = px4::x500_params();
   int params_set = 0;
   std::size_t unknown = 0;
-  if (!f.gains_file.empty()) {
+  if (!f.gains_file.empty() && std::filesystem::path(f.gains_file).extension() != ".params") {
+    // A px4 gain set: a tuning run's best.json or an exported JSON.
+    GainSet g;
+    try {
+      g = read_gain_set(f.gains_file);
+    } catch (const GainSetError& e) {
+      throw UsageError(e.what());
+    }
+    if (g.controller != ControllerKind::PX4)
+      throw UsageError(f.gains_file + ": gains are for controller " + std::string(controller_kind_name(g.controller)) +
+                       ", but --controller = px4");
+    params = px4::params_of(g);
+    params_set = static_cast<int>(g.names.size());
+  } else if (!f.gains_file.empty()) {
     px4::ParamsFile file;
     try {
       file = px4::read_params_file(f.gains_file);

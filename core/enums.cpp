@@ -108,6 +108,8 @@ const EnumTable<ControllerKind>& controller_kind_table() {
     std::vector<EnumTable<ControllerKind>::Entry> e;
     for (ControllerKind k : kAllControllerKinds)
       e.push_back({k, controller_kind_name(k), controller_kind_description(k)});
+    e.push_back({ControllerKind::PX4, controller_kind_name(ControllerKind::PX4),
+                 controller_kind_description(ControllerKind::PX4)});
     return EnumTable<ControllerKind>(std::move(e));
   }();
   return t;

@@ -10,6 +10,7 @@
 #include "core/controllers/any_controller.hpp"
 #include "core/controllers/controller_traits.hpp"
 #include "core/controllers/gain_vector.hpp"
+#include "core/px4/px4_gains.hpp"
 #include "core/enums.hpp"
 #include "core/format.hpp"
 #include "core/join.hpp"
@@ -20,7 +21,7 @@ namespace quadtune {
 
 namespace {
 
-const char* kControllerChoices = "expected one of \"pc\", \"wc\", \"mc\", \"sc\"";
+const char* kControllerChoices = "expected one of \"pc\", \"wc\", \"mc\", \"sc\", \"px4\"";
 
 [[noreturn]] void fail(const std::string& origin, const std::string& what) {
   throw GainSetError(origin + ": " + what);
@@ -36,6 +37,7 @@ std::string optional_string(const nlohmann::json& j, const char* key, const std:
 }  // namespace
 
 std::vector<std::string> gain_names(ControllerKind kind) {
+  if (kind == ControllerKind::PX4) return px4::gain_set_names();
   const auto names = controller_traits(kind).gain_names;
   return std::vector<std::string>(names.begin(), names.end());
 }
@@ -75,6 +77,25 @@ Eigen::VectorXd ordered_gain_values(const GainSet& g) {
   return v;
 }
 
+// A px4 gain set names PX4 parameters, any of them, with any value PX4 accepts (offsets and
+// signs included); the ones it leaves out keep the x500's boot values.
+static GainSet parse_px4_gains(const nlohmann::json& gains, const nlohmann::json& j, const std::string& origin) {
+  px4::ParamSet p = px4::x500_params();
+  for (auto it = gains.begin(); it != gains.end(); ++it) {
+    if (!px4::find_parameter(it.key()))
+      fail(origin, "gains." + it.key() + ": not a PX4 parameter the px4 controller reads (docs/px4.md#parameters)");
+    if (!it->is_number()) fail(origin, "gains." + it.key() + " = " + it->dump() + ": expected a number");
+    const double v = it->get<double>();
+    if (!std::isfinite(v)) fail(origin, "gains." + it.key() + " = " + format_number(v) + ": must be finite");
+    try {
+      p.set(it.key(), v);
+    } catch (const std::exception& e) {
+      fail(origin, "gains." + it.key() + ": " + e.what());
+    }
+  }
+  return px4::gain_set_of(p, optional_string(j, "name", origin), optional_string(j, "source", origin));
+}
+
 GainSet parse_gain_set(const nlohmann::json& j, const std::string& origin) {
   if (!j.is_object())
     fail(origin, std::string("expected a JSON object at the top level, got ") + j.type_name());
@@ -93,6 +114,7 @@ GainSet parse_gain_set(const nlohmann::json& j, const std::string& origin) {
     fail(origin, std::string("gains ") + (gains == j.end() ? "missing" : "= " + gains->dump()) +
                      ": expected an object of gain values");
 
+  if (*kind == ControllerKind::PX4) return parse_px4_gains(*gains, j, origin);
   const std::vector<std::string> canon = gain_names(*kind);
   // Unknown keys first: a misspelt key would otherwise show up as the gain it misses.
   for (auto it = gains->begin(); it != gains->end(); ++it) {
@@ -137,6 +159,8 @@ nlohmann::json read_gain_set_json(const std::filesystem::path& file) {
 }
 
 GainSet read_gain_set(const std::filesystem::path& file) {
+  // A QGroundControl parameter file is the px4 controller's gain set as a vehicle holds it.
+  if (file.extension() == ".params") return px4::read_params_gain_set(file);
   return parse_gain_set(read_gain_set_json(file), file.string());
 }
 
@@ -162,6 +186,7 @@ void write_gain_set(const std::filesystem::path& file, const GainSet& g) {
 }
 
 GainSet paper_gains(ControllerKind kind) {
+  if (kind == ControllerKind::PX4) return px4::x500_gain_set();
   static constexpr const char* kSource =
       "Miranda-Colorado & Aguilar (2019), Robust PID control of quadrotors with power "
       "reduction analysis, ISA Transactions, doi:10.1016/j.isatra.2019.08.045: published "

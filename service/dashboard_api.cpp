@@ -122,6 +122,8 @@ std::string_view extension_of(ExportFormat f) {
     case ExportFormat::Cpp: return ".hpp";
     case ExportFormat::Ros2: return "-ros2.yaml";
     case ExportFormat::Matlab: return ".m";
+    case ExportFormat::Px4Params: return ".params";
+    case ExportFormat::Px4Shell: return "-px4-shell.txt";
   }
   return ".txt";
 }
@@ -322,8 +324,15 @@ std::optional<json> job_detail_json(JobStore& store, std::int64_t id, double now
     downloads.push_back({{"label", "best.json"}, {"href", base_href + "best.json"}});
     // A set its validation refuses is not offered as an export: `quadtune export --force` is
     // the deliberate way to get one.
+    // A px4 run also offers the files PX4 loads: QGroundControl's .params and shell lines.
+    const bool px4 = best.is_object() && best.value("controller", std::string()) == "px4";
     for (ExportFormat f : kExportFormats) {
       if (refusal) break;
+      const std::string name(export_format_table().name(f));
+      downloads.push_back({{"label", name}, {"href", base_href + "export/" + name}});
+    }
+    for (ExportFormat f : {ExportFormat::Px4Params, ExportFormat::Px4Shell}) {
+      if (refusal || !px4) break;
       const std::string name(export_format_table().name(f));
       downloads.push_back({{"label", name}, {"href", base_href + "export/" + name}});
     }
@@ -409,9 +418,11 @@ std::optional<Download> job_download(const JobRecord& job, std::string_view what
   // As `quadtune export` does: the verdict in the file, a refused set not at all.
   const ExportSource src = read_export_source(dir / "best.json");
   const std::string filename = stem + "-tuned" + std::string(extension_of(*format));
+  if (auto mismatch = export_mismatch(src.gains, *format, "best.json"))
+    return Download{filename, "text/plain; charset=utf-8", "", *mismatch};
   if (auto refusal = export_refusal(src.validation, "best.json"))
     return Download{filename, "text/plain; charset=utf-8", "", *refusal};
-  ExportOptions o;
+  ExportOptions o = export_options_for(src);
   o.validation = src.validation;
   const std::string body = export_gain_set(src.gains, *format, o);
   const std::string type = *format == ExportFormat::Json ? "application/json"

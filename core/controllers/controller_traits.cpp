@@ -68,6 +68,9 @@ const std::array<ControllerTraits, kKinds>& all_controller_traits() {
 }
 
 const ControllerTraits& controller_traits(ControllerKind kind) {
+  if (kind == ControllerKind::PX4)
+    throw std::invalid_argument("px4 is not one of the paper's controllers: it flies an airframe in a loop of its own "
+                                "(core/px4/px4_run.hpp)");
   if (!in_enum(kind))
     throw std::invalid_argument("unknown controller kind " +
                                 std::to_string(static_cast<int>(kind)));
@@ -77,14 +80,18 @@ const ControllerTraits& controller_traits(ControllerKind kind) {
 // The name functions of controller_kind.hpp read kTexts directly: they need no gains.
 
 std::string_view controller_kind_name(ControllerKind kind) {
+  if (kind == ControllerKind::PX4) return "px4";
   return in_enum(kind) ? kTexts[static_cast<std::size_t>(kind)].name : "?";
 }
 
 std::string_view controller_kind_label(ControllerKind kind) {
+  if (kind == ControllerKind::PX4) return "PX4";
   return in_enum(kind) ? kTexts[static_cast<std::size_t>(kind)].label : "?";
 }
 
 std::string_view controller_kind_description(ControllerKind kind) {
+  if (kind == ControllerKind::PX4)
+    return "PX4: PX4 v1.16.2's multicopter cascade on an airframe, gains named by PX4 parameters (docs/px4.md)";
   return in_enum(kind) ? kTexts[static_cast<std::size_t>(kind)].description : "?";
 }
 

@@ -6,17 +6,7 @@
 namespace quadtune::px4 {
 
 float motor_speed_command(float u, float f, float esc_min, float esc_max) {
-  float x = u;
-  if (f > kFltEpsilon && f <= 1.f && u > kFltEpsilon) {
-    // Invert u = f x^2 + (1 - f) x: thrust grows with the square of the command on a real ESC.
-    const float a = f;
-    const float b = 1.f - f;
-    x = -b / (2.f * a) + std::sqrt(b * b / (4.f * a * a) + u / a);
-  }
-  const float v = 2.f * x - 1.f;
-  const float A = (esc_max - esc_min) / 2.f;
-  const float B = esc_min + A;
-  return A * v + B;
+  return motor_speed_command_of(u, f, esc_min, esc_max);
 }
 
 CascadeSettings cascade_settings(const ParamSet& p, int h_us, float gyro_hz) {

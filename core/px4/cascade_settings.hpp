@@ -47,7 +47,20 @@ struct CascadeSettings {
 [[nodiscard]] CascadeSettings cascade_settings(const ParamSet& params, int h_us = 500, float gyro_hz = 400.f);
 
 /// The rotor speed command [rad/s] for actuator value u in [0, 1]: PX4's thrust curve inverted
-/// (THR_MDL_FAC), then the output range.
+/// (THR_MDL_FAC), then the output range. Generic over the float type F (float, or Lanes<W, float>).
+template <class F>
+[[nodiscard]] inline F motor_speed_command_of(F u, F thr_mdl_fac, F esc_min, F esc_max) {
+  const F f = thr_mdl_fac;
+  // Invert u = f x^2 + (1 - f) x: thrust grows with the square of the command on a real ESC.
+  const F a = f;
+  const F b = F(1.f) - f;
+  const F curve = -b / (F(2.f) * a) + sqrt_of(b * b / (F(4.f) * a * a) + u / a);
+  const F x = select(f > F(kFltEpsilon) && f <= F(1.f) && u > F(kFltEpsilon), curve, u);
+  const F v = F(2.f) * x - F(1.f);
+  const F A = (esc_max - esc_min) / F(2.f);
+  const F B = esc_min + A;
+  return A * v + B;
+}
 [[nodiscard]] float motor_speed_command(float u, float thr_mdl_fac, float esc_min, float esc_max);
 
 }  // namespace quadtune::px4

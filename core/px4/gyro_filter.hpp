@@ -1,7 +1,8 @@
 #pragma once
 // PX4's angular-velocity pipeline per axis (docs/px4.md#gyro): a second-order Butterworth
 // low-pass on the rate, the difference of successive filtered samples as angular
-// acceleration, and a first-order low-pass on that (the D term's input).
+// acceleration, and a first-order low-pass on that (the D term's input). Generic over the
+// float type F (float, or Lanes<W, float>: one filter per lane, each with its own cutoff).
 #include <cmath>
 
 #include "core/px4/float_math.hpp"
@@ -10,85 +11,93 @@ namespace quadtune::px4 {
 
 /// Second-order Butterworth low-pass in direct form II; a pass-through when the cutoff is not
 /// in (0, f_s/2).
-class Butterworth2 {
+template <class F>
+class Butterworth2Of {
  public:
-  Butterworth2() = default;
-  Butterworth2(float sample_hz, float cutoff_hz) {
-    if (!(cutoff_hz > 0.f) || !(cutoff_hz < sample_hz / 2.f)) return;
-    const float fr = sample_hz / cutoff_hz;
-    const float ohm = std::tan(kPi / fr);
-    const float c = 1.f + 2.f * std::cos(kPi / 4.f) * ohm + ohm * ohm;
-    b0_ = ohm * ohm / c;
-    b1_ = 2.f * b0_;
-    b2_ = b0_;
-    a1_ = 2.f * (ohm * ohm - 1.f) / c;
-    a2_ = (1.f - 2.f * std::cos(kPi / 4.f) * ohm + ohm * ohm) / c;
-    pass_ = false;
+  Butterworth2Of() = default;
+  Butterworth2Of(F sample_hz, F cutoff_hz) {
+    pass_ = !(cutoff_hz > F(0.f)) || !(cutoff_hz < sample_hz / F(2.f));
+    const F fr = sample_hz / cutoff_hz;
+    const F ohm = tan_of(F(kPi) / fr);
+    // A constant the compiler folds, as it does in PX4's own build.
+    const float two_cos = 2.f * std::cos(kPi / 4.f);
+    const F c = F(1.f) + F(two_cos) * ohm + ohm * ohm;
+    const F b0 = ohm * ohm / c;
+    b0_ = select(pass_, F(1.f), b0);
+    b1_ = select(pass_, F(0.f), F(2.f) * b0);
+    b2_ = select(pass_, F(0.f), b0);
+    a1_ = select(pass_, F(0.f), F(2.f) * (ohm * ohm - F(1.f)) / c);
+    a2_ = select(pass_, F(0.f), (F(1.f) - F(two_cos) * ohm + ohm * ohm) / c);
   }
-  float apply(float x) {
-    if (pass_) return x;
-    const float d0 = x - d1_ * a1_ - d2_ * a2_;
-    const float y = d0 * b0_ + d1_ * b1_ + d2_ * b2_;
+  F apply(F x) {
+    const F d0 = x - d1_ * a1_ - d2_ * a2_;
+    const F y = d0 * b0_ + d1_ * b1_ + d2_ * b2_;
+    // A pass-through's state is never read.
     d2_ = d1_;
     d1_ = d0;
-    return y;
+    return select(pass_, x, y);
   }
-  float b0() const { return b0_; }
-  float a1() const { return a1_; }
-  float a2() const { return a2_; }
+  F b0() const { return b0_; }
+  F a1() const { return a1_; }
+  F a2() const { return a2_; }
 
  private:
-  float b0_ = 1.f, b1_ = 0.f, b2_ = 0.f, a1_ = 0.f, a2_ = 0.f;
-  float d1_ = 0.f, d2_ = 0.f;
-  bool pass_ = true;
+  F b0_ = 1.f, b1_ = 0.f, b2_ = 0.f, a1_ = 0.f, a2_ = 0.f;
+  F d1_ = 0.f, d2_ = 0.f;
+  Mask<F> pass_ = mask_all<F>(true);
 };
+using Butterworth2 = Butterworth2Of<float>;
 
 /// First-order low-pass s <- s + alpha (x - s) (PX4's AlphaFilter), state from 0.
-class AlphaFilter {
+template <class F>
+class AlphaFilterOf {
  public:
-  AlphaFilter() = default;
-  explicit AlphaFilter(float alpha) : alpha_(alpha) {}
+  AlphaFilterOf() = default;
+  explicit AlphaFilterOf(F alpha) : alpha_(alpha) {}
   /// alpha = dt / (tau + dt), tau = 1 / (2 pi f_c); alpha = 1 (no filtering) when the cutoff
   /// is not in (0, f_s/2).
-  static float alpha_for(float sample_interval, float cutoff_hz) {
-    if (!(cutoff_hz > 0.f) || !(cutoff_hz < 0.5f / sample_interval)) return 1.f;
-    const float tau = 1.f / (6.28318531f * cutoff_hz);
-    return sample_interval / (tau + sample_interval);
+  static F alpha_for(F sample_interval, F cutoff_hz) {
+    const Mask<F> off = !(cutoff_hz > F(0.f)) || !(cutoff_hz < F(0.5f) / sample_interval);
+    const F tau = F(1.f) / (F(6.28318531f) * cutoff_hz);
+    return select(off, F(1.f), sample_interval / (tau + sample_interval));
   }
-  float update(float x) {
+  F update(F x) {
     state_ = state_ + alpha_ * (x - state_);
     return state_;
   }
-  float state() const { return state_; }
-  float alpha() const { return alpha_; }
+  F state() const { return state_; }
+  F alpha() const { return alpha_; }
 
  private:
-  float alpha_ = 1.f;
-  float state_ = 0.f;
+  F alpha_ = 1.f;
+  F state_ = 0.f;
 };
+using AlphaFilter = AlphaFilterOf<float>;
 
 /// One axis of the pipeline: rate low-pass, difference, D-term low-pass.
-class GyroAxisFilter {
+template <class F>
+class GyroAxisFilterOf {
  public:
-  GyroAxisFilter() = default;
-  GyroAxisFilter(float sample_hz, float rate_cutoff_hz, float dterm_cutoff_hz, float inverse_dt)
+  GyroAxisFilterOf() = default;
+  GyroAxisFilterOf(F sample_hz, F rate_cutoff_hz, F dterm_cutoff_hz, F inverse_dt)
       : rate_(sample_hz, rate_cutoff_hz),
-        dterm_(AlphaFilter::alpha_for(1.f / sample_hz, dterm_cutoff_hz)),
+        dterm_(AlphaFilterOf<F>::alpha_for(F(1.f) / sample_hz, dterm_cutoff_hz)),
         inverse_dt_(inverse_dt) {}
-  void sample(float raw) {
+  void sample(F raw) {
     rate_out_ = rate_.apply(raw);
     accel_out_ = dterm_.update((rate_out_ - previous_) * inverse_dt_);
     previous_ = rate_out_;
   }
-  float rate() const { return rate_out_; }
-  float acceleration() const { return accel_out_; }
+  F rate() const { return rate_out_; }
+  F acceleration() const { return accel_out_; }
 
  private:
-  Butterworth2 rate_;
-  AlphaFilter dterm_;
-  float inverse_dt_ = 0.f;
-  float previous_ = 0.f;
-  float rate_out_ = 0.f, accel_out_ = 0.f;
+  Butterworth2Of<F> rate_;
+  AlphaFilterOf<F> dterm_;
+  F inverse_dt_ = 0.f;
+  F previous_ = 0.f;
+  F rate_out_ = 0.f, accel_out_ = 0.f;
 };
+using GyroAxisFilter = GyroAxisFilterOf<float>;
 
 }  // namespace quadtune::px4

@@ -5,7 +5,9 @@
 // states. Deterministic: the run has no random input.
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -58,6 +60,11 @@ struct Px4Metrics {
   std::optional<double> t_div;
   double T_flown = 0.0;
   int pos_update_failed = 0;
+  /// Largest tilt over the plant-step ends (the flown ones, the diverging one included): the
+  /// angle acos(R(q)_22) between the body z axis and the vertical [rad].
+  double peak_tilt = 0.0;
+  /// Largest motor current over the plant-step ends and the four motors, k_m k_T Omega_i^2 / K_t [A].
+  double peak_current = 0.0;
   // What the run used.
   double hover_thrust = 0.0, hover_thrust_trim = 0.0, hover_rotor_speed = 0.0;
   // The state at the end.
@@ -72,6 +79,30 @@ struct Px4Metrics {
                                       const RunOptions& options,
                                       const std::function<void(const Px4Sample&)>& sink = {},
                                       int sink_every = 20);
+
+/// One run of a lane batch (simulate_px4_lanes): its airframe and PX4 settings, its wind and
+/// its measurement delay; the rest of its RunOptions is the batch's.
+struct Px4LaneRun {
+  const Airframe* airframe = nullptr;
+  const CascadeSettings* settings = nullptr;
+  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();  ///< [m/s]
+  double delay = 0.0;                                   ///< [s]
+};
+
+/// Runs per call of simulate_px4_lanes: one AVX-512 register of doubles.
+inline constexpr int kPx4LaneWidth = 8;
+
+/// Up to kPx4LaneWidth runs in lockstep in the SIMD lanes of this thread
+/// (docs/model.md#simulations-in-lanes), through the kernel set_lane_target() chose (Auto: the
+/// best the machine has): result i equals simulate_px4(*runs[i].airframe, *runs[i].settings, o)
+/// bit for bit, where o is `shared` with runs[i]'s wind and delay (shared.wind_ned and
+/// shared.delay are not read). A run that diverges stops counting there, as its scalar run
+/// does; the others go on. The batch shares what decides the loops' schedule: the task,
+/// duration, step, switches and the settings' loop periods (gyro period, rate and attitude
+/// dividers, position period). Throws SettingsError for 0 or more than kPx4LaneWidth runs, a
+/// run missing its airframe or settings, a run simulate_px4 would refuse, or settings whose
+/// loop periods differ from the first run's, naming the run (runs[i]).
+[[nodiscard]] std::vector<Px4Metrics> simulate_px4_lanes(std::span<const Px4LaneRun> runs, const RunOptions& shared);
 
 /// The true vehicle's trim: rotor speed, actuator value and hover thrust (docs/px4.md#hover-thrust).
 struct Trim {

@@ -2,7 +2,7 @@
 // PX4's body-rate PID (docs/px4.md#rate-controller): K scales P, I and D; the D term acts on the
 // filtered angular acceleration, not on the error; the integrator stops winding in a direction
 // the allocator reports saturated, fades out for errors near 400 deg/s, and is clamped; the yaw
-// torque is low-passed.
+// torque is low-passed. Generic over the float type F (float, or Lanes<W, float>).
 #include <cmath>
 
 #include "core/px4/float_math.hpp"
@@ -10,58 +10,62 @@
 
 namespace quadtune::px4 {
 
-struct RateGains {
-  V3 p, i, d, ff;   ///< already multiplied by K (FF is not)
-  V3 integrator_limit;
-  float yaw_torque_cutoff_hz = 2.f;
+template <class F>
+struct RateGainsOf {
+  Vec3<F> p, i, d, ff;   ///< already multiplied by K (FF is not)
+  Vec3<F> integrator_limit;
+  F yaw_torque_cutoff_hz = 2.f;
 };
+using RateGains = RateGainsOf<float>;
 
-class RateController {
+template <class F>
+class RateControllerOf {
  public:
-  RateController() = default;
-  RateController(const RateGains& gains, float nominal_dt)
-      : g_(gains), yaw_lpf_(AlphaFilter::alpha_for(nominal_dt, gains.yaw_torque_cutoff_hz)) {}
+  RateControllerOf() = default;
+  RateControllerOf(const RateGainsOf<F>& gains, F nominal_dt)
+      : g_(gains), yaw_lpf_(AlphaFilterOf<F>::alpha_for(nominal_dt, gains.yaw_torque_cutoff_hz)) {}
 
   /// What the allocator's newest status says of each axis (unallocated torque and whether the
   /// torque was achieved); applied at the next update.
-  void set_saturation(bool achieved, V3 unallocated) {
+  void set_saturation(Mask<F> achieved, Vec3<F> unallocated) {
     for (int a = 0; a < 3; ++a) {
-      sat_pos_[a] = !achieved && unallocated[a] > kFltEpsilon;
-      sat_neg_[a] = !achieved && !(unallocated[a] > kFltEpsilon) && unallocated[a] < -kFltEpsilon;
+      const Mask<F> pos = unallocated[a] > F(kFltEpsilon);
+      sat_pos_[a] = !achieved && pos;
+      sat_neg_[a] = !achieved && !pos && unallocated[a] < F(-kFltEpsilon);
     }
   }
 
   /// One tick: the torque setpoint (normalised) from the rates setpoint and the filtered rate
   /// and angular acceleration.
-  V3 update(V3 rate_sp, V3 rate, V3 angular_accel, float dt) {
-    const V3 e = rate_sp - rate;
-    V3 torque = emult(g_.p, e) + integral_ - emult(g_.d, angular_accel) + emult(g_.ff, rate_sp);
+  Vec3<F> update(Vec3<F> rate_sp, Vec3<F> rate, Vec3<F> angular_accel, F dt) {
+    const Vec3<F> e = rate_sp - rate;
+    Vec3<F> torque = emult(g_.p, e) + integral_ - emult(g_.d, angular_accel) + emult(g_.ff, rate_sp);
     for (int a = 0; a < 3; ++a) {
-      float ei = e[a];
-      if (sat_pos_[a]) ei = std::fmin(ei, 0.f);
-      if (sat_neg_[a]) ei = std::fmax(ei, 0.f);
+      F ei = e[a];
+      ei = select(sat_pos_[a], fmin_of(ei, F(0.f)), ei);
+      ei = select(sat_neg_[a], fmax_of(ei, F(0.f)), ei);
       // The integrator fades out for large errors, where it would only wind up.
-      float fade = ei / radians(400.f);
-      fade = std::fmax(0.f, 1.f - fade * fade);
-      const float next = integral_[a] + fade * g_.i[a] * ei * dt;
-      if (std::isfinite(next)) integral_[a] = clamp_limit(next, g_.integrator_limit[a]);
+      F fade = ei / radians(F(400.f));
+      fade = fmax_of(F(0.f), F(1.f) - fade * fade);
+      const F next = integral_[a] + fade * g_.i[a] * ei * dt;
+      integral_[a] = select(finite_of(next), clamp_limit(next, g_.integrator_limit[a]), integral_[a]);
     }
     torque.z = yaw_lpf_.update(torque.z);
-    for (int a = 0; a < 3; ++a)
-      if (!std::isfinite(torque[a])) torque[a] = 0.f;
+    for (int a = 0; a < 3; ++a) torque[a] = select(finite_of(torque[a]), torque[a], F(0.f));
     return torque;
   }
 
-  V3 integral() const { return integral_; }
+  Vec3<F> integral() const { return integral_; }
 
  private:
-  static float clamp_limit(float v, float lim) { return v < -lim ? -lim : (v > lim ? lim : v); }
+  static F clamp_limit(F v, F lim) { return select(v < -lim, -lim, select(v > lim, lim, v)); }
 
-  RateGains g_;
-  AlphaFilter yaw_lpf_;
-  V3 integral_;
-  bool sat_pos_[3] = {false, false, false};
-  bool sat_neg_[3] = {false, false, false};
+  RateGainsOf<F> g_;
+  AlphaFilterOf<F> yaw_lpf_;
+  Vec3<F> integral_;
+  Mask<F> sat_pos_[3] = {mask_all<F>(false), mask_all<F>(false), mask_all<F>(false)};
+  Mask<F> sat_neg_[3] = {mask_all<F>(false), mask_all<F>(false), mask_all<F>(false)};
 };
+using RateController = RateControllerOf<float>;
 
 }  // namespace quadtune::px4

@@ -11,6 +11,7 @@
 
 #include "core/simd/lane_batch.hpp"
 #include "core/simd/lane_targets.hpp"
+#include "core/simd/px4_lane_targets.hpp"
 
 namespace quadtune {
 
@@ -78,7 +79,32 @@ Kernel kernel_for(LaneTarget t) {
   }
 }
 
+Px4LaneKernel px4_kernel_for(LaneTarget t) {
+  switch (t) {
+#if QUADTUNE_LANE_KERNEL_AVX512
+    case LaneTarget::Avx512: return lane_kernels::simulate_avx512_px4;
+#endif
+#if QUADTUNE_LANE_KERNEL_AVX2
+    case LaneTarget::Avx2: return lane_kernels::simulate_avx2_px4;
+#endif
+#if QUADTUNE_LANE_KERNEL_SSE4
+    case LaneTarget::Sse4: return lane_kernels::simulate_sse4_px4;
+#endif
+    default: return lane_kernels::simulate_baseline_px4;
+  }
+}
+
 }  // namespace
+
+Px4LaneKernel px4_lane_kernel() { return px4_kernel_for(resolve(g_target)); }
+
+int px4_lane_width() {
+  switch (resolve(g_target)) {
+    case LaneTarget::Avx512: return 8;
+    case LaneTarget::Avx2: return 4;
+    default: return 2;
+  }
+}
 
 std::optional<std::string> lanes_unsupported(const SimSetup& s) {
   // Every effect runs in the lanes (core/simulation_driver.hpp); only DP45's step control is

@@ -97,6 +97,8 @@ void run_part(const SimSetup& setup, std::span<const LaneRun> runs, RunSummary* 
     case ControllerKind::SC:
       run_kind<ScController, ScControllerOf<L>>(setup, runs, truth, samples, sinks, out);
       break;
+    case ControllerKind::PX4:  // not an AnyController: px4 flies an airframe in core/px4/
+      break;
   }
 }
 

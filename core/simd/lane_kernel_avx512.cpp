@@ -3,3 +3,4 @@
 #define QUADTUNE_LANE_KERNEL simulate_avx512
 #define QUADTUNE_LANE_WIDTH 8
 #include "core/simd/lane_kernel.hpp"
+#include "core/simd/px4_lane_kernel.hpp"

@@ -4,3 +4,4 @@
 #define QUADTUNE_LANE_KERNEL simulate_baseline
 #define QUADTUNE_LANE_WIDTH 2
 #include "core/simd/lane_kernel.hpp"
+#include "core/simd/px4_lane_kernel.hpp"

@@ -32,7 +32,7 @@ TEST(SimulateCli, PrintsExactlyOneJsonObjectWithTheDocumentedFields) {
 TEST(SimulateCli, UnknownControllerTaskOrCaseExitWith2AndNameTheValue) {
   struct Case { std::string args, message; };
   const Case cases[] = {
-      {"--controller xx", "--controller = xx: expected pc, wc, mc or sc"},
+      {"--controller xx", "--controller = xx: expected pc, wc, mc, sc or px4"},
       {"--task loop", "--task = loop: expected p2p or helix"},
       {"--traj X", "--traj = X: expected NT or T"},
       {"--scenario windy", "--scenario = windy: expected nominal or perturbed"},

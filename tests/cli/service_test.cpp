@@ -289,7 +289,7 @@ TEST_F(ServiceTest, TwoWorkersRunEachOfFiveJobsExactlyOnce) {
   EXPECT_THAT(forced.out, HasSubstr("// exported with --force"));
   const CliResult bad = cli({"results", "2", "--export", "xml"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml, cpp, ros2 or matlab"));
+  EXPECT_THAT(bad.err, HasSubstr("--export = xml: expected json, csv, yaml, cpp, ros2, matlab, px4-params or px4-shell"));
 }
 
 // --- 2: SIGKILL and recovery -------------------------------------------------------------

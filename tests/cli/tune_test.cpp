@@ -249,7 +249,7 @@ TEST_F(TuneJob, ExportWritesEveryFormat) {
   EXPECT_NE(matlab.out.find("\npc_gains.k_psi = k_psi;\n"), std::string::npos) << matlab.out;
   const auto bad = run_quadtune("export " + best + " --format xml");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("--format = xml: expected json, csv, yaml, cpp, ros2 or matlab"),
+  EXPECT_NE(bad.err.find("--format = xml: expected json, csv, yaml, cpp, ros2, matlab, px4-params or px4-shell"),
             std::string::npos)
       << bad.err;
 }
@@ -267,7 +267,7 @@ TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
       {"bounds", "[controller]\nkind = \"pc\"\n[controller.bounds]\nkp_x = [5.0, 1.0]\n" + ok_tail,
        "bounds.toml:4:8: controller.bounds.kp_x: lower bound 5 is not below upper bound 1"},
       {"controller", "[controller]\nkind = \"xy\"\n" + ok_tail,
-       "controller.toml:2:8: controller.kind: \"xy\" is not valid; expected \"pc\", \"wc\", \"mc\" or \"sc\""},
+       "controller.toml:2:8: controller.kind: \"xy\" is not valid; expected \"pc\", \"wc\", \"mc\", \"sc\" or \"px4\""},
       {"algorithm", "[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"GN_MAGIC\"\n" + ok_tail,
        "algorithm.toml:4:13: optimizer.algorithm: \"GN_MAGIC\" is not offered; expected one of auto, csa, cmaes, GN_DIRECT"},
       {"gains_file", "[controller]\nkind = \"pc\"\nbase_gains = \"nowhere.json\"\n" + ok_tail,

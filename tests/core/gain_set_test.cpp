@@ -151,13 +151,13 @@ TEST_F(GainSetFiles, SyntaxErrorGivesLineAndColumn) {
 TEST_F(GainSetFiles, MissingControllerIsNamed) {
   EXPECT_EQ(error_for("{\"gains\": {}}"),
             (dir_ / "g.json").string() +
-                ": controller missing: expected one of \"pc\", \"wc\", \"mc\", \"sc\"");
+                ": controller missing: expected one of \"pc\", \"wc\", \"mc\", \"sc\", \"px4\"");
 }
 
 TEST_F(GainSetFiles, UnknownControllerIsNamed) {
   EXPECT_EQ(error_for("{\"controller\": \"xc\", \"gains\": {}}"),
             (dir_ / "g.json").string() +
-                ": controller = \"xc\": expected one of \"pc\", \"wc\", \"mc\", \"sc\"");
+                ": controller = \"xc\": expected one of \"pc\", \"wc\", \"mc\", \"sc\", \"px4\"");
 }
 
 TEST_F(GainSetFiles, MissingGainIsNamed) {

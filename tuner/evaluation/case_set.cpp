@@ -1,5 +1,7 @@
 #include "tuner/evaluation/case_set.hpp"
 
+#include <cmath>
+
 #include "core/rng.hpp"
 #include "core/stage_references.hpp"
 #include "tuner/jobs/job.hpp"
@@ -44,7 +46,67 @@ void CaseSet::add_case(std::size_t scenario, std::size_t draw, PlantSample sampl
   draw_.push_back(draw);
 }
 
+void CaseSet::add_px4_case(const JobSpec& job, const UncertaintySet& set, std::size_t scenario, std::size_t draw,
+                           std::span<const double> row, double weight, std::string label) {
+  auto c = std::make_unique<Px4Case>();
+  c->airframe = job.px4->airframe;
+  c->run = job.px4->scenarios[scenario].run;
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    const UncertainTarget& t = *set.parameters[k].target;
+    const double v = row[k];
+    switch (t.field) {
+      case SampleField::Airframe: c->airframe.*t.airframe = v; break;
+      case SampleField::WindX: c->run.wind_ned.x() = v; break;
+      case SampleField::WindY: c->run.wind_ned.y() = v; break;
+      case SampleField::WindZ: c->run.wind_ned.z() = v; break;
+      case SampleField::MeasurementDelay: {
+        // A delay is a whole number of plant steps: the drawn value rounds to the nearest.
+        const double h = c->run.step_us * 1e-6;
+        c->run.delay = std::round(v / h) * h;
+        break;
+      }
+      default: break;  // the job reader admits no other key in a px4 job
+    }
+  }
+  if (auto e = c->airframe.validate())
+    throw JobError(job.file.string() + ": draw " + std::to_string(draw + 1) + " of the uncertainty set: " + *e +
+                   " (scenario '" + job.scenarios[scenario].label + "'; narrow its distribution)");
+  add_case(scenario, draw, scenarios_[scenario].sample(), weight, std::move(label));
+  cases_.back().px4 = c.get();
+  px4_cases_.push_back(std::move(c));
+}
+
+CaseSet CaseSet::px4_cases(const JobSpec& job, const UncertaintySet& set, std::size_t runs, std::uint64_t seed,
+                           bool validation) {
+  CaseSet cs;
+  const std::size_t S = job.scenarios.size();
+  for (const JobScenario& js : job.scenarios) cs.add_scenario(js.scenario, UncertaintySet{});
+  if (set.empty()) {
+    // Without an uncertainty set a px4 run has no random input: validation's runs repeat the
+    // nominal scenarios (run i on scenario i mod S), which is all there is to check.
+    const std::size_t n = validation ? runs : S;
+    for (std::size_t i = 0; i < n; ++i)
+      cs.add_px4_case(job, set, i % S, validation ? i : 0, {}, validation ? 1.0 : job.scenarios[i].weight,
+                      job.scenarios[i % S].label + (validation ? " run " + std::to_string(i + 1) : ""));
+    return cs;
+  }
+  UncertaintySet drawn = set;
+  if (validation) drawn.samples = runs;
+  const auto draws = drawn.draw(seed);
+  if (validation) {
+    for (std::size_t i = 0; i < runs; ++i)
+      cs.add_px4_case(job, drawn, i % S, i, draws[i], 1.0, job.scenarios[i % S].label + " run " + std::to_string(i + 1));
+  } else {
+    for (std::size_t j = 0; j < S; ++j)
+      for (std::size_t i = 0; i < draws.size(); ++i)
+        cs.add_px4_case(job, drawn, j, i, draws[i], job.scenarios[j].weight,
+                        job.scenarios[j].label + " draw " + std::to_string(i + 1));
+  }
+  return cs;
+}
+
 CaseSet CaseSet::for_tuning(const JobSpec& job) {
+  if (job.px4) return px4_cases(job, job.uncertainty, 0, job.uncertainty.seed, false);
   CaseSet cs;
   for (const JobScenario& js : job.scenarios) cs.add_scenario(js.scenario, job.uncertainty);
   if (job.uncertainty.empty()) {
@@ -62,6 +124,7 @@ CaseSet CaseSet::for_tuning(const JobSpec& job) {
 }
 
 CaseSet CaseSet::for_validation(const JobSpec& job, std::size_t runs, std::uint64_t seed) {
+  if (job.px4) return px4_cases(job, job.uncertainty, runs, seed, true);
   CaseSet cs;
   const std::size_t S = job.scenarios.size();
   for (const JobScenario& js : job.scenarios) {

@@ -59,9 +59,15 @@ class CaseSet {
                 std::string label);
   void add_case(std::size_t scenario, std::size_t draw, PlantSample sample, double weight,
                 std::string label);
+  /// A px4 job's case: scenario j's run with draw `row` of `set` (none: the nominal airframe).
+  void add_px4_case(const JobSpec& job, const UncertaintySet& set, std::size_t scenario, std::size_t draw,
+                    std::span<const double> row, double weight, std::string label);
+  static CaseSet px4_cases(const JobSpec& job, const UncertaintySet& set, std::size_t runs, std::uint64_t seed,
+                           bool validation);
 
   std::vector<Scenario> scenarios_;
   std::vector<std::unique_ptr<SimSetup>> setups_;  // stable addresses for the cases
+  std::vector<std::unique_ptr<Px4Case>> px4_cases_;  // the same for a px4 job's cases
   std::vector<ScenarioCase> cases_;
   std::vector<double> weights_;
   std::vector<std::string> labels_;

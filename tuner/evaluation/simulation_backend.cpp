@@ -1,5 +1,7 @@
 #include "tuner/evaluation/simulation_backend.hpp"
 
+#include <stdexcept>
+
 #include "tuner/evaluation/guarded.hpp"
 
 namespace quadtune {
@@ -12,14 +14,16 @@ RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario) {
     o.cost = *candidate.fixed_cost;
     return o;
   }
-  if (!candidate.controller) {
+  const bool usable = scenario.px4 ? candidate.px4 != nullptr : candidate.controller.has_value();
+  if (!usable) {
     o.cost = failure_penalty(scenario.setup->divergence);
     o.failed = true;
     return o;
   }
   const Guarded g = guarded(
       [&] {
-        const RunSummary r = simulate(*scenario.setup, scenario.sample, *candidate.controller);
+        const RunSummary r = scenario.px4 ? run_px4_case(*candidate.px4, *scenario.px4, scenario.setup->divergence)
+                                          : simulate(*scenario.setup, scenario.sample, *candidate.controller);
         o.diverged = r.diverged;
         o.simulated = true;
         o.infeasible_fraction =
@@ -32,6 +36,15 @@ RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario) {
   o.cost = g.cost;
   o.failed = g.failure != Guarded::None;
   return o;
+}
+
+RunSummary simulate_pair(const Candidate& candidate, const ScenarioCase& scenario, SampleSink* sink) {
+  if (scenario.px4) {
+    if (!candidate.px4) throw std::invalid_argument(candidate.error.empty() ? "not a px4 candidate" : candidate.error);
+    return run_px4_case(*candidate.px4, *scenario.px4, scenario.setup->divergence);
+  }
+  if (!candidate.controller) throw std::invalid_argument(candidate.error);
+  return simulate(*scenario.setup, scenario.sample, *candidate.controller, sink);
 }
 
 }  // namespace quadtune

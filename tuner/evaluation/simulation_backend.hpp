@@ -5,6 +5,7 @@
 // (threads today; SIMD lanes and MPI ranks later) is the back-end's business and can never
 // change a result. docs/architecture.md#the-evaluation-seam.
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -13,6 +14,7 @@
 #include "core/plant_sample.hpp"
 #include "core/simulation.hpp"
 #include "core/sim_setup.hpp"
+#include "tuner/evaluation/px4_case.hpp"
 
 namespace quadtune {
 
@@ -22,6 +24,8 @@ struct JobSpec;
 /// could not build one (then every run of it gets the failure penalty, `error` says why).
 struct Candidate {
   std::optional<AnyController> controller;
+  /// A px4 candidate's cascade, built from its parameters once (instead of `controller`).
+  std::shared_ptr<const px4::CascadeSettings> px4;
   std::string error;
   /// Set when the candidate is ruled out before simulation (a constraint): every run of it
   /// costs this and is not simulated.
@@ -32,6 +36,8 @@ struct Candidate {
 struct ScenarioCase {
   const SimSetup* setup = nullptr;
   PlantSample sample;
+  /// A px4 job's case (then `setup` only carries the divergence penalty's options).
+  const Px4Case* px4 = nullptr;
 };
 
 /// What the aggregation needs of one run.
@@ -47,6 +53,10 @@ struct RunOutcome {
 
 /// Runs one pair through the one guard: never throws.
 RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario);
+
+/// The run of one pair, summarised, for either kind of case (a paper setup or a px4 case);
+/// throws std::invalid_argument when the candidate has no controller for it.
+RunSummary simulate_pair(const Candidate& candidate, const ScenarioCase& scenario, SampleSink* sink = nullptr);
 
 class SimulationBackend {
  public:

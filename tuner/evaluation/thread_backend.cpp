@@ -30,6 +30,30 @@ RunOutcome outcome_of(const RunSummary& r, const SimSetup& setup) {
   return o;
 }
 
+/// Up to eight px4 pairs of one scenario in the px4 lanes; on any error, each pair alone.
+template <class Out>
+void run_px4_task(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
+                  const std::vector<std::size_t>& pairs, Out out) {
+  const std::size_t S = scenarios.size();
+  std::vector<px4::Px4LaneRun> runs;
+  for (std::size_t k : pairs) {
+    const Px4Case& c = *scenarios[k % S].px4;
+    runs.push_back({&c.airframe, candidates[k / S].px4.get(), c.run.wind_ned, c.run.delay});
+  }
+  const ScenarioCase& first = scenarios[pairs[0] % S];
+  std::vector<px4::Px4Metrics> metrics;
+  try {
+    metrics = px4::simulate_px4_lanes(runs, first.px4->run);
+  } catch (...) {
+    for (std::size_t k : pairs) out(k) = run_pair(candidates[k / S], scenarios[k % S]);
+    return;
+  }
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const ScenarioCase& sc = scenarios[pairs[i] % S];
+    out(pairs[i]) = outcome_of(px4_run_summary(metrics[i], *sc.px4, sc.setup->divergence), *sc.setup);
+  }
+}
+
 }  // namespace
 
 void ThreadBackend::run(std::span<const Candidate> candidates,
@@ -63,6 +87,11 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
   for (std::size_t k = begin; k < end; ++k) {
     const Candidate& c = candidates[k / S];
     const ScenarioCase& sc = scenarios[k % S];
+    if (sc.px4) {
+      // A px4 job's cases of one scenario share its carrier setup: the px4 kernel's batches.
+      keys[k - begin] = {sc.setup, ControllerKind::PX4, !c.fixed_cost && c.px4 != nullptr};
+      continue;
+    }
     const bool lanes = !c.fixed_cost && c.controller && !lanes_unsupported(*sc.setup);
     keys[k - begin] = {sc.setup, lanes ? kind_of(*c.controller) : ControllerKind::PC, lanes};
   }
@@ -80,6 +109,10 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
       return;
     }
     const std::vector<std::size_t>& pairs = tasks[t];
+    if (scenarios[pairs[0] % S].px4) {
+      run_px4_task(candidates, scenarios, pairs, [&](std::size_t k) -> RunOutcome& { return out(k); });
+      return;
+    }
     LaneRun runs[kLaneWidth];
     RunSummary sums[kLaneWidth];
     for (std::size_t i = 0; i < pairs.size(); ++i)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/px4/px4_gains.hpp"
 #include "tuner/evaluation/thread_backend.hpp"
 
 namespace quadtune {
@@ -41,6 +42,18 @@ Candidate TuningObjective::candidate_at(const Eigen::VectorXd& params) const {
   Eigen::VectorXd v = base_values_;
   for (size_t i = 0; i < free_slots_.size(); ++i) v[free_slots_[i]] = params[static_cast<Eigen::Index>(i)];
   Candidate c;
+  if (job_.controller == ControllerKind::PX4) {
+    // The cascade's settings from the parameters, once per candidate (docs/px4.md#tuning-jobs).
+    GainSet g = job_.base_gains;
+    g.values = v;
+    try {
+      c.px4 = std::make_shared<const px4::CascadeSettings>(
+          px4::cascade_settings(px4::params_of(g), job_.px4->scenarios.front().run.step_us));
+    } catch (const std::exception& e) {
+      c.error = e.what();
+    }
+    return c;
+  }
   try {
     // Every case of a job shares the nominal model and the controller options.
     const SimSetup& s = cases_.setup(0);
@@ -125,9 +138,8 @@ double TuningObjective::cost_of_params(const Eigen::VectorXd& params) const {
 
 std::vector<RunSummary> TuningObjective::summaries_of_params(const Eigen::VectorXd& params) const {
   const Candidate c = candidate_at(params);
-  if (!c.controller) throw std::invalid_argument(c.error);
   std::vector<RunSummary> out;
-  for (const ScenarioCase& sc : cases_.cases()) out.push_back(simulate(*sc.setup, sc.sample, *c.controller));
+  for (const ScenarioCase& sc : cases_.cases()) out.push_back(simulate_pair(c, sc));
   return out;
 }
 

@@ -1,4 +1,8 @@
 #include "tuner/jobs/job.hpp"
+#include "tuner/jobs/distribution_table.hpp"
+#include "tuner/jobs/px4_job.hpp"
+#include "core/px4/px4_gains.hpp"
+#include "core/px4/params_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -122,6 +126,46 @@ void read_scenario_entry(TableReader r, const Scenario& base, std::vector<JobSce
   }
 }
 
+// A px4 job tunes float parameters; K scales P, I and D of its axis, so it stays fixed while
+// any of them is free (the two would trade against each other without changing the loop).
+void check_px4_free(TableReader& r, const std::vector<std::string>& free) {
+  for (const std::string& name : free) {
+    const px4::ParamInfo* info = px4::find_parameter(name);
+    if (info->type != px4::ParamType::Real32)
+      r.fail(r.get("free"), "free", name + " is an integer parameter (a setting, not a gain): it cannot be tuned");
+  }
+  for (const char* axis : {"ROLL", "PITCH", "YAW"}) {
+    const std::string base = std::string("MC_") + axis + "RATE_";
+    if (std::find(free.begin(), free.end(), base + "K") == free.end()) continue;
+    for (const char* g : {"P", "I", "D"})
+      if (std::find(free.begin(), free.end(), base + g) != free.end())
+        r.fail(r.get("free"), "free",
+               base + "K scales " + base + "P, I and D: keep it fixed while " + base + g + " is free");
+  }
+}
+
+// PX4's own ranges (docs/px4.md#tuned-parameters); a parameter without a maximum gets the
+// base value times bounds_factor. Log scale where the range is positive.
+SearchSpace px4_search_space(const GainSet& base, const std::vector<std::string>& free, double factor,
+                             Scale scale) {
+  SearchSpace space;
+  space.names = free;
+  const auto n = static_cast<Eigen::Index>(free.size());
+  space.lower.resize(n);
+  space.upper.resize(n);
+  space.scales.assign(free.size(), scale);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::string& name = free[static_cast<std::size_t>(i)];
+    const auto it = std::find(base.names.begin(), base.names.end(), name);
+    const double g0 = base.values[static_cast<Eigen::Index>(it - base.names.begin())];
+    const px4::GainRange r = px4::default_range(*px4::find_parameter(name), g0, factor);
+    space.lower[i] = r.lower;
+    space.upper[i] = r.upper;
+    if (r.lower <= 0.0) space.scales[static_cast<std::size_t>(i)] = Scale::Linear;
+  }
+  return space;
+}
+
 void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSpec& job,
                      ControllerOptions& options, const ReferencedFiles* referenced) {
   const auto& sc = controller_table_schema();
@@ -130,7 +174,8 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
   job.controller = table.kind;
 
   const std::string& base = table.base_gains;
-  if (base == "paper") {
+  const bool px4 = job.controller == ControllerKind::PX4;
+  if (base == "paper" || (px4 && base == "x500")) {
     job.base_gains = paper_gains(job.controller);
     job.base_gains_source = "paper";
   } else {
@@ -141,7 +186,13 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
         const auto it = referenced->find(p.lexically_normal().string());
         if (it == referenced->end())
           throw std::runtime_error(p.string() + ": not among the files rank 0 sent");
-        job.base_gains = parse_gain_set(nlohmann::json::parse(it->second), p.string());
+        if (p.extension() == ".params") {
+          px4::ParamSet params = px4::x500_params();
+          params.merge(px4::read_params_text(it->second, p.string()).params);
+          job.base_gains = px4::gain_set_of(params, p.stem().string(), p.string());
+        } else {
+          job.base_gains = parse_gain_set(nlohmann::json::parse(it->second), p.string());
+        }
       } else {
         job.base_gains = read_gain_set(p);
       }
@@ -157,7 +208,7 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
   }
 
   const std::vector<std::string> all = job.base_gains.names;
-  std::vector<std::string> free = all;
+  std::vector<std::string> free = px4 ? px4::default_free_gains() : all;
   if (const toml::array* a = r.array("free")) {
     free.clear();
     for (const toml::node& n : *a) {
@@ -173,8 +224,10 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
     }
     if (free.empty()) r.fail(r.get("free"), "free", "expected at least one gain name");
   }
+  if (px4) check_px4_free(r, free);
 
-  job.space = default_search_space(job.base_gains, free, table.bounds_factor, table.scale);
+  job.space = px4 ? px4_search_space(job.base_gains, free, table.bounds_factor, table.scale)
+                  : default_search_space(job.base_gains, free, table.bounds_factor, table.scale);
   if (const toml::table* bt = r.table("bounds")) {
     TableReader b(*bt, r.key("bounds"), r.origin());
     for (size_t i = 0; i < free.size(); ++i) {
@@ -186,17 +239,27 @@ void read_controller(TableReader r, const std::filesystem::path& base_dir, JobSp
       if (!(l < u))
         b.fail(b.get(free[i]), free[i],
                "lower bound " + format_number(l) + " is not below upper bound " + format_number(u));
-      if (l < 0.0) b.fail(b.get(free[i]), free[i], "gains are >= 0: expected lower >= 0");
+      if (px4) {
+        if (auto e = px4::check_bounds(*px4::find_parameter(free[i]), l, u)) b.fail(b.get(free[i]), free[i], *e);
+      } else if (l < 0.0) {
+        b.fail(b.get(free[i]), free[i], "gains are >= 0: expected lower >= 0");
+      }
       set_gain_bounds(job.space, i, l, u);
     }
     b.reject_unknown("the free gains' names, each = [lower, upper]");
   }
   if (auto e = job.space.validate()) r.fail(nullptr, "bounds", *e);
 
-  if (const toml::table* ot = r.table("options"))
+  if (const toml::table* ot = r.table("options")) {
+    if (px4)
+      r.fail(r.get("options"), "options",
+             "belongs to the paper's controllers; px4 reads every setting from its parameters (base_gains)");
     read_table(TableReader(*ot, r.key("options"), r.origin()), controller_options_schema(), options);
+  }
   r.reject_unknown(schema_keys(sc));
 }
+
+}  // namespace
 
 /// One [uncertainty] entry: `m = { dist = "uniform", rel = 0.2 }` and the like.
 UncertainParameter read_distribution(TableReader& parent, const std::string& key,
@@ -261,6 +324,8 @@ UncertainParameter read_distribution(TableReader& parent, const std::string& key
   p.distribution = Distribution(o);
   return p;
 }
+
+namespace {
 
 void read_uncertainty(TableReader r, const Scenario& base, UncertaintySet& u) {
   const auto& sc = uncertainty_schema();
@@ -349,11 +414,19 @@ UncertainParameter uncertain_parameter(std::string_view key, DistributionOptions
 GainSet JobSpec::gains_at(const Eigen::VectorXd& free_params) const {
   GainSet g = base_gains;
   for (int i = 0; i < space.dim(); ++i) {
-    const auto it = std::find(g.names.begin(), g.names.end(), space.names[static_cast<size_t>(i)]);
-    g.values[static_cast<Eigen::Index>(it - g.names.begin())] = free_params[i];
+    const std::string& name = space.names[static_cast<size_t>(i)];
+    const auto it = std::find(g.names.begin(), g.names.end(), name);
+    // A px4 parameter is what the vehicle stores: a float32 (the value the runs flew).
+    const double v = controller == ControllerKind::PX4 ? px4::rounded_value(*px4::find_parameter(name), free_params[i])
+                                                       : free_params[i];
+    g.values[static_cast<Eigen::Index>(it - g.names.begin())] = v;
   }
   return g;
 }
+
+namespace {
+void read_common_tables(TableReader& r, JobSpec& job, const std::string& origin);
+}  // namespace
 
 JobSpec parse_job_text(const std::string& text, const std::string& origin,
                        const std::filesystem::path& base_dir, const ReferencedFiles* referenced) {
@@ -385,6 +458,11 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   const toml::table* ct = r.table("controller");
   if (!ct) throw JobError(origin + ": controller: missing table [controller]; expected at least kind = \"pc\"|\"wc\"|\"mc\"|\"sc\"");
   read_controller(TableReader(*ct, "controller", origin), base_dir, job, base.controller, referenced);
+  if (job.controller == ControllerKind::PX4) {
+    read_px4_job_tables(r, job);
+    read_common_tables(r, job, origin);
+    return job;
+  }
   if (const toml::table* t = r.table("task")) read_task(TableReader(*t, "task", origin), base);
   else apply_profile(base, Profile::Default);
   if (const toml::table* t = r.table("cost"))
@@ -427,6 +505,14 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
         throw JobError(origin + ": " + *e + " (scenario '" + js.label + "')");
     }
   }
+  read_common_tables(r, job, origin);
+  return job;
+}
+
+namespace {
+
+// The tables every job has, the paper's controllers' and px4's alike.
+void read_common_tables(TableReader& r, JobSpec& job, const std::string& origin) {
   if (const toml::table* t = r.table("objective"))
     read_table(TableReader(*t, "objective", origin), aggregate_options_schema(), job.aggregate);
   if (const toml::table* t = r.table("constraints"))
@@ -448,8 +534,9 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
       const toml::node* at = bt->get("max_evaluations");
       throw JobError(TableReader(*bt, "budget", origin).where(at) + ": " + *msg);
     }
-  return job;
 }
+
+}  // namespace
 
 JobFile load_job_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -23,6 +23,7 @@
 #include "tuner/optimizers/search_space.hpp"
 #include "tuner/optimizers/stop_criteria.hpp"
 #include "tuner/robust/uncertainty_set.hpp"
+#include "tuner/jobs/px4_job.hpp"
 
 namespace quadtune {
 
@@ -46,6 +47,10 @@ struct JobSpec {
   SearchSpace space;              ///< the free gains and their bounds
 
   std::vector<JobScenario> scenarios;
+  /// A px4 job's airframe and scenarios (controller = px4). Its `scenarios` above then hold one
+  /// default entry per px4 scenario, with the same label and weight, that only carries the
+  /// divergence penalty's options: indices into either list are the same scenario.
+  std::optional<Px4Job> px4;
   UncertaintySet uncertainty;     ///< [uncertainty]: crossed with the scenarios (empty: none)
   AggregateOptions aggregate;     ///< [objective]: how a candidate's case costs become one
   ConstraintOptions constraints;  ///< [constraints]

@@ -494,6 +494,7 @@ std::string assemble(const std::string& comment, const std::vector<Table>& table
 std::string job_toml(const JobSpec& job, const JobTomlOptions& options) {
   using namespace job_toml_detail;
   const bool all = options.all_keys;
+  if (job.px4) refuse("controller.kind", "px4: the writer writes jobs of the paper's controllers; write a px4 job by hand (docs/px4.md#tuning-jobs)");
   if (job.scenarios.empty()) refuse("scenarios", "none; a job has at least one");
   const Scenario& first = job.scenarios.front().scenario;
   const std::vector<std::string> shared = shared_lines(first);

@@ -117,6 +117,12 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   j["algorithm"] = job.algorithm;
   j["base_gains"] = job.base_gains_source;
   j["free"] = job.space.names;
+  // The free gains' base values: what a rollback restores (export's px4-params rollback file).
+  nlohmann::json base = nlohmann::json::object();
+  for (const std::string& name : job.space.names)
+    for (std::size_t i = 0; i < job.base_gains.names.size(); ++i)
+      if (job.base_gains.names[i] == name) base[name] = job.base_gains.values[static_cast<Eigen::Index>(i)];
+  j["base_values"] = base;
   j["cost"] = r.optimizer.best_cost;
   j["base_cost"] = r.base_cost;
   j["evaluations"] = r.optimizer.evaluations;

@@ -1,5 +1,6 @@
 #include "tuner/robust/uncertainty_set.hpp"
 
+#include <algorithm>
 #include <iterator>
 #include <sstream>
 #include <string_view>
@@ -24,41 +25,67 @@ constexpr std::uint64_t kDrawGustStream = 0x6472617767757374ULL;  // "drawgust"
 constexpr std::size_t kEffectKeys = 19;
 constexpr std::uint64_t kOwnColumns = 1000;
 constexpr UncertainTarget kTargets[] = {
-    {"m", &QuadParams::m, SampleField::Vehicle, true, "kg"},
-    {"Ixx", &QuadParams::Ixx, SampleField::Vehicle, true, "kg m^2"},
-    {"Iyy", &QuadParams::Iyy, SampleField::Vehicle, true, "kg m^2"},
-    {"Izz", &QuadParams::Izz, SampleField::Vehicle, true, "kg m^2"},
-    {"I_r", &QuadParams::I_r, SampleField::Vehicle, true, "kg m^2"},
-    {"b", &QuadParams::b, SampleField::Vehicle, true, "N s^2"},
-    {"d", &QuadParams::d, SampleField::Vehicle, true, "N m s^2"},
-    {"L", &QuadParams::L, SampleField::Vehicle, true, "m"},
-    {"k_m", &QuadParams::k_m, SampleField::Vehicle, true, "N m/A"},
-    {"c_v", &QuadParams::c_v, SampleField::Vehicle, true, "N m s"},
-    {"R_a", &QuadParams::R_a, SampleField::Vehicle, true, "ohm"},
-    {"k1e", &QuadParams::k1e, SampleField::Vehicle, true, "N s/m"},
-    {"k2e", &QuadParams::k2e, SampleField::Vehicle, true, "N m s"},
-    {"k3e", &QuadParams::k3e, SampleField::Vehicle, true, "N m s"},
-    {"k4e", &QuadParams::k4e, SampleField::Vehicle, true, "N m s"},
-    {"noise_variance", nullptr, SampleField::NoiseVariance, false, "m^2, rad^2"},
-    {"wind_x", nullptr, SampleField::WindX, false, "m/s"},
-    {"wind_y", nullptr, SampleField::WindY, false, "m/s"},
-    {"wind_z", nullptr, SampleField::WindZ, false, "m/s"},
-    {"rotor_time_constant", nullptr, SampleField::RotorTimeConstant, false, "s"},
-    {"measurement_delay", nullptr, SampleField::MeasurementDelay, false, "s"},
-    {"turbulence", nullptr, SampleField::Turbulence, false, "m/s"},
-    {"initial_x", nullptr, SampleField::InitialX, false, "m"},
-    {"initial_y", nullptr, SampleField::InitialY, false, "m"},
-    {"initial_z", nullptr, SampleField::InitialZ, false, "m"},
-    {"initial_phi", nullptr, SampleField::InitialPhi, false, "rad"},
-    {"initial_theta", nullptr, SampleField::InitialTheta, false, "rad"},
-    {"initial_psi", nullptr, SampleField::InitialPsi, false, "rad"},
-    {"rotor_time_constant_down", nullptr, SampleField::RotorTimeConstantDown, false, "s"},
+    {"m", &QuadParams::m, SampleField::Vehicle, true, "kg", nullptr},
+    {"Ixx", &QuadParams::Ixx, SampleField::Vehicle, true, "kg m^2", nullptr},
+    {"Iyy", &QuadParams::Iyy, SampleField::Vehicle, true, "kg m^2", nullptr},
+    {"Izz", &QuadParams::Izz, SampleField::Vehicle, true, "kg m^2", nullptr},
+    {"I_r", &QuadParams::I_r, SampleField::Vehicle, true, "kg m^2", nullptr},
+    {"b", &QuadParams::b, SampleField::Vehicle, true, "N s^2", nullptr},
+    {"d", &QuadParams::d, SampleField::Vehicle, true, "N m s^2", nullptr},
+    {"L", &QuadParams::L, SampleField::Vehicle, true, "m", nullptr},
+    {"k_m", &QuadParams::k_m, SampleField::Vehicle, true, "N m/A", nullptr},
+    {"c_v", &QuadParams::c_v, SampleField::Vehicle, true, "N m s", nullptr},
+    {"R_a", &QuadParams::R_a, SampleField::Vehicle, true, "ohm", nullptr},
+    {"k1e", &QuadParams::k1e, SampleField::Vehicle, true, "N s/m", nullptr},
+    {"k2e", &QuadParams::k2e, SampleField::Vehicle, true, "N m s", nullptr},
+    {"k3e", &QuadParams::k3e, SampleField::Vehicle, true, "N m s", nullptr},
+    {"k4e", &QuadParams::k4e, SampleField::Vehicle, true, "N m s", nullptr},
+    {"noise_variance", nullptr, SampleField::NoiseVariance, false, "m^2, rad^2", nullptr},
+    {"wind_x", nullptr, SampleField::WindX, false, "m/s", nullptr},
+    {"wind_y", nullptr, SampleField::WindY, false, "m/s", nullptr},
+    {"wind_z", nullptr, SampleField::WindZ, false, "m/s", nullptr},
+    {"rotor_time_constant", nullptr, SampleField::RotorTimeConstant, false, "s", nullptr},
+    {"measurement_delay", nullptr, SampleField::MeasurementDelay, false, "s", nullptr},
+    {"turbulence", nullptr, SampleField::Turbulence, false, "m/s", nullptr},
+    {"initial_x", nullptr, SampleField::InitialX, false, "m", nullptr},
+    {"initial_y", nullptr, SampleField::InitialY, false, "m", nullptr},
+    {"initial_z", nullptr, SampleField::InitialZ, false, "m", nullptr},
+    {"initial_phi", nullptr, SampleField::InitialPhi, false, "rad", nullptr},
+    {"initial_theta", nullptr, SampleField::InitialTheta, false, "rad", nullptr},
+    {"initial_psi", nullptr, SampleField::InitialPsi, false, "rad", nullptr},
+    {"rotor_time_constant_down", nullptr, SampleField::RotorTimeConstantDown, false, "s", nullptr},
+};
+// A px4 job's keys: its airframe's fields, named as the [airframe] table names them, the wind
+// (NED) and the delay. Each takes a fixed design column of its own (kPx4Columns + its index),
+// so adding a key leaves the others' draws unchanged. New keys go at the end.
+constexpr std::uint64_t kPx4Columns = 2000;
+constexpr UncertainTarget kPx4Targets[] = {
+    {"mass", nullptr, SampleField::Airframe, true, "kg", &px4::Airframe::mass},
+    {"Ixx", nullptr, SampleField::Airframe, true, "kg m^2", &px4::Airframe::Ixx},
+    {"Iyy", nullptr, SampleField::Airframe, true, "kg m^2", &px4::Airframe::Iyy},
+    {"Izz", nullptr, SampleField::Airframe, true, "kg m^2", &px4::Airframe::Izz},
+    {"k_T", nullptr, SampleField::Airframe, true, "N/(rad/s)^2", &px4::Airframe::k_T},
+    {"k_m", nullptr, SampleField::Airframe, true, "m", &px4::Airframe::k_m},
+    {"omega_max", nullptr, SampleField::Airframe, true, "rad/s", &px4::Airframe::omega_max},
+    {"tau_up", nullptr, SampleField::Airframe, true, "s", &px4::Airframe::tau_up},
+    {"tau_down", nullptr, SampleField::Airframe, true, "s", &px4::Airframe::tau_down},
+    {"esc_min", nullptr, SampleField::Airframe, false, "rad/s", &px4::Airframe::esc_min},
+    {"esc_max", nullptr, SampleField::Airframe, true, "rad/s", &px4::Airframe::esc_max},
+    {"c_d", nullptr, SampleField::Airframe, true, "N/(rad/s)/(m/s)", &px4::Airframe::c_d},
+    {"c_r", nullptr, SampleField::Airframe, true, "N m/(rad/s)/(m/s)", &px4::Airframe::c_r},
+    {"K_t", nullptr, SampleField::Airframe, true, "N m/A", &px4::Airframe::K_t},
+    {"R_a", nullptr, SampleField::Airframe, true, "ohm", &px4::Airframe::R_a},
+    {"wind_x", nullptr, SampleField::WindX, false, "m/s (north)", nullptr},
+    {"wind_y", nullptr, SampleField::WindY, false, "m/s (east)", nullptr},
+    {"wind_z", nullptr, SampleField::WindZ, false, "m/s (down)", nullptr},
+    {"measurement_delay", nullptr, SampleField::MeasurementDelay, false, "s", nullptr},
 };
 }  // namespace
 
 static_assert(std::string_view(kTargets[kEffectKeys].key) == "rotor_time_constant");
 
 std::span<const UncertainTarget> uncertain_targets() { return kTargets; }
+std::span<const UncertainTarget> px4_uncertain_targets() { return kPx4Targets; }
 
 void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
   switch (t.field) {
@@ -77,6 +104,7 @@ void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
     case SampleField::InitialTheta: s.initial_attitude_offset[1] = v; break;
     case SampleField::InitialPsi: s.initial_attitude_offset[2] = v; break;
     case SampleField::RotorTimeConstantDown: s.rotor_time_constant_down = v; break;
+    case SampleField::Airframe: break;  // a px4 job's: its case holds the airframe (tuner/jobs/px4_job.hpp)
   }
 }
 
@@ -97,6 +125,7 @@ double sample_field(const PlantSample& s, const UncertainTarget& t) {
     case SampleField::InitialTheta: return s.initial_attitude_offset[1];
     case SampleField::InitialPsi: return s.initial_attitude_offset[2];
     case SampleField::RotorTimeConstantDown: return s.rotor_time_constant_down;
+    case SampleField::Airframe: return 0.0;
   }
   return 0.0;
 }
@@ -170,6 +199,12 @@ std::vector<std::vector<double>> UncertaintySet::draw(std::uint64_t s) const {
   std::uint64_t place = 0;
   for (const UncertainParameter& p : parameters) {
     d.push_back(p.distribution);
+    const auto px4 = std::find_if(std::begin(kPx4Targets), std::end(kPx4Targets),
+                                  [&](const UncertainTarget& t) { return &t == p.target; });
+    if (px4 != std::end(kPx4Targets)) {
+      columns.push_back(kPx4Columns + static_cast<std::uint64_t>(px4 - std::begin(kPx4Targets)));
+      continue;
+    }
     std::size_t index = 0;
     while (index < std::size(kTargets) && std::string_view(kTargets[index].key) != p.target->key) ++index;
     columns.push_back(index < kEffectKeys ? place++ : kOwnColumns + index);

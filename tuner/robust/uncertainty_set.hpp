@@ -20,6 +20,7 @@
 
 #include "core/enum_table.hpp"
 #include "core/plant_sample.hpp"
+#include "core/px4/airframe.hpp"
 #include "core/sim_setup.hpp"
 #include "tuner/robust/distribution.hpp"
 
@@ -36,6 +37,7 @@ enum class SampleField {
   InitialX, InitialY, InitialZ,          ///< initial_position_offset
   InitialPhi, InitialTheta, InitialPsi,  ///< initial_attitude_offset
   RotorTimeConstantDown,  ///< the speed lag's slowing time constant (a speed-lag scenario's key)
+  Airframe,           ///< the target's `airframe` field of a px4 job's true airframe
 };
 
 namespace schema {
@@ -56,6 +58,7 @@ struct UncertainTarget {
   SampleField field;
   bool positive;                   ///< mass-like: every value must be > 0
   const char* unit;
+  double px4::Airframe::*airframe = nullptr;  ///< an airframe field (field Airframe), or nullptr
 };
 
 /// Puts `value` where `target` says in `sample`.
@@ -65,6 +68,9 @@ void set_sample_field(PlantSample& sample, const UncertainTarget& target, double
 
 /// Every key [uncertainty] accepts, in a fixed order.
 [[nodiscard]] std::span<const UncertainTarget> uncertain_targets();
+/// Every key [uncertainty] accepts in a px4 job (docs/px4.md#uncertainty): the airframe's
+/// scalar fields, the wind and the measurement delay.
+[[nodiscard]] std::span<const UncertainTarget> px4_uncertain_targets();
 
 struct UncertainParameter {
   const UncertainTarget* target = nullptr;

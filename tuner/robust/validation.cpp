@@ -1,5 +1,7 @@
 #include "tuner/robust/validation.hpp"
 
+#include "core/px4/px4_gains.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -187,6 +189,8 @@ struct ValidationPlan::State {
   CaseSet cs;
   // Per set, one controller per job scenario, each built on its setup's nominal model.
   std::vector<std::vector<AnyController>> controllers;
+  /// A px4 job's: each gain set's cascade (instead of `controllers`).
+  std::vector<std::shared_ptr<const px4::CascadeSettings>> px4;
   std::vector<long> strides;
   std::vector<std::vector<std::size_t>> batches;
 };
@@ -234,7 +238,17 @@ ValidationPlan::ValidationPlan(const JobSpec& job, const GainSet& gains,
   const CaseSet& cs = st_->cs;
   // Throws std::invalid_argument for gains that cannot build one: bad input, nothing run.
   st_->controllers.resize(st_->gains.size());
-  for (std::size_t s = 0; s < cs.scenarios().size(); ++s) {
+  if (job.px4) {
+    for (const GainSet& g : st_->gains) {
+      try {
+        st_->px4.push_back(std::make_shared<const px4::CascadeSettings>(
+            px4::cascade_settings(px4::params_of(g), job.px4->scenarios.front().run.step_us)));
+      } catch (const px4::SettingsError& e) {
+        throw std::invalid_argument(e.what());
+      }
+    }
+  }
+  for (std::size_t s = 0; s < cs.scenarios().size() && !job.px4; ++s) {
     const SimSetup& setup = cs.setup(s);
     for (std::size_t g = 0; g < st_->gains.size(); ++g)
       st_->controllers[g].push_back(
@@ -250,7 +264,7 @@ ValidationPlan::ValidationPlan(const JobSpec& job, const GainSet& gains,
   std::vector<LaneKey> keys(records());
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const SimSetup* setup = cs.cases()[k % runs].setup;
-    keys[k] = {setup, st_->gains[k / runs].controller, lanes && !lanes_unsupported(*setup)};
+    keys[k] = {setup, st_->gains[k / runs].controller, lanes && (job.px4 || !lanes_unsupported(*setup))};
   }
   LaneGroups groups = group_for_lanes(keys);
   std::vector<std::vector<std::size_t>>& batches = st_->batches;
@@ -303,6 +317,10 @@ void ValidationPlan::run_batch(std::size_t b, std::span<ValidationRunRecord> rec
     ValidationRun& v = records[k].run;
     try {
       std::optional<PositionErrorSink> sink;
+      if (c.px4) {
+        record(k, run_px4_case(*st.px4[k / runs], *c.px4, c.setup->divergence));
+        return;
+      }
       if (st.record_envelope) sink.emplace(st.strides[v.scenario], records[k].trace);
       record(k, simulate(*c.setup, c.sample, controller_of(k), sink ? &*sink : nullptr));
     } catch (const std::exception& e) {
@@ -322,7 +340,25 @@ void ValidationPlan::run_batch(std::size_t b, std::span<ValidationRunRecord> rec
     v.scenario = cs.scenario_of(i);
   }
   bool done_in_lanes = false;
-  if (batch.size() > 1) {
+  if (batch.size() > 1 && cs.cases()[batch[0] % runs].px4) {
+    // A px4 batch: one scenario's runs in the px4 lanes (bit-identical to one at a time).
+    std::vector<px4::Px4LaneRun> lane_runs;
+    for (std::size_t k : batch) {
+      const Px4Case& c = *cs.cases()[k % runs].px4;
+      lane_runs.push_back({&c.airframe, st.px4[k / runs].get(), c.run.wind_ned, c.run.delay});
+    }
+    try {
+      const ScenarioCase& first = cs.cases()[batch[0] % runs];
+      const std::vector<px4::Px4Metrics> m = px4::simulate_px4_lanes(lane_runs, first.px4->run);
+      for (std::size_t j = 0; j < batch.size(); ++j) {
+        const ScenarioCase& c = cs.cases()[batch[j] % runs];
+        record(batch[j], px4_run_summary(m[j], *c.px4, c.setup->divergence));
+      }
+      done_in_lanes = true;
+    } catch (const std::exception&) {
+      // One at a time instead: each run then reports its own error.
+    }
+  } else if (batch.size() > 1) {
     std::vector<std::optional<PositionErrorSink>> sinks(batch.size());
     std::vector<LaneRun> lane_runs;
     for (std::size_t j = 0; j < batch.size(); ++j) {
@@ -383,7 +419,8 @@ std::vector<ValidationResult> ValidationPlan::assemble(std::vector<ValidationRun
       pc = PcGains::from_vector(ordered_gain_values(st_->gains[set]));
     for (std::size_t i = 0; i < runs; ++i) {
       ValidationRun& v = r.run[i];
-      v.mass = st_->cs.cases()[i].sample.truth.m;
+      const ScenarioCase& sc = st_->cs.cases()[i];
+      v.mass = sc.px4 ? sc.px4->airframe.mass : sc.sample.truth.m;
       v.reasons = failure_reasons(v, r.limits, pc);
       v.failed = !v.reasons.empty();
     }

@@ -331,7 +331,7 @@ TEST(JobFileErrors, EveryEnumNamesTheValueAndWhatIsOffered) {
   struct Case { std::string text, at, key, what; };
   const std::vector<Case> cases = {
       {"[controller]\nkind = \"xc\"\n" + kBudget, "xc", "controller\\.kind",
-       "\"xc\" is not valid; expected \"pc\", \"wc\", \"mc\" or \"sc\""},
+       "\"xc\" is not valid; expected \"pc\", \"wc\", \"mc\", \"sc\" or \"px4\""},
       {"[controller]\nkind = \"pc\"\nscale = \"cubic\"\n" + kBudget, "cubic", "controller\\.scale",
        "expected \"log\" or \"linear\""},
       {kController + kBudget + "[task]\nkind = \"loop\"\n", "loop", "task\\.kind", "\"p2p\" or \"helix\""},

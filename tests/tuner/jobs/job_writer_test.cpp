@@ -60,6 +60,8 @@ TEST(JobWriter, EveryCommittedJobReadsBackAsTheSameJob) {
   int jobs = 0;
   for (const auto& e : fs::directory_iterator(testing::source_path("data/jobs"))) {
     if (e.path().extension() != ".toml") continue;
+    // The writer writes the paper's controllers' jobs only (job_toml refuses a px4 job).
+    if (parse_job_file(e.path()).px4) continue;
     SCOPED_TRACE(e.path().string());
     expect_round_trip(testing::read_file(e.path()), e.path().parent_path(), e.path().string());
     ++jobs;

@@ -49,7 +49,7 @@ TEST(EnumTable, OneCaseRuleAliasesAndExpectedText) {
   EXPECT_EQ(integrator_table().name(IntegratorMethod::DP45), "dp45");
   EXPECT_EQ(task_kind_table().expected(), "\"p2p\" or \"helix\"");
   EXPECT_EQ(integrator_table().expected(), "\"bs3\", \"rk4\" or \"dp45\"");
-  EXPECT_EQ(controller_kind_table().names(), "pc | wc | mc | sc");
+  EXPECT_EQ(controller_kind_table().names(), "pc | wc | mc | sc | px4");
   EXPECT_EQ(scale_table().parse("LOG"), Scale::Log);
   EXPECT_EQ(electrical_term_table().parse("Above_Hover"), ElectricalTerm::AboveHover);
   // The name functions answer from the same tables.
@@ -129,7 +129,7 @@ TEST(JobFile, TheRemainingTablesComeFromTheirSchemas) {
   EXPECT_EQ(job_error("[controller]\nkind = \"pc\"\nbounds_factor = 0.5\n" + kTail),
             "j.toml:3:17: controller.bounds_factor = 0.5: must be finite and > 1");
   EXPECT_EQ(job_error("[controller]\nscale = \"log\"\n" + kTail),
-            "j.toml:1:1: controller.kind: missing; expected \"pc\", \"wc\", \"mc\" or \"sc\"");
+            "j.toml:1:1: controller.kind: missing; expected \"pc\", \"wc\", \"mc\", \"sc\" or \"px4\"");
   // [uncertainty]'s scalar keys; its distributions' keys come from one table.
   EXPECT_EQ(job_error(head + "[uncertainty]\nseed = 3\n"),
             "j.toml:5:1: uncertainty.samples: missing; expected an integer, at least 1 (N, the number of draws)");
