@@ -349,9 +349,9 @@ int run_results(const ResultsFlags& f) {
           return kExitStore;
         }
         src.validation.forced = f.force;
-        ExportOptions o;
-        o.validation = src.validation;
-        std::cout << export_gain_set(src.gains, *fmt, o);
+        // As `export` writes it: a px4 run's tuned parameters only (not every one PX4 holds),
+        // with the job and which rows in the header.
+        std::cout << export_gain_set(src.gains, *fmt, export_options_for(src));
       } catch (const GainSetError& e) {
         std::cerr << "quadtune: error: " << e.what() << "\n";
         return kExitStore;

@@ -89,8 +89,12 @@ int validate_loaded(const ValidateFlags& f, const JobFile& jf, ValidationExecuto
     j["validation_html"] = (fs::path(f.out) / "validation.html").string();
     std::cout << j.dump(2) << "\n";
   } else {
+    // A px4 job's default base is recorded as "paper" too, but it is the x500's boot values.
+    const std::string base = job.controller == ControllerKind::PX4 && job.base_gains_source == "paper"
+                                 ? std::string("x500, PX4's boot values")
+                                 : job.base_gains_source;
     std::cout << "quadtune validate: " << c.gains.controller << " gains " << f.gains_file << " on job "
-              << job.name << " against its base gains (" << job.base_gains_source << "): "
+              << job.name << " against its base gains (" << base << "): "
               << (verdict.refused() ? "do NOT fly them" : "no run failed") << "\n"
               << validation_text(c) << "  results       "
               << (fs::path(f.out) / "validation.json").string() << ", "
@@ -130,7 +134,10 @@ CommandRegistrar register_validate(35, [](Command& root, int& exit_code) {
       "seeds. Writes DIR/validation.json and a self-contained DIR/validation.html; every failed "
       "run is listed with its reasons and the `quadtune simulate --job ... --validation-run I` "
       "command that reproduces it. See docs/jobs.md#validation.");
-  cmd->add_option("gains", f->gains_file, "gain-set JSON (e.g. a tuning run's best.json)")->required();
+  cmd->add_option("gains", f->gains_file,
+                  "gain-set JSON (e.g. a tuning run's best.json), or for a px4 job a "
+                  "QGroundControl .params file")
+      ->required();
   cmd->add_option("--job", f->job_file, "the job file whose scenarios and uncertainty to draw from")
       ->required();
   cmd->add_option("--runs", f->runs, "number of runs (default: the job's [validation] runs, 200)");

@@ -1,5 +1,7 @@
 #include "tuner/evaluation/mpi_backend.hpp"
 
+#include "core/px4/px4_gains.hpp"
+
 #include <algorithm>
 #include <exception>
 #include <chrono>
@@ -118,9 +120,12 @@ void put_candidate(Writer& w, const Candidate& c) {
   const bool fixed = c.fixed_cost.has_value();
   // A candidate ruled out before simulation needs no controller anywhere (run_pair).
   const bool controller = !fixed && c.controller.has_value();
+  const bool px4 = !fixed && c.px4 != nullptr;
   w.put<std::uint8_t>(fixed);
   w.put<double>(fixed ? *c.fixed_cost : 0.0);
-  w.put<std::uint8_t>(controller);
+  // 0: nothing to run, 1: a paper controller, 2: a px4 cascade (its parameters).
+  w.put<std::uint8_t>(controller ? 1 : (px4 ? 2 : 0));
+  if (px4) w.put_array(c.px4_values.data(), static_cast<std::size_t>(c.px4_values.size()));
   if (controller) {
     w.put<int>(static_cast<int>(kind_of(*c.controller)));
     const Eigen::VectorXd v = std::visit([](const auto& ctl) { return ctl.gains().to_vector(); }, *c.controller);
@@ -128,12 +133,24 @@ void put_candidate(Writer& w, const Candidate& c) {
   }
 }
 
-Candidate get_candidate(Reader& r, const ControllerContext& context) {
+Candidate get_candidate(Reader& r, const ControllerContext& context, const JobSpec& job) {
   Candidate c;
   const bool fixed = r.get<std::uint8_t>() != 0;
   const double fixed_cost = r.get<double>();
   if (fixed) c.fixed_cost = fixed_cost;
-  if (r.get<std::uint8_t>() != 0) {
+  const auto what = r.get<std::uint8_t>();
+  if (what == 2) {
+    const std::vector<double> v = r.get_array<double>();
+    c.px4_values = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+    GainSet g = job.base_gains;
+    g.values = c.px4_values;
+    try {
+      c.px4 = std::make_shared<const px4::CascadeSettings>(
+          px4::cascade_settings(px4::params_of(g), job.px4->scenarios.front().run.step_us));
+    } catch (const std::exception& e) {
+      c.error = e.what();  // cannot happen for parameters rank 0 built a cascade from
+    }
+  } else if (what == 1) {
     const auto kind = static_cast<ControllerKind>(r.get<int>());
     const std::vector<double> v = r.get_array<double>();
     try {
@@ -573,7 +590,7 @@ int serve_mpi_worker(MPI_Comm comm, int threads, const MpiTaskHandler& tasks) {
             throw std::logic_error("MPI: rank 0 has " + std::to_string(S) + " cases per candidate, this rank " +
                                    std::to_string(job().cases.size()) + ": not the same job");
           candidates.clear();
-          for (std::uint64_t c = 0; c < n; ++c) candidates.push_back(get_candidate(r, job().context));
+          for (std::uint64_t c = 0; c < n; ++c) candidates.push_back(get_candidate(r, job().context, job().job));
           kind = Task::Tuning;
           break;
         }

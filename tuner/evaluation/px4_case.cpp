@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/format.hpp"
+
 namespace quadtune {
 
 RunSummary px4_run_summary(const px4::Px4Metrics& m, const Px4Case& c, const DivergenceOptions& d) {
@@ -12,8 +14,8 @@ RunSummary px4_run_summary(const px4::Px4Metrics& m, const Px4Case& c, const Div
   r.t_end = m.T_flown;
   r.diverged = m.diverged;
   r.status = m.diverged ? RunStatus::DivergedPosition : RunStatus::Completed;
-  r.sentence = m.diverged ? "diverged at t = " + std::to_string(m.T_flown) + " s (position error above " +
-                                std::to_string(c.run.divergence_radius) + " m or a non-finite state)"
+  r.sentence = m.diverged ? "diverged at t = " + format_number(m.T_flown) + " s (position error above " +
+                                format_number(c.run.divergence_radius) + " m or a non-finite state)"
                           : "completed";
   r.steps = std::lround(m.T_flown / (c.run.step_us * 1e-6));
   // Allocations run at the rate loop; the fraction is what the reports and limits read.

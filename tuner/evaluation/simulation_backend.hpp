@@ -26,6 +26,8 @@ struct Candidate {
   std::optional<AnyController> controller;
   /// A px4 candidate's cascade, built from its parameters once (instead of `controller`).
   std::shared_ptr<const px4::CascadeSettings> px4;
+  /// Its parameters, every one in px4::gain_set_names() order (what an MPI rank rebuilds it from).
+  Eigen::VectorXd px4_values;
   std::string error;
   /// Set when the candidate is ruled out before simulation (a constraint): every run of it
   /// costs this and is not simulated.

@@ -46,6 +46,7 @@ Candidate TuningObjective::candidate_at(const Eigen::VectorXd& params) const {
     // The cascade's settings from the parameters, once per candidate (docs/px4.md#tuning-jobs).
     GainSet g = job_.base_gains;
     g.values = v;
+    c.px4_values = v;
     try {
       c.px4 = std::make_shared<const px4::CascadeSettings>(
           px4::cascade_settings(px4::params_of(g), job_.px4->scenarios.front().run.step_us));

@@ -1,5 +1,7 @@
 #include "tuner/jobs/tune_run.hpp"
 
+#include "core/px4/tasks.hpp"
+
 #include <algorithm>
 
 #include <spdlog/sinks/basic_file_sink.h>
@@ -26,6 +28,30 @@ nlohmann::json runs_json(const JobSpec& job, const TuneResult& r) {
   nlohmann::json a = nlohmann::json::array();
   for (size_t i = 0; i < r.best_runs.size(); ++i) {
     const size_t s = i < r.case_scenarios.size() ? r.case_scenarios[i] : i;
+    if (job.px4) {
+      // A px4 case in the names docs/px4.md#metrics gives them.
+      const px4::RunOptions& o = job.px4->scenarios[s].run;
+      const RunSummary& m = r.best_runs[i];
+      nlohmann::json j;
+      j["task"] = px4::task_name(o.task);
+      j["T"] = m.Ts;
+      j["label"] = i < r.case_labels.size() ? r.case_labels[i] : job.scenarios[s].label;
+      j["weight"] = job.scenarios[s].weight;
+      j["status"] = m.diverged ? "diverged" : "completed";
+      j["T_flown"] = m.t_end;
+      j["L"] = m.terms.L;
+      j["objective"] = m.objective;
+      j["J_track"] = m.terms.tracking;
+      j["P_wrench_rms"] = m.terms.mechanical;
+      j["P_copper_mean"] = m.terms.electrical;
+      j["pos_rms"] = m.rms_pos.x();
+      j["peak_tilt"] = m.peak_tilt;
+      j["peak_current"] = m.peak_current;
+      j["alloc_saturated_frac"] =
+          m.samples > 0 ? static_cast<double>(m.infeasible_samples) / static_cast<double>(m.samples) : 0.0;
+      a.push_back(j);
+      continue;
+    }
     nlohmann::json j = scenario_to_json(job.scenarios[s].scenario);
     j["label"] = i < r.case_labels.size() ? r.case_labels[i] : job.scenarios[s].label;
     j["weight"] = job.scenarios[s].weight;

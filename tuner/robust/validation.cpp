@@ -92,14 +92,16 @@ nlohmann::json run_json(const ValidationResult& r, std::size_t i, bool with_comm
 /// checked). A run can fail for several; a diverged one is also held to the limits, so that
 /// its list says everything that went wrong before it stopped.
 std::vector<ValidationFailureReason> failure_reasons(const ValidationRun& v, const ValidationLimits& limits,
-                                                     const std::optional<PcGains>& pc) {
+                                                     const std::optional<PcGains>& pc, bool px4 = false) {
   std::vector<ValidationFailureReason> out;
   if (!v.error.empty()) out.push_back({"error", "threw: " + v.error});
   else if (v.status == RunStatus::SolverFailed) out.push_back({"solver_failed", "solver failed: " + v.sentence});
   else if (!v.completed) out.push_back({"diverged", "diverged: " + v.sentence});
   if (v.infeasible_fraction > limits.max_infeasible_fraction)
-    out.push_back({"infeasible_current", "infeasible current " + report::format_percent(v.infeasible_fraction) +
-                                             " of the flight > limit " +
+    // A px4 run's fraction is its allocator's saturated allocations (docs/px4.md#metrics).
+    out.push_back({"infeasible_current", (px4 ? "allocator saturated in " : "infeasible current ") +
+                                             report::format_percent(v.infeasible_fraction) +
+                                             (px4 ? " of the allocations > limit " : " of the flight > limit ") +
                                              report::format_percent(limits.max_infeasible_fraction)});
   if (pc && v.mass > 0.0) {
     std::vector<std::string> unmet, sides;
@@ -421,7 +423,7 @@ std::vector<ValidationResult> ValidationPlan::assemble(std::vector<ValidationRun
       ValidationRun& v = r.run[i];
       const ScenarioCase& sc = st_->cs.cases()[i];
       v.mass = sc.px4 ? sc.px4->airframe.mass : sc.sample.truth.m;
-      v.reasons = failure_reasons(v, r.limits, pc);
+      v.reasons = failure_reasons(v, r.limits, pc, st_->gains[set].controller == ControllerKind::PX4);
       v.failed = !v.reasons.empty();
     }
 
