@@ -1,6 +1,6 @@
 #pragma once
 // `quadtune simulate --controller px4`: one run of PX4's cascade flying an airframe
-// (docs/px4.md#simulate), reported under the specification's metric names.
+// (docs/px4.md#simulate), reported under the metric names of docs/px4.md#metrics.
 #include <string>
 #include <vector>
 

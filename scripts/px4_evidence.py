@@ -76,7 +76,7 @@ def svg_plot(title, ylabel, series, path, width=640, height=220):
     for k, (label, colour, xs, ys) in enumerate(series):
         pts = " ".join(f"{px(x):.1f},{py(y):.1f}" for x, y in zip(xs, ys))
         out.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.3" points="{pts}"/>')
-        out.append(f'<text x="{width-R-4}" y="{T+14+14*k}" text-anchor="end" fill="{colour}">{label}</text>')
+        out.append(f'<text x="{L+8}" y="{T+14+14*k}" fill="{colour}">{label}</text>')
     out.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(out) + "\n")
@@ -96,6 +96,7 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--held-out", type=int, default=0, help="held-out runs to score (default: the run's validation runs)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--wall", default="", help="the tuning's wall time, as measured, for the page")
     a = ap.parse_args()
     q = os.path.abspath(a.quadtune)
     best = os.path.join(a.run, "best.json")
@@ -126,6 +127,25 @@ def main():
                  f"from the run of `quadtune tune {a.job}` ({b.get('software', '')}, seed {b.get('seed')}, "
                  f"{b.get('algorithm')}, {b.get('evaluations')} evaluations). Every figure is a `quadtune simulate` run: "
                  "the nominal x500 per task, and the job's held-out draws (`simulate --job --validation-run I`).\n")
+    if a.wall:
+        lines.append(f"The tuning, validation included, took {a.wall}.\n")
+    # The run's own files and the exported parameter files, beside this page.
+    run_copy = os.path.join(a.out, "run")
+    os.makedirs(run_copy, exist_ok=True)
+    for name in ("best.json", "summary.json", "history.csv", "validation.json", "job.toml", "tune.log"):
+        src = os.path.join(a.run, name)
+        if os.path.exists(src):
+            with open(src, "rb") as f_in, open(os.path.join(run_copy, name), "wb") as f_out:
+                f_out.write(f_in.read())
+    params = os.path.join(a.out, "x500-tuned.params")
+    run([q, "export", best, "--format", "px4-params", "--out", params])
+    lines.append("Files: the run's [best.json](run/best.json), [summary.json](run/summary.json), "
+                 "[history.csv](run/history.csv), [validation.json](run/validation.json), "
+                 "[job.toml](run/job.toml), [tune.log](run/tune.log); the QGroundControl files "
+                 "[x500-tuned.params](x500-tuned.params) and its rollback "
+                 "[x500-tuned.rollback.params](x500-tuned.rollback.params) "
+                 f"(`quadtune export RUN/best.json --format px4-params --out x500-tuned.params`). "
+                 "The objectives tried before this one: [variants.md](variants.md).\n")
     lines.append("## The four tasks on the nominal x500\n")
     lines.append("| task | set | L | pos_rms m | pos_max m | att_rms deg | J_track | P_wrench_rms W | P_copper_mean W | t_settle_5cm s | alloc sat. |")
     lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")

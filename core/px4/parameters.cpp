@@ -12,7 +12,7 @@
 namespace quadtune::px4 {
 namespace {
 
-// Paths inside PX4-Autopilot v1.16.2 (docs/px4.md#parameters, specification section 2a).
+// Paths inside PX4-Autopilot v1.16.2 (docs/px4.md#parameters).
 constexpr const char* kRateFile = "src/modules/mc_rate_control/mc_rate_control_params.c";
 constexpr const char* kAttFile = "src/modules/mc_att_control/mc_att_control_params.c";
 constexpr const char* kGainFile = "src/modules/mc_pos_control/multicopter_position_control_gain_params.c";
@@ -108,7 +108,7 @@ std::vector<ParamInfo> build_table() {
   add(real("MPC_Z_VEL_MAX_UP", 3.0, 0.5, 8.0, "m/s", 1, 0.1, kLimitsFile));
   add(real("MPC_Z_VEL_MAX_DN", 1.5, 0.5, 4.0, "m/s", 1, 0.1, kLimitsFile));
   add(real("MPC_TILTMAX_AIR", 45.0, 20.0, 89.0, "deg", 0, 1.0, kLimitsFile));
-  // Not in the specification's tables, but x500-default.params lists it (the takeoff ramp's
+  // Not read by the cascade in flight, but x500-default.params lists it (the takeoff ramp's
   // tilt limit) and its reference runs count no unknown name, so it is known here.
   add(real("MPC_TILTMAX_LND", 12.0, 5.0, 89.0, "deg", 0, 1.0, kLimitsFile));
   add(real("MPC_THR_MIN", 0.12, 0.05, 0.5, "norm", 2, 0.01, kLimitsFile));
@@ -282,7 +282,7 @@ std::optional<int> first_bit_below(std::int32_t mask, int count) {
 }  // namespace
 
 std::optional<std::string> unsupported_setting(const ParamSet& params) {
-  // Enabling conditions are PX4's own (specification section 2, "Not supported"): a feature
+  // Enabling conditions are PX4's own (docs/px4.md#what-is-simulated-and-what-is-not): a feature
   // that is switched off by any of its parameters is accepted whatever the others say.
   for (const char* k : {"0", "1"}) {
     const std::string frq = std::string("IMU_GYRO_NF") + k + "_FRQ";

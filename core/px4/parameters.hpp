@@ -27,7 +27,7 @@ struct ParamInfo {
   std::optional<double> x500;     ///< the Gazebo x500's boot value where it differs from the default
 };
 
-/// Every parameter of the specification's section 2a, indexed ones expanded (CA_ROTOR0..11_*,
+/// Every parameter of docs/px4.md#parameters, indexed ones expanded (CA_ROTOR0..11_*,
 /// CA_R0..11_SLEW, SIM_GZ_EC_MIN1..8 / MAX1..8), sorted by name.
 [[nodiscard]] const std::vector<ParamInfo>& parameter_table();
 /// nullptr for a name PX4's cascade here does not read.

@@ -1,5 +1,5 @@
 #pragma once
-// A px4 run for machines and people: the metrics as JSON under the specification's names
+// A px4 run for machines and people: the metrics as JSON under their names
 // (docs/px4.md#metrics), a few lines of text, and the time series as CSV in the layout of
 // PX4's own reference runs.
 #include <filesystem>

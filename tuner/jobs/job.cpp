@@ -2,6 +2,7 @@
 #include "tuner/jobs/distribution_table.hpp"
 #include "tuner/jobs/px4_job.hpp"
 #include "core/px4/px4_gains.hpp"
+#include "core/px4/cascade_settings.hpp"
 #include "core/px4/params_file.hpp"
 
 #include <algorithm>
@@ -460,6 +461,14 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
   read_controller(TableReader(*ct, "controller", origin), base_dir, job, base.controller, referenced);
   if (job.controller == ControllerKind::PX4) {
     read_px4_job_tables(r, job);
+    // The base must make a cascade PX4 can fly here (no refused feature, whole loop periods, an
+    // allocator geometry it can invert): otherwise every candidate would fail alike.
+    try {
+      (void)px4::cascade_settings(px4::params_of(job.base_gains), job.px4->scenarios.front().run.step_us);
+    } catch (const std::exception& e) {
+      throw JobError(TableReader(*ct, "controller", origin).where(ct->get("base_gains")) +
+                     ": controller.base_gains: " + e.what());
+    }
     read_common_tables(r, job, origin);
     return job;
   }

@@ -1,6 +1,9 @@
 // A px4 job (docs/px4.md#tuning-jobs): PX4's cascade on an airframe, its gains named by PX4
 // parameters within PX4's own ranges, its scenarios the px4 tasks, its uncertainty the
 // airframe's fields, the wind and the delay; everything else as every job has it.
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "core/px4/cascade_settings.hpp"
@@ -56,6 +59,24 @@ TEST(Px4Job, KStaysFixedWhileTheGainsItScalesAreFree) {
   EXPECT_NE(e.find("MC_ROLLRATE_K scales"), std::string::npos) << e;
   EXPECT_NE(error_of("[controller]\nkind = \"px4\"\nfree = [\"IMU_GYRO_RATEMAX\"]\n").find("integer parameter"),
             std::string::npos);
+}
+
+TEST(Px4Job, ABaseThatEnablesWhatIsNotSimulatedIsRefusedAtTheBaseGainsKey) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "quadtune-px4-job-base";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir / "airmode.params");
+    out << "1\t1\tMC_AIRMODE\t1\t6\n";
+  }
+  std::string e;
+  try {
+    (void)parse_job_text("[controller]\nkind = \"px4\"\nbase_gains = \"airmode.params\"\n[budget]\nmax_evaluations = 10\n",
+                         (dir / "job.toml").string(), dir);
+  } catch (const JobError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("controller.base_gains"), std::string::npos) << e;
+  EXPECT_NE(e.find("MC_AIRMODE = 1"), std::string::npos) << e;
 }
 
 TEST(Px4Job, ThePaperModelsTablesAreRefused) {
