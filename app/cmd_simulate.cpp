@@ -43,8 +43,8 @@ struct SimulateFlags {
   bool px4_flags_given = false;
 };
 
-/// The px4 run from the shared flags: --task, --wind, --delay, --drag and --step mean the same
-/// there; the paper model's other scenario flags are refused.
+/// The px4 run from the shared flags: --task, --wind, --delay, --drag, --step, --turbulence and
+/// --turbulence-seed mean the same there; the paper model's other scenario flags are refused.
 int run_px4(const SimulateFlags& f) {
   Px4SimulateFlags p = f.px4;
   p.gains_file = f.gains_file;
@@ -56,6 +56,11 @@ int run_px4(const SimulateFlags& f) {
     else if (flag == "--delay") p.delay = f.scenario.delay;
     else if (flag == "--drag") p.drag = f.scenario.drag;
     else if (flag == "--step") p.step = f.scenario.step;
+    else if (flag == "--turbulence") p.turbulence = f.scenario.turbulence;
+    else if (flag == "--turbulence-seed") {
+      p.turbulence_seed = f.scenario.turbulence_seed;
+      p.turbulence_seed_given = true;
+    }
     else if (flag == "--airframe" || flag == "--duration" || flag == "--hover-thrust" || flag == "--quantize-esc" ||
              flag == "--verbose")
       continue;
@@ -102,7 +107,9 @@ int run_px4_validation_case(const SimulateFlags& f, const JobSpec& job, const Ga
     else if (t.field == SampleField::WindY) drawn[t.key] = c.run.wind_ned.y();
     else if (t.field == SampleField::WindZ) drawn[t.key] = c.run.wind_ned.z();
     else if (t.field == SampleField::MeasurementDelay) drawn[t.key] = c.run.delay;
+    else if (t.field == SampleField::Turbulence) drawn[t.key] = c.run.turbulence_w20;
   }
+  if (job.uncertainty.draws(SampleField::Turbulence)) drawn["turbulence_seed"] = c.run.turbulence_seed;
   if (f.json) {
     nlohmann::json j;
     j["controller"] = "px4";

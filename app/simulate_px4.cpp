@@ -102,6 +102,15 @@ int run_px4_simulate(const Px4SimulateFlags& f) {
     if (f.wind.size() != 3) throw UsageError("--wind: expected three numbers vx vy vz [m/s], NED");
     o.wind_ned = Eigen::Vector3d(f.wind[0], f.wind[1], f.wind[2]);
   }
+  if (!(f.turbulence >= 0.0) || !std::isfinite(f.turbulence))
+    throw UsageError("--turbulence = " + std::to_string(f.turbulence) + ": must be finite and >= 0 (Dryden W20 [m/s])");
+  if (f.turbulence_seed_given && !(f.turbulence > 0.0))
+    throw UsageError("--turbulence-seed = " + std::to_string(f.turbulence_seed) + ": expected --turbulence W20 > 0 with it");
+  if (f.turbulence > 0.0 && f.drag == "off")
+    throw UsageError("--turbulence = " + std::to_string(f.turbulence) +
+                     ": the gusts act only through rotor drag; drop --drag off or the turbulence");
+  o.turbulence_w20 = f.turbulence;
+  o.turbulence_seed = f.turbulence_seed;
   if (f.delay < 0.0) throw UsageError("--delay = " + std::to_string(f.delay) + ": must be >= 0");
   o.delay = f.delay;
   if (f.drag != "on" && f.drag != "off") throw UsageError("--drag = " + f.drag + ": expected on or off");
@@ -140,6 +149,8 @@ int run_px4_simulate(const Px4SimulateFlags& f) {
     j["quantize_esc"] = o.quantize_esc;
     j["wind_ned"] = {o.wind_ned.x(), o.wind_ned.y(), o.wind_ned.z()};
     j["delay"] = o.delay;
+    j["turbulence"] = o.turbulence_w20;
+    if (o.turbulence_w20 > 0.0) j["turbulence_seed"] = o.turbulence_seed;
     const double gyro = settings.gyro_hz;
     j["rates_hz"] = {{"gyro", gyro},
                      {"rate", gyro / settings.rate_divider},

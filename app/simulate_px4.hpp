@@ -1,6 +1,7 @@
 #pragma once
 // `quadtune simulate --controller px4`: one run of PX4's cascade flying an airframe
 // (docs/px4.md#simulate), reported under the metric names of docs/px4.md#metrics.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ struct Px4SimulateFlags {
   double step = 0.0005;            ///< plant step [s]
   std::vector<double> wind;        ///< NED [m/s]
   double delay = 0.0;              ///< [s]
+  double turbulence = 0.0;         ///< Dryden W20 [m/s]; 0: no gusts
+  std::uint64_t turbulence_seed = 1;
+  bool turbulence_seed_given = false;
   std::string drag = "on";         ///< rotor drag and rolling moment
   std::string hover = "auto";      ///< auto | trim | param
   bool quantize_esc = false;

@@ -255,6 +255,9 @@ std::optional<json> job_detail_json(JobStore& store, std::int64_t id, double now
     const auto& free = spec->space.names;
     for (std::size_t g = 0; g < base.names.size(); ++g) {
       const std::string& name = base.names[g];
+      // A px4 gain set holds every PX4 parameter the cascade reads (194): the page lists the
+      // tuned ones, the rest are settings the run did not change.
+      if (spec->controller == ControllerKind::PX4 && std::find(free.begin(), free.end(), name) == free.end()) continue;
       json row;
       row["name"] = name;
       row["base"] = base.values[static_cast<Eigen::Index>(g)];

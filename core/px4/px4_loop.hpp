@@ -7,19 +7,22 @@
 //
 // What a batch shares is what decides the loop's schedule: the task, the duration, the plant
 // step, the loop periods and the switches (rotor drag, ESC quantisation), so which loops run at
-// an instant is a plain if. Everything else may differ per lane (airframe, wind, delay, every
-// PX4 parameter), and a data-dependent branch is a select() of both sides.
+// an instant is a plain if. Everything else may differ per lane (airframe, wind, gusts, delay,
+// every PX4 parameter), and a data-dependent branch is a select() of both sides.
 //
 // The scalar preparation (validation, trim, the allocator's matrices) and the scoring of the
 // integrals are done once per run by px4_run.cpp, outside this loop: a per-target kernel
 // reads its inputs as plain numbers and calls only out-of-line functions for the task.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "core/dryden_turbulence.hpp"
 #include "core/px4/attitude_control.hpp"
 #include "core/px4/cascade_settings.hpp"
 #include "core/px4/control_allocation.hpp"
@@ -51,6 +54,10 @@ struct Px4LanePlan {
   double tau_up = 0.0, tau_down = 0.0, omega_max = 0.0;
   double rotor_position[4][3] = {}, spin[4] = {};
   double wind[3] = {};
+  /// Dryden gusts on top of the wind: the model's parameters in its own frame (z up, north-west-
+  /// up here), prepared by px4_run.cpp; w20 = 0 flies no gust at all.
+  double turbulence_w20 = 0.0, turbulence_altitude = 10.0, turbulence_airspeed = 0.0, turbulence_heading = 0.0;
+  std::uint64_t turbulence_seed = 1;
   long delay_steps = 0;
   // Cascade.
   RateGains rate;
@@ -347,6 +354,31 @@ void run(const Px4Schedule& sc, const Px4LanePlan* const* plans, int n, Px4Raw* 
   bool same_delay = true;
   for (int i = 1; i < W; ++i) same_delay = same_delay && slot_period[i] == slot_period[0];
 
+  // Gusts: one sample per plant step, held over its four stages, each lane its own filters and
+  // streams. The whole batch calm keeps the loop as it was without them; in a mixed batch a
+  // calm lane keeps its plain wind (a select, not a zero gust, so even a -0 wind keeps its bits).
+  bool turbulent = false;
+  for (int i = 0; i < W; ++i) turbulent = turbulent || lanes[i]->turbulence_w20 > 0.0;
+  std::optional<DrydenTurbulenceOf<D>> gust;
+  D mean_wind[3] = {a.wind[0], a.wind[1], a.wind[2]};
+  MD gusty = mask_all<D>(false);
+  if (turbulent) {
+    DrydenOptions options[W];  // a plain array: no container instantiated in the kernels
+    D w20 = D(0.0);
+    for (int i = 0; i < W; ++i) {
+      const Px4LanePlan& p = *lanes[i];
+      options[i].w20 = p.turbulence_w20;
+      options[i].altitude = p.turbulence_altitude;
+      options[i].airspeed = p.turbulence_airspeed;
+      options[i].heading = p.turbulence_heading;
+      options[i].dt = sc.h_us * 1e-6;
+      options[i].seed = p.turbulence_seed;
+      put(w20, i, p.turbulence_w20);
+    }
+    gust.emplace(options);
+    gusty = w20 > D(0.0);
+  }
+
   PositionControllerOf<F> position(position_gains);
   AttitudeControllerOf<F> attitude(attitude_gains);
   RateControllerOf<F> rate(rate_gains, F(sc.rate_dt_nominal));
@@ -521,7 +553,15 @@ void run(const Px4Schedule& sc, const Px4LanePlan* const* plans, int n, Px4Raw* 
         (*sink)(row);
       }
     }
-    // (4) the plant step, commands held.
+    // (4) the plant step, commands held, and the wind with this step's gust. The model's frame
+    // is north-west-up: east and down change sign.
+    if (turbulent) {
+      if (k > 0) gust->step();
+      const auto& g = gust->gust_I();
+      a.wind[0] = select(gusty, mean_wind[0] + g.x(), mean_wind[0]);
+      a.wind[1] = select(gusty, mean_wind[1] - g.y(), mean_wind[1]);
+      a.wind[2] = select(gusty, mean_wind[2] - g.z(), mean_wind[2]);
+    }
     for (int i = 0; i < 4; ++i) {
       held.command[i] = speed_cmd[i];
       held.tau[i] = select(speed_cmd[i] > x[static_cast<std::size_t>(kRotor + i)], a.tau_up, a.tau_down);

@@ -28,6 +28,9 @@ Px4Schedule schedule_of(const CascadeSettings& s, const RunOptions& o) {
                         std::to_string(h_us) + " us");
   if (!o.rotor_drag && o.wind_ned.norm() > 0.0)
     throw SettingsError("a wind acts on the airframe only through rotor drag; turn rotor drag on or remove the wind");
+  if (!o.rotor_drag && o.turbulence_w20 != 0.0)
+    throw SettingsError("turbulence acts on the airframe only through rotor drag; turn rotor drag on or set "
+                        "turbulence_w20 = 0");
   if (s.gyro_period_us % h_us != 0 || s.position_period_us % h_us != 0)
     throw SettingsError("the loop periods must be whole numbers of the plant step of " + std::to_string(h_us) + " us");
   sc.task = o.task;
@@ -49,7 +52,7 @@ Px4Schedule schedule_of(const CascadeSettings& s, const RunOptions& o) {
   return sc;
 }
 
-// What differs per run: the airframe, its wind and delay, the cascade and its trim.
+// What differs per run: the airframe, its wind, gusts and delay, the cascade and its trim.
 Px4LanePlan plan_of(const Airframe& a, const CascadeSettings& s, const RunOptions& o) {
   Px4LanePlan p;
   p.mass = a.mass;
@@ -70,6 +73,25 @@ Px4LanePlan plan_of(const Airframe& a, const CascadeSettings& s, const RunOption
     p.spin[r] = a.rotors[r].spin;
   }
   for (int k = 0; k < 3; ++k) p.wind[k] = o.wind_ned[k];
+  if (o.turbulence_w20 != 0.0) {
+    // The paper model's rules (docs/model.md#dryden-turbulence) in its z-up frame, here north-
+    // west-up: the airspeed is the constant wind's, u lies along its horizontal direction (north
+    // in a calm), and the height is the task's start, where a tuning flight stays.
+    DrydenOptions d;
+    d.key = "turbulence";
+    d.w20 = o.turbulence_w20;
+    d.altitude = std::fmax(-task_start(o.task).position[2], d.altitude_floor);
+    d.airspeed = o.wind_ned.norm();
+    if (o.wind_ned.x() != 0.0 || o.wind_ned.y() != 0.0) d.heading = std::atan2(-o.wind_ned.y(), o.wind_ned.x());
+    d.dt = o.step_us * 1e-6;
+    d.seed = o.turbulence_seed;
+    if (auto e = d.validate()) throw SettingsError(*e);
+    p.turbulence_w20 = d.w20;
+    p.turbulence_altitude = d.altitude;
+    p.turbulence_airspeed = d.airspeed;
+    p.turbulence_heading = d.heading;
+    p.turbulence_seed = d.seed;
+  }
   p.delay_steps = std::lround(o.delay / (o.step_us * 1e-6));
 
   const Trim trim = trim_of(a, s);
@@ -190,6 +212,8 @@ std::vector<Px4Metrics> simulate_px4_lanes(std::span<const Px4LaneRun> runs, con
     RunOptions o = shared;
     o.wind_ned = run.wind_ned;
     o.delay = run.delay;
+    o.turbulence_w20 = run.turbulence_w20;
+    o.turbulence_seed = run.turbulence_seed;
     Px4Schedule mine;
     try {
       mine = schedule_of(*run.settings, o);

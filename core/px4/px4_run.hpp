@@ -2,7 +2,8 @@
 // One closed-loop run of PX4's cascade flying an airframe (docs/px4.md#one-run): the loops at
 // their rates and in PX4's order within an instant, in float32; the airframe plant in double,
 // integrated by RK4 with the motor commands held over each step; the metrics as extra RK4
-// states. Deterministic: the run has no random input.
+// states. Deterministic: its one random input, the optional Dryden gust, is a function of its seed.
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <span>
@@ -28,6 +29,9 @@ struct RunOptions {
   double duration = 0.0;            ///< [s]; 0: the task's default
   int step_us = 500;                ///< plant step h [us]
   Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();  ///< [m/s], acts through rotor drag only
+  /// Dryden gusts added to the wind (docs/px4.md#rotor-drag-wind-and-delay): W20 [m/s], 0 = none.
+  double turbulence_w20 = 0.0;
+  std::uint64_t turbulence_seed = 1;  ///< the gusts' streams
   double delay = 0.0;               ///< measurement delay [s], a whole number of plant steps
   bool rotor_drag = true;           ///< rotor drag and rolling moment
   bool quantize_esc = false;        ///< round the speed command to an integer, as gz's bridge does
@@ -73,20 +77,22 @@ struct Px4Metrics {
 };
 
 /// `sink`, when given, receives every `sink_every`-th instant (20: every 10 ms at h = 500 us).
-/// Throws SettingsError for a delay or duration that is not a whole number of steps, or a wind
-/// with rotor drag off.
+/// Throws SettingsError for a delay or duration that is not a whole number of steps, a wind or
+/// turbulence with rotor drag off, or a turbulence the Dryden model refuses.
 [[nodiscard]] Px4Metrics simulate_px4(const Airframe& airframe, const CascadeSettings& settings,
                                       const RunOptions& options,
                                       const std::function<void(const Px4Sample&)>& sink = {},
                                       int sink_every = 20);
 
 /// One run of a lane batch (simulate_px4_lanes): its airframe and PX4 settings, its wind and
-/// its measurement delay; the rest of its RunOptions is the batch's.
+/// its measurement delay and its gusts; the rest of its RunOptions is the batch's.
 struct Px4LaneRun {
   const Airframe* airframe = nullptr;
   const CascadeSettings* settings = nullptr;
   Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();  ///< [m/s]
   double delay = 0.0;                                   ///< [s]
+  double turbulence_w20 = 0.0;                          ///< [m/s]
+  std::uint64_t turbulence_seed = 1;
 };
 
 /// Runs per call of simulate_px4_lanes: one AVX-512 register of doubles.
@@ -95,8 +101,8 @@ inline constexpr int kPx4LaneWidth = 8;
 /// Up to kPx4LaneWidth runs in lockstep in the SIMD lanes of this thread
 /// (docs/model.md#simulations-in-lanes), through the kernel set_lane_target() chose (Auto: the
 /// best the machine has): result i equals simulate_px4(*runs[i].airframe, *runs[i].settings, o)
-/// bit for bit, where o is `shared` with runs[i]'s wind and delay (shared.wind_ned and
-/// shared.delay are not read). A run that diverges stops counting there, as its scalar run
+/// bit for bit, where o is `shared` with runs[i]'s wind, delay and turbulence (shared's are not
+/// read). A run that diverges stops counting there, as its scalar run
 /// does; the others go on. The batch shares what decides the loops' schedule: the task,
 /// duration, step, switches and the settings' loop periods (gyro period, rate and attitude
 /// dividers, position period). Throws SettingsError for 0 or more than kPx4LaneWidth runs, a

@@ -262,6 +262,8 @@ TEST(Px4Service, AWorkerRunsASubmittedJobAndTheDashboardOffersPx4sFiles) {
   for (const auto& g : p["gains"])
     if (g["free"].get<bool>()) free.push_back(g["name"]);
   EXPECT_THAT(free, ::testing::UnorderedElementsAre("MC_ROLLRATE_P", "MC_PITCHRATE_P", "MPC_XY_P", "MPC_XY_VEL_P_ACC"));
+  // Only the tuned parameters are listed: the other 190 are settings the run did not change.
+  EXPECT_EQ(p["gains"].size(), 4u);
   for (const auto& dl : p["downloads"]) downloads.push_back(dl["label"]);
   EXPECT_THAT(downloads, ::testing::ElementsAre("best.json", "json", "csv", "yaml", "cpp", "ros2", "matlab",
                                                 "px4-params", "px4-shell", "history.csv"));

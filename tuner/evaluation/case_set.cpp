@@ -12,6 +12,8 @@ namespace quadtune {
 namespace {
 // Keys so validation's noise never reuses a tuning stream.
 constexpr std::uint64_t kValidationNoiseStream = 0x76616c6964ULL;  // "valid"
+// The stream of a px4 draw's gust seed (only when the set draws the turbulence).
+constexpr std::uint64_t kPx4DrawGustStream = 0x7078346775737473ULL;  // "px4gusts"
 }  // namespace
 
 void CaseSet::add_scenario(const Scenario& s, const UncertaintySet& set) {
@@ -59,6 +61,7 @@ void CaseSet::add_px4_case(const JobSpec& job, const UncertaintySet& set, std::s
       case SampleField::WindX: c->run.wind_ned.x() = v; break;
       case SampleField::WindY: c->run.wind_ned.y() = v; break;
       case SampleField::WindZ: c->run.wind_ned.z() = v; break;
+      case SampleField::Turbulence: c->run.turbulence_w20 = v; break;
       case SampleField::MeasurementDelay: {
         // A delay is a whole number of plant steps: the drawn value rounds to the nearest.
         const double h = c->run.step_us * 1e-6;
@@ -68,6 +71,10 @@ void CaseSet::add_px4_case(const JobSpec& job, const UncertaintySet& set, std::s
       default: break;  // the job reader admits no other key in a px4 job
     }
   }
+  // Each draw its own gusts, as the paper model's draws (UncertaintySet::apply): otherwise every
+  // draw would fly the same gust series, scaled.
+  if (set.draws(SampleField::Turbulence))
+    c->run.turbulence_seed = derive_seed(set.seed, {kPx4DrawGustStream, c->run.turbulence_seed, draw});
   if (auto e = c->airframe.validate())
     throw JobError(job.file.string() + ": draw " + std::to_string(draw + 1) + " of the uncertainty set: " + *e +
                    " (scenario '" + job.scenarios[scenario].label + "'; narrow its distribution)");
@@ -92,6 +99,7 @@ CaseSet CaseSet::px4_cases(const JobSpec& job, const UncertaintySet& set, std::s
   }
   UncertaintySet drawn = set;
   if (validation) drawn.samples = runs;
+  drawn.seed = seed;  // the draws' seed, which add_px4_case derives the gust seeds from
   const auto draws = drawn.draw(seed);
   if (validation) {
     for (std::size_t i = 0; i < runs; ++i)

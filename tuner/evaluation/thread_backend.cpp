@@ -38,7 +38,8 @@ void run_px4_task(std::span<const Candidate> candidates, std::span<const Scenari
   std::vector<px4::Px4LaneRun> runs;
   for (std::size_t k : pairs) {
     const Px4Case& c = *scenarios[k % S].px4;
-    runs.push_back({&c.airframe, candidates[k / S].px4.get(), c.run.wind_ned, c.run.delay});
+    runs.push_back({&c.airframe, candidates[k / S].px4.get(), c.run.wind_ned, c.run.delay, c.run.turbulence_w20,
+                    c.run.turbulence_seed});
   }
   const ScenarioCase& first = scenarios[pairs[0] % S];
   std::vector<px4::Px4Metrics> metrics;

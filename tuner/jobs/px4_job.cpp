@@ -51,9 +51,21 @@ Px4Scenario read_px4_scenario(TableReader r) {
     r.fail(r.get("measurement_delay"), "measurement_delay",
            format_number(s.run.delay) + ": must be >= 0 and a whole number of plant steps of " +
                format_number(s.run.step_us * 1e-6) + " s");
+  s.run.turbulence_w20 = r.number("turbulence", 0.0);
+  if (!(s.run.turbulence_w20 >= 0.0) || !std::isfinite(s.run.turbulence_w20))
+    r.fail(r.get("turbulence"), "turbulence",
+           format_number(s.run.turbulence_w20) + ": must be finite and >= 0 (Dryden W20 [m/s]; 0: no gusts)");
+  if (const auto seed = r.integer("turbulence_seed")) {
+    if (*seed < 0) r.fail(r.get("turbulence_seed"), "turbulence_seed", std::to_string(*seed) + ": must be >= 0");
+    if (!(s.run.turbulence_w20 > 0.0))
+      r.fail(r.get("turbulence_seed"), "turbulence_seed", "seeds the gusts; set turbulence = W20 > 0 with it");
+    s.run.turbulence_seed = static_cast<std::uint64_t>(*seed);
+  }
   s.run.rotor_drag = r.boolean("rotor_drag").value_or(true);
   if (!s.run.rotor_drag && s.run.wind_ned.norm() > 0.0)
     r.fail(r.get("wind"), "wind", "the wind acts only through rotor drag, which this scenario turns off");
+  if (!s.run.rotor_drag && s.run.turbulence_w20 > 0.0)
+    r.fail(r.get("turbulence"), "turbulence", "the gusts act only through rotor drag, which this scenario turns off");
   s.run.quantize_esc = r.boolean("quantize_esc").value_or(false);
   if (const auto h = r.string("hover_thrust")) {
     if (*h == "auto") s.run.hover = px4::HoverThrust::automatic;
@@ -67,7 +79,7 @@ Px4Scenario read_px4_scenario(TableReader r) {
 
 double px4_nominal(const UncertainTarget& t, const Px4Job& job) {
   if (t.airframe) return job.airframe.*t.airframe;
-  return 0.0;  // wind and delay: absolute spreads only
+  return 0.0;  // wind, turbulence and delay: absolute spreads only
 }
 
 void read_px4_uncertainty(TableReader r, const Px4Job& px4, UncertaintySet& u) {
@@ -80,11 +92,14 @@ void read_px4_uncertainty(TableReader r, const Px4Job& px4, UncertaintySet& u) {
   }
   for (const UncertainParameter& p : u.parameters) {
     const std::string k = p.target->key;
-    if (k.rfind("wind_", 0) == 0)
+    if (k.rfind("wind_", 0) == 0 || k == "turbulence")
       for (const Px4Scenario& s : px4.scenarios)
         if (!s.run.rotor_drag)
           throw JobError(r.where(r.peek(k)) + ": uncertainty." + k + ": the wind acts only through rotor drag, which scenario '" +
                          s.label + "' turns off");
+    if (k == "turbulence" && p.distribution.lower() < 0.0)
+      throw JobError(r.where(r.peek(k)) + ": uncertainty." + k + ": reaches " + format_number(p.distribution.lower()) +
+                     " m/s; a W20 is >= 0");
     if (k == "measurement_delay" && p.distribution.lower() < 0.0)
       throw JobError(r.where(r.peek(k)) + ": uncertainty." + k + ": reaches " + format_number(p.distribution.lower()) +
                      " s; a delay is >= 0");

@@ -79,6 +79,7 @@ constexpr UncertainTarget kPx4Targets[] = {
     {"wind_y", nullptr, SampleField::WindY, false, "m/s (east)", nullptr},
     {"wind_z", nullptr, SampleField::WindZ, false, "m/s (down)", nullptr},
     {"measurement_delay", nullptr, SampleField::MeasurementDelay, false, "s", nullptr},
+    {"turbulence", nullptr, SampleField::Turbulence, false, "m/s (W20)", nullptr},
 };
 }  // namespace
 

@@ -347,7 +347,8 @@ void ValidationPlan::run_batch(std::size_t b, std::span<ValidationRunRecord> rec
     std::vector<px4::Px4LaneRun> lane_runs;
     for (std::size_t k : batch) {
       const Px4Case& c = *cs.cases()[k % runs].px4;
-      lane_runs.push_back({&c.airframe, st.px4[k / runs].get(), c.run.wind_ned, c.run.delay});
+      lane_runs.push_back({&c.airframe, st.px4[k / runs].get(), c.run.wind_ned, c.run.delay, c.run.turbulence_w20,
+                           c.run.turbulence_seed});
     }
     try {
       const ScenarioCase& first = cs.cases()[batch[0] % runs];

@@ -144,3 +144,27 @@ TEST(Px4Job, CostsDoNotDependOnTheThreadCount) {
 
 }  // namespace
 }  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// The thread back-end flies a scenario's cases in the px4 lanes; one case alone (cost_of_params)
+// takes the scalar path. With gusts, wind and delay drawn per case, both give the same bits.
+TEST(Px4Job, TheLanesGiveTheScalarPathsCostsWithGustsWindAndDelay) {
+  const JobSpec job = parse(
+      "[controller]\nkind = \"px4\"\nfree = [\"MC_ROLLRATE_P\", \"MPC_XY_P\"]\n"
+      "[[scenarios]]\ntask = \"px4-helix\"\nduration = 2\n"
+      "[uncertainty]\nsamples = 5\nmass = { dist = \"uniform\", rel = 0.2 }\n"
+      "wind_x = { dist = \"uniform\", range = [-2.0, 2.0] }\n"
+      "measurement_delay = { dist = \"uniform\", range = [0.0, 0.005] }\n"
+      "turbulence = { dist = \"uniform\", range = [0.0, 6.0] }\n");
+  TuningObjective objective(job, 1);
+  const std::vector<Eigen::VectorXd> points = {Eigen::Vector2d(0.3, 0.6), Eigen::Vector2d(0.8, 0.2)};
+  std::vector<double> costs;
+  objective.evaluate(points, costs);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    EXPECT_EQ(costs[i], objective.cost_of_params(job.space.to_params(points[i]))) << i;
+}
+
+}  // namespace
+}  // namespace quadtune
