@@ -108,6 +108,10 @@ int run_px4_validation_case(const SimulateFlags& f, const JobSpec& job, const Ga
     else if (t.field == SampleField::WindZ) drawn[t.key] = c.run.wind_ned.z();
     else if (t.field == SampleField::MeasurementDelay) drawn[t.key] = c.run.delay;
     else if (t.field == SampleField::Turbulence) drawn[t.key] = c.run.turbulence_w20;
+    else if (t.field == SampleField::RotorPosition) {
+      const auto [rotor, axis] = rotor_position_of(t);
+      drawn[t.key] = c.airframe.rotors[static_cast<std::size_t>(rotor)].position[axis];
+    }
   }
   if (job.uncertainty.draws(SampleField::Turbulence)) drawn["turbulence_seed"] = c.run.turbulence_seed;
   if (f.json) {

@@ -58,6 +58,11 @@ void CaseSet::add_px4_case(const JobSpec& job, const UncertaintySet& set, std::s
     const double v = row[k];
     switch (t.field) {
       case SampleField::Airframe: c->airframe.*t.airframe = v; break;
+      case SampleField::RotorPosition: {
+        const auto [rotor, axis] = rotor_position_of(t);
+        c->airframe.rotors[static_cast<std::size_t>(rotor)].position[axis] = v;
+        break;
+      }
       case SampleField::WindX: c->run.wind_ned.x() = v; break;
       case SampleField::WindY: c->run.wind_ned.y() = v; break;
       case SampleField::WindZ: c->run.wind_ned.z() = v; break;

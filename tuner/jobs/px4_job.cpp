@@ -79,6 +79,10 @@ Px4Scenario read_px4_scenario(TableReader r) {
 
 double px4_nominal(const UncertainTarget& t, const Px4Job& job) {
   if (t.airframe) return job.airframe.*t.airframe;
+  if (t.field == SampleField::RotorPosition) {
+    const auto [rotor, axis] = rotor_position_of(t);
+    return job.airframe.rotors[static_cast<std::size_t>(rotor)].position[axis];
+  }
   return 0.0;  // wind, turbulence and delay: absolute spreads only
 }
 

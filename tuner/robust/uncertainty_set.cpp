@@ -80,6 +80,19 @@ constexpr UncertainTarget kPx4Targets[] = {
     {"wind_z", nullptr, SampleField::WindZ, false, "m/s (down)", nullptr},
     {"measurement_delay", nullptr, SampleField::MeasurementDelay, false, "s", nullptr},
     {"turbulence", nullptr, SampleField::Turbulence, false, "m/s (W20)", nullptr},
+    // The hubs' positions, body FRD from the CG (rotor i is PX4's motor i).
+    {"rotor1_x", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor1_y", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor1_z", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor2_x", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor2_y", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor2_z", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor3_x", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor3_y", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor3_z", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor4_x", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor4_y", nullptr, SampleField::RotorPosition, false, "m", nullptr},
+    {"rotor4_z", nullptr, SampleField::RotorPosition, false, "m", nullptr},
 };
 }  // namespace
 
@@ -87,6 +100,11 @@ static_assert(std::string_view(kTargets[kEffectKeys].key) == "rotor_time_constan
 
 std::span<const UncertainTarget> uncertain_targets() { return kTargets; }
 std::span<const UncertainTarget> px4_uncertain_targets() { return kPx4Targets; }
+
+std::pair<int, int> rotor_position_of(const UncertainTarget& t) {
+  const std::string_view k = t.key;  // "rotor<i>_<axis>"
+  return {k[5] - '1', k[7] - 'x'};
+}
 
 void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
   switch (t.field) {
@@ -105,6 +123,7 @@ void set_sample_field(PlantSample& s, const UncertainTarget& t, double v) {
     case SampleField::InitialTheta: s.initial_attitude_offset[1] = v; break;
     case SampleField::InitialPsi: s.initial_attitude_offset[2] = v; break;
     case SampleField::RotorTimeConstantDown: s.rotor_time_constant_down = v; break;
+    case SampleField::RotorPosition: break;
     case SampleField::Airframe: break;  // a px4 job's: its case holds the airframe (tuner/jobs/px4_job.hpp)
   }
 }
@@ -127,6 +146,7 @@ double sample_field(const PlantSample& s, const UncertainTarget& t) {
     case SampleField::InitialPsi: return s.initial_attitude_offset[2];
     case SampleField::RotorTimeConstantDown: return s.rotor_time_constant_down;
     case SampleField::Airframe: return 0.0;
+    case SampleField::RotorPosition: return 0.0;
   }
   return 0.0;
 }

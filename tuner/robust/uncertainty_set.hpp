@@ -38,6 +38,7 @@ enum class SampleField {
   InitialPhi, InitialTheta, InitialPsi,  ///< initial_attitude_offset
   RotorTimeConstantDown,  ///< the speed lag's slowing time constant (a speed-lag scenario's key)
   Airframe,           ///< the target's `airframe` field of a px4 job's true airframe
+  RotorPosition,      ///< a px4 job's rotor hub coordinate, `rotor<i>_<x|y|z>` (rotor_position_of)
 };
 
 namespace schema {
@@ -68,6 +69,9 @@ void set_sample_field(PlantSample& sample, const UncertainTarget& target, double
 
 /// Every key [uncertainty] accepts, in a fixed order.
 [[nodiscard]] std::span<const UncertainTarget> uncertain_targets();
+/// Which rotor (0..3) and axis (0..2) a RotorPosition target names: its key `rotor<1..4>_<x|y|z>`.
+[[nodiscard]] std::pair<int, int> rotor_position_of(const UncertainTarget& target);
+
 /// Every key [uncertainty] accepts in a px4 job (docs/px4.md#uncertainty): the airframe's
 /// scalar fields, the wind and the measurement delay.
 [[nodiscard]] std::span<const UncertainTarget> px4_uncertain_targets();

@@ -9,6 +9,7 @@
 #include "core/px4/cascade_settings.hpp"
 #include "core/px4/px4_gains.hpp"
 #include "core/px4/px4_run.hpp"
+#include "tuner/evaluation/case_set.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/jobs/job_error.hpp"
@@ -164,6 +165,33 @@ TEST(Px4Job, TheLanesGiveTheScalarPathsCostsWithGustsWindAndDelay) {
   objective.evaluate(points, costs);
   for (std::size_t i = 0; i < points.size(); ++i)
     EXPECT_EQ(costs[i], objective.cost_of_params(job.space.to_params(points[i]))) << i;
+}
+
+}  // namespace
+}  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// Every airframe field is an [uncertainty] key: the hubs' coordinates too, relative to the
+// airframe's own, each case flying its drawn rotor.
+TEST(Px4Job, TheRotorPositionsAreUncertaintyKeys) {
+  const JobSpec job = parse(
+      "[controller]\nkind = \"px4\"\nfree = [\"MC_ROLLRATE_P\"]\n[[scenarios]]\ntask = \"px4-step\"\nduration = 1\n"
+      "[uncertainty]\nsamples = 4\nrotor1_x = { dist = \"uniform\", rel = 0.1 }\nrotor3_z = { dist = \"uniform\", range = [-0.07, -0.05] }\n");
+  ASSERT_EQ(job.uncertainty.parameters.size(), 2u);
+  EXPECT_DOUBLE_EQ(job.uncertainty.parameters[0].distribution.lower(), 0.9 * 0.174);
+  const CaseSet cs = CaseSet::for_tuning(job);
+  ASSERT_EQ(cs.size(), 4u);
+  for (const ScenarioCase& c : cs.cases()) {
+    ASSERT_NE(c.px4, nullptr);
+    EXPECT_GE(c.px4->airframe.rotors[0].position.x(), 0.9 * 0.174);
+    EXPECT_LE(c.px4->airframe.rotors[0].position.x(), 1.1 * 0.174);
+    EXPECT_GE(c.px4->airframe.rotors[2].position.z(), -0.07);
+    EXPECT_LE(c.px4->airframe.rotors[2].position.z(), -0.05);
+    EXPECT_DOUBLE_EQ(c.px4->airframe.rotors[1].position.x(), px4::Airframe{}.rotors[1].position.x());
+  }
+  EXPECT_NE(cs.cases()[0].px4->airframe.rotors[0].position.x(), cs.cases()[1].px4->airframe.rotors[0].position.x());
 }
 
 }  // namespace
