@@ -45,7 +45,12 @@ Px4Schedule schedule_of(const CascadeSettings& s, const RunOptions& o) {
   sc.rotor_drag = o.rotor_drag;
   sc.quantize_esc = o.quantize_esc;
   sc.divergence_radius = o.divergence_radius;
-  const TaskStart start = task_start(o.task);
+  TaskStart start = task_start(o.task);
+  if (o.start_at_setpoint) {
+    const Setpoint first = task_setpoint(o.task, 0.0);
+    start.position = first.position;
+    start.yaw = first.yaw;
+  }
   for (int i = 0; i < 3; ++i) sc.p0[i] = start.position[i];
   sc.q0[0] = std::cos(start.yaw / 2.0);
   sc.q0[3] = std::sin(start.yaw / 2.0);

@@ -35,6 +35,9 @@ struct RunOptions {
   double delay = 0.0;               ///< measurement delay [s], a whole number of plant steps
   bool rotor_drag = true;           ///< rotor drag and rolling moment
   bool quantize_esc = false;        ///< round the speed command to an integer, as gz's bridge does
+  /// Start at the task's first setpoint (position and yaw) instead of its start state: the
+  /// vehicle then begins in trim exactly, which is how a trim hold is checked.
+  bool start_at_setpoint = false;
   HoverThrust hover = HoverThrust::automatic;
   double divergence_radius = 5.0;   ///< [m] position error that ends a run as diverged
 };

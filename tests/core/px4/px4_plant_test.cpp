@@ -253,3 +253,23 @@ TEST(Px4Trim, HoverAtItsSetpointHoldsToAMicrometre) {
 
 }  // namespace
 }  // namespace quadtune::px4
+
+namespace quadtune::px4 {
+namespace {
+
+// In trim at its setpoint, PX4's cascade on the x500 holds the hover: over the 10 s of
+// px4-hover, started at its setpoint, no step end is more than 1e-6 m away.
+TEST(Px4Trim, TheTrimHoverHoldsWithinAMicrometreOverTenSeconds) {
+  RunOptions o;
+  o.task = Task::hover;
+  o.duration = 10.0;
+  o.start_at_setpoint = true;
+  const Px4Metrics m = simulate_px4(Airframe{}, cascade_settings(x500_params()), o);
+  EXPECT_FALSE(m.diverged);
+  EXPECT_DOUBLE_EQ(m.T_flown, 10.0);
+  EXPECT_LT(m.pos_max, 1e-6) << "largest position error over 10 s [m]";
+  std::printf("trim hold over 10 s: pos_max %.3g m\n", m.pos_max);
+}
+
+}  // namespace
+}  // namespace quadtune::px4
