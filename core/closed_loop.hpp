@@ -125,6 +125,26 @@ class ClosedLoop {
   /// The same with the reference at t already sampled (the grid stage shares it with the
   /// divergence check).
   SimState derivative(double t, const Reference& ref, const SimState& x, StageInfo* info) const {
+    if constexpr (lane_count<T> == 1)
+      return one_run_stage(t, ref, x, info);
+    else
+      return stage(t, ref, x, info);
+  }
+
+ private:
+  // One run (T = double): the stage with everything it calls inlined into one function (the
+  // controller, the actuators, the plant, sin/cos, atan). Called out of line, each of them made
+  // the stage spill its live floating-point values (no xmm register survives a call) and pass
+  // its struct through memory: about 8 % of a run's instructions. Inlining moves no operation,
+  // so the bits stay the same. The lanes keep the calls: their kernels are compiled once per
+  // instruction set, and each W-wide stage is large enough as it is.
+  [[gnu::flatten]] SimState one_run_stage(double t, const Reference& ref, const SimState& x,
+                                          StageInfo* info) const {
+    return stage(t, ref, x, info);
+  }
+
+  /// The right-hand side (derivative() above).
+  SimState stage(double t, const Reference& ref, const SimState& x, StageInfo* info) const {
     RigidStateOf<T> rs;
     rs.r_I = x.template segment<3>(sim_index::r);
     rs.v_I = x.template segment<3>(sim_index::v);
@@ -207,6 +227,7 @@ class ClosedLoop {
     return dx;
   }
 
+ public:
   /// The filter starts at the first command (docs/model.md, an assumption); the outer loop does not
   /// read the filter state, so one evaluation with a zero filter gives that command.
   void initialise_filter(SimState& x) const {

@@ -12,6 +12,7 @@
 #include "core/params.hpp"
 #include "core/reductions.hpp"
 #include "core/lanes.hpp"
+#include "core/paired.hpp"
 #include "core/types.hpp"
 
 namespace quadtune {
@@ -40,10 +41,10 @@ template <class T>
 inline Vec4Of<T> inverse_mix(const QuadParamsOf<T>& p, const WrenchOf<T>& u) {
   // With s = F/b, a = tau_2/(bL), c = tau_3/(bL), e = tau_4/d the pair sums are
   // w1^2 + w3^2 = (s - e)/2 and w2^2 + w4^2 = (s + e)/2; the differences are c and a.
-  const T s = u.F / p.b;
-  const T a = u.tau_B[0] / (p.b * p.L);
-  const T c = u.tau_B[1] / (p.b * p.L);
-  const T e = u.tau_B[2] / p.d;
+  const T bL = p.b * p.L;
+  T s, a, c, e;
+  divide_pair(u.F, p.b, T(u.tau_B[2]), p.d, s, e);
+  divide_pair(T(u.tau_B[0]), bL, T(u.tau_B[1]), bL, a, c);
   const T odd = 0.25 * (s - e);   // (w1^2 + w3^2) / 2
   const T even = 0.25 * (s + e);  // (w2^2 + w4^2) / 2
   return Vec4Of<T>(odd - 0.5 * c, even - 0.5 * a, odd + 0.5 * c, even + 0.5 * a);
@@ -73,8 +74,9 @@ inline ActuatorOutputOf<T> actuate(const QuadParamsOf<T>& p, ActuatorMode mode,
     const MaskOf<T> in_range = raw[k] >= zero && raw[k] <= w_sq_max;
     out.out_of_range = out.out_of_range || !in_range;
     out.w_sq[k] = select(in_range, raw[k], select(raw[k] > w_sq_max, w_sq_max, zero));
-    out.w[k] = sqrt_of(out.w_sq[k]);
   }
+  sqrt_pair(T(out.w_sq[0]), T(out.w_sq[1]), out.w[0], out.w[1]);
+  sqrt_pair(T(out.w_sq[2]), T(out.w_sq[3]), out.w[2], out.w[3]);
   out.applied = mode == ActuatorMode::Ideal ? command : mix(p, out.w_sq);
   return out;
 }

@@ -19,7 +19,9 @@ namespace quadtune {
 
 /// q, v, a and jerk of the four axes at one time.
 struct AxisSamples4 {
-  std::array<double, 4> q{}, v{}, a{}, j{};
+  // Left uninitialised: PiecewiseReference::at builds one at every solver stage and always
+  // writes all sixteen values, and zeroing them first was a measurable part of the stage.
+  std::array<double, 4> q, v, a, j;
 };
 
 class QuinticBlock {
