@@ -10,12 +10,14 @@
 #include "app/flag_errors.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/gain_export.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 
 namespace quadtune::app {
 namespace {
 
 struct ExportFlags {
   std::string file;
+  std::string point;  ///< a Pareto run's front point: "knee" or its index
   std::string format = "json";
   std::string out;
   std::string node = ExportOptions{}.node;
@@ -24,6 +26,30 @@ struct ExportFlags {
   bool ids_given = false;  ///< --sysid or --compid was given
   bool force = false;
 };
+
+/// The set to export: a gain file, a run folder's best.json, or with --point one point of a
+/// Pareto run's front (docs/pareto.md#outputs). Only the knee is validated: another point
+/// carries no verdict, and says so.
+ExportSource read_source(const ExportFlags& f) {
+  namespace fs = std::filesystem;
+  const fs::path given = f.file;
+  const fs::path run = fs::is_directory(given) ? given : given.parent_path();
+  if (f.point.empty()) return read_export_source(fs::is_directory(given) ? given / "best.json" : given);
+  if (!fs::is_directory(given) && given.filename() != "best.json")
+    throw UsageError("--point " + f.point + ": expected a Pareto run's folder (or its best.json), not " + f.file);
+  ExportSource src = read_export_source(run / "best.json");
+  const nlohmann::json front = read_front_json(run);
+  src.gains = front_point_gains(run, f.point);
+  const bool knee = f.point == "knee" || (front["knee"].is_number_unsigned() &&
+                                          std::to_string(front["knee"].get<std::size_t>()) == f.point);
+  if (!knee) {
+    src.validation = ExportValidation{};
+    src.validation.missing = "front point " + f.point + " carries no held-out validation (the run validated its knee "
+                             "only): export it as json and check it with quadtune validate FILE.json --job " +
+                             (run / "job.toml").string();
+  }
+  return src;
+}
 
 int run_export(const ExportFlags& f) {
   const ExportFormat fmt = parse_flag("--format", f.format, export_format_table());
@@ -36,8 +62,10 @@ int run_export(const ExportFlags& f) {
     throw UsageError("--sysid and --compid apply to --format px4-params only (the MAVLink ids of its rows)");
   ExportSource src;
   try {
-    src = read_export_source(f.file);
+    src = read_source(f);
   } catch (const GainSetError& e) {
+    throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
   if (auto mismatch = export_mismatch(src.gains, fmt, f.file)) throw UsageError(*mismatch);
@@ -100,9 +128,12 @@ CommandRegistrar register_export(35, [](Command& root, int& exit_code) {
       "into the file. px4-params and px4-shell write the parameters the run tuned, and with "
       "--out FILE also its rollback beside it (tuned.params: tuned.rollback.params), which "
       "holds their values before the run (docs/px4.md).");
-  cmd->add_option("file", f->file, "gain-set file: best.json, data/gains/... or a QGroundControl .params file")
+  cmd->add_option("file", f->file,
+                  "gain-set file: best.json (or the run's folder), data/gains/... or a QGroundControl .params file")
       ->required();
   cmd->add_option("--format", f->format, export_format_table().names())->capture_default_str();
+  cmd->add_option("--point", f->point,
+                  "a Pareto run's front point: \"knee\" or its index in front.csv (FILE is then the run's folder)");
   cmd->add_option("--node", f->node, "ros2: the node whose parameters the file sets (may carry a namespace, /uav1/name)")
       ->capture_default_str();
   cmd->add_option("--sysid", f->sysid, "px4-params: the MAVLink system id of every row (0..255)")->capture_default_str();

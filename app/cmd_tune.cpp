@@ -22,6 +22,7 @@
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/lane_coverage.hpp"
 #include "tuner/optimizers/optimizer_registry.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/tune_run.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
 #include "tuner/robust/validation_verdict.hpp"
@@ -170,6 +171,57 @@ int run_dry(const TuneFlags& f, const JobSpec& job) {
   return 0;
 }
 
+/// What a Pareto run prints when it ends (docs/pareto.md#outputs).
+int report_pareto(const TuneFlags& f, const JobSpec& job, const ParetoTuneResult& r) {
+  const std::size_t points = r.optimizer.front.size();
+  if (r.interrupted) {
+    std::cerr << "quadtune tune: interrupted after " << r.optimizer.evaluations << " evaluations (front of "
+              << points << " points); checkpoint written in " << r.out.string()
+              << "\n  continue with: quadtune tune " << f.job_file << " --resume"
+              << (f.out.empty() ? "" : " --out " + f.out) << "\n";
+    return 128 + (stop_signal() ? stop_signal() : SIGINT);
+  }
+  OptimizerResult counts;
+  counts.evaluations = r.optimizer.evaluations;
+  counts.generations = r.optimizer.generations;
+  counts.reason = r.optimizer.reason;
+  counts.message = r.optimizer.message;
+  std::cout << "quadtune tune: " << job.name << " finished: " << stop_reason_sentence(counts, job.budget) << "\n";
+  if (r.validation) {
+    std::cout << "  validation  of the knee point against the base gains:\n";
+    for (const std::string& l : verdict_lines(r.validation->verdict, "              ", std::string(14, ' '), "  "))
+      std::cout << l << "\n";
+    std::cout << "              " << (r.out / "validation.html").string() << "\n";
+  } else if (r.validation_error) {
+    std::cout << "  validation  could not run: " << *r.validation_error << "\n";
+  }
+  std::vector<std::string> names;
+  for (ObjectiveTerm t : r.objectives) names.push_back(objective_term_name(t));
+  if (points == 0)
+    std::cout << "  front       none: no point met the constraints; best.json holds the least infeasible one\n";
+  else
+    std::cout << "  front       " << points << " non-dominated gain sets over " << join(names) << ", hypervolume "
+              << (r.optimizer.history.empty() ? 0.0 : r.optimizer.history.back().hypervolume) << "\n";
+  if (r.knee) {
+    const FrontEntry& k = r.front[*r.knee];
+    std::cout << "  knee        point " << *r.knee << ":";
+    for (std::size_t i = 0; i < names.size(); ++i) std::cout << " " << names[i] << " " << k.score.objectives[i];
+    std::cout << "\n";
+  }
+  std::cout << "  base gains ";
+  if (r.base_score.feasible())
+    for (std::size_t i = 0; i < names.size(); ++i) std::cout << " " << names[i] << " " << r.base_score.objectives[i];
+  else
+    std::cout << " infeasible (violation " << r.base_score.violation << ")";
+  std::cout << "\n  evaluations " << r.optimizer.evaluations << "\n"
+            << "  results     " << (r.out / "front.csv").string() << ", " << (r.out / "front.svg").string()
+            << "  (every point; quadtune export " << r.out.string() << " --point K|knee)\n"
+            << "              " << (r.out / "best.json").string() << "  (the knee's gains; use with quadtune simulate --gains)\n"
+            << "              " << (r.out / "history.csv").string() << " (hypervolume per generation), "
+            << (r.out / "summary.json").string() << "\n";
+  return 0;
+}
+
 /// The run on a loaded job; `backend` and `validation` null: this process's threads.
 int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backend,
                 ValidationExecutor* validation) {
@@ -191,6 +243,20 @@ int tune_loaded(const TuneFlags& f, const JobFile& jf, SimulationBackend* backen
       progress.finish();
       validation_progress(done, total);
     };
+  }
+
+  if (job.aggregate.mode == ObjectiveMode::Pareto) {
+    ParetoTuneResult r;
+    try {
+      r = run_pareto_job(job, jf.text, o);
+    } catch (...) {
+      progress.finish();
+      validation_progress.finish();
+      throw;
+    }
+    progress.finish();
+    validation_progress.finish();
+    return report_pareto(f, job, r);
   }
 
   TuneResult r;

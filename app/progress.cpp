@@ -39,9 +39,14 @@ void ProgressPrinter::operator()(const TuneProgress& p) {
     std::snprintf(evals, sizeof evals, "%ld/%ld evals", p.evaluations, p.planned_evaluations);
   else
     std::snprintf(evals, sizeof evals, "%ld evals", p.evaluations);
-  char line[256];
-  std::snprintf(line, sizeof line, "%s gen %ld | %s | best %.6g | %.1f evals/s | ETA %s%s",
-                label_.c_str(), p.generation, evals, p.best, p.evals_per_s,
+  char score[96];
+  if (p.hypervolume)
+    std::snprintf(score, sizeof score, "front %ld, hypervolume %.6g", p.front_size, *p.hypervolume);
+  else
+    std::snprintf(score, sizeof score, "best %.6g", p.best);
+  char line[320];
+  std::snprintf(line, sizeof line, "%s gen %ld | %s | %s | %.1f evals/s | ETA %s%s",
+                label_.c_str(), p.generation, evals, score, p.evals_per_s,
                 format_duration(p.eta_s).c_str(), p.replaying ? " | replaying checkpoint" : "");
   if (tty_) {
     std::string bar;

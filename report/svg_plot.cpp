@@ -514,7 +514,7 @@ std::string render_body(const PlotOptions& o, const std::vector<Series>& series)
     if (ser.x.size() > o.decimate_above)
       for (Polyline& line : lines)
         if (line.size() > 4) line = decimate(line);
-    std::string d = path_data(lines);
+    std::string d = ser.line ? path_data(lines) : std::string();
     if (!d.empty()) {
       s += "<path class=\"series\" d=\"" + d + "\"" + stroke_attrs(colors[k], ser.width, ser.dashed);
       if (!ser.label.empty()) s += " data-label=\"" + xml_escape(ser.label) + "\"";

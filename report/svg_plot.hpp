@@ -32,6 +32,7 @@ struct Series {
   double width = 1.5;        ///< stroke width [px]
   bool dashed = false;
   bool markers = false;      ///< a small circle at every (kept) point
+  bool line = true;          ///< false: markers only (a scatter: a front's projection)
 
   /// Empty when usable; otherwise e.g. "series 'L(t)': x has 3 points, y has 4".
   [[nodiscard]] std::optional<std::string> validate() const;

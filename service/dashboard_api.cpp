@@ -12,7 +12,9 @@
 #include "service/job_view.hpp"
 #include "tuner/jobs/gain_export.hpp"
 #include "tuner/jobs/job.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/run_history.hpp"
+#include "tuner/pareto/pareto_history.hpp"
 
 namespace quadtune {
 
@@ -343,13 +345,80 @@ std::optional<json> job_detail_json(JobStore& store, std::int64_t id, double now
   if (!dir.empty() && fs::is_regular_file(dir / "history.csv", ec)) {
     downloads.push_back({{"label", "history.csv"}, {"href", base_href + "history.csv"}});
   }
+  for (const char* name : {"front.csv", "front.json", "front.svg"})  // a Pareto run's (docs/pareto.md)
+    if (!dir.empty() && fs::is_regular_file(dir / name, ec))
+      downloads.push_back({{"label", name}, {"href", base_href + name}});
   o["downloads"] = std::move(downloads);
   o["problems"] = std::move(problems);
   return o;
 }
 
+namespace {
+
+/// A Pareto run's history (tuner/pareto/pareto_history.hpp) and, once written, its front
+/// (front.json): the hypervolume per generation and the front's objective vectors, the knee
+/// and the base gains marked (docs/pareto.md#outputs).
+json pareto_history_json(const fs::path& result_dir, std::size_t max_points) {
+  json o = json::object();
+  std::vector<ParetoHistoryRow> rows;
+  for (int attempt = 0; attempt < 3; ++attempt) {  // a running writer may be mid-row
+    try {
+      rows = read_pareto_history(result_dir / "history.csv");
+      break;
+    } catch (const std::exception& e) {
+      o["problem"] = e.what();
+    }
+  }
+  if (!rows.empty()) o.erase("problem");
+  json p;
+  json gens = json::array();
+  for (const auto& [b, e] : buckets_of(rows.size(), max_points)) {
+    const ParetoRecord& r = rows[e - 1].record;
+    gens.push_back({{"generation", r.generation}, {"evaluations", r.evaluations}, {"hypervolume", r.hypervolume},
+                    {"front_size", r.front_size}});
+  }
+  p["generations"] = std::move(gens);
+  p["reference"] = rows.empty() ? json::array() : json(rows.back().reference);
+  std::error_code ec;
+  if (fs::is_regular_file(result_dir / "front.json", ec)) {
+    try {
+      const json f = read_front_json(result_dir);
+      json front;
+      front["objectives"] = f["objectives"];
+      front["knee"] = f["knee"];
+      json pts = json::array();
+      for (const json& pt : f["points"]) {
+        json v = json::array();
+        for (const json& name : f["objectives"]) v.push_back(pt["objectives"][name.get<std::string>()]);
+        pts.push_back(std::move(v));
+      }
+      front["points"] = std::move(pts);
+      if (f["base"].value("feasible", false)) {
+        json v = json::array();
+        for (const json& name : f["objectives"]) v.push_back(f["base"]["objectives"][name.get<std::string>()]);
+        front["base"] = std::move(v);
+      }
+      p["front"] = std::move(front);
+    } catch (const std::exception& e) {
+      o["problem"] = e.what();
+    }
+  }
+  o["pareto"] = std::move(p);
+  o["rows"] = rows.size();
+  o["downsampled"] = rows.size() > max_points;
+  o["points"] = json::array();
+  o["spread"] = json::array();
+  return o;
+}
+
+}  // namespace
+
 json history_json(const fs::path& result_dir, std::size_t max_points) {
   max_points = std::max<std::size_t>(2, max_points);
+  std::error_code pareto_ec;
+  if (!result_dir.empty() && fs::is_regular_file(result_dir / "history.csv", pareto_ec) &&
+      is_pareto_history(result_dir / "history.csv"))
+    return pareto_history_json(result_dir, max_points);
   json o;
   std::vector<HistoryRow> rows;
   std::error_code ec;
@@ -406,12 +475,14 @@ std::optional<Download> job_download(const JobRecord& job, std::string_view what
   if (job.result_dir.empty()) return std::nullopt;
   const fs::path dir = job.result_dir;
   const std::string stem = safe_name(job.name);
-  if (what == "best.json" || what == "history.csv") {
+  if (what == "best.json" || what == "history.csv" || what == "front.csv" || what == "front.json" ||
+      what == "front.svg") {
     auto text = read_text(dir / std::string(what));
     if (!text) return std::nullopt;
-    return Download{stem + "-" + std::string(what),
-                    what == "best.json" ? "application/json" : "text/csv; charset=utf-8",
-                    std::move(*text)};
+    const std::string type = what.ends_with(".json") ? "application/json"
+                             : what.ends_with(".svg") ? "image/svg+xml"
+                                                      : "text/csv; charset=utf-8";
+    return Download{stem + "-" + std::string(what), type, std::move(*text)};
   }
   constexpr std::string_view kExport = "export/";
   if (what.substr(0, kExport.size()) != kExport) return std::nullopt;

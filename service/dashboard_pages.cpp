@@ -72,6 +72,10 @@ constexpr std::string_view kJobPage = R"html(<!DOCTYPE html>
 box (quartiles) and whisker (min to max)</p>
 <svg id="convergence" class="plot" viewBox="0 0 900 340" role="img"
  aria-label="convergence plot"></svg></section>
+<section id="front-section" hidden><h2>Front</h2>
+<p class="muted" id="front-note"></p>
+<svg id="front" class="plot" viewBox="0 0 900 340" role="img"
+ aria-label="Pareto front"></svg></section>
 <section><h2>Scenarios</h2><table id="scenarios" class="small"><thead><tr><th>scenario</th>
 <th>weight</th><th>L (tuned)</th><th>diverged</th></tr></thead><tbody></tbody></table></section>
 <section><h2>Gains</h2><table id="gains" class="small"><thead><tr><th>gain</th><th>free</th>
@@ -143,6 +147,7 @@ svg .axis { stroke: #9aa3ad; stroke-width: 1; } svg .grid { stroke: #eceff2; str
 svg text { font: 11px system-ui, sans-serif; fill: #4b5563; }
 svg .best-line { fill: none; stroke: var(--accent); stroke-width: 2; }
 svg .pt-best { fill: var(--accent); }
+svg .pt-front { fill: var(--accent); } svg .pt-knee { fill: #D55E00; } svg .pt-base { fill: #1d2430; }
 svg .spread { fill: #bcd0ea; stroke: none; }
 svg .whisker { stroke: #c9d3df; stroke-width: 1; stroke-opacity: 0.6; }
 svg .median { stroke: #7f95b3; stroke-width: 1.5; }
@@ -388,6 +393,58 @@ function drawConvergence(plot, h) {
   }
 }
 
+// A Pareto run (docs/pareto.md): the hypervolume of the front so far against generations.
+function drawHypervolume(plot, p) {
+  plot.replaceChildren();
+  const box = {l: 70, r: 885, t: 12, b: 295};
+  const g = p.generations;
+  if (g.length === 0) {
+    const t = svg('text', {x: 450, y: 170, 'text-anchor': 'middle'});
+    t.textContent = 'no generation yet'; plot.append(t); return;
+  }
+  const maxE = Math.max(...g.map(r => r.evaluations), 1);
+  let lo = Math.min(...g.map(r => r.hypervolume)), hi = Math.max(...g.map(r => r.hypervolume));
+  if (!(hi > lo)) hi = lo + Math.abs(lo) * 0.01 + 1e-9;
+  const pad = 0.05 * (hi - lo); lo -= pad; hi += pad;
+  const x = v => box.l + (box.r - box.l) * v / maxE;
+  const y = v => box.b - (box.b - box.t) * (v - lo) / (hi - lo);
+  drawAxes(plot, box, x, y, ticks(0, maxE, 8), ticks(lo, hi, 6), 'evaluations', 'hypervolume');
+  let d = '';
+  g.forEach((r, i) => { d += (i ? ' L' : 'M') + x(r.evaluations).toFixed(1) + ' ' + y(r.hypervolume).toFixed(1); });
+  plot.append(svg('path', {class: 'best-line', d}));
+  for (const r of g) {
+    const c = svg('circle', {class: 'pt-best', cx: x(r.evaluations), cy: y(r.hypervolume), r: 2.5,
+      'data-evaluations': r.evaluations, 'data-hypervolume': r.hypervolume});
+    const title = svg('title');
+    title.textContent = 'generation ' + r.generation + ': hypervolume ' + num(r.hypervolume) + ', ' + r.front_size + ' points';
+    c.append(title); plot.append(c);
+  }
+}
+
+// The front's first two objectives (the pairs of a larger front would need a grid: front.svg has it).
+function drawFront(plot, f) {
+  plot.replaceChildren();
+  const box = {l: 70, r: 885, t: 12, b: 295};
+  const pts = f.points.concat(f.base ? [f.base] : []);
+  if (pts.length === 0) return;
+  let [xlo, xhi] = [Math.min(...pts.map(p => p[0])), Math.max(...pts.map(p => p[0]))];
+  let [ylo, yhi] = [Math.min(...pts.map(p => p[1])), Math.max(...pts.map(p => p[1]))];
+  if (!(xhi > xlo)) xhi = xlo + Math.abs(xlo) * 0.01 + 1e-9;
+  if (!(yhi > ylo)) yhi = ylo + Math.abs(ylo) * 0.01 + 1e-9;
+  const px = 0.05 * (xhi - xlo), py = 0.05 * (yhi - ylo);
+  xlo -= px; xhi += px; ylo -= py; yhi += py;
+  const x = v => box.l + (box.r - box.l) * (v - xlo) / (xhi - xlo);
+  const y = v => box.b - (box.b - box.t) * (v - ylo) / (yhi - ylo);
+  drawAxes(plot, box, x, y, ticks(xlo, xhi, 8), ticks(ylo, yhi, 6), f.objectives[0], f.objectives[1]);
+  const mark = (p, cls, r, text) => {
+    const c = svg('circle', {class: cls, cx: x(p[0]), cy: y(p[1]), r});
+    const title = svg('title'); title.textContent = text; c.append(title); plot.append(c);
+  };
+  f.points.forEach((p, i) => mark(p, i === f.knee ? 'pt-knee' : 'pt-front', i === f.knee ? 5 : 3,
+    'point ' + i + (i === f.knee ? ' (knee)' : '') + ': ' + f.objectives.map((n, k) => n + ' ' + num(p[k])).join(', ')));
+  if (f.base) mark(f.base, 'pt-base', 4, 'base gains: ' + f.objectives.map((n, k) => n + ' ' + num(f.base[k])).join(', '));
+}
+
 function drawHistogram(plot, hist) {
   plot.replaceChildren();
   if (!hist || !hist.counts || hist.counts.length === 0) return;
@@ -435,11 +492,23 @@ function jobPage() {
     $('#job-error').hidden = !j.error;
     $('#job-error').textContent = j.error ? (j.status === 'failed' ? 'failed: ' : '') + j.error : '';
     $('#cancel').hidden = !writable || ['done', 'failed', 'cancelled'].includes(j.status);
-    drawConvergence($('#convergence'), h);
-    $('#plot-note').textContent = 'best-so-far L against evaluations (' + h.rows + ' history rows' +
-      (h.downsampled ? ', downsampled to ' + h.points.length + ' points' : '') +
-      '); each batch\u2019s costs as a box (quartiles) and whisker (min to max)' +
-      (j.stop_sentence ? '. Stopped: ' + j.stop_sentence : '');
+    const stopped = j.stop_sentence ? '. Stopped: ' + j.stop_sentence : '';
+    $('#front-section').hidden = !(h.pareto && h.pareto.front);
+    if (h.pareto) {
+      drawHypervolume($('#convergence'), h.pareto);
+      $('#plot-note').textContent = 'hypervolume of the front so far against evaluations, one point per generation (' +
+        h.rows + ' generations; reference point ' + h.pareto.reference.map(v => num(v, 4)).join(', ') + ')' + stopped;
+      if (h.pareto.front) {
+        drawFront($('#front'), h.pareto.front);
+        $('#front-note').textContent = h.pareto.front.points.length + ' non-dominated gain sets; the knee (best.json) ' +
+          'larger, the base gains in black; front.csv lists every point';
+      }
+    } else {
+      drawConvergence($('#convergence'), h);
+      $('#plot-note').textContent = 'best-so-far L against evaluations (' + h.rows + ' history rows' +
+        (h.downsampled ? ', downsampled to ' + h.points.length + ' points' : '') +
+        '); each batch\u2019s costs as a box (quartiles) and whisker (min to max)' + stopped;
+    }
     $('#scenarios tbody').replaceChildren(...j.scenarios.map(s => el('tr', {},
       el('td', {text: s.label}), el('td', {class: 'num', text: num(s.weight, 4)}),
       el('td', {class: 'num', text: num(s.L)}),

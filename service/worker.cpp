@@ -23,6 +23,7 @@
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/jobs/run_directory.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/tune_run.hpp"
 
 namespace quadtune {
@@ -280,13 +281,16 @@ class JobRunner {
         std::ostringstream line;
         line << job_label(job) << ": " << p.evaluations;
         if (p.planned_evaluations > 0) line << "/" << p.planned_evaluations;
-        line << " evaluations, best L " << format_cost(p.best)
-             << (p.replaying ? " (replaying the checkpoint)" : "");
+        if (p.hypervolume)
+          line << " evaluations, front of " << p.front_size << ", hypervolume " << format_cost(*p.hypervolume);
+        else
+          line << " evaluations, best L " << format_cost(p.best);
+        line << (p.replaying ? " (replaying the checkpoint)" : "");
         say_(line.str());
       }
     };
 
-    const TuneResult r = run_tuning_job(spec, job.job_toml, t);
+    const TuneResult r = run_any_job(spec, job.job_toml, t);  // a Pareto job writes its front too
     if (heartbeat.lost() || cause == StopCause::Lost) return lost(job);
 
     if (resume) {

@@ -49,7 +49,7 @@ TEST(OptimizeTestCli, RunsAnNloptAlgorithm) {
 TEST(OptimizeTestCli, UnknownAlgorithmIsAUsageErrorWithExitCodeTwo) {
   const CommandResult r = run_cli("--function sphere --algorithm simplex");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("quadtune: error: --algorithm = simplex: expected one of auto, csa, cuckoo, cmaes, cma-es, GN_DIRECT"),
+  EXPECT_NE(r.err.find("quadtune: error: --algorithm = simplex: expected one of auto, csa, cuckoo, cmaes, cma-es, nsga2, nsga-ii, GN_DIRECT"),
             std::string::npos)
       << r.err;
 }

@@ -269,7 +269,7 @@ TEST(TuneJobFile, BadJobFilesNameFileKeyAndExpectationExit2AndWriteNothing) {
       {"controller", "[controller]\nkind = \"xy\"\n" + ok_tail,
        "controller.toml:2:8: controller.kind: \"xy\" is not valid; expected \"pc\", \"wc\", \"mc\", \"sc\" or \"px4\""},
       {"algorithm", "[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"GN_MAGIC\"\n" + ok_tail,
-       "algorithm.toml:4:13: optimizer.algorithm: \"GN_MAGIC\" is not offered; expected one of auto, csa, cmaes, GN_DIRECT"},
+       "algorithm.toml:4:13: optimizer.algorithm: \"GN_MAGIC\" is not offered; expected one of auto, csa, cmaes, nsga2, GN_DIRECT"},
       {"gains_file", "[controller]\nkind = \"pc\"\nbase_gains = \"nowhere.json\"\n" + ok_tail,
        "gains_file.toml:3:14: controller.base_gains: "},
       {"no_budget", "[controller]\nkind = \"pc\"\n", "no_budget.toml: budget: missing table [budget]"},

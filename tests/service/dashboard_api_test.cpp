@@ -14,6 +14,7 @@
 #include "dashboard_test_store.hpp"
 #include "service/job_store.hpp"
 #include "tuner/jobs/gain_export.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/run_history.hpp"
 
 namespace fs = std::filesystem;
@@ -270,6 +271,56 @@ TEST_F(DashboardApi, HistoryWithoutEvaluationLogUsesTheMedian) {
   EXPECT_EQ(h["spread"][0]["q1"], h["spread"][0]["q3"]);
   EXPECT_DOUBLE_EQ(h["spread"][0]["median"].get<double>(), 55.0);
   EXPECT_TRUE(quadtune::history_json("", 600)["points"].empty());
+}
+
+TEST_F(DashboardApi, AParetoRunsHistoryIsItsHypervolumeAndItsFront) {
+  // A real (small) Pareto run: its history.csv and front.json as the job page reads them.
+  const std::string text = R"(name = "pareto-page"
+[controller]
+kind = "pc"
+base_gains = "paper"
+free = ["kp_x", "kd_x"]
+[task]
+kind = "p2p"
+traj = "T"
+profile = "paper"
+[objective]
+mode = "pareto"
+objectives = ["tracking", "electrical"]
+[optimizer]
+population = 8
+[validation]
+runs = 0
+[budget]
+max_evaluations = 24
+)";
+  const quadtune::JobSpec job = quadtune::parse_job_text(text, (dir_ / "job.toml").string(), dir_);
+  quadtune::TuneOptions o;
+  o.threads = 1;
+  o.out = dir_ / "pareto";
+  o.log_to_file = false;
+  const quadtune::ParetoTuneResult r = quadtune::run_pareto_job(job, text, o);
+  ASSERT_TRUE(r.finished);
+  const json h = quadtune::history_json(dir_ / "pareto", 600);
+  ASSERT_TRUE(h.contains("pareto")) << h.dump();
+  EXPECT_EQ(h["rows"], 3);  // 24 / 8 generations
+  ASSERT_EQ(h["pareto"]["generations"].size(), 3u);
+  EXPECT_EQ(h["pareto"]["generations"][2]["evaluations"], 24);
+  EXPECT_DOUBLE_EQ(h["pareto"]["generations"][2]["hypervolume"].get<double>(), r.optimizer.history.back().hypervolume);
+  EXPECT_EQ(h["pareto"]["reference"], json(r.optimizer.reference));
+  const json& f = h["pareto"]["front"];
+  EXPECT_EQ(f["objectives"], json({"tracking", "electrical"}));
+  ASSERT_EQ(f["points"].size(), r.front.size());
+  EXPECT_DOUBLE_EQ(f["points"][0][1].get<double>(), r.front[0].score.objectives[1]);
+  EXPECT_EQ(f["knee"], *r.knee);
+  EXPECT_TRUE(h["points"].empty());  // no single-objective curve
+  quadtune::JobRecord rec;
+  rec.name = "pareto-page";
+  rec.result_dir = (dir_ / "pareto").string();
+  const auto csv = quadtune::job_download(rec, "front.csv");
+  ASSERT_TRUE(csv.has_value());
+  EXPECT_EQ(csv->filename, "pareto-page-front.csv");
+  EXPECT_TRUE(csv->body.starts_with("point,kp_x,kd_x,tracking,electrical,"));
 }
 
 TEST_F(DashboardApi, DownloadsEveryExportFormatOfTheTunedGains) {

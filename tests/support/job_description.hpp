@@ -70,6 +70,9 @@ inline std::string describe_job(const JobSpec& j) {
     os << "\n";
   }
   dump(os, "objective.", aggregate_options_schema(), j.aggregate);
+  os << "objective.objectives =";  // a Custom field: dump() leaves it out
+  for (ObjectiveTerm t : j.aggregate.objectives) os << " " << objective_term_name(t);
+  os << "\n";
   dump(os, "constraints.", constraint_options_schema(), j.constraints);
   dump(os, "validation.", validation_options_schema(), j.validation);
   os << "algorithm = " << j.algorithm << "\noptimizer seed = " << j.optimizer.seed << " dim = " << j.optimizer.dim
@@ -77,6 +80,8 @@ inline std::string describe_job(const JobSpec& j) {
   dump(os, "cuckoo.", cuckoo_options_schema(), j.optimizer.cuckoo);
   dump(os, "cmaes.", cmaes_options_schema(), j.optimizer.cmaes);
   dump(os, "nlopt.", nlopt_options_schema(), j.optimizer.nlopt);
+  dump(os, "nsga2.", nsga2_options_schema(), j.optimizer.nsga2);
+  os << "optimizer.warm_start = " << j.optimizer.warm_start << "\n";
   dump(os, "budget.", stop_criteria_schema(), j.budget);
   return os.str();
 }

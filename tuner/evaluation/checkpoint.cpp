@@ -64,7 +64,8 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
   fsync_dir(file.parent_path());
 }
 
-EvaluationLog::EvaluationLog(const std::filesystem::path& dir, bool resume) : dir_(dir) {
+EvaluationLog::EvaluationLog(const std::filesystem::path& dir, bool resume, std::size_t values_per_point)
+    : dir_(dir), stride_(values_per_point == 0 ? 1 : values_per_point) {
   const auto log_path = log_file(dir);
   if (resume) {
     std::ifstream cin(checkpoint_file(dir));
@@ -105,9 +106,10 @@ EvaluationLog::EvaluationLog(const std::filesystem::path& dir, bool resume) : di
     bytes_ = want_bytes;
     batches_ = want_batches;
     for (const LoggedBatch& b : replay_) {
-      evaluations_ += static_cast<long>(b.costs.size());
-      for (double c2 : b.costs)
-        if (!best_ || c2 < *best_) best_ = c2;
+      evaluations_ += static_cast<long>(b.costs.size() / stride_);
+      if (stride_ == 1)
+        for (double c2 : b.costs)
+          if (!best_ || c2 < *best_) best_ = c2;
     }
   } else {
     std::ofstream(log_path, std::ios::trunc).close();
@@ -129,14 +131,14 @@ void EvaluationLog::append(const LoggedBatch& b) {
   for (double c : b.costs) {
     std::snprintf(buf, sizeof buf, " %.17g", c);
     line += buf;
-    if (!best_ || c < *best_) best_ = c;
+    if (stride_ == 1 && (!best_ || c < *best_)) best_ = c;
   }
   line += '\n';
   if (std::fwrite(line.data(), 1, line.size(), log_) != line.size())
     io_error(log_file(dir_), "write failed");
   bytes_ += static_cast<long>(line.size());
   ++batches_;
-  evaluations_ += static_cast<long>(b.costs.size());
+  evaluations_ += static_cast<long>(b.costs.size() / stride_);
 }
 
 void EvaluationLog::checkpoint(const nlohmann::json& extra) {

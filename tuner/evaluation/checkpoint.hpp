@@ -50,7 +50,10 @@ struct CheckpointState {
 class EvaluationLog {
  public:
   /// Opens (creating) the log and checkpoint in `dir`. With `resume`, reads the valid part.
-  EvaluationLog(const std::filesystem::path& dir, bool resume);
+  /// `values_per_point`: what a batch logs per point, 1 (its cost) or more (a Pareto job's
+  /// objectives, violation and run extremes, tuner/jobs/pareto_run.hpp); only with 1 is there
+  /// a best cost.
+  EvaluationLog(const std::filesystem::path& dir, bool resume, std::size_t values_per_point = 1);
   ~EvaluationLog();
   EvaluationLog(const EvaluationLog&) = delete;
   EvaluationLog& operator=(const EvaluationLog&) = delete;
@@ -82,6 +85,7 @@ class EvaluationLog {
   long bytes_ = 0;
   long evaluations_ = 0;
   std::optional<double> best_;
+  std::size_t stride_ = 1;
 };
 
 }  // namespace quadtune

@@ -16,8 +16,9 @@ namespace quadtune {
 class ReplayObjective {
  public:
   /// `replay` and `live` must outlive this; `run_dir` names the run in messages.
+  /// `values_per_point` as the log's (EvaluationLog).
   ReplayObjective(const std::vector<LoggedBatch>& replay, LoggedObjective& live,
-                  std::filesystem::path run_dir);
+                  std::filesystem::path run_dir, std::size_t values_per_point = 1);
 
   /// Throws TuneError when a replayed batch asks for other points than the log holds.
   void operator()(const std::vector<Eigen::VectorXd>& points, std::vector<double>& costs);
@@ -35,6 +36,7 @@ class ReplayObjective {
   const std::vector<LoggedBatch>& replay_;
   LoggedObjective& live_;
   std::filesystem::path run_dir_;
+  std::size_t stride_ = 1;
   size_t next_ = 0;
   bool last_replayed_ = false;
   double last_elapsed_ = 0.0;

@@ -8,6 +8,26 @@ namespace quadtune {
 
 SimulationBackend::~SimulationBackend() = default;
 
+RunOutcome outcome_of(const RunSummary& r, const DivergenceOptions& divergence) {
+  RunOutcome o;
+  const Guarded g = guarded(
+      [&] {
+        o.diverged = r.diverged;
+        o.simulated = true;
+        o.infeasible_fraction =
+            r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
+        o.peak_current = r.peak_current;
+        o.peak_tilt = r.peak_tilt;
+        if (!r.diverged) o.terms = r.terms;
+        return r.objective;
+      },
+      failure_penalty(divergence));
+  o.cost = g.cost;
+  o.failed = g.failure != Guarded::None;
+  if (o.failed) o.terms = {};
+  return o;
+}
+
 RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario) {
   RunOutcome o;
   if (candidate.fixed_cost) {
@@ -20,22 +40,21 @@ RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario) {
     o.failed = true;
     return o;
   }
+  // The simulation itself may throw; the summary's own guard then never runs.
+  std::optional<RunSummary> r;
   const Guarded g = guarded(
       [&] {
-        const RunSummary r = scenario.px4 ? run_px4_case(*candidate.px4, *scenario.px4, scenario.setup->divergence)
-                                          : simulate(*scenario.setup, scenario.sample, *candidate.controller);
-        o.diverged = r.diverged;
-        o.simulated = true;
-        o.infeasible_fraction =
-            r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
-        o.peak_current = r.peak_current;
-        o.peak_tilt = r.peak_tilt;
-        return r.objective;
+        r = scenario.px4 ? run_px4_case(*candidate.px4, *scenario.px4, scenario.setup->divergence)
+                         : simulate(*scenario.setup, scenario.sample, *candidate.controller);
+        return 0.0;
       },
       failure_penalty(scenario.setup->divergence));
-  o.cost = g.cost;
-  o.failed = g.failure != Guarded::None;
-  return o;
+  if (g.failure != Guarded::None || !r) {
+    o.cost = g.cost;
+    o.failed = true;
+    return o;
+  }
+  return outcome_of(*r, scenario.setup->divergence);
 }
 
 RunSummary simulate_pair(const Candidate& candidate, const ScenarioCase& scenario, SampleSink* sink) {

@@ -51,7 +51,14 @@ struct RunOutcome {
   double infeasible_fraction = 0.0;  ///< samples outside the rotor range / samples
   double peak_current = 0.0;         ///< [A]
   double peak_tilt = 0.0;            ///< [rad]
+  /// The run's L and its three unweighted terms (a Pareto job's objectives,
+  /// docs/pareto.md); all zero for a run that was not simulated, diverged or failed.
+  CostTerms terms;
 };
+
+/// The outcome of a finished run, through the one guard: never throws (a non-finite
+/// objective becomes the failure penalty of `divergence`).
+RunOutcome outcome_of(const RunSummary& r, const DivergenceOptions& divergence);
 
 /// Runs one pair through the one guard: never throws.
 RunOutcome run_pair(const Candidate& candidate, const ScenarioCase& scenario);

@@ -11,25 +11,6 @@ namespace quadtune {
 
 namespace {
 
-/// The outcome of a run the lanes simulated, as run_pair would make it of the same summary.
-RunOutcome outcome_of(const RunSummary& r, const SimSetup& setup) {
-  RunOutcome o;
-  const Guarded g = guarded(
-      [&] {
-        o.diverged = r.diverged;
-        o.simulated = true;
-        o.infeasible_fraction =
-            r.samples > 0 ? static_cast<double>(r.infeasible_samples) / static_cast<double>(r.samples) : 0.0;
-        o.peak_current = r.peak_current;
-        o.peak_tilt = r.peak_tilt;
-        return r.objective;
-      },
-      failure_penalty(setup.divergence));
-  o.cost = g.cost;
-  o.failed = g.failure != Guarded::None;
-  return o;
-}
-
 /// Up to eight px4 pairs of one scenario in the px4 lanes; on any error, each pair alone.
 template <class Out>
 void run_px4_task(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
@@ -51,7 +32,7 @@ void run_px4_task(std::span<const Candidate> candidates, std::span<const Scenari
   }
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const ScenarioCase& sc = scenarios[pairs[i] % S];
-    out(pairs[i]) = outcome_of(px4_run_summary(metrics[i], *sc.px4, sc.setup->divergence), *sc.setup);
+    out(pairs[i]) = outcome_of(px4_run_summary(metrics[i], *sc.px4, sc.setup->divergence), sc.setup->divergence);
   }
 }
 
@@ -127,7 +108,7 @@ void ThreadBackend::run_range(std::span<const Candidate> candidates,
       for (std::size_t k : pairs) out(k) = run_pair(candidates[k / S], scenarios[k % S]);
       return;
     }
-    for (std::size_t i = 0; i < pairs.size(); ++i) out(pairs[i]) = outcome_of(sums[i], setup);
+    for (std::size_t i = 0; i < pairs.size(); ++i) out(pairs[i]) = outcome_of(sums[i], setup.divergence);
   });
 }
 

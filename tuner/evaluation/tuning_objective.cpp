@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tuner/robust/constraints.hpp"
+
 #include "core/px4/px4_gains.hpp"
 #include "tuner/evaluation/thread_backend.hpp"
 
@@ -74,12 +76,10 @@ double TuningObjective::theorem1_violation_of(const PcGains& gains) const {
   return theorem1_violation(gains, masses_, job_.constraints.theorem1_options);
 }
 
-double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
+std::optional<double> TuningObjective::ruled_out_cost(std::span<const RunOutcome> outcomes) const {
   // A candidate with any run that diverged, failed or broke a limit costs the largest such
   // penalty: a robust objective must not average a crash away.
-  bool ruled_out = false;
-  double worst = 0.0;
-  std::vector<double> costs(outcomes.size());
+  std::optional<double> worst;
   for (size_t s = 0; s < outcomes.size(); ++s) {
     const RunOutcome& o = outcomes[s];
     double c = o.cost;
@@ -91,13 +91,12 @@ double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
         bad = true;
       }
     }
-    if (bad) {
-      worst = ruled_out ? std::max(worst, c) : c;
-      ruled_out = true;
-    }
-    costs[s] = c;
+    if (bad) worst = worst ? std::max(*worst, c) : c;
   }
-  if (ruled_out) return worst;
+  return worst;
+}
+
+double TuningObjective::aggregate_cases(std::span<const double> costs) const {
   if (job_.aggregate.kind == AggregateKind::Mean) {
     // The weighted mean summed in case order, divided once: the form every earlier result has.
     double sum = 0.0;
@@ -107,19 +106,51 @@ double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
   return aggregate(job_.aggregate, costs, cases_.weights());
 }
 
-void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
-                               std::vector<double>& costs) {
+double TuningObjective::combine(std::span<const RunOutcome> outcomes) const {
+  if (const auto worst = ruled_out_cost(outcomes)) return *worst;
+  std::vector<double> costs(outcomes.size());
+  for (size_t s = 0; s < outcomes.size(); ++s) costs[s] = outcomes[s].cost;
+  return aggregate_cases(costs);
+}
+
+PointScore TuningObjective::score(std::span<const RunOutcome> outcomes) const {
+  const std::vector<ObjectiveTerm>& terms = job_.aggregate.objectives;
+  PointScore p;
+  if (const auto worst = ruled_out_cost(outcomes)) {
+    // Infeasible: ranked by the penalty the single-objective cost would be (Theorem 1 above
+    // every run limit above every divergence, docs/jobs.md#constraints); its objectives are
+    // never compared.
+    p.violation = *worst;
+    p.objectives.assign(terms.size(), *worst);
+    return p;
+  }
+  std::vector<double> costs(outcomes.size());
+  for (ObjectiveTerm t : terms) {
+    for (size_t s = 0; s < outcomes.size(); ++s) costs[s] = term_value(outcomes[s].terms, t);
+    p.objectives.push_back(aggregate_cases(costs));
+  }
+  return p;
+}
+
+RunExtremes TuningObjective::extremes(std::span<const RunOutcome> outcomes) {
+  RunExtremes x;
+  for (const RunOutcome& o : outcomes) {
+    x.infeasible_fraction = std::max(x.infeasible_fraction, o.infeasible_fraction);
+    x.peak_current = std::max(x.peak_current, o.peak_current);
+    x.peak_tilt = std::max(x.peak_tilt, o.peak_tilt);
+  }
+  return x;
+}
+
+void TuningObjective::run_batch(const std::vector<Eigen::VectorXd>& unit_points) {
   const size_t n = unit_points.size(), S = cases_.size();
-  costs.assign(n, 0.0);
   candidates_.clear();
   for (const Eigen::VectorXd& u : unit_points) candidates_.push_back(candidate_at(job_.space.to_params(u)));
   outcomes_.assign(n * S, RunOutcome{});
   backend_->run(candidates_, cases_.cases(), outcomes_);
   for (size_t i = 0; i < n; ++i) {
-    const std::span<const RunOutcome> row(outcomes_.data() + i * S, S);
-    costs[i] = combine(row);
     theorem1_rejected_ += candidates_[i].fixed_cost ? 1 : 0;
-    for (const RunOutcome& o : row) {
+    for (const RunOutcome& o : std::span<const RunOutcome>(outcomes_.data() + i * S, S)) {
       diverged_ += o.diverged ? 1 : 0;
       failed_ += o.failed ? 1 : 0;
       if (o.simulated && !o.diverged && !o.failed && job_.constraints.any_run_limit() &&
@@ -128,6 +159,28 @@ void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
     }
   }
   simulations_ += static_cast<long>(n * S);
+}
+
+void TuningObjective::evaluate(const std::vector<Eigen::VectorXd>& unit_points,
+                               std::vector<double>& costs) {
+  run_batch(unit_points);
+  const size_t S = cases_.size();
+  costs.assign(unit_points.size(), 0.0);
+  for (size_t i = 0; i < unit_points.size(); ++i)
+    costs[i] = combine(std::span<const RunOutcome>(outcomes_.data() + i * S, S));
+}
+
+void TuningObjective::evaluate_scores(const std::vector<Eigen::VectorXd>& unit_points,
+                                      std::vector<PointScore>& scores, std::vector<RunExtremes>* extremes_out) {
+  run_batch(unit_points);
+  const size_t S = cases_.size();
+  scores.assign(unit_points.size(), PointScore{});
+  if (extremes_out) extremes_out->assign(unit_points.size(), RunExtremes{});
+  for (size_t i = 0; i < unit_points.size(); ++i) {
+    const std::span<const RunOutcome> row(outcomes_.data() + i * S, S);
+    scores[i] = score(row);
+    if (extremes_out) (*extremes_out)[i] = extremes(row);
+  }
 }
 
 double TuningObjective::cost_of_params(const Eigen::VectorXd& params) const {

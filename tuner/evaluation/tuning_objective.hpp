@@ -21,8 +21,16 @@
 #include "tuner/evaluation/case_set.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/evaluation/simulation_backend.hpp"
+#include "tuner/pareto/pareto_optimizer.hpp"
 
 namespace quadtune {
+
+/// The largest of each constraint's measure over a candidate's runs (front.csv's columns).
+struct RunExtremes {
+  double infeasible_fraction = 0.0;
+  double peak_current = 0.0;  ///< [A]
+  double peak_tilt = 0.0;     ///< [rad]
+};
 
 class TuningObjective {
  public:
@@ -33,6 +41,10 @@ class TuningObjective {
 
   /// Costs of unit-cube points, one per point.
   void evaluate(const std::vector<Eigen::VectorXd>& unit_points, std::vector<double>& costs);
+  /// A Pareto job's scores of unit-cube points (score()), and when asked each point's
+  /// extremes over its runs.
+  void evaluate_scores(const std::vector<Eigen::VectorXd>& unit_points, std::vector<PointScore>& scores,
+                       std::vector<RunExtremes>* extremes = nullptr);
 
   /// The controller for a free-gain vector in parameter units (empty with the reason when the
   /// gains cannot build one).
@@ -48,6 +60,14 @@ class TuningObjective {
   [[nodiscard]] const std::vector<ScenarioCase>& cases() const { return cases_.cases(); }
   /// The candidate's cost from its outcomes, one per case in case order.
   [[nodiscard]] double combine(std::span<const RunOutcome> outcomes) const;
+  /// Its Pareto score from the same outcomes: each of the job's objectives aggregated over the
+  /// cases as combine() aggregates costs; a candidate combine() would penalise is infeasible,
+  /// its violation that penalty (docs/pareto.md#constraints).
+  [[nodiscard]] PointScore score(std::span<const RunOutcome> outcomes) const;
+  /// The penalty of a candidate with a run that diverged, failed or broke a limit (the largest
+  /// such); none when every run counts.
+  [[nodiscard]] std::optional<double> ruled_out_cost(std::span<const RunOutcome> outcomes) const;
+  [[nodiscard]] static RunExtremes extremes(std::span<const RunOutcome> outcomes);
   /// Summed relative violation of Theorem 1 at the nominal mass, every sampled mass and the
   /// ends of the uncertainty set's mass range (PC only).
   [[nodiscard]] double theorem1_violation_of(const PcGains& gains) const;
@@ -67,6 +87,11 @@ class TuningObjective {
   double weight_sum_ = 0.0;
   Eigen::VectorXd base_values_;       ///< every gain, in the controller's order
   std::vector<Eigen::Index> free_slots_;  ///< where each free gain sits in base_values_
+  /// The job's aggregate of per-case values, in case order.
+  [[nodiscard]] double aggregate_cases(std::span<const double> costs) const;
+  /// Builds the batch's candidates and runs every pair into outcomes_, counting.
+  void run_batch(const std::vector<Eigen::VectorXd>& unit_points);
+
   long simulations_ = 0;
   long diverged_ = 0;
   long failed_ = 0;

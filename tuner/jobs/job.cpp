@@ -520,21 +520,65 @@ JobSpec parse_job_text(const std::string& text, const std::string& origin,
 
 namespace {
 
+/// [objective] objectives = ["tracking", "electrical"]: the Custom field of the table.
+void read_objectives(TableReader& r, AggregateOptions& a) {
+  const toml::array* arr = r.array("objectives");
+  if (!arr) return;
+  a.objectives.clear();
+  for (const toml::node& n : *arr) {
+    const auto name = n.value<std::string>();
+    if (!name) r.fail(&n, "objectives", "expected an array of strings, each " + objective_term_table().expected());
+    const auto term = objective_term_table().parse(*name);
+    if (!term) r.fail(&n, "objectives", "\"" + *name + "\" is not a term; expected " + objective_term_table().expected());
+    a.objectives.push_back(*term);
+  }
+}
+
 // The tables every job has, the paper's controllers' and px4's alike.
 void read_common_tables(TableReader& r, JobSpec& job, const std::string& origin) {
-  if (const toml::table* t = r.table("objective"))
-    read_table(TableReader(*t, "objective", origin), aggregate_options_schema(), job.aggregate);
+  const toml::table* objective_table = r.table("objective");
+  if (objective_table) {
+    TableReader o(*objective_table, "objective", origin);
+    read_objectives(o, job.aggregate);
+    read_table(o, aggregate_options_schema(), job.aggregate);
+  }
+  const bool pareto = job.aggregate.mode == ObjectiveMode::Pareto;
   if (const toml::table* t = r.table("constraints"))
     read_constraints(TableReader(*t, "constraints", origin), job.controller, job.constraints);
   if (const toml::table* t = r.table("validation"))
     read_validation(TableReader(*t, "validation", origin), job.controller, job.validation);
-  if (const toml::table* t = r.table("optimizer")) {
-    TableReader o(*t, "optimizer", origin);
-    job.algorithm = read_optimizer_table(o, job.optimizer);
+  // A Pareto job's default optimizer is the multi-objective one; a single-objective job's, auto.
+  const char* default_algorithm = pareto ? "nsga2" : "auto";
+  job.algorithm = default_algorithm;
+  const toml::table* ot = r.table("optimizer");
+  if (ot) {
+    TableReader o(*ot, "optimizer", origin);
+    job.algorithm = read_optimizer_table(o, job.optimizer, default_algorithm);
+  }
+  if (find_optimizer(job.algorithm)->pareto() != pareto) {
+    const toml::node* at = ot ? ot->get("algorithm") : nullptr;
+    const std::string where = at ? TableReader(*ot, "optimizer", origin).where(at) : origin;
+    if (pareto)
+      throw JobError(where + ": optimizer.algorithm = \"" + job.algorithm +
+                     "\": a single-objective algorithm cannot make a front; objective.mode = \"pareto\" "
+                     "takes a multi-objective one (" + join(pareto_optimizer_names()) + ")");
+    throw JobError(where + ": optimizer.algorithm = \"" + job.algorithm +
+                   "\": a multi-objective algorithm needs objective.mode = \"pareto\" and two or more "
+                   "objective.objectives (docs/pareto.md)");
   }
   const toml::table* bt = r.table("budget");
   if (!bt) throw JobError(origin + ": budget: missing table [budget]; expected max_evaluations, max_generations or wall_seconds");
   read_table(TableReader(*bt, "budget", origin), stop_criteria_schema(), job.budget);
+  if (pareto) {
+    // Both rules compare one best cost; a front has none.
+    TableReader b(*bt, "budget", origin);
+    const char* single = job.budget.target_cost ? "target_cost"
+                         : job.budget.stagnation_generations > 0 ? "stagnation_generations"
+                                                                   : nullptr;
+    if (single)
+      b.fail(b.peek(single), single, "a single-objective rule; a Pareto job stops on max_evaluations, "
+                                     "max_generations or wall_seconds");
+  }
   r.reject_unknown(schema_keys(job_schema()));
   job.optimizer.seed = job.seed;
   job.optimizer.dim = job.space.dim();

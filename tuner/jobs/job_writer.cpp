@@ -468,7 +468,10 @@ Table optimizer_table(const JobSpec& job, bool all) {
   // One line per options struct of OptimizerOptions that has [optimizer] keys.
   optimizer_fields(t, *entry, cuckoo_options_schema(), job.optimizer.cuckoo, all);
   optimizer_fields(t, *entry, cmaes_options_schema(), job.optimizer.cmaes, all);
-  optimizer_fields(t, *entry, nlopt_options_schema(), job.optimizer.nlopt, all);
+  // `population` is a key of NLopt's population methods and of NSGA-II: each writes its own.
+  if (!entry->pareto()) optimizer_fields(t, *entry, nlopt_options_schema(), job.optimizer.nlopt, all);
+  if (entry->pareto()) optimizer_fields(t, *entry, nsga2_options_schema(), job.optimizer.nsga2, all);
+  if (!job.optimizer.warm_start.empty()) t.add("warm_start", toml_string(job.optimizer.warm_start));
   return t;
 }
 
@@ -576,7 +579,19 @@ std::string job_toml(const JobSpec& job, const JobTomlOptions& options) {
     refuse("uncertainty.samples", "0 (no uncertainty set), but the set lists parameters");
 
   Table objective{"objective"}, constraints{"constraints"}, validation{"validation"}, budget{"budget"};
-  write_fields(objective, aggregate_options_schema(), job.aggregate, AggregateOptions{}, all);
+  const Customs objective_customs{{"objectives", [&](Table& t) {
+                                      if (job.aggregate.mode != ObjectiveMode::Pareto) {
+                                        if (!job.aggregate.objectives.empty())
+                                          refuse("objective.objectives", "lists terms, which a job file cannot say "
+                                                                         "without mode = \"pareto\"");
+                                        return;
+                                      }
+                                      std::string v = "[";
+                                      for (ObjectiveTerm term : job.aggregate.objectives)
+                                        v += (v.size() > 1 ? ", \"" : "\"") + objective_term_name(term) + "\"";
+                                      t.add("objectives", v + "]");
+                                    }}};
+  write_fields(objective, aggregate_options_schema(), job.aggregate, AggregateOptions{}, all, objective_customs);
   write_fields(constraints, constraint_options_schema(), job.constraints, ConstraintOptions{}, all);
   write_fields(validation, validation_options_schema(), job.validation, ValidationOptions{}, all);
   write_fields(budget, stop_criteria_schema(), job.budget, StopCriteria{}, all);

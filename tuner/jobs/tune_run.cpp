@@ -4,8 +4,6 @@
 
 #include <algorithm>
 
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
 #include "core/run_summary.hpp"
@@ -15,6 +13,8 @@
 #include "tuner/evaluation/logged_objective.hpp"
 #include "tuner/evaluation/replay_objective.hpp"
 #include "tuner/jobs/run_history.hpp"
+#include "tuner/jobs/run_parts.hpp"
+#include "tuner/jobs/warm_start.hpp"
 #include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
 #include "tuner/robust/validation.hpp"
@@ -161,55 +161,14 @@ nlohmann::json best_json(const JobSpec& job, const TuneResult& r) {
   return j;
 }
 
-namespace {
-
-/// A back-end the caller owns, lent to the objective for one run.
-class LentBackend final : public SimulationBackend {
- public:
-  explicit LentBackend(SimulationBackend& b) : b_(b) {}
-  void run(std::span<const Candidate> candidates, std::span<const ScenarioCase> scenarios,
-           std::span<RunOutcome> out) override {
-    b_.run(candidates, scenarios, out);
-  }
-  [[nodiscard]] int threads() const override { return b_.threads(); }
-  [[nodiscard]] const char* name() const override { return b_.name(); }
-
- private:
-  SimulationBackend& b_;
-};
-
-/// The base gains start the search (cuckoo search: nest 0; local methods: the start point),
-/// clipped into the box when the job's bounds exclude them.
-Eigen::VectorXd start_point(const JobSpec& job) {
-  Eigen::VectorXd v(job.space.dim());
-  const auto& names = job.base_gains.names;
-  for (int i = 0; i < job.space.dim(); ++i) {
-    const auto it = std::find(names.begin(), names.end(), job.space.names[static_cast<size_t>(i)]);
-    v[i] = job.base_gains.values[static_cast<Eigen::Index>(it - names.begin())];
-  }
-  return job.space.to_unit(v).cwiseMax(0.0).cwiseMin(1.0);
-}
-
-std::shared_ptr<spdlog::logger> make_log(const RunDirectory& dir, bool to_file) {
-  std::shared_ptr<spdlog::logger> log;
-  if (to_file) {
-    log = std::make_shared<spdlog::logger>(
-        "tune", std::make_shared<spdlog::sinks::basic_file_sink_mt>(dir.log_file().string()));
-  } else {
-    log = std::make_shared<spdlog::logger>("tune", std::make_shared<spdlog::sinks::null_sink_mt>());
-  }
-  log->flush_on(spdlog::level::info);
-  return log;
-}
-
-}  // namespace
-
 TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const TuneOptions& o) {
   TuneResult res;
   res.out = o.out.empty() ? job.output : o.out;
+  // Read before the folder is made: a refused warm start writes nothing.
+  const std::optional<WarmStart> warm = load_warm_start(job);
   const RunDirectory dir = o.resume ? RunDirectory::resume(res.out, job_text)
                                     : RunDirectory::start(res.out, job_text);
-  const auto log = make_log(dir, o.log_to_file);
+  const auto log = make_run_log(dir, o.log_to_file);
 
   EvaluationLog elog(dir.path(), o.resume);
   if (o.backend) o.backend->begin_job(job, job_text);
@@ -271,7 +230,8 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   oo.seed = job.seed;
   std::unique_ptr<Optimizer> opt = make_optimizer(job.algorithm, oo);
   const Eigen::VectorXd x0 = start_point(job);
-  res.optimizer = opt->minimize(replay.objective(), job.space.dim(), x0, job.budget, hooks);
+  if (warm) log->info("warm start from {}: its best point", warm->dir.string());
+  res.optimizer = opt->minimize(replay.objective(), job.space.dim(), warm ? warm->points.front() : x0, job.budget, hooks);
   res.replayed_batches = replay.replayed_batches();
 
   res.interrupted = res.optimizer.reason == StopReason::Interrupted;

@@ -39,6 +39,9 @@ struct TuneProgress {
   long evaluations = 0;
   long planned_evaluations = 0;  ///< 0 when the budget is not in evaluations
   double best = 0.0;
+  /// A Pareto run's (tuner/jobs/pareto_run.hpp), instead of `best`: the front's hypervolume and size.
+  std::optional<double> hypervolume;
+  long front_size = 0;
   double elapsed_s = 0.0;
   double evals_per_s = 0.0;      ///< live evaluations only
   double eta_s = -1.0;           ///< < 0 when unknown

@@ -98,6 +98,48 @@ std::vector<OptimizerPhase> cmaes_phases(const OptimizerEntry& e, const Optimize
   return {{e.name, cmaes_planned(in_dimension(o, dim), b), cmaes_first_lambda(o.cmaes, dim)}};
 }
 
+// ---- NSGA-II ---------------------------------------------------------------------------
+
+void read_nsga2(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : nsga2_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.nsga2);
+}
+
+std::optional<std::pair<std::string, std::string>> check_nsga2(const OptimizerOptions& o) {
+  if (auto v = nsga2_options_schema().first_violation(o.nsga2)) return std::make_pair(v->key, v->message);
+  return std::nullopt;
+}
+
+std::optional<std::string> nsga2_budget(const OptimizerOptions& o, const StopCriteria& b) {
+  const int n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1);
+  if (b.max_evaluations > 0 && b.max_evaluations < n)
+    return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
+           ": below NSGA-II's initial population of " + std::to_string(n) + " points";
+  return std::nullopt;
+}
+
+std::unique_ptr<ParetoOptimizer> make_nsga2(const OptimizerEntry&, const OptimizerOptions& o) {
+  return std::make_unique<Nsga2>(o.nsga2, o.seed);
+}
+
+/// Whole generations of N: the largest multiple of N within max_evaluations, or N (G + 1).
+/// Without the dimension the default N is unknown: max_evaluations bounds the plan.
+long nsga2_planned(const OptimizerOptions& o, const StopCriteria& b) {
+  if (o.dim <= 0 && o.nsga2.population == 0) return b.max_evaluations;
+  const long n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1);
+  long plan = b.max_evaluations > 0 ? (b.max_evaluations / n) * n : 0;
+  if (b.max_generations > 0) {
+    const long by_gen = n * (1 + b.max_generations);
+    plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
+  }
+  return plan;
+}
+
+std::vector<OptimizerPhase> nsga2_phases(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
+                                         const StopCriteria& b) {
+  return {{e.name, nsga2_planned(in_dimension(o, dim), b), nsga2_population(o.nsga2, dim)}};
+}
+
 // ---- auto ------------------------------------------------------------------------------
 
 void read_nothing(const OptimizerEntry&, TableReader&, OptimizerOptions&) {}
@@ -187,6 +229,15 @@ std::vector<OptimizerEntry> build_registry() {
                "docs/optimizers.md#cma-es",
                {"sigma0", "lambda", "restarts", "max_restarts", "tol_fun", "tol_x"}, &read_cmaes, &check_cmaes,
                &cmaes_budget, &make_cmaes, &cmaes_planned, &cmaes_phases});
+  {
+    OptimizerEntry e{"nsga2", {"nsga-ii"}, "NSGA-II",
+                     "NSGA-II with Deb's constrained domination (Deb et al. 2002), population-parallel, for "
+                     "objective.mode = \"pareto\"; docs/pareto.md",
+                     {"population", "crossover_probability", "crossover_eta", "mutation_probability", "mutation_eta"},
+                     &read_nsga2, &check_nsga2, &nsga2_budget, nullptr, &nsga2_planned, &nsga2_phases};
+    e.make_pareto = &make_nsga2;
+    v.push_back(std::move(e));
+  }
   for (const std::string& name : nlopt_algorithm_names()) {
     OptimizerEntry e;
     e.name = name;
@@ -238,6 +289,7 @@ std::optional<std::string> OptimizerOptions::validate() const {
   if (auto err = cuckoo.validate()) return err;
   if (auto err = cmaes.validate()) return err;
   if (auto err = portfolio.validate()) return err;
+  if (auto err = nsga2.validate()) return err;
   return nlopt.validate();
 }
 
@@ -267,7 +319,25 @@ std::vector<std::string> optimizer_names() {
 std::unique_ptr<Optimizer> make_optimizer(const std::string& algorithm, const OptimizerOptions& options) {
   const OptimizerEntry* e = find_optimizer(algorithm);
   if (!e) throw std::invalid_argument("algorithm = " + algorithm + ": expected one of " + join(optimizer_names()));
+  if (e->pareto())
+    throw std::invalid_argument("algorithm = " + algorithm +
+                                ": a multi-objective algorithm; it runs in a job with objective.mode = \"pareto\"");
   return e->make(*e, options);
+}
+
+std::unique_ptr<ParetoOptimizer> make_pareto_optimizer(const std::string& algorithm, const OptimizerOptions& options) {
+  const OptimizerEntry* e = find_optimizer(algorithm);
+  if (!e || !e->pareto())
+    throw std::invalid_argument("algorithm = " + algorithm + ": not a multi-objective algorithm; expected one of " +
+                                join(pareto_optimizer_names()));
+  return e->make_pareto(*e, options);
+}
+
+std::vector<std::string> pareto_optimizer_names() {
+  std::vector<std::string> names;
+  for (const auto& e : optimizer_registry())
+    if (e.pareto()) names.push_back(e.name);
+  return names;
 }
 
 long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
@@ -283,8 +353,8 @@ std::vector<OptimizerPhase> planned_phases(const std::string& algorithm, const O
   return e->phases(*e, options, dim, budget);
 }
 
-std::string read_optimizer_table(TableReader& r, OptimizerOptions& options) {
-  const std::string name = r.string("algorithm").value_or("auto");
+std::string read_optimizer_table(TableReader& r, OptimizerOptions& options, const char* default_algorithm) {
+  const std::string name = r.string("algorithm").value_or(default_algorithm);
   const OptimizerEntry* e = find_optimizer(name);
   if (!e) {
     std::vector<std::string> canonical;
@@ -293,6 +363,11 @@ std::string read_optimizer_table(TableReader& r, OptimizerOptions& options) {
            "\"" + name + "\" is not offered; expected one of " + join(canonical));
   }
   e->read(*e, r, options);
+  // Every algorithm can start from a previous run (its best point; NSGA-II also its front).
+  if (auto w = r.string("warm_start")) {
+    if (w->empty()) r.fail(r.get("warm_start"), "warm_start", "expected the folder of a finished run");
+    options.warm_start = *w;
+  }
   for (const std::string& k : r.unasked()) {
     const bool someone = std::any_of(optimizer_registry().begin(), optimizer_registry().end(),
                                      [&](const OptimizerEntry& x) { return x.reads(k); });
@@ -309,8 +384,10 @@ std::string optimizer_markdown() {
   std::string out = "| key | type | default | allowed | read by | meaning |\n|---|---|---|---|---|---|\n";
   std::vector<std::string> names;
   for (const auto& e : optimizer_registry()) names.push_back("`" + e.name + "`");
-  out += "| `algorithm` | string | `\"auto\"` | " + join(names) +
+  out += "| `algorithm` | string | `\"auto\"` (`\"nsga2\"` with objective.mode = `\"pareto\"`) | " + join(names) +
          " | | the optimizer (below); names ignore case, `\"cuckoo\"` = `\"csa\"`, `\"cma-es\"` = `\"cmaes\"` |\n";
+  out += "| `warm_start` | string | | the folder of a finished run of the same controller and free gains | every "
+         "algorithm | start from that run's best point (NSGA-II: also its front); docs/jobs.md#warm-start |\n";
   const OptimizerOptions defaults;
   auto rows = [&](const auto& schema, const auto& values) {
     for (const auto& f : schema.fields) {
@@ -337,6 +414,7 @@ std::string optimizer_markdown() {
   rows(cuckoo_options_schema(), defaults.cuckoo);
   rows(cmaes_options_schema(), defaults.cmaes);
   rows(nlopt_options_schema(), defaults.nlopt);
+  rows(nsga2_options_schema(), defaults.nsga2);
   out += "\n| algorithm | meaning |\n|---|---|\n";
   for (const auto& e : optimizer_registry()) out += "| `" + e.name + "` | " + e.doc + " |\n";
   return out;

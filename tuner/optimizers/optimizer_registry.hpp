@@ -22,6 +22,8 @@
 #include "tuner/optimizers/nlopt_optimizer.hpp"
 #include "tuner/optimizers/optimizer.hpp"
 #include "tuner/optimizers/stop_criteria.hpp"
+#include "tuner/pareto/nsga2.hpp"
+#include "tuner/pareto/pareto_optimizer.hpp"
 
 namespace quadtune {
 
@@ -35,6 +37,10 @@ struct OptimizerOptions {
   NloptOptions nlopt;
   CmaesOptions cmaes;
   AutoOptions portfolio;  ///< `auto` (no job-file keys: its rules are fixed and documented)
+  Nsga2Options nsga2;
+  /// [optimizer] warm_start = "DIR": a finished run whose best point (and front) start this one,
+  /// as written (relative to the job file's folder; tuner/jobs/warm_start.hpp). Empty: none.
+  std::string warm_start;
 
   /// Validates every option set (whichever algorithm is chosen).
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -61,7 +67,7 @@ struct OptimizerEntry {
   std::optional<std::pair<std::string, std::string>> (*check)(const OptimizerOptions& o) = nullptr;
   /// A budget it cannot honour ("below one population"); nullopt when fine.
   std::optional<std::string> (*check_budget)(const OptimizerOptions& o, const StopCriteria& b) = nullptr;
-  /// Builds it; throws std::invalid_argument for invalid options.
+  /// Builds it; throws std::invalid_argument for invalid options. Null for a multi-objective entry.
   std::unique_ptr<Optimizer> (*make)(const OptimizerEntry& e, const OptimizerOptions& o) = nullptr;
   /// Evaluations the run will take under the budget; 0 when unknown (wall clock only).
   long (*planned_evaluations)(const OptimizerOptions& o, const StopCriteria& b) = nullptr;
@@ -69,8 +75,12 @@ struct OptimizerEntry {
   /// but a portfolio (auto: its local phase, then CMA-ES).
   std::vector<OptimizerPhase> (*phases)(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
                                         const StopCriteria& b) = nullptr;
+  /// A multi-objective entry (NSGA-II) builds a ParetoOptimizer instead (objective.mode = "pareto").
+  std::unique_ptr<ParetoOptimizer> (*make_pareto)(const OptimizerEntry& e, const OptimizerOptions& o) = nullptr;
 
   [[nodiscard]] bool reads(std::string_view key) const;
+  /// Whether it makes a front (objective.mode = "pareto") rather than one best point.
+  [[nodiscard]] bool pareto() const { return make_pareto != nullptr; }
 };
 
 /// auto, csa, cmaes, then the NLopt algorithms (nlopt_algorithm_names() order).
@@ -87,6 +97,12 @@ struct OptimizerEntry {
 [[nodiscard]] std::unique_ptr<Optimizer> make_optimizer(const std::string& algorithm,
                                                         const OptimizerOptions& options);
 
+/// The same for a multi-objective entry; throws std::invalid_argument for a name that is not one.
+[[nodiscard]] std::unique_ptr<ParetoOptimizer> make_pareto_optimizer(const std::string& algorithm,
+                                                                    const OptimizerOptions& options);
+/// The canonical names of the multi-objective entries, for messages.
+[[nodiscard]] std::vector<std::string> pareto_optimizer_names();
+
 /// The evaluations a run of `algorithm` plans under `budget` (0 = unknown); unknown names give 0.
 [[nodiscard]] long planned_evaluations(const std::string& algorithm, const OptimizerOptions& options,
                                        const StopCriteria& budget);
@@ -97,10 +113,12 @@ struct OptimizerEntry {
                                                          const OptimizerOptions& options, int dim,
                                                          const StopCriteria& budget);
 
-/// Reads the [optimizer] table: `algorithm` (default "auto") and the chosen entry's keys.
+/// Reads the [optimizer] table: `algorithm` and the chosen entry's keys.
 /// A key another entry reads fails as "<file>:<line>:<col>: optimizer.<key>: belongs to
 /// <owner>, not <algorithm>"; others are unknown keys. Returns the canonical name.
-std::string read_optimizer_table(TableReader& r, OptimizerOptions& options);
+/// `default_algorithm` when the table has no `algorithm` (a Pareto job's is "nsga2").
+std::string read_optimizer_table(TableReader& r, OptimizerOptions& options,
+                                 const char* default_algorithm = "auto");
 
 /// The docs/jobs.md table of [optimizer]: every key, its owner, default, allowed values.
 [[nodiscard]] std::string optimizer_markdown();

@@ -39,8 +39,26 @@ const schema::Schema<AggregateOptions>& aggregate_options_schema() {
           number("kappa", &A::kappa, non_negative(), "", "`\"mean_plus_std\"` only: weight of the std")
               .only_when([](const A& a) { return a.kind == AggregateKind::MeanPlusStd; },
                          "applies to aggregate = \"mean_plus_std\" only"),
+          enumeration("mode", &A::mode, &objective_mode_table,
+                      "one cost, or a Pareto front over `objectives` (docs/pareto.md)"),
+          custom<A>("objectives", "array of strings", "", "two or more of \"tracking\", \"mechanical\", "
+                    "\"electrical\", \"L\"", "", "`\"pareto\"` only: the terms set against each other, "
+                    "each aggregated over the cases by `aggregate`")
+              .only_when([](const A& a) { return a.mode == ObjectiveMode::Pareto; },
+                         "applies to mode = \"pareto\" only"),
       },
-      {}};
+      [](const A& a, const Schema<A>& sc) -> std::optional<Violation> {
+        if (a.mode != ObjectiveMode::Pareto) return std::nullopt;
+        if (a.objectives.size() < 2)
+          return Violation{"objectives", sc.path("objectives") + ": a Pareto job needs two or more objectives (got " +
+                                             std::to_string(a.objectives.size()) + "); use mode = \"single\" for one"};
+        for (std::size_t i = 0; i < a.objectives.size(); ++i)
+          for (std::size_t j = 0; j < i; ++j)
+            if (a.objectives[i] == a.objectives[j])
+              return Violation{"objectives", sc.path("objectives") + ": \"" + objective_term_name(a.objectives[i]) +
+                                                 "\" is listed twice"};
+        return std::nullopt;
+      }};
   return s;
 }
 

@@ -17,7 +17,10 @@
 #include <string>
 #include <string_view>
 
+#include <vector>
+
 #include "core/enum_table.hpp"
+#include "tuner/pareto/objective_terms.hpp"
 
 namespace quadtune {
 
@@ -33,6 +36,10 @@ struct AggregateOptions {
   AggregateKind kind = AggregateKind::Mean;
   double alpha = 0.9;  ///< cvar level in (0, 1): the worst 1 - alpha of the mass counts
   double kappa = 1.0;  ///< mean_plus_std: weight of the std, >= 0
+  /// "single": the aggregate of each run's objective is the cost; "pareto": each of
+  /// `objectives` is aggregated alike and the job's result is a front (docs/pareto.md).
+  ObjectiveMode mode = ObjectiveMode::Single;
+  std::vector<ObjectiveTerm> objectives;  ///< pareto only: at least two, each once
 
   /// Empty when usable; otherwise "objective.<key> = <value>: <what is wanted>".
   [[nodiscard]] std::optional<std::string> validate() const;
@@ -42,7 +49,8 @@ namespace schema {
 template <class S>
 struct Schema;
 }
-/// [objective]: aggregate, cvar_level (cvar only), kappa (mean_plus_std only).
+/// [objective]: aggregate, cvar_level (cvar only), kappa (mean_plus_std only), mode,
+/// objectives (pareto only; read by the job reader, a Custom field).
 [[nodiscard]] const schema::Schema<AggregateOptions>& aggregate_options_schema();
 
 /// Throws std::invalid_argument when options are invalid, `costs` is empty, `weights` is

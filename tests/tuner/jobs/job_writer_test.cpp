@@ -231,7 +231,8 @@ TEST(JobWriter, EveryOptimizerWithEachOfItsKeys) {
       {"nests", "7"},         {"pa", "0.3"},         {"beta", "1.2"},          {"alpha", "0.02"},
       {"sigma0", "0.3"},      {"lambda", "8"},       {"restarts", "\"ipop\""}, {"max_restarts", "3"},
       {"tol_fun", "1e-10"},   {"tol_x", "1e-9"},     {"xtol_rel", "1e-5"},     {"ftol_rel", "1e-6"},
-      {"population", "20"},   {"local_algorithm", "\"LN_BOBYQA\""},
+      {"population", "20"},   {"local_algorithm", "\"LN_BOBYQA\""}, {"crossover_probability", "0.8"},
+      {"crossover_eta", "10"}, {"mutation_probability", "0.1"}, {"mutation_eta", "25"},
   };
   for (const OptimizerEntry& e : optimizer_registry()) {
     SCOPED_TRACE(e.name);
@@ -239,6 +240,15 @@ TEST(JobWriter, EveryOptimizerWithEachOfItsKeys) {
     for (const std::string& k : e.keys) {
       ASSERT_TRUE(value.count(k)) << k;
       table += k + " = " + value.at(k) + "\n";
+    }
+    if (e.pareto()) {
+      // A multi-objective algorithm runs in a Pareto job, which stops on counts and time only.
+      const std::string pareto = "[objective]\nmode = \"pareto\"\nobjectives = [\"tracking\", \"electrical\"]\n";
+      expect_round_trip("[controller]\nkind = \"pc\"\n" + pareto + table +
+                        "[budget]\nmax_evaluations = 400\nwall_seconds = 30\n");
+      expect_round_trip("[controller]\nkind = \"pc\"\n" + pareto + "[optimizer]\nalgorithm = \"" + e.name + "\"\n" +
+                        kBudget);
+      continue;
     }
     expect_round_trip("[controller]\nkind = \"pc\"\n" + table + "[budget]\nmax_evaluations = 400\nwall_seconds = 30\n"
                       "target_cost = -1.5\nstagnation_generations = 4\nstagnation_tolerance = 1e-6\n");

@@ -197,7 +197,7 @@ TEST(OptimizerRegistry, KeysOfAnotherAlgorithmAreRefused) {
             "choose an algorithm that reads it");
   EXPECT_NE(job_error("[controller]\nkind = \"pc\"\n[optimizer]\nalgorithm = \"GN_DIRECT\"\npopulation = 9\n" +
                       kTail)
-                .find("optimizer.population: belongs to GN_CRS2_LM, GN_ISRES, GN_ESCH, GN_MLSL_LDS, not GN_DIRECT"),
+                .find("optimizer.population: belongs to nsga2, GN_CRS2_LM, GN_ISRES, GN_ESCH, GN_MLSL_LDS, not GN_DIRECT"),
             std::string::npos);
   EXPECT_NE(job_error("[controller]\nkind = \"pc\"\n[optimizer]\ncolour = 1\n" + kTail).find("unknown key"),
             std::string::npos);
@@ -218,7 +218,13 @@ TEST(OptimizerRegistry, NamesFactoryAndPlannedEvaluations) {
   EXPECT_EQ(find_optimizer("GN_AGS"), nullptr);
   for (const OptimizerEntry& e : optimizer_registry()) {
     EXPECT_FALSE(e.doc.empty()) << e.name;
-    EXPECT_EQ(make_optimizer(e.name, OptimizerOptions{})->name(), e.name);
+    if (e.pareto()) {
+      EXPECT_EQ(make_pareto_optimizer(e.name, OptimizerOptions{})->name(), e.name);
+      EXPECT_THROW((void)make_optimizer(e.name, OptimizerOptions{}), std::invalid_argument);
+    } else {
+      EXPECT_EQ(make_optimizer(e.name, OptimizerOptions{})->name(), e.name);
+      EXPECT_THROW((void)make_pareto_optimizer(e.name, OptimizerOptions{}), std::invalid_argument);
+    }
   }
   OptimizerOptions o;
   o.cuckoo.nests = 10;

@@ -120,7 +120,7 @@ TEST(AutoSearch, IsRegisteredAndIsTheDefaultAlgorithm) {
   EXPECT_EQ(e->name, "auto");
   EXPECT_TRUE(e->keys.empty());
   EXPECT_EQ(make_optimizer("auto", {})->name(), "auto");
-  EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` |"), std::string::npos);
+  EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` (`\"nsga2\"` with objective.mode = `\"pareto\"`) |"), std::string::npos);
 }
 
 TEST(AutoSearch, GenerationsCountOnFromPhaseToPhaseAndEndTheRun) {

@@ -200,7 +200,7 @@ TEST(OptimizerFactory, UnknownNameListsTheValidOnes) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "algorithm = GN_AGS: expected one of auto, csa, cuckoo, cmaes, cma-es, GN_DIRECT, GN_DIRECT_L, "
+                 "algorithm = GN_AGS: expected one of auto, csa, cuckoo, cmaes, cma-es, nsga2, nsga-ii, GN_DIRECT, GN_DIRECT_L, "
                  "GN_DIRECT_L_RAND, GN_CRS2_LM, GN_ISRES, GN_ESCH, GN_MLSL_LDS, LN_SBPLX, "
                  "LN_NELDERMEAD, LN_BOBYQA, LN_COBYLA, LN_PRAXIS, LN_NEWUOA_BOUND");
   }
