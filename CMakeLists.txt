@@ -289,3 +289,12 @@ if(QUADTUNE_BUILD_BENCH)
     target_link_libraries(bench_mpi_batch PRIVATE quadtune_tuner_mpi MPI::MPI_C)
   endif()
 endif()
+
+# The Pareto benchmark's pagmo reference (bench/pareto/pagmo_reference.cpp,
+# bench/results/pareto/pareto.md): built only where pagmo is installed (scripts/setup --bench);
+# it links pagmo and nlohmann_json, nothing of quadtune, so the normal build never needs pagmo.
+find_package(Pagmo CONFIG QUIET)
+if(Pagmo_FOUND)
+  add_executable(pagmo_reference bench/pareto/pagmo_reference.cpp)
+  target_link_libraries(pagmo_reference PRIVATE Pagmo::pagmo nlohmann_json::nlohmann_json)
+endif()

@@ -13,13 +13,18 @@
 // nothing of its chunk is written (the answers to earlier chunks stand).
 // Output, per vector: {"line", "id" (when given), "cost", "gains" (as simulated: mapped to the
 // job's unit cube and back, as a tuning run does), "cases": per scenario case its label,
-// scenario, cost, diverged, failed, simulated, infeasible_fraction, peak_current, peak_tilt}.
+// scenario, cost, diverged, failed, simulated, infeasible_fraction, peak_current, peak_tilt};
+// for a Pareto job (objective.mode = "pareto") also, after "cost", "objectives" {term: value}
+// in the job's order, "violation" and "feasible": TuningObjective::score of the same outcomes,
+// so an external multi-objective optimizer sees exactly what quadtune's NSGA-II ranks.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +37,7 @@
 #include "core/join.hpp"
 #include "tuner/evaluation/thread_backend.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
+#include "tuner/pareto/objective_terms.hpp"
 
 namespace quadtune::app {
 namespace {
@@ -156,6 +162,8 @@ int run_evaluate(const EvaluateFlags& f) {
   TuningObjective objective(job, std::move(backend));
   const auto& cases = objective.case_set();
   const size_t S = cases.size();
+  const bool pareto = job.aggregate.mode == ObjectiveMode::Pareto;
+  const std::vector<ObjectiveTerm>& terms = job.aggregate.objectives;
   // A chunk at a time, so that `evaluate` works as a pipe: an optimizer that keeps one process
   // open writes a generation, reads its answers, then writes the next. Each chunk is checked
   // whole before any of it runs; a bad line ends the process (exit 2) with the answers to the
@@ -181,19 +189,28 @@ int run_evaluate(const EvaluateFlags& f) {
     costs.assign(n, 0.0);
     objective.evaluate(points, costs);
     const std::vector<RunOutcome>& outcomes = keep->last();
+    if (outcomes.size() != n * S) throw std::logic_error("evaluate: the back-end returned no outcome per case");
     for (size_t i = 0; i < n; ++i) {
       const Request& r = requests[i];
       nlohmann::ordered_json o;  // keys in the documented order
       o["line"] = r.line;
       if (!r.id.is_null()) o["id"] = r.id;
       o["cost"] = costs[i];
+      if (pareto) {
+        const PointScore ps = objective.score(std::span<const RunOutcome>(outcomes.data() + i * S, S));
+        nlohmann::ordered_json obj = nlohmann::ordered_json::object();
+        for (size_t k = 0; k < terms.size(); ++k) obj[objective_term_name(terms[k])] = ps.objectives[k];
+        o["objectives"] = obj;
+        o["violation"] = ps.violation;
+        o["feasible"] = ps.feasible();
+      }
       const Eigen::VectorXd p = space.to_params(r.unit);
       nlohmann::ordered_json g = nlohmann::ordered_json::object();
       for (int k = 0; k < space.dim(); ++k) g[space.names[static_cast<size_t>(k)]] = p[k];
       o["gains"] = g;
       nlohmann::ordered_json cs = nlohmann::ordered_json::array();
       for (size_t c = 0; c < S; ++c) {
-        const RunOutcome& ro = outcomes.size() == n * S ? outcomes[i * S + c] : RunOutcome{};
+        const RunOutcome& ro = outcomes[i * S + c];
         cs.push_back({{"label", cases.labels()[c]},
                       {"scenario", job.scenarios[cases.scenario_of(c)].label},
                       {"cost", ro.cost},
@@ -229,7 +246,8 @@ CommandRegistrar register_evaluate(35, [](Command& root, int& exit_code) {
       "Input lines: {\"gains\": {\"kp_x\": 1.2, ...}, \"id\": ...} naming every free gain, or an array of "
       "the free gains in the job's order (see --space); values in the gains' units, within the job's bounds.\n"
       "Output lines: {\"line\", \"id\", \"cost\", \"gains\", \"cases\": [{\"label\", \"scenario\", \"cost\", "
-      "\"diverged\", \"failed\", \"simulated\", \"infeasible_fraction\", \"peak_current\", \"peak_tilt\"}]}.\n"
+      "\"diverged\", \"failed\", \"simulated\", \"infeasible_fraction\", \"peak_current\", \"peak_tilt\"}]}; "
+      "a Pareto job's lines also carry \"objectives\" {term: value}, \"violation\" and \"feasible\" after \"cost\".\n"
       "Works as a pipe: every --chunk vectors (or at the end of input) are evaluated and answered before "
       "more input is read. A bad line: \"<input>:<line>: ...\", exit 2, nothing of its chunk written "
       "(answers to earlier chunks stand).");

@@ -1,0 +1,170 @@
+#include "tuner/benchmark/pareto_benchmark.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "tuner/pareto/nsga2.hpp"
+
+namespace quadtune {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+ParetoRunFile sample_run(const std::string& problem, const std::string& method, long budget, std::uint64_t seed,
+                         std::vector<std::vector<double>> front) {
+  ParetoRunFile r;
+  r.problem = problem;
+  r.method = method;
+  r.budget = budget;
+  r.seed = seed;
+  r.population = 72;
+  r.evaluations = 72 * (budget / 72);
+  r.objectives = {"f1", "f2"};
+  r.front = std::move(front);
+  r.wall_s = 0.25;
+  return r;
+}
+
+TEST(ParetoRunFile, RoundTripsThroughItsFileUnderTheDocumentedName) {
+  const TempDir dir("pareto-bench");
+  const ParetoRunFile r = sample_run("zdt1", "nsga2", 1000, 3, {{0.0, 1.0}, {0.25, 0.5}});
+  const fs::path file = pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 3);
+  EXPECT_EQ(file, dir.path() / "runs" / "zdt1-b1000" / "nsga2-seed3.json");
+  write_pareto_run_file(file, r);
+  EXPECT_FALSE(fs::exists(file.string() + ".tmp")) << "the temporary file is renamed, not left";
+  const auto back = read_pareto_run_file(file);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->problem, "zdt1");
+  EXPECT_EQ(back->method, "nsga2");
+  EXPECT_EQ(back->budget, 1000);
+  EXPECT_EQ(back->seed, 3u);
+  EXPECT_EQ(back->population, 72);
+  EXPECT_EQ(back->evaluations, 936);
+  EXPECT_EQ(back->objectives, r.objectives);
+  EXPECT_EQ(back->front, r.front);
+  std::ifstream in(file);
+  EXPECT_EQ(nlohmann::json::parse(in)["schema"], "quadtune-pareto-run/1");
+}
+
+TEST(ParetoRunFile, AHalfWrittenOrForeignFileDoesNotCount) {
+  const TempDir dir("pareto-bench");
+  const fs::path file = dir / "cut.json";
+  const std::string whole = pareto_run_to_json(sample_run("zdt1", "nsga2", 1000, 1, {{0.0, 1.0}})).dump();
+  std::ofstream(file) << whole.substr(0, whole.size() / 2);
+  EXPECT_FALSE(read_pareto_run_file(file)) << "a file cut short is not a run";
+  std::ofstream(file, std::ios::trunc) << R"({"schema": "quadtune-pareto-run/0"})";
+  EXPECT_FALSE(read_pareto_run_file(file));
+  EXPECT_FALSE(read_pareto_run_file(dir / "missing.json"));
+  nlohmann::json bad = pareto_run_to_json(sample_run("zdt1", "nsga2", 1000, 1, {{0.0, 1.0}}));
+  bad["front"] = {{0.0, 1.0, 2.0}};
+  EXPECT_THROW((void)pareto_run_from_json(bad), std::runtime_error);
+}
+
+TEST(ParetoBenchmark, ReadsFinishedRunsBackAndRerunsOnlyTheMissingOrBrokenOnes) {
+  const TempDir dir("pareto-bench");
+  ParetoBenchmarkOptions o;
+  o.problems = {"zdt1", "dtlz2"};
+  o.budgets = {150, 80};  // zdt1: 2 generations of 72; dtlz2: 4 and 2 generations of 36
+  o.seeds = 2;
+  o.out = dir.path();
+  int ran = 0, read = 0;
+  o.on_run = [&](const ParetoRunFile& r) { (r.from_cache ? read : ran) += 1; };
+  const std::vector<ParetoRunFile> first = run_pareto_benchmark(o);
+  ASSERT_EQ(first.size(), 8u);
+  EXPECT_EQ(ran, 8);
+  EXPECT_EQ(read, 0);
+  EXPECT_EQ(first[0].population, nsga2_default_population(30));
+  EXPECT_EQ(first[0].evaluations, 144) << "N floor(budget / N): a generation that would exceed it is not started";
+  for (const auto& r : first) EXPECT_FALSE(r.front.empty());
+
+  ran = read = 0;
+  const std::vector<ParetoRunFile> again = run_pareto_benchmark(o);
+  EXPECT_EQ(ran, 0) << "every run has its file";
+  EXPECT_EQ(read, 8);
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(again[i].front, first[i].front);
+
+  // One file removed, one cut short (as by a kill without the rename): those two run again, to
+  // the same fronts (each run a function of its seed).
+  fs::remove(pareto_run_path(dir.path(), "zdt1", 150, "nsga2", 2));
+  const fs::path cut = pareto_run_path(dir.path(), "dtlz2", 80, "nsga2", 1);
+  fs::resize_file(cut, fs::file_size(cut) / 2);
+  ran = read = 0;
+  const std::vector<ParetoRunFile> third = run_pareto_benchmark(o);
+  EXPECT_EQ(ran, 2);
+  EXPECT_EQ(read, 6);
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(third[i].front, first[i].front) << i;
+}
+
+TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {
+  ParetoBenchmarkOptions o;
+  o.out = "x";
+  o.problems = {"zdt9"};
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(*o.validate(), "--problems: \"zdt9\" is not a problem; expected zdt1, zdt2, zdt3, dtlz2, pc-p2p, sc-helix");
+  o.problems = {"zdt1"};
+  o.budgets = {4};
+  EXPECT_EQ(*o.validate(), "--budgets: 4 is below the smallest population (8)");
+  o.budgets = {50};
+  EXPECT_FALSE(o.validate());
+  EXPECT_THROW((void)run_pareto_benchmark(o), std::invalid_argument) << "50 is below zdt1's population of 72";
+}
+
+TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
+  const TempDir dir("pareto-bench");
+  // Nadir over every front of zdt1: (1, 2) -> reference (1.1, 2.2).
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 1),
+                        sample_run("zdt1", "nsga2", 1000, 1, {{0.0, 1.0}, {0.5, 0.5}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 2),
+                        sample_run("zdt1", "nsga2", 1000, 2, {{1.0, 0.0}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
+                        sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}}));
+  std::ofstream(dir / "runs" / "zdt1-b1000" / "nsga2-seed3.json.tmp") << "{";  // a run in flight
+  std::ofstream(dir / "runs" / "zdt1-b1000" / "optuna-tpe.skipped.json")
+      << R"({"problem": "zdt1", "method": "optuna-tpe", "budget": 1000, "reason": "0.5 s per trial"})";
+
+  std::vector<std::string> ignored;
+  const ParetoScores s = score_pareto_runs(dir.path(), &ignored);
+  EXPECT_TRUE(ignored.empty());
+  ASSERT_EQ(s.problems.size(), 1u);
+  const ParetoProblemScores& p = s.problems[0];
+  EXPECT_EQ(p.nadir, (std::vector<double>{1.0, 2.0}));
+  EXPECT_DOUBLE_EQ(p.reference[0], 1.1);
+  EXPECT_DOUBLE_EQ(p.reference[1], 2.2);
+  ASSERT_EQ(p.budgets.size(), 1u);
+  const auto& row = p.budgets[0].second;
+  ASSERT_EQ(row.size(), 2u);
+  EXPECT_EQ(row[0].method, "nsga2");
+  // Seed 1: 1.1 * 1.2 (the strip of (0, 1)) + 0.6 * 0.5 (what (0.5, 0.5) adds below it) = 1.62;
+  // seed 2: 0.1 * 2.2 = 0.22.
+  ASSERT_EQ(row[0].hypervolumes.size(), 2u);
+  EXPECT_NEAR(row[0].hypervolumes[0], 1.62, 1e-12);
+  EXPECT_NEAR(row[0].hypervolumes[1], 0.22, 1e-12);
+  EXPECT_NEAR(row[0].median, 0.92, 1e-12);
+  EXPECT_EQ(row[1].method, "pagmo-nsga2");
+  EXPECT_NEAR(row[1].median, 1.1 * 0.2, 1e-12);
+  ASSERT_EQ(s.skipped.size(), 1u);
+
+  const std::string md = pareto_report_markdown(s, "a machine", "quadtune bench-pareto");
+  EXPECT_NE(md.find("| zdt1 | 1000 | 0.92 | pagmo NSGA-II median 0.22 | **MET** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("reference point (1.1, 2.2)"), std::string::npos) << md;
+  EXPECT_NE(md.find("zdt1, Optuna TPE, budget 1000: 0.5 s per trial"), std::string::npos) << md;
+  EXPECT_NE(md.find("a machine"), std::string::npos);
+  EXPECT_EQ(pareto_scores_to_json(s)["problems"][0]["budgets"][0]["target"]["verdict"], "MET");
+}
+
+TEST(ParetoScores, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
+  EXPECT_EQ(median_of({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(median_of({4.0, 1.0, 2.0, 3.0}), 2.5);
+  EXPECT_THROW((void)median_of(std::vector<double>{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadtune
