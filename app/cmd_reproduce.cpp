@@ -33,6 +33,8 @@ struct ReproduceFlags {
   long robust_evaluations = 3015;
   std::size_t robust_draws = 8;
   std::vector<std::string> robust_profiles = {"paper"};
+  bool pareto = false;
+  long pareto_evaluations = StudyOptions{}.pareto_evaluations;
   std::string simd;
   std::string state;  ///< a job store's state directory to register the report in ("" = none)
   MpiFlags mpi;
@@ -46,6 +48,9 @@ std::string budget_flags(const ReproduceFlags& f) {
   if (f.seed != 1) s += " --seed " + std::to_string(f.seed);
   if (f.seeds != 1) s += " --seeds " + std::to_string(f.seeds);
   if (f.no_auto) s += " --no-auto";
+  if (f.pareto) s += " --pareto";
+  if (f.pareto_evaluations != StudyOptions{}.pareto_evaluations)
+    s += " --pareto-evaluations " + std::to_string(f.pareto_evaluations);
   if (f.no_robust) return s + " --no-robust";
   if (f.validation_runs != 1000) s += " --validation-runs " + std::to_string(f.validation_runs);
   if (f.robust_evaluations != 3015) s += " --robust-evaluations " + std::to_string(f.robust_evaluations);
@@ -75,6 +80,8 @@ int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, Validation
   o.robust_evaluations = f.robust_evaluations;
   o.robust_draws = f.robust_draws;
   o.robust_profiles = f.robust_profiles;
+  o.pareto = f.pareto;
+  o.pareto_evaluations = f.pareto_evaluations;
   if (auto e = o.validate()) throw UsageError(e->substr(e->find('.') + 1).insert(0, "--"));
   o.should_stop = [] { return stop_requested(); };
   ProgressPrinter progress("  ");
@@ -90,6 +97,7 @@ int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, Validation
                                  " evaluations per robust tuning and " +
                                  std::to_string(o.effective_validation_runs()) + " held-out runs"
                            : std::string())
+              << (o.pareto ? ", two NSGA-II populations per Pareto job" : "")
               << "; the figures show the method, not the study's results\n";
   StudyResult r;
   try {
@@ -115,6 +123,9 @@ int reproduce_on(const ReproduceFlags& f, SimulationBackend* backend, Validation
   if (!r.validations.empty())
     std::cout << "  held-out " << f.out << "/validation/ (" << r.validations.size()
               << " validations, tables/fragility.md)\n";
+  if (!r.pareto.empty())
+    std::cout << "  fronts   " << f.out << "/pareto/ (" << r.pareto.size()
+              << " Pareto runs, front-<task>-<plant>.svg, fronts.md)\n";
   if (!f.state.empty()) {
     // The dashboard serves a report by this id only, so its URL never names a file.
     const std::filesystem::path report = std::filesystem::absolute(f.out) / "report.html";
@@ -156,7 +167,10 @@ CommandRegistrar register_reproduce(50, [](Command& root, int& exit_code) {
       "fraction side by side. --seeds K repeats TG and TG-R with K optimizer seeds; each verdict "
       "then reads \"holds in k of K\". An interrupted study continues with --resume and the same "
       "flags; finished tunings and validations are read back, so the outputs equal an "
-      "uninterrupted run's. See docs/reproduce.md.");
+      "uninterrupted run's. --pareto adds, per controller and task of the paper profile, the front "
+      "of tracking against above-hover electrical power (NSGA-II) on the nominal plant and on "
+      "TG-R's robust set, in OUT/pareto/, and says in findings.md which controller dominates where. "
+      "See docs/reproduce.md.");
   cmd->add_flag("--quick", f->quick, "small budgets (6 generations, 195 evaluations per tuning; TG-R 15 evaluations, 30 held-out runs): minutes, not a night");
   cmd->add_option("--out", f->out, "output directory")->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (default: all cores)");
@@ -188,6 +202,12 @@ CommandRegistrar register_reproduce(50, [](Command& root, int& exit_code) {
   cmd->add_option("--robust-profiles", f->robust_profiles,
                   "profiles with a robust part, comma-separated (paper, default)")
       ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_flag("--pareto", f->pareto,
+                "add the power-tracking fronts: a Pareto job (tracking vs above-hover electrical power, "
+                "NSGA-II) per controller and task, nominal and on TG-R's robust set, in OUT/pareto/");
+  cmd->add_option("--pareto-evaluations", f->pareto_evaluations,
+                  "evaluations per Pareto job (full study; --quick uses two NSGA-II populations)")
       ->capture_default_str();
   add_mpi_flags(cmd, &f->mpi);
   cmd->callback([f, &exit_code] { exit_code = run_reproduce(*f); });

@@ -9,10 +9,13 @@
 #include <tbb/task_arena.h>
 
 #include "study/study_jobs.hpp"
+#include "study/study_pareto.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
+#include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/run_directory.hpp"
 #include "tuner/jobs/run_history.hpp"
+#include "tuner/pareto/nsga2.hpp"
 #include "tuner/robust/validation.hpp"
 
 namespace quadtune {
@@ -38,7 +41,29 @@ std::optional<std::string> StudyOptions::validate() const {
   for (const std::string& p : robust_profiles)
     if (p != "paper" && p != "default")
       return "reproduce.robust-profiles = " + p + ": expected paper or default";
+  if (pareto) {
+    // Every Pareto job must afford NSGA-II's initial population (the job reader refuses less):
+    // the largest of the selected controllers' decides.
+    long population = 0;
+    ControllerKind largest = ControllerKind::PC;
+    for (ControllerKind c : kAllControllerKinds) {
+      if (!controllers.empty() && std::find(controllers.begin(), controllers.end(), c) == controllers.end()) continue;
+      const long n = nsga2_default_population(static_cast<int>(gain_names(c).size()));
+      if (n > population) population = n, largest = c;
+    }
+    if (pareto_evaluations < population)
+      return "reproduce.pareto-evaluations = " + std::to_string(pareto_evaluations) +
+             ": below NSGA-II's initial population of " + std::to_string(population) + " points (" +
+             std::string(controller_kind_label(largest)) + "'s " + std::to_string(gain_names(largest).size()) +
+             " gains); expected at least " + std::to_string(population);
+  }
   return std::nullopt;
+}
+
+long StudyOptions::effective_pareto_evaluations(ControllerKind c) const {
+  if (!quick) return pareto_evaluations;
+  const long population = nsga2_default_population(static_cast<int>(gain_names(c).size()));
+  return std::max(population, std::min(pareto_evaluations, 2 * population));
 }
 
 namespace {
@@ -179,12 +204,45 @@ std::vector<StudySlot> study_slots(const StudyOptions& o) {
   return out;
 }
 
+/// The --pareto part's slots: every selected controller and task of the paper profile (the
+/// reproduction proper) at its place in the whole study, whatever `profiles` selects, so that
+/// its robust set is TG-R's of the paper profile.
+std::vector<StudySlot> pareto_slots(const StudyOptions& o) {
+  std::vector<StudySlot> out;
+  int index = 0;
+  for (ControllerKind c : kAllControllerKinds)
+    for (TaskKind t : {TaskKind::P2P, TaskKind::Helix}) {
+      ++index;
+      if (selected(o.controllers, c) && selected(o.tasks, t)) out.push_back({"paper", c, t, index});
+    }
+  return out;
+}
+
+/// The Pareto jobs' seeds: apart from every other tuning's (TG's are seed * 1000 + 1..16, TG-R's
+/// + 500, the draws' + 200..232), one per slot and plant.
+std::uint64_t pareto_seed(const StudyOptions& o, int index, bool robust) {
+  return o.seed * 1000 + 700 + 2 * static_cast<std::uint64_t>(index) + (robust ? 1 : 0);
+}
+
 /// Writes (or checks) a job file; throws TuneRefused when a different one is there.
 void ensure_job_file(const fs::path& job_file, const std::string& text) {
   if (!fs::exists(job_file)) write_file_atomically(job_file, text);
   if (read_text(job_file) != text)
     throw TuneRefused(job_file.string() + " differs from what this study would write " +
                       "(another --quick, --seed, budget or version?); use a new --out");
+}
+
+/// How the study runs one of its jobs into `run_dir`.
+TuneOptions study_tune_options(const StudyOptions& o, const fs::path& run_dir, bool resume) {
+  TuneOptions to;
+  to.threads = o.threads;
+  to.resume = resume;
+  to.out = run_dir;
+  to.should_stop = o.should_stop;
+  to.on_progress = o.on_progress;
+  to.backend = o.backend;
+  to.validation_executor = o.validation_executor;
+  return to;
 }
 
 /// Runs (or resumes, or reads back) one tuning; false when it was interrupted.
@@ -195,15 +253,7 @@ bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::str
     const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
     if (o.on_status) o.on_status((resume ? "resuming " : "") + what);
     const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
-    TuneOptions to;
-    to.threads = o.threads;
-    to.resume = resume;
-    to.out = run_dir;
-    to.should_stop = o.should_stop;
-    to.on_progress = o.on_progress;
-    to.backend = o.backend;
-    to.validation_executor = o.validation_executor;
-    const TuneResult tr = run_tuning_job(job, text, to);
+    const TuneResult tr = run_tuning_job(job, text, study_tune_options(o, run_dir, resume));
     if (tr.interrupted) return false;
   }
   const std::string profile = rec.profile, set = rec.gain_set;
@@ -432,6 +482,49 @@ StudyResult run_study(const StudyOptions& o) {
       v.repeat = p.repeat;
       res.validations.push_back(std::move(v));
     }
+  }
+
+  // The fronts: one Pareto job per slot and plant, run (or resumed by replay, or read back from
+  // its finished folder) like the tunings.
+  if (o.pareto) {
+    const auto tp = std::chrono::steady_clock::now();
+    const std::vector<StudySlot> pslots = pareto_slots(o);
+    const int ptotal = 2 * static_cast<int>(pslots.size());
+    int pstep = 0;
+    for (const StudySlot& s : pslots)
+      for (const bool robust : {false, true}) {
+        const std::string plant = robust ? "robust" : "nominal";
+        const std::string name = pareto_run_name(s.controller, s.task, plant);
+        const fs::path job_file = out / "jobs" / ("pareto-" + name + ".toml");
+        const fs::path run_dir = out / "pareto" / name;
+        const std::string text = study_pareto_job_text(
+            o, {s.profile, s.controller, s.task, "pareto-" + name, pareto_seed(o, s.index, robust), 1, untuned_of(s.controller)},
+            robust, draws_seed(o, s.index), o.effective_pareto_evaluations(s.controller));
+        ensure_job_file(job_file, text);
+        ++pstep;
+        if (!fs::exists(run_dir / "best.json")) {
+          const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
+          if (o.on_status)
+            o.on_status(std::string(resume ? "resuming " : "") + "[pareto " + std::to_string(pstep) + "/" +
+                        std::to_string(ptotal) + "] front of " + std::string(controller_kind_label(s.controller)) +
+                        " on " + std::string(task_kind_name(s.task)) + "-T, " + (robust ? "robust set" : "nominal plant") + " (" +
+                        std::to_string(o.effective_pareto_evaluations(s.controller)) + " evaluations)");
+          const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
+          fs::create_directories(run_dir.parent_path());
+          const ParetoTuneResult pr = run_pareto_job(job, text, study_tune_options(o, run_dir, resume));
+          if (pr.interrupted) {
+            res.pareto_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+            return stopped();
+          }
+        }
+        ParetoFrontRecord rec = read_pareto_front(run_dir);
+        rec.controller = s.controller;
+        rec.task = s.task;
+        rec.plant = plant;
+        rec.job_file = job_file;
+        res.pareto.push_back(std::move(rec));
+      }
+    res.pareto_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
   }
 
   // The cases: independent runs, evaluated in parallel and stored by index.

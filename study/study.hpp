@@ -16,6 +16,11 @@
 // gains, each written to DIR/validation/ and read back on resume. With seeds = K > 1 the TG
 // and TG-R tunings are repeated with K optimizer seeds, and every verdict counts the seeds it
 // holds in.
+//
+// The fronts (off unless StudyOptions::pareto; docs/reproduce.md#the-powertracking-fronts): per
+// controller and task of the paper profile, a Pareto job of tracking against the above-hover
+// electrical power (NSGA-II) on TG's problem and on TG-R's, its run folder DIR/pareto/<name>/.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <algorithm>
@@ -53,6 +58,10 @@ struct StudyOptions {
   /// the same seeds K: the comparison of the paper's optimizer with quadtune's default
   /// (tables/auto_vs_csa; docs/reproduce.md#cuckoo-search-against-auto).
   bool compare_auto = true;
+  /// The power-tracking fronts: a Pareto job per controller and task of the paper profile, on
+  /// the nominal plant and on TG-R's robust set (docs/reproduce.md#the-powertracking-fronts).
+  bool pareto = false;
+  long pareto_evaluations = 2000;      ///< per Pareto job (full study); quick: 2 populations
   // Subsets, for tests and partial studies: empty = all. A selected tuning has the optimizer
   // seed it has in the whole study.
   std::vector<std::string> profiles;
@@ -70,6 +79,9 @@ struct StudyOptions {
   long effective_generations() const { return quick ? 6 : generations; }
   long effective_robust_evaluations() const { return quick ? std::min(15L, robust_evaluations) : robust_evaluations; }
   long effective_validation_runs() const { return quick ? std::min(30L, validation_runs) : validation_runs; }
+  /// Evaluations of a Pareto job of controller `c`: pareto_evaluations, or with quick an initial
+  /// population and one generation of NSGA-II's default population for c's gains.
+  long effective_pareto_evaluations(ControllerKind c) const;
 };
 
 /// A time series thinned for plots (every `stride`-th grid sample).
@@ -128,6 +140,19 @@ struct ValidationRecord {
   std::filesystem::path dir;         ///< holds validation.json and validation.html
 };
 
+/// One front of the --pareto part, as read back from its run's front.json: the points are
+/// (tracking [m s], above-hover electrical power [W]), non-dominated, sorted by tracking.
+struct ParetoFrontRecord {
+  ControllerKind controller = ControllerKind::PC;
+  TaskKind task = TaskKind::P2P;
+  std::string plant;                              ///< "nominal" (TG's problem) | "robust" (TG-R's)
+  std::vector<std::array<double, 2>> points;      ///< empty when no point was feasible
+  std::optional<std::array<double, 2>> untuned;   ///< the untuned gains' objectives, when feasible
+  std::optional<std::size_t> knee;                ///< the run's knee (docs/pareto.md#the-knee)
+  long evaluations = 0;
+  std::filesystem::path job_file, run_dir;
+};
+
 struct ReferenceCurve {
   TaskKind task = TaskKind::P2P;
   std::vector<double> t, x, y, z;
@@ -143,6 +168,8 @@ struct StudyResult {
   std::vector<TuningRecord> robust;         ///< TG-R, seeds 1..K
   std::vector<TuningRecord> auto_tunings;   ///< TG-A, seeds 1..K (empty without compare_auto)
   std::vector<ValidationRecord> validations;
+  std::vector<ParetoFrontRecord> pareto;    ///< with StudyOptions::pareto: controller, task, plant
+  double pareto_wall_s = 0.0;               ///< this session's time in the Pareto part
   double wall_s = 0.0;        ///< this session's
   double total_wall_s = 0.0;  ///< every session's of this study (DIR/sessions.json)
   int sessions = 1;           ///< how many sessions ran it: the first and each --resume

@@ -83,8 +83,12 @@ std::string study_auto_job_text(const StudyOptions& o, const StudyJob& job, long
                         kRerun + "\nThe study scores every gain set on its own cases; no per-tuning validation.");
 }
 
-std::string study_robust_job_text(const StudyOptions& o, const StudyJob& job, std::uint64_t draws_seed) {
-  using namespace study_jobs_detail;
+namespace study_jobs_detail {
+
+/// TG-R's job without its comment: TG's with the perturbed scenario crossed with the study's
+/// uncertainty set, the CVaR of the worst quarter, Theorem 1 for PC; `theorem1` gets the
+/// comment line that says so (empty for the other controllers).
+JobSpec robust_spec(const StudyOptions& o, const StudyJob& job, std::uint64_t draws_seed, std::string& theorem1) {
   JobSpec j = tg_spec(o, job);
   const Scenario base = j.scenarios.front().scenario;
   Scenario perturbed = base;
@@ -118,7 +122,7 @@ std::string study_robust_job_text(const StudyOptions& o, const StudyJob& job, st
 
   j.aggregate.kind = AggregateKind::CVaR;
   j.aggregate.alpha = 0.75;
-  std::string theorem1;
+  theorem1.clear();
   if (job.controller == ControllerKind::PC) {
     j.constraints.theorem1 = true;
     j.constraints.theorem1_mass_range = false;
@@ -127,12 +131,48 @@ std::string study_robust_job_text(const StudyOptions& o, const StudyJob& job, st
   j.budget = StopCriteria{};
   j.budget.max_evaluations = o.effective_robust_evaluations();
   j.validation.seed = draws_seed + 1;
+  return j;
+}
+
+}  // namespace study_jobs_detail
+
+std::string study_robust_job_text(const StudyOptions& o, const StudyJob& job, std::uint64_t draws_seed) {
+  using namespace study_jobs_detail;
+  std::string theorem1;
+  const JobSpec j = robust_spec(o, job, draws_seed, theorem1);
   return text_of(j, "quadtune reproduce: robust tuning (TG-R) of " + what_of(o, job) + ".\n" +
                         "The paper's perturbed plant crossed with " + std::to_string(o.robust_draws) +
                         " draws of the true vehicle and a wind (docs/reproduce.md#robustness).\n" + kRerun +
                         theorem1 +
                         "\nThe study validates every gain set on the same held-out draw ([validation] seed); "
                         "none here.");
+}
+
+std::string study_pareto_job_text(const StudyOptions& o, const StudyJob& job, bool robust, std::uint64_t draws_seed,
+                                  long evaluations) {
+  using namespace study_jobs_detail;
+  std::string theorem1;
+  JobSpec j = robust ? robust_spec(o, job, draws_seed, theorem1) : tg_spec(o, job);
+  // The hover power every gain set pays would otherwise be most of the electrical objective
+  // and flatten the front (docs/pareto.md).
+  for (JobScenario& s : j.scenarios) s.scenario.cost.electrical = ElectricalTerm::AboveHover;
+  j.aggregate.mode = ObjectiveMode::Pareto;
+  j.aggregate.objectives = {ObjectiveTerm::Tracking, ObjectiveTerm::Electrical};
+  j.algorithm = "nsga2";
+  j.optimizer = OptimizerOptions{};
+  j.optimizer.seed = j.seed;
+  j.optimizer.dim = j.space.dim();
+  j.budget = StopCriteria{};
+  j.budget.max_evaluations = evaluations;
+  j.validation = ValidationOptions{};
+  j.validation.runs = 0;
+  const std::string problem =
+      robust ? "TG-R's problem: the paper's perturbed plant crossed with " + std::to_string(o.robust_draws) +
+                   " draws of the true vehicle and a wind, the CVaR of each objective over them" + theorem1
+             : std::string("TG's problem: the nominal plant");
+  return text_of(j, "quadtune reproduce --pareto: the front of tracking against above-hover electrical power of " +
+                        what_of(o, job) + ".\n" + problem + " (docs/reproduce.md#the-powertracking-fronts).\n" +
+                        kRerun + "\nNo per-run validation: the study compares the fronts.");
 }
 
 }  // namespace quadtune

@@ -1,6 +1,7 @@
 #pragma once
 // The study's tuning jobs as job files a user can rerun alone (DIR/jobs/*.toml): TG, the
-// paper's method; TG-A, TG's job by `auto`; TG-R, the robust tuning (docs/reproduce.md). Each
+// paper's method; TG-A, TG's job by `auto`; TG-R, the robust tuning; with --pareto, the fronts'
+// Pareto jobs on TG's and TG-R's problems (docs/reproduce.md). Each
 // is a JobSpec built here and written by the job writer (tuner/jobs/job_writer.hpp), with a
 // comment on top that says what it is; the names and seeds are the study's (study/study.cpp).
 #include <cstdint>
@@ -40,5 +41,13 @@ struct StudyJob {
 /// every gain set of this controller and task is validated on (by the study, not the job).
 [[nodiscard]] std::string study_robust_job_text(const StudyOptions& o, const StudyJob& job,
                                                 std::uint64_t draws_seed);
+
+/// The --pareto part's job (docs/reproduce.md#the-powertracking-fronts): TG's problem (nominal
+/// plant, `robust` false) or TG-R's (its uncertainty set from `draws_seed`, its CVaR, Theorem 1
+/// for PC as a constraint), with objectives tracking and the above-hover electrical power
+/// ([cost] electrical = "above_hover") instead of L, NSGA-II with its default population for
+/// `evaluations`; no validation.
+[[nodiscard]] std::string study_pareto_job_text(const StudyOptions& o, const StudyJob& job, bool robust,
+                                                std::uint64_t draws_seed, long evaluations);
 
 }  // namespace quadtune

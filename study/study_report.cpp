@@ -9,6 +9,7 @@
 #include "study/study_findings.hpp"
 #include "study/study_index.hpp"
 #include "study/study_robust.hpp"
+#include "study/study_pareto.hpp"
 #include "study/study_tables.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 
@@ -221,7 +222,9 @@ void write_study_outputs(const StudyResult& r) {
   std::string auto_md;
   if (const std::string summary = auto_comparison_summary(r); !summary.empty())
     auto_md = "\n## Cuckoo search against auto\n\n" + summary + "\n";
-  write_text(out / "findings.md", findings_markdown(findings, r) + robust_findings_markdown(robust, r) + auto_md);
+  write_pareto_outputs(r);
+  write_text(out / "findings.md",
+             findings_markdown(findings, r) + robust_findings_markdown(robust, r) + auto_md + pareto_findings_markdown(r));
   // Last: a complete report.html means every other file is in place.
   write_text(out / "report.html", render_report(ix, tables, figures, findings, robust));
 }
