@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/null_sink.h>
 
@@ -27,6 +28,21 @@ std::shared_ptr<spdlog::logger> make_run_log(const RunDirectory& dir, bool to_fi
   }
   log->flush_on(spdlog::level::info);
   return log;
+}
+
+TuneProgress progress_after(long batch, long generation, long evaluations, long planned,
+                            const ReplayObjective& replay, const LoggedObjective& logged, const StopCriteria& budget) {
+  TuneProgress p;
+  p.batch = batch;
+  p.generation = generation;
+  p.evaluations = evaluations;
+  p.planned_evaluations = planned;
+  p.elapsed_s = replay.last_elapsed();
+  p.replaying = replay.last_replayed();
+  p.evals_per_s = logged.rate();
+  if (planned > 0 && p.evals_per_s > 0) p.eta_s = (planned - evaluations) / p.evals_per_s;
+  else if (budget.wall_seconds > 0) p.eta_s = std::max(0.0, budget.wall_seconds - p.elapsed_s);
+  return p;
 }
 
 }  // namespace quadtune

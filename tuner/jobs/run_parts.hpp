@@ -6,9 +6,12 @@
 #include <Eigen/Core>
 #include <spdlog/logger.h>
 
+#include "tuner/evaluation/logged_objective.hpp"
+#include "tuner/evaluation/replay_objective.hpp"
 #include "tuner/evaluation/simulation_backend.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/jobs/run_directory.hpp"
+#include "tuner/jobs/tune_run.hpp"
 
 namespace quadtune {
 
@@ -34,5 +37,12 @@ class LentBackend final : public SimulationBackend {
 
 /// tune.log in the run's folder (or nowhere), flushed at every info line.
 [[nodiscard]] std::shared_ptr<spdlog::logger> make_run_log(const RunDirectory& dir, bool to_file);
+
+/// The progress report after the run's `batch`-th record: the counts given, the clock and
+/// replay state from `replay`, the live rate from `logged`, and the ETA from the planned
+/// evaluations (or what is left of a wall-clock budget). The caller adds its score.
+[[nodiscard]] TuneProgress progress_after(long batch, long generation, long evaluations, long planned,
+                                          const ReplayObjective& replay, const LoggedObjective& logged,
+                                          const StopCriteria& budget);
 
 }  // namespace quadtune

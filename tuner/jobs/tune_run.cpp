@@ -206,18 +206,9 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     if (!replay.last_replayed() && batch % job.checkpoint_every == 0)
       elog.checkpoint({{"job", job.name}, {"status", "running"}});
     if (o.on_progress) {
-      TuneProgress p;
-      p.batch = batch;
-      p.generation = rec.generation;
-      p.evaluations = rec.evaluations;
-      p.planned_evaluations = planned;
+      TuneProgress p = progress_after(batch, rec.generation, rec.evaluations, planned, replay, logged, job.budget);
       p.best = rec.best;
-      p.elapsed_s = replay.last_elapsed();
-      p.replaying = replay.last_replayed();
       if (batch == 1) p.outside_lanes = std::move(outside);
-      p.evals_per_s = logged.rate();
-      if (planned > 0 && p.evals_per_s > 0) p.eta_s = (planned - rec.evaluations) / p.evals_per_s;
-      else if (job.budget.wall_seconds > 0) p.eta_s = std::max(0.0, job.budget.wall_seconds - p.elapsed_s);
       o.on_progress(p);
     }
   };
