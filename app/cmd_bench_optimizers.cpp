@@ -232,6 +232,12 @@ std::vector<std::string> suite_verdicts(const SuiteResult& s) {
                   " evaluations: auto's median gap over the problems " + fmt(mine) + " W, the best other (" +
                   best_alg + ") " + fmt(best) + " W; auto outside the best single algorithm's spread (its q75) on " +
                   (outside.empty() ? std::string("no problem") : join(outside)));
+    // Issue 28: by the clock, auto is to be no worse than CMA-ES, the method that fills the lanes.
+    const double cma_t = s.median_gap(b, "cmaes", true), mine_t = s.median_gap(b, "auto", true);
+    if (std::isfinite(cma_t))
+      out.push_back(std::string(mine_t <= cma_t ? "MET" : "NOT MET") + " at " + std::to_string(b) +
+                    " evaluations' equal wall time: auto's median gap over the problems " + fmt(mine_t) +
+                    " W against CMA-ES's " + fmt(cma_t) + " W (target: at most CMA-ES's)");
     if (b == 300 || b == 1500) {
       const double csa = s.median_gap(b, "csa");
       if (std::isfinite(csa))
@@ -461,7 +467,8 @@ const CommandRegistrar register_bench_optimizers(85, [](Command& root, int& exit
   sub->add_option("--seeds", o.seeds, "runs per algorithm (seeds 1..K)")->capture_default_str();
   sub->add_option("--algorithms", args->algorithms,
                   "comma-separated (default: csa and every NLopt algorithm but LN_NEWUOA_BOUND, "
-                  "which can hang in NLopt)");
+                  "which can hang in NLopt); an algorithm may carry [optimizer] keys, "
+                  "name/key=value/...: auto/batch=1, cmaes/sigma0=0.05/restarts=none");
   sub->add_option("--gains", args->gains,
                   "base gain set g0 of a tuning problem (default: data/gains/untuned/<controller>.json, else paper)");
   sub->add_option("--suite", args->suite,

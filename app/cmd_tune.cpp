@@ -23,6 +23,7 @@
 #include "tuner/evaluation/lane_coverage.hpp"
 #include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/jobs/pareto_run.hpp"
+#include "tuner/jobs/run_parts.hpp"
 #include "tuner/jobs/tune_run.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
 #include "tuner/robust/validation_verdict.hpp"
@@ -55,11 +56,11 @@ std::string duration_text(double s) {
 int run_dry(const TuneFlags& f, const JobSpec& job) {
   TuningObjective objective(job, f.threads);
   const long cases = static_cast<long>(objective.case_set().size());
-  const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
+  const OptimizerOptions options = optimizer_options_for(job, objective.case_set().size());
+  const long planned = planned_evaluations(job.algorithm, options, job.budget);
   // The phases of the run, each with the batch size that bounds its parallelism: one for every
-  // algorithm but auto (docs/optimizers.md#auto), whose local phase evaluates one point at a time.
-  const std::vector<OptimizerPhase> phases =
-      planned_phases(job.algorithm, job.optimizer, job.space.dim(), job.budget);
+  // algorithm but auto (docs/optimizers.md#auto), a local phase and a global one.
+  const std::vector<OptimizerPhase> phases = planned_phases(job.algorithm, options, job.space.dim(), job.budget);
   // Points per batch of the first phase (auto: its local phase; its CMA-ES phase is in the plan).
   const long batch = phases.front().batch;
   // The base gains, in the order of the job's free gains.
@@ -181,12 +182,7 @@ int report_pareto(const TuneFlags& f, const JobSpec& job, const ParetoTuneResult
               << (f.out.empty() ? "" : " --out " + f.out) << "\n";
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
   }
-  OptimizerResult counts;
-  counts.evaluations = r.optimizer.evaluations;
-  counts.generations = r.optimizer.generations;
-  counts.reason = r.optimizer.reason;
-  counts.message = r.optimizer.message;
-  std::cout << "quadtune tune: " << job.name << " finished: " << stop_reason_sentence(counts, job.budget) << "\n";
+  std::cout << "quadtune tune: " << job.name << " finished: " << stop_reason_sentence(r.optimizer, job.budget) << "\n";
   if (r.validation) {
     std::cout << "  validation  of the knee point against the base gains:\n";
     for (const std::string& l : verdict_lines(r.validation->verdict, "              ", std::string(14, ' '), "  "))

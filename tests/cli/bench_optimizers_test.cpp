@@ -54,7 +54,7 @@ TEST(OptimizerBenchmarkOptions, RejectsABudgetBelowOneCuckooPopulation) {
   o.algorithms = {"csa"};
   o.budget = 10;
   EXPECT_EQ(o.validate().value(),
-            "budget = 10: cuckoo search needs at least one population (15 nests)");
+            "algorithms: csa: budget.max_evaluations = 10: below one population of 15 nests");
 }
 
 TEST(OptimizerBenchmark, EvaluationsToReachAreThoseOfTheFirstImprovementAtOrBelowTheTarget) {
@@ -203,7 +203,7 @@ TEST(OptimizerBenchmark, TheDeterministicAlgorithmsGiveTheSameRunAtEverySeed) {
     for (std::size_t i = 0; i < r1.history.size(); ++i) EXPECT_EQ(r1.history[i].median, r2.history[i].median) << a;
   }
   // And the stochastic ones do depend on it (so the test can tell).
-  for (const char* a : {"GN_CRS2_LM", "LN_PRAXIS", "auto"}) {
+  for (const char* a : {"GN_CRS2_LM", "LN_PRAXIS", "cmaes"}) {
     OptimizerOptions one, two;
     one.seed = 1;
     two.seed = 2;

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/join.hpp"
+#include "tuner/evaluation/case_set.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/benchmark/test_functions.hpp"
@@ -136,6 +137,7 @@ class Problem {
       const std::string gains = base_gains_of(o);
       job_ = std::make_unique<JobSpec>(parse_job_text(job_text(*tp, gains), "bench-optimizers " + o.problem, ".", referenced));
       dim_ = job_->space.dim();
+      cases_ = CaseSet::for_tuning(*job_).size();
       // Log bounds [g0/10, 10 g0]: the centre of the cube is g0.
       x0_ = Eigen::VectorXd::Constant(dim_, 0.5);
       // The gains folder's own file is named within it, not by where this checkout is: the
@@ -158,6 +160,8 @@ class Problem {
 
   int dim() const { return dim_; }
   bool relative_targets() const { return job_ != nullptr; }
+  /// A tuning problem's scenarios x draws (CaseSet); a test function's one.
+  std::size_t cases_per_evaluation() const { return cases_; }
   const std::optional<Eigen::VectorXd>& x0() const { return x0_; }
   const std::string& description() const { return description_; }
 
@@ -205,6 +209,7 @@ class Problem {
   int dim_ = 0;
   std::optional<Eigen::VectorXd> x0_;
   std::string description_;
+  std::size_t cases_ = 1;
 };
 
 BenchmarkRun run_one(const Problem& problem, const std::string& algorithm, std::uint64_t seed,
@@ -213,9 +218,11 @@ BenchmarkRun run_one(const Problem& problem, const std::string& algorithm, std::
   run.algorithm = algorithm;
   run.seed = seed;
   run.best = kInf;
-  OptimizerOptions oo;
-  oo.seed = seed;
-  std::unique_ptr<Optimizer> optimizer = make_optimizer(algorithm, oo);
+  AlgorithmSpec spec = parse_algorithm_spec(algorithm);
+  spec.options.seed = seed;
+  // As a tuning job would run it: auto's default batch by the problem's cases per evaluation.
+  spec.options.portfolio = resolve_auto_batch(spec.options.portfolio, problem.cases_per_evaluation());
+  std::unique_ptr<Optimizer> optimizer = make_optimizer(spec.name, spec.options);
   StopCriteria stop;
   stop.max_evaluations = budget;
   problem.with_objective([&](const BatchObjective& inner) {
@@ -247,6 +254,12 @@ BenchmarkRun run_one(const Problem& problem, const std::string& algorithm, std::
 }
 
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+/// An algorithm label as a file name: "auto/batch=8" -> "auto+batch=8".
+std::string file_name_of(std::string label) {
+  std::replace(label.begin(), label.end(), '/', '+');
+  return label;
+}
 
 }  // namespace
 
@@ -304,13 +317,18 @@ std::optional<std::string> OptimizerBenchmarkOptions::validate() const {
   if (seeds < 1) return "seeds = " + std::to_string(seeds) + ": must be at least 1";
   if (threads < 0) return "threads = " + std::to_string(threads) + ": must be >= 0 (0 = all cores)";
   for (const std::string& a : algorithms) {
-    const OptimizerEntry* e = find_optimizer(a);
-    if (!e) return "algorithms: " + a + ": expected one of " + join(optimizer_names());
+    AlgorithmSpec spec;
+    try {
+      spec = parse_algorithm_spec(a);
+    } catch (const std::invalid_argument& e) {
+      return std::string("algorithms: ") + e.what();
+    }
+    const OptimizerEntry* e = find_optimizer(spec.name);
+    if (e->pareto()) return "algorithms: " + a + ": a multi-objective algorithm; bench-pareto runs it";
     StopCriteria b;
     b.max_evaluations = budget;
-    if (e->check_budget && e->check_budget(OptimizerOptions{}, b))
-      return "budget = " + std::to_string(budget) + ": cuckoo search needs at least one population (" +
-             std::to_string(CuckooOptions{}.nests) + " nests)";
+    if (e->check_budget)
+      if (auto err = e->check_budget(spec.options, b)) return "algorithms: " + a + ": " + *err;
   }
   return std::nullopt;
 }
@@ -418,7 +436,7 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   if (res.options.algorithms.empty()) res.options.algorithms = default_benchmark_algorithms();
   const OptimizerBenchmarkOptions& o = res.options;
   // Canonical names ("cuckoo" -> "csa", "ln_sbplx" -> "LN_SBPLX"), checked before any run.
-  for (std::string& a : res.options.algorithms) a = make_optimizer(a, OptimizerOptions{})->name();
+  for (std::string& a : res.options.algorithms) a = parse_algorithm_spec(a).label;
 
   const Problem problem(o);
   res.problem_description = problem.description();
@@ -439,7 +457,7 @@ OptimizerBenchmarkResult run_optimizer_benchmark(const OptimizerBenchmarkOptions
   const auto file_of = [&](std::size_t k) {
     return o.cache_dir.empty() ? std::filesystem::path()
                                : std::filesystem::path(o.cache_dir) /
-                                     (algorithm_of(k) + "-s" + std::to_string(seed_of(k)) + ".json");
+                                     (file_name_of(algorithm_of(k)) + "-s" + std::to_string(seed_of(k)) + ".json");
   };
   std::mutex progress_mutex;  // on_run is called one call at a time
   const auto finished = [&](std::size_t k) {

@@ -471,6 +471,7 @@ Table optimizer_table(const JobSpec& job, bool all) {
   // `population` is a key of NLopt's population methods and of NSGA-II: each writes its own.
   if (!entry->pareto()) optimizer_fields(t, *entry, nlopt_options_schema(), job.optimizer.nlopt, all);
   if (entry->pareto()) optimizer_fields(t, *entry, nsga2_options_schema(), job.optimizer.nsga2, all);
+  optimizer_fields(t, *entry, auto_options_schema(), job.optimizer.portfolio, all);
   if (!job.optimizer.warm_start.empty()) t.add("warm_start", toml_string(job.optimizer.warm_start));
   return t;
 }

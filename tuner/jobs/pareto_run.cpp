@@ -204,34 +204,13 @@ ParetoTuneResult run_pareto_job(const JobSpec& job, const std::string& job_text,
   const bool failed = res.optimizer.reason == StopReason::Failed;
   elog.checkpoint({{"job", job.name}, {"status", res.interrupted ? "interrupted" : failed ? "failed" : "finished"}});
 
-  nlohmann::json summary;
-  summary["software"] = std::string("quadtune ") + version();
-  summary["job"] = job.name;
-  summary["job_file"] = job.file.string();
-  summary["controller"] = controller_kind_name(job.controller);
-  summary["algorithm"] = opt->name();
+  nlohmann::json summary = summary_head(job, opt->name(), objective.threads());
   summary["mode"] = "pareto";
   summary["objectives"] = names;
-  summary["seed"] = job.seed;
-  summary["threads"] = objective.threads();
-  summary["evaluations"] = res.optimizer.evaluations;
-  summary["generations"] = res.optimizer.generations;
-  summary["replayed_batches"] = res.replayed_batches;
-  summary["stop_reason"] = stop_reason_name(res.optimizer.reason);
-  OptimizerResult as_single;  // the stop sentence reads only the counts and the reason
-  as_single.evaluations = res.optimizer.evaluations;
-  as_single.generations = res.optimizer.generations;
-  as_single.reason = res.optimizer.reason;
-  as_single.message = res.optimizer.message;
-  summary["stop_sentence"] = stop_reason_sentence(as_single, job.budget);
-  summary["message"] = res.optimizer.message;
+  add_run_counts(summary, res.optimizer, res.replayed_batches, job.budget);
   summary["reference"] = res.optimizer.reference;
   summary["hypervolume"] = res.optimizer.history.empty() ? 0.0 : res.optimizer.history.back().hypervolume;
-  summary["simulations_this_session"] = objective.simulations();
-  summary["diverged_simulations_this_session"] = objective.diverged();
-  summary["failed_simulations_this_session"] = objective.failed();
-  summary["wall_s_this_session"] = logged.session_seconds();
-  summary["evaluations_per_s"] = logged.rate();
+  add_session_counts(summary, objective, logged);
 
   if (failed || (res.optimizer.front.empty() && !res.optimizer.least_infeasible)) {
     summary["finished"] = false;
@@ -340,7 +319,7 @@ ParetoTuneResult run_pareto_job(const JobSpec& job, const std::string& job_text,
   dir.write_best(best);
   res.finished = true;
   log->info("finished: {} ({} evaluations), front of {} points, hypervolume {:.9g}, knee {}",
-            stop_reason_sentence(as_single, job.budget), res.optimizer.evaluations, res.optimizer.front.size(),
+            stop_reason_sentence(res.optimizer, job.budget), res.optimizer.evaluations, res.optimizer.front.size(),
             summary["hypervolume"].get<double>(), res.knee ? std::to_string(*res.knee) : "none");
   return res;
 }

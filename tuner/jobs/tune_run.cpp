@@ -217,8 +217,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
     return !replay.replaying() && o.should_stop && o.should_stop();
   };
 
-  OptimizerOptions oo = job.optimizer;
-  oo.seed = job.seed;
+  OptimizerOptions oo = optimizer_options_for(job, objective.case_set().size());
   std::unique_ptr<Optimizer> opt = make_optimizer(job.algorithm, oo);
   const Eigen::VectorXd x0 = start_point(job);
   if (warm) log->info("warm start from {}: its best point", warm->dir.string());
@@ -230,25 +229,9 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   elog.checkpoint({{"job", job.name},
                    {"status", res.interrupted ? "interrupted" : failed ? "failed" : "finished"}});
 
-  nlohmann::json summary;
-  summary["software"] = std::string("quadtune ") + version();
-  summary["job"] = job.name;
-  summary["job_file"] = job.file.string();
-  summary["controller"] = controller_kind_name(job.controller);
-  summary["algorithm"] = opt->name();
-  summary["seed"] = job.seed;
-  summary["threads"] = objective.threads();
-  summary["evaluations"] = res.optimizer.evaluations;
-  summary["generations"] = res.optimizer.generations;
-  summary["replayed_batches"] = res.replayed_batches;
-  summary["stop_reason"] = stop_reason_name(res.optimizer.reason);
-  summary["stop_sentence"] = stop_reason_sentence(res.optimizer, job.budget);
-  summary["message"] = res.optimizer.message;
-  summary["simulations_this_session"] = objective.simulations();
-  summary["diverged_simulations_this_session"] = objective.diverged();
-  summary["failed_simulations_this_session"] = objective.failed();
-  summary["wall_s_this_session"] = logged.session_seconds();
-  summary["evaluations_per_s"] = logged.rate();
+  nlohmann::json summary = summary_head(job, opt->name(), objective.threads());
+  add_run_counts(summary, res.optimizer, res.replayed_batches, job.budget);
+  add_session_counts(summary, objective, logged);
 
   if (failed || res.optimizer.best_unit.size() == 0) {
     summary["finished"] = false;

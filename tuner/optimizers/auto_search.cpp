@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "core/join.hpp"
+#include "core/schema.hpp"
 #include "tuner/optimizers/cma_es.hpp"
+#include "tuner/optimizers/implicit_filtering.hpp"
 #include "tuner/optimizers/nlopt_optimizer.hpp"
 
 namespace quadtune {
@@ -31,7 +33,25 @@ bool phase_only(StopReason r) {
 
 }  // namespace
 
+const schema::Schema<AutoOptions>& auto_options_schema() {
+  using namespace schema;
+  using O = AutoOptions;
+  static const Schema<O> s{
+      "optimizer",
+      {
+          integer("batch", &O::batch,
+                  at_least(-1, "(-1 = by the cases per evaluation; 0 = a whole stencil of 2n points; 1 = Subplex)"),
+                  "auto: the local phase's batches: 0 implicit filtering, a stencil of 2n points at once; N >= 2 "
+                  "the same, N points at a time (same result); 1 LN_SBPLX, one point at a time; -1: 1 when an "
+                  "evaluation has 8 cases or more (they fill the SIMD lanes), else 0"),
+          number("local_scale", &O::local_scale, in_range({0.0, false}, {0.5, true}), "",
+                 "auto: implicit filtering's first stencil scale, in unit-cube coordinates"),
+      }};
+  return s;
+}
+
 std::optional<std::string> AutoOptions::validate() const {
+  if (auto err = auto_options_schema().validate(*this)) return err;
   if (!is_local_nlopt(local_algorithm))
     return "auto.local_algorithm = " + local_algorithm + ": expected one of " + join(nlopt_local_algorithm_names());
   if (local_per_dim < 1) return "auto.local_per_dim = " + std::to_string(local_per_dim) + ": must be at least 1";
@@ -44,15 +64,24 @@ std::optional<std::string> AutoOptions::validate() const {
   return std::nullopt;
 }
 
+AutoOptions resolve_auto_batch(AutoOptions o, std::size_t cases_per_evaluation) {
+  if (o.batch == kAutoBatchByCases) o.batch = cases_per_evaluation >= kAutoFullLaneCases ? 1 : 0;
+  return o;
+}
+
 std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
+  const bool batched = o.batch != 1;
+  const std::string local_name = batched ? "implicit-filtering" : o.local_algorithm;
+  const long local_batch = !batched ? 1 : o.batch <= 0 ? 2L * dim : std::min<long>(o.batch, 2L * dim);
+  const long global_batch = cmaes_default_lambda(dim);
   const long floor_local = static_cast<long>(o.local_per_dim) * (dim + 1);
-  if (budget <= 0) return {{o.local_algorithm, floor_local}, {"cmaes", 0}};
+  if (budget <= 0) return {{local_name, floor_local, local_batch, true}, {"cmaes", 0, global_batch, false}};
   const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
   long local = std::min(budget, std::max(floor_local, share));
   // A rest below one CMA-ES generation would be lost: the local phase takes it.
-  if (budget - local < cmaes_default_lambda(dim)) local = budget;
+  if (budget - local < global_batch) local = budget;
   // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
-  return {{o.local_algorithm, local}, {"cmaes", budget - local}};
+  return {{local_name, local, local_batch, true}, {"cmaes", budget - local, global_batch, false}};
 }
 
 AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
@@ -107,6 +136,11 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       // Less than one generation left (a local phase that used the whole budget leaves 0).
       if (stop.max_evaluations > 0 && s.max_evaluations < cmaes_first_lambda(c, dim)) break;
       opt = std::make_unique<CmaesSearch>(c, seed_);
+    } else if (phase.algorithm == "implicit-filtering") {
+      ImplicitFilteringOptions f;
+      f.scale = options_.local_scale;
+      f.batch = std::max(options_.batch, 0);
+      opt = std::make_unique<ImplicitFiltering>(f);
     } else {
       NloptOptions n;
       n.xtol_rel = options_.local_xtol_rel;
@@ -145,7 +179,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       total.best_unit = r.best_unit;
     }
     total.reason = r.reason;
-    phases_run_.push_back({phase.algorithm, r.evaluations});
+    phases_run_.push_back({phase.algorithm, r.evaluations, phase.batch, phase.local});
     notes.push_back(phase.algorithm + ": " + std::to_string(r.evaluations) + " evaluations (" +
                     stop_reason_name(r.reason) + (r.message.empty() ? "" : ": " + r.message) + ")");
     if (!phase_only(r.reason)) break;

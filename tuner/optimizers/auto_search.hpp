@@ -2,34 +2,42 @@
 // `algorithm = "auto"`: a budget- and dimension-aware portfolio of two methods quadtune already
 // has, run one after the other on one budget (docs/optimizers.md#auto).
 //
-//   phase 1, local:   LN_SBPLX from the start point (tuning: the base gains), for
+//   phase 1, local:   from the start point (tuning: the base gains), for
 //                     B1 = min(B, max(local_per_dim * (n + 1), local_share * B)) evaluations
 //                     (with the default local_share = 1: the whole budget B), or until it
-//                     converges (xtol_rel = local_xtol_rel) or stagnates;
+//                     converges or stagnates. With `batch = 0` implicit filtering
+//                     (implicit_filtering.hpp), which asks for a stencil of 2n points at once,
+//                     then its line; with `batch = 1` LN_SBPLX, one point at a time; the
+//                     default, -1, is 1 for an objective whose evaluation has at least 8
+//                     cases (they fill the SIMD lanes by themselves) and 0 otherwise;
 //   phase 2, global:  BIPOP-CMA-ES from the best point phase 1 found, with step
 //                     refine_sigma, for whatever phase 1 left: B - B1, plus what it saved by
 //                     ending early (skipped when that is less than one CMA-ES generation).
 //
-// Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite-interim.md): on the
-// paper's problems the base gains are a good start, and Subplex from them is the best or within
-// 0.02 W of the best method at 300 evaluations on every problem, where population methods
-// spend their budget exploring. A first rule gave Subplex half of a large budget and CMA-ES
-// the other half: on five of six problem-budget blocks at 1500 and 6000 the CMA-ES half found
-// nothing below where Subplex had stopped, while Subplex with the whole budget went lower. So
-// Subplex keeps the budget while it makes progress, and CMA-ES, with BIPOP's restarts from
-// uniform points, searches elsewhere with what a converged Subplex leaves.
+// Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite/): on the paper's
+// problems the base gains are a good start, and a local method from them beats population
+// methods that spend their budget exploring. Subplex is the best such method per evaluation,
+// but it asks for one point at a time: when a point is one simulation it takes the scalar
+// path on one thread, and at equal wall time it lost to CMA-ES's batches in lanes. Implicit
+// filtering keeps most of the local advantage and asks for 2n points at once. When a point
+// is already eight or more simulations (a robust job's draws) it fills the lanes alone, and
+// Subplex's better steps are worth more than the threads a batch would add. The rule reads
+// the job, never the thread or rank count, so the points asked, and the result, are the same
+// at any count. BIPOP's restarts from uniform points then search elsewhere with what a
+// converged local phase leaves.
 //
 // Budgets: max_evaluations splits as above; without it (a wall clock or a generation count)
 // phase 1 runs until it converges or uses local_per_dim * (n + 1) evaluations and phase 2
-// gets the rest (the local phase is serial, CMA-ES evaluates in parallel: under a clock, time
-// favours it). Generations count on from phase to phase (a local "generation" is one
-// history record of NloptOptions::record_every evaluations, a CMA-ES one a population), and
+// gets the rest. Generations count on from phase to phase (a Subplex "generation" is one
+// history record of NloptOptions::record_every evaluations, an implicit-filtering one a
+// stencil and its line, a CMA-ES one a population), and
 // max_generations, the target cost, the wall clock and should_stop end the whole run;
-// stagnation ends a phase (so a stalled local phase hands over to CMA-ES).
+// stagnation ends a phase (so a stalled local phase hands over to the global one).
 //
-// Determinism: phase 1 is deterministic, phase 2 draws from Rng(seed); the points asked are a
-// function of the seed and the costs told, so runs are identical at any thread count and
-// resume by replay like every optimizer (tuner/evaluation/checkpoint.hpp).
+// Determinism: both local methods are deterministic; CMA-ES draws from Rng(seed); the points
+// asked are a function of the seed and the costs told, so runs are identical at any thread
+// count and resume by replay like every optimizer (tuner/evaluation/checkpoint.hpp).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -39,8 +47,26 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
+/// `batch = -1`, the default: chosen by the objective's cases per evaluation
+/// (resolve_auto_batch). Without that count (a test function), it is 0.
+inline constexpr int kAutoBatchByCases = -1;
+/// The cases of one evaluation that fill a batch of SIMD lanes by themselves
+/// (core/simd/lane_batch.hpp's kLaneWidth; tuner/jobs checks that the two agree).
+inline constexpr std::size_t kAutoFullLaneCases = 8;
+
 struct AutoOptions {
-  std::string local_algorithm = "LN_SBPLX";
+  /// The local phase's batches: 0 implicit filtering, each stencil of 2n points asked at
+  /// once; N >= 2 the same method, its stencils asked N points at a time (the same points and
+  /// result, less parallelism); 1 local_algorithm (Subplex), one point at a time; -1 (the
+  /// default) by the cases per evaluation, resolve_auto_batch.
+  int batch = kAutoBatchByCases;
+  double local_scale = 0.1;  ///< implicit filtering's first stencil scale, unit-cube coordinates
+  std::string local_algorithm = "LN_SBPLX";  ///< the serial local phase (batch = 1)
   int local_per_dim = 20;       ///< phase 1 gets at least this many evaluations per (n + 1)
   double local_share = 1.0;     ///< ... and at least this share of a larger budget
   double local_xtol_rel = 1e-6; ///< phase 1 ends when its steps are this small
@@ -49,9 +75,23 @@ struct AutoOptions {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
+/// `batch = -1` made concrete for an objective of `cases_per_evaluation` cases: 1 (Subplex)
+/// when they fill a batch of lanes by themselves (at least kAutoFullLaneCases: a robust job's
+/// draws), else 0 (implicit filtering's stencils). Why (docs/optimizers.md#auto): a point
+/// that fills the lanes alone gains from a batch only the threads and ranks, and on such
+/// jobs Subplex's steps are worth more than that (the default job: 63.43 against 64.23 W at
+/// 600 evaluations). A property of the job, not of the machine: the result is the same at
+/// any thread, lane or rank count. Another batch is returned as it is.
+[[nodiscard]] AutoOptions resolve_auto_batch(AutoOptions options, std::size_t cases_per_evaluation);
+
+/// auto's keys of the [optimizer] table (batch, local_scale); the other fields are fixed rules.
+[[nodiscard]] const schema::Schema<AutoOptions>& auto_options_schema();
+
 struct AutoPhase {
   std::string algorithm;  ///< "LN_SBPLX", "cmaes"
   long evaluations = 0;   ///< its cap; 0 = until it ends by itself or the clock (wall budgets)
+  long batch = 1;         ///< points asked at once (the first CMA-ES run's population)
+  bool local = false;     ///< phase 1 (from the start point), not the global phase
 };
 
 /// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only): always

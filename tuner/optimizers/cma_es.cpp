@@ -338,21 +338,8 @@ OptimizerResult CmaesSearch::minimize(const BatchObjective& objective, int dim,
         core.ask(rng);
         const std::vector<Eigen::VectorXd> points = core.phenotypes();
         stage = "the objective";
-        costs.assign(points.size(), inf);
-        objective(points, costs);
-        if (costs.size() != points.size()) {
-          std::ostringstream os;
-          os << "returned " << costs.size() << " costs for " << points.size() << " points";
-          throw std::runtime_error(os.str());
-        }
-        for (std::size_t i = 0; i < costs.size(); ++i) {
-          if (std::isnan(costs[i])) costs[i] = inf;
-          if (costs[i] < result.best_cost || result.best_unit.size() == 0) {
-            result.best_cost = costs[i];
-            result.best_unit = points[i];
-          }
-        }
-        result.evaluations += static_cast<long>(points.size());
+        evaluate_batch(objective, points, costs, result);
+        keep_best(points, costs, result);
         run.evaluations += static_cast<long>(points.size());
         (run.large ? large_evals : small_evals) += static_cast<long>(points.size());
         core.tell(costs);

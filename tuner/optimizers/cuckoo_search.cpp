@@ -98,16 +98,7 @@ OptimizerResult CuckooSearch::minimize(const BatchObjective& objective, int dim,
   // Evaluates `points` into `costs` (NaN -> +inf); throws on a misbehaving objective.
   auto evaluate = [&](const Population& points, std::vector<double>& costs) {
     stage = "the objective";
-    costs.assign(points.size(), inf);
-    objective(points, costs);
-    if (costs.size() != points.size()) {
-      std::ostringstream os;
-      os << "returned " << costs.size() << " costs for " << points.size() << " points";
-      throw std::runtime_error(os.str());
-    }
-    for (double& c : costs)
-      if (std::isnan(c)) c = inf;
-    result.evaluations += static_cast<long>(points.size());
+    evaluate_batch(objective, points, costs, result);
   };
   // x'_i replaces x_i only from its own slot, ties included (Yang's get_best_nest).
   auto replace_and_update_best = [&] {

@@ -55,6 +55,31 @@ std::string stop_reason_sentence(const OptimizerResult& r, const StopCriteria& s
   return os.str();
 }
 
+void evaluate_batch(const BatchObjective& objective, const std::vector<Eigen::VectorXd>& points,
+                    std::vector<double>& costs, OptimizerResult& result) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  costs.assign(points.size(), inf);
+  objective(points, costs);
+  if (costs.size() != points.size()) {
+    std::ostringstream os;
+    os << "returned " << costs.size() << " costs for " << points.size() << " points";
+    throw std::runtime_error(os.str());
+  }
+  for (double& c : costs)
+    if (std::isnan(c)) c = inf;
+  result.evaluations += static_cast<long>(points.size());
+}
+
+void keep_best(const std::vector<Eigen::VectorXd>& points, const std::vector<double>& costs,
+               OptimizerResult& result) {
+  for (std::size_t i = 0; i < costs.size(); ++i) {
+    if (costs[i] < result.best_cost || result.best_unit.size() == 0) {
+      result.best_cost = costs[i];
+      result.best_unit = points[i];
+    }
+  }
+}
+
 void fail_with_current_exception(OptimizerResult& result, const char* stage) {
   result.reason = StopReason::Failed;
   try {

@@ -51,6 +51,18 @@ struct OptimizerResult {
 [[nodiscard]] std::string stop_reason_sentence(const OptimizerResult& result,
                                                const StopCriteria& stop);
 
+/// One batch through the objective, as every optimizer that runs its own loop asks for it:
+/// `costs` sized like `points` and set to +inf first, the objective called, a wrong number of
+/// costs thrown as std::runtime_error ("returned 3 costs for 4 points"), NaN made +inf, and
+/// result.evaluations advanced by the batch.
+void evaluate_batch(const BatchObjective& objective, const std::vector<Eigen::VectorXd>& points,
+                    std::vector<double>& costs, OptimizerResult& result);
+
+/// result.best_cost and best_unit after a batch: its first point of lowest cost, if below the
+/// best so far (or the first point of all when nothing was kept yet).
+void keep_best(const std::vector<Eigen::VectorXd>& points, const std::vector<double>& costs,
+               OptimizerResult& result);
+
 /// Call only inside a catch block: marks `result` failed, with the exception being handled
 /// named as thrown by `stage` ("the objective", "the on_batch hook") after the evaluations so
 /// far. The one wording of a failed run for the optimizers that run their own loop.

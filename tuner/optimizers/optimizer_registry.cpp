@@ -1,11 +1,13 @@
 #include "tuner/optimizers/optimizer_registry.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "core/enum_table.hpp"
 #include "core/join.hpp"
 #include "core/schema.hpp"
+#include "tuner/jobs/job_error.hpp"
 #include "tuner/jobs/table_reader.hpp"
 
 namespace quadtune {
@@ -142,12 +144,18 @@ std::vector<OptimizerPhase> nsga2_phases(const OptimizerEntry& e, const Optimize
 
 // ---- auto ------------------------------------------------------------------------------
 
-void read_nothing(const OptimizerEntry&, TableReader&, OptimizerOptions&) {}
+void read_auto(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
+  for (const auto& f : auto_options_schema().fields)
+    if (f.in_file && e.reads(f.key)) read_field(r, f, o.portfolio);
+}
 
 std::optional<std::pair<std::string, std::string>> check_auto(const OptimizerOptions& o) {
+  if (auto v = auto_options_schema().first_violation(o.portfolio)) return std::make_pair(v->key, v->message);
   if (auto err = o.portfolio.validate()) return std::make_pair(std::string("algorithm"), *err);
   return std::nullopt;
 }
+
+
 
 std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptions& o) {
   return std::make_unique<AutoSearch>(o.portfolio, o.seed);
@@ -156,16 +164,13 @@ std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptio
 /// max_evaluations, or unknown (wall clock only).
 long auto_planned(const OptimizerOptions&, const StopCriteria& b) { return b.max_evaluations; }
 
-/// auto_plan's phases, each in the batches of its own entry at that entry's default options
-/// (AutoSearch runs CMA-ES at its default lambda and the local method one point at a time).
+/// auto_plan's phases with their batches: the local phase's `batch`, the global phase's first
+/// CMA-ES population (BIPOP's restarts change it later).
 std::vector<OptimizerPhase> auto_phases(const OptimizerEntry&, const OptimizerOptions& o, int dim,
                                         const StopCriteria& b) {
   std::vector<OptimizerPhase> out;
-  for (const AutoPhase& p : auto_plan(o.portfolio, dim, b.max_evaluations)) {
-    const OptimizerEntry* e = find_optimizer(p.algorithm);
-    const long batch = e ? e->phases(*e, OptimizerOptions{}, dim, b).front().batch : 1;
-    out.push_back({p.algorithm, p.evaluations, batch});
-  }
+  for (const AutoPhase& p : auto_plan(o.portfolio, dim, b.max_evaluations))
+    out.push_back({p.algorithm, p.evaluations, p.batch});
   return out;
 }
 
@@ -217,9 +222,11 @@ constexpr NloptDoc kNloptDocs[] = {
 std::vector<OptimizerEntry> build_registry() {
   std::vector<OptimizerEntry> v;
   v.push_back({"auto", {}, "auto",
-               "a portfolio: LN_SBPLX from the base gains, then BIPOP-CMA-ES from its best, the budget split "
-               "by dimension and size; docs/optimizers.md#auto",
-               {}, &read_nothing, &check_auto, nullptr, &make_auto, &auto_planned, &auto_phases});
+               "a portfolio: implicit filtering from the base gains, a stencil of 2n points at once (batch = 1: "
+               "LN_SBPLX, one at a time), then BIPOP-CMA-ES from its best, the budget split by dimension and "
+               "size; docs/optimizers.md#auto",
+               {"batch", "local_scale"}, &read_auto, &check_auto, nullptr, &make_auto, &auto_planned,
+               &auto_phases});
   v.push_back({"csa", {"cuckoo"}, "cuckoo search",
                "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",
                {"nests", "pa", "beta", "alpha"}, &read_cuckoo, &check_cuckoo, &cuckoo_budget,
@@ -380,6 +387,45 @@ std::string read_optimizer_table(TableReader& r, OptimizerOptions& options, cons
   return e->name;
 }
 
+AlgorithmSpec parse_algorithm_spec(const std::string& spec) {
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t slash = spec.find('/', from);
+    parts.push_back(spec.substr(from, slash == std::string::npos ? std::string::npos : slash - from));
+    if (slash == std::string::npos) break;
+    from = slash + 1;
+  }
+  const OptimizerEntry* e = find_optimizer(parts.front());
+  if (!e) throw std::invalid_argument("algorithm " + spec + ": expected one of " + join(optimizer_names()));
+  AlgorithmSpec out;
+  out.name = e->name;
+  out.label = e->name;
+  std::string text = "algorithm = \"" + e->name + "\"\n";
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::size_t eq = parts[i].find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == parts[i].size())
+      throw std::invalid_argument("algorithm " + spec + ": \"" + parts[i] + "\": expected key=value");
+    const std::string key = parts[i].substr(0, eq), value = parts[i].substr(eq + 1);
+    // A number or a boolean as written; anything else is a TOML string.
+    char* end = nullptr;
+    std::strtod(value.c_str(), &end);
+    const bool literal = *end == '\0' || value == "true" || value == "false";
+    text += key + " = " + (literal ? value : "\"" + value + "\"") + "\n";
+    out.label += "/" + parts[i];
+  }
+  try {
+    const toml::table t = toml::parse(text, std::string_view("algorithm " + spec));
+    const std::string origin = "algorithm " + spec;
+    TableReader r(t, "optimizer", origin);
+    read_optimizer_table(r, out.options);
+  } catch (const toml::parse_error& err) {
+    throw std::invalid_argument("algorithm " + spec + ": " + std::string(err.description()));
+  } catch (const JobError& err) {
+    throw std::invalid_argument(err.what());
+  }
+  return out;
+}
+
 std::string optimizer_markdown() {
   std::string out = "| key | type | default | allowed | read by | meaning |\n|---|---|---|---|---|---|\n";
   std::vector<std::string> names;
@@ -415,6 +461,7 @@ std::string optimizer_markdown() {
   rows(cmaes_options_schema(), defaults.cmaes);
   rows(nlopt_options_schema(), defaults.nlopt);
   rows(nsga2_options_schema(), defaults.nsga2);
+  rows(auto_options_schema(), defaults.portfolio);
   out += "\n| algorithm | meaning |\n|---|---|\n";
   for (const auto& e : optimizer_registry()) out += "| `" + e.name + "` | " + e.doc + " |\n";
   return out;

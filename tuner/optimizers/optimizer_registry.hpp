@@ -36,7 +36,7 @@ struct OptimizerOptions {
   CuckooOptions cuckoo;
   NloptOptions nlopt;
   CmaesOptions cmaes;
-  AutoOptions portfolio;  ///< `auto` (no job-file keys: its rules are fixed and documented)
+  AutoOptions portfolio;  ///< `auto` (job-file keys batch and local_scale; its other rules are fixed)
   Nsga2Options nsga2;
   /// [optimizer] warm_start = "DIR": a finished run whose best point (and front) start this one,
   /// as written (relative to the job file's folder; tuner/jobs/warm_start.hpp). Empty: none.
@@ -119,6 +119,19 @@ struct OptimizerEntry {
 /// `default_algorithm` when the table has no `algorithm` (a Pareto job's is "nsga2").
 std::string read_optimizer_table(TableReader& r, OptimizerOptions& options,
                                  const char* default_algorithm = "auto");
+
+/// An algorithm with some of its [optimizer] keys in one word, as the optimizer benchmark takes
+/// it: "cmaes/sigma0=0.05/restarts=none", "auto/batch=8". Each key=value is read as the job
+/// file's [optimizer] table reads it (the same checks and messages); a value that is not a
+/// number or a boolean is a string. `label` is the canonical name with the keys as given
+/// ("auto/batch=8"): runs are named and cached by it.
+struct AlgorithmSpec {
+  std::string name;   ///< canonical: "auto"
+  std::string label;  ///< "auto/batch=8"; the name alone when no key is given
+  OptimizerOptions options;
+};
+/// Throws std::invalid_argument naming the spec and the bad key or value.
+[[nodiscard]] AlgorithmSpec parse_algorithm_spec(const std::string& spec);
 
 /// The docs/jobs.md table of [optimizer]: every key, its owner, default, allowed values.
 [[nodiscard]] std::string optimizer_markdown();

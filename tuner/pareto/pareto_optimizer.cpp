@@ -94,6 +94,7 @@ void fail_with_current_exception(ParetoResult& result, const char* stage) {
 std::string stop_reason_sentence(const ParetoResult& result, const StopCriteria& stop) {
   OptimizerResult r;
   r.evaluations = result.evaluations;
+  r.generations = result.generations;
   r.reason = result.reason;
   r.message = result.message;
   return stop_reason_sentence(r, stop);

@@ -28,19 +28,46 @@ TestFunction shifted(const char* name, int dim) {
   return f;
 }
 
+/// auto as it was before its local phase was batched: Subplex, one point at a time.
+AutoOptions serial() {
+  AutoOptions o;
+  o.batch = 1;
+  return o;
+}
+
 /// Half of the budget to the local phase: both phases run on a problem where Subplex does not
 /// converge, for the tests of how phases hand over (not of the default rule).
 AutoOptions half_local() {
-  AutoOptions o;
+  AutoOptions o = serial();
   o.local_share = 0.5;
   return o;
 }
 
-TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {
+TEST(AutoPlan, ByDefaultTheLocalPhaseIsImplicitFilteringAskingForAWholeStencil) {
   for (long budget : {300L, 1500L, 6000L}) {
     const auto p = auto_plan({}, 15, budget);
     ASSERT_EQ(p.size(), 2u);
+    EXPECT_EQ(p[0].algorithm, "implicit-filtering");
+    EXPECT_EQ(p[0].batch, 30);
+    EXPECT_TRUE(p[0].local);
+    EXPECT_EQ(p[0].evaluations, budget);
+    EXPECT_EQ(p[1].algorithm, "cmaes");
+    EXPECT_EQ(p[1].batch, 12);
+    EXPECT_EQ(p[1].evaluations, 0);
+  }
+  AutoOptions o;
+  o.batch = 8;
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 8);
+  o.batch = 100;
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "a batch is never more than a stencil";
+}
+
+TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {
+  for (long budget : {300L, 1500L, 6000L}) {
+    const auto p = auto_plan(serial(), 15, budget);
+    ASSERT_EQ(p.size(), 2u);
     EXPECT_EQ(p[0].algorithm, "LN_SBPLX");
+    EXPECT_EQ(p[0].batch, 1);
     EXPECT_EQ(p[0].evaluations, budget);
     EXPECT_EQ(p[1].algorithm, "cmaes");
     EXPECT_EQ(p[1].evaluations, 0) << "only what a converged Subplex leaves";
@@ -48,7 +75,7 @@ TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {
 }
 
 TEST(AutoPlan, ALocalShareSplitsALargeBudgetAboveTheFloor) {
-  AutoOptions o;
+  AutoOptions o = serial();
   o.local_share = 0.5;
   // 15 gains: the local floor is 20 (15 + 1) = 320 evaluations.
   const auto p = auto_plan(o, 15, 1500);
@@ -64,7 +91,7 @@ TEST(AutoPlan, ALocalShareSplitsALargeBudgetAboveTheFloor) {
 TEST(AutoPlan, ARestBelowOneCmaesGenerationStaysWithTheLocalMethod) {
   // lambda(15) = 4 + floor(3 ln 15) = 12; 330 - 320 = 10 < 12.
   ASSERT_EQ(cmaes_default_lambda(15), 12);
-  AutoOptions o;
+  AutoOptions o = serial();
   o.local_share = 0.1;
   const auto p = auto_plan(o, 15, 330);
   EXPECT_EQ(p[0].evaluations, 330);
@@ -75,7 +102,7 @@ TEST(AutoPlan, ARestBelowOneCmaesGenerationStaysWithTheLocalMethod) {
 TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
   // Rosenbrock in 10-D does not converge to xtol 1e-6 in 200 evaluations.
   Recorder rec{shifted("rosenbrock", 10), {}, {}};
-  AutoSearch a({}, 1);
+  AutoSearch a(serial(), 1);
   const OptimizerResult r = a.minimize(rec.objective(), 10, std::nullopt, evals(200), {});
   EXPECT_EQ(r.evaluations, 200);
   ASSERT_EQ(a.phases_run().size(), 1u);
@@ -85,7 +112,7 @@ TEST(AutoSearchRun, ASubplexThatUsesTheWholeBudgetLeavesCmaesNothing) {
 TEST(AutoSearchRun, ASubplexThatConvergesEarlyHandsTheRestToCmaes) {
   // The sphere in 4-D converges in a few hundred evaluations.
   Recorder rec{shifted("sphere", 4), {}, {}};
-  AutoSearch a({}, 1);
+  AutoSearch a(serial(), 1);
   const OptimizerResult r = a.minimize(rec.objective(), 4, std::nullopt, evals(5000), {});
   ASSERT_EQ(a.phases_run().size(), 2u) << r.message;
   EXPECT_LT(a.phases_run()[0].evaluations, 5000);
@@ -95,7 +122,7 @@ TEST(AutoSearchRun, ASubplexThatConvergesEarlyHandsTheRestToCmaes) {
 }
 
 TEST(AutoPlan, AWallClockBudgetCapsOnlyTheLocalPhase) {
-  const auto p = auto_plan({}, 4, 0);
+  const auto p = auto_plan(serial(), 4, 0);
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].evaluations, 100);
   EXPECT_EQ(p[1].evaluations, 0);
@@ -118,7 +145,7 @@ TEST(AutoSearch, IsRegisteredAndIsTheDefaultAlgorithm) {
   const OptimizerEntry* e = find_optimizer("AUTO");
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->name, "auto");
-  EXPECT_TRUE(e->keys.empty());
+  EXPECT_EQ(e->keys, (std::vector<std::string>{"batch", "local_scale"}));
   EXPECT_EQ(make_optimizer("auto", {})->name(), "auto");
   EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` (`\"nsga2\"` with objective.mode = `\"pareto\"`) |"), std::string::npos);
 }
@@ -128,7 +155,7 @@ TEST(AutoSearch, GenerationsCountOnFromPhaseToPhaseAndEndTheRun) {
   // until 12 generations in all.
   StopCriteria g;
   g.max_generations = 12;
-  AutoSearch a({}, 1);
+  AutoSearch a(serial(), 1);
   Recorder r{shifted("rosenbrock", 4), {}, {}};
   const OptimizerResult res = a.minimize(r.objective(), 4, std::nullopt, g, {});
   EXPECT_EQ(res.reason, StopReason::MaxGenerations) << res.message;
@@ -184,7 +211,7 @@ TEST(AutoSearch, RunsTheLocalPhaseFromX0ThenCmaesFromItsBestWithinTheBudget) {
 TEST(AutoSearch, CmaesRefinesWhatTheLocalPhaseLeft) {
   // Rastrigin: the local method stalls in a local minimum; the CMA-ES phase goes on from it.
   Recorder r{shifted("rastrigin", 4), {}, {}};
-  AutoSearch a({}, 2);
+  AutoSearch a(serial(), 2);
   const OptimizerResult res = a.minimize(r.objective(), 4, std::nullopt, evals(3000), {});
   double after_local = INFINITY;
   long seen = 0;
@@ -199,11 +226,11 @@ TEST(AutoSearch, SameSeedSameRunAtOneAndTwoThreads) {
   const TestFunction f = shifted("rastrigin", 6);
   BatchEvaluator one([&](const Eigen::VectorXd& u) { return f(u); }, {1, 1e12});
   BatchEvaluator two([&](const Eigen::VectorXd& u) { return f(u); }, {2, 1e12});
-  AutoSearch a({}, 11);
+  AutoSearch a(serial(), 11);
   const OptimizerResult x = a.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
   const OptimizerResult y = a.minimize(two.objective(), 6, std::nullopt, evals(1500), {});
   expect_same_optimizer_run(x, y);
-  AutoSearch other({}, 12);
+  AutoSearch other(serial(), 12);
   const OptimizerResult z = other.minimize(one.objective(), 6, std::nullopt, evals(1500), {});
   // The seed reaches the CMA-ES phase: its generations differ.
   ASSERT_FALSE(z.history.empty());
@@ -234,7 +261,7 @@ TEST(AutoSearch, TheTargetEndsTheWholeRunInTheLocalPhase) {
   StopCriteria t = evals(5000);
   t.target_cost = 1e-2;
   Recorder r{shifted("sphere", 3), {}, {}};
-  AutoSearch a({}, 3);
+  AutoSearch a(serial(), 3);
   const OptimizerResult res = a.minimize(r.objective(), 3, std::nullopt, t, {});
   EXPECT_EQ(res.reason, StopReason::TargetReached);
   EXPECT_EQ(a.phases_run().size(), 1u);
@@ -242,7 +269,7 @@ TEST(AutoSearch, TheTargetEndsTheWholeRunInTheLocalPhase) {
 }
 
 TEST(AutoSearch, AThrowingObjectiveFailsTheRunWithThePhaseNamed) {
-  AutoSearch a({}, 3);
+  AutoSearch a(serial(), 3);
   long n = 0;
   const OptimizerResult res = a.minimize(
       [&](const Batch& p, std::vector<double>& c) {
@@ -254,6 +281,77 @@ TEST(AutoSearch, AThrowingObjectiveFailsTheRunWithThePhaseNamed) {
   EXPECT_NE(res.message.find("LN_SBPLX"), std::string::npos) << res.message;
   EXPECT_NE(res.message.find("simulator exploded"), std::string::npos) << res.message;
   EXPECT_EQ(a.phases_run().size(), 1u);
+}
+
+TEST(AutoSearch, TheBatchedLocalPhaseAsksForTheStartThenStencilsOfTwoNPoints) {
+  Recorder r{shifted("rosenbrock", 5), {}, {}};
+  AutoSearch a({}, 1);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(5, 0.3);
+  const OptimizerResult res = a.minimize(r.objective(), 5, x0, evals(400), {});
+  EXPECT_EQ(res.evaluations, 400);
+  ASSERT_GE(a.phases_run().size(), 1u);
+  EXPECT_EQ(a.phases_run()[0].algorithm, "implicit-filtering");
+  EXPECT_EQ(r.batches[0], std::vector<Eigen::VectorXd>{x0});
+  EXPECT_EQ(r.batches[1].size(), 10u);
+  EXPECT_NE(res.message.find("auto: implicit-filtering: "), std::string::npos) << res.message;
+}
+
+TEST(AutoSearch, TheResultDoesNotDependOnTheBatchSizeNorOnTheThreadCount) {
+  const TestFunction f = shifted("rastrigin", 6);
+  BatchEvaluator one([&](const Eigen::VectorXd& u) { return f(u); }, {1, 1e12});
+  BatchEvaluator two([&](const Eigen::VectorXd& u) { return f(u); }, {2, 1e12});
+  AutoOptions split;
+  split.batch = 5;
+  // Rastrigin stalls the local phase early, so the CMA-ES phase runs too.
+  const OptimizerResult x = AutoSearch({}, 11).minimize(one.objective(), 6, std::nullopt, evals(1500), {});
+  const OptimizerResult y = AutoSearch({}, 11).minimize(two.objective(), 6, std::nullopt, evals(1500), {});
+  const OptimizerResult z = AutoSearch(split, 11).minimize(two.objective(), 6, std::nullopt, evals(1500), {});
+  expect_same_optimizer_run(x, y);
+  EXPECT_EQ(x.best_cost, z.best_cost);
+  EXPECT_EQ(x.best_unit, z.best_unit);
+  EXPECT_EQ(x.evaluations, z.evaluations);
+}
+
+TEST(AutoSearch, ABatchedRunResumesByReplay) {
+  const TestFunction f = shifted("rastrigin", 4);
+  AutoSearch a({}, 7);
+  Recorder full{f, {}, {}};
+  const OptimizerResult whole = a.minimize(full.objective(), 4, std::nullopt, evals(1200), {});
+  ASSERT_EQ(a.phases_run().size(), 2u) << whole.message;
+  const std::size_t cut_at = full.batches.size() - 3;
+  Recorder first{f, {}, {}};
+  RunHooks stop;
+  stop.should_stop = [&] { return first.batches.size() >= cut_at; };
+  const OptimizerResult cut = a.minimize(first.objective(), 4, std::nullopt, evals(1200), stop);
+  ASSERT_EQ(cut.reason, StopReason::Interrupted);
+  testing::ReplayThenLive replay{first, f};
+  const OptimizerResult resumed = a.minimize(replay.objective(), 4, std::nullopt, evals(1200), {});
+  EXPECT_GT(replay.live, 0);
+  expect_same_optimizer_run(resumed, whole);
+}
+
+TEST(AutoOptions, TheDefaultBatchIsSubplexWhenAnEvaluationFillsTheLanesAndStencilsOtherwise) {
+  EXPECT_EQ(AutoOptions{}.batch, kAutoBatchByCases);
+  EXPECT_EQ(resolve_auto_batch({}, 1).batch, 0);
+  EXPECT_EQ(resolve_auto_batch({}, 7).batch, 0);
+  EXPECT_EQ(resolve_auto_batch({}, 8).batch, 1);
+  EXPECT_EQ(resolve_auto_batch({}, 64).batch, 1);
+  AutoOptions given;
+  given.batch = 0;
+  EXPECT_EQ(resolve_auto_batch(given, 64).batch, 0) << "a batch the job gives is kept";
+  given.batch = 1;
+  EXPECT_EQ(resolve_auto_batch(given, 1).batch, 1);
+}
+
+TEST(AutoOptions, BatchAndLocalScaleAreCheckedWithTheirKeys) {
+  AutoOptions o;
+  o.batch = -2;
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("optimizer.batch = -2"), std::string::npos) << *o.validate();
+  o = {};
+  o.local_scale = 0.7;
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("optimizer.local_scale = 0.7"), std::string::npos) << *o.validate();
 }
 
 }  // namespace

@@ -58,10 +58,24 @@ TEST(OptimizerPhases, AnNloptAlgorithmIsOnePhaseOnePointAtATime) {
   }
 }
 
+TEST(OptimizerPhases, AutoIsItsPlanTheLocalPhaseInStencilsThenCmaesInPopulations) {
+  for (long budget : {0L, 300L, 1500L}) {
+    SCOPED_TRACE(budget);
+    OptimizerOptions o;
+    o.portfolio.local_share = 0.5;
+    const auto p = planned_phases("auto", o, 15, evaluations(budget));
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_EQ(p[0].algorithm, "implicit-filtering");
+    EXPECT_EQ(p[0].batch, 30);
+    EXPECT_EQ(p[1].batch, cmaes_default_lambda(15));
+  }
+}
+
 TEST(OptimizerPhases, AutoIsItsPlanTheLocalPhaseOneAtATimeThenCmaesInPopulations) {
   for (long budget : {0L, 300L, 1500L}) {
     SCOPED_TRACE(budget);
     OptimizerOptions o;
+    o.portfolio.batch = 1;
     o.portfolio.local_share = 0.5;
     const auto p = planned_phases("auto", o, 15, evaluations(budget));
     const auto plan = auto_plan(o.portfolio, 15, budget);
@@ -99,6 +113,35 @@ TEST(OptimizerPhases, AnUnknownAlgorithmIsRefusedAsMakeOptimizerRefusesIt) {
     EXPECT_TRUE(std::string(e.what()).starts_with("algorithm = simplex: expected one of auto, csa, cuckoo"))
         << e.what();
   }
+}
+
+TEST(AlgorithmSpec, AnAlgorithmWithItsKeysInOneWord) {
+  const AlgorithmSpec s = parse_algorithm_spec("CMAES/sigma0=0.05/restarts=none/lambda=8");
+  EXPECT_EQ(s.name, "cmaes");
+  EXPECT_EQ(s.label, "cmaes/sigma0=0.05/restarts=none/lambda=8");
+  EXPECT_EQ(s.options.cmaes.sigma0, 0.05);
+  EXPECT_EQ(s.options.cmaes.restarts, CmaesRestarts::None);
+  EXPECT_EQ(s.options.cmaes.lambda, 8);
+  const AlgorithmSpec a = parse_algorithm_spec("auto/batch=1");
+  EXPECT_EQ(a.label, "auto/batch=1");
+  EXPECT_EQ(a.options.portfolio.batch, 1);
+  EXPECT_EQ(parse_algorithm_spec("ln_sbplx").label, "LN_SBPLX");
+}
+
+TEST(AlgorithmSpec, BadKeysAndValuesAreRefusedAsTheJobFileWouldRefuseThem) {
+  const auto message = [](const std::string& spec) {
+    try {
+      (void)parse_algorithm_spec(spec);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(message("banana").find("algorithm banana: expected one of"), std::string::npos);
+  EXPECT_NE(message("auto/batch").find("\"batch\": expected key=value"), std::string::npos);
+  EXPECT_NE(message("auto/batch=-2").find("optimizer.batch = -2"), std::string::npos) << message("auto/batch=-2");
+  EXPECT_NE(message("auto/nests=5").find("optimizer.nests: belongs to csa"), std::string::npos) << message("auto/nests=5");
+  EXPECT_NE(message("cmaes/restarts=twice").find("restarts"), std::string::npos) << message("cmaes/restarts=twice");
 }
 
 }  // namespace

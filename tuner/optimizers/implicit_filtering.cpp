@@ -1,0 +1,168 @@
+#include "tuner/optimizers/implicit_filtering.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace quadtune {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Slope and curvature at 0 of the parabola through (a, fa), (0, f0), (b, fb), a != b, both != 0.
+void parabola(double a, double fa, double f0, double b, double fb, double& slope, double& curvature) {
+  // Divided differences: [0, a] and [0, b], then the second one.
+  const double da = (fa - f0) / a, db = (fb - f0) / b;
+  curvature = 2.0 * (db - da) / (b - a);
+  slope = da - 0.5 * curvature * a;
+}
+
+}  // namespace
+
+OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int dim,
+                                            const std::optional<Eigen::VectorXd>& x0_unit, const StopCriteria& stop,
+                                            const RunHooks& hooks) {
+  check_minimize_arguments(dim, x0_unit, stop);
+  if (!(options_.scale > 0.0 && options_.scale <= 0.5) || !(options_.min_scale > 0.0) || options_.line_points < 1 ||
+      options_.batch < 0)
+    throw std::invalid_argument(
+        "implicit filtering: expected scale in (0, 0.5], min_scale > 0, line_points >= 1, batch >= 0");
+  OptimizerResult result;
+  result.best_cost = kInf;
+  RunMonitor monitor(stop, hooks);
+  const long budget = stop.max_evaluations;
+  // The size a batch of `want` points gets: cut to what the budget leaves.
+  const auto fit = [&](long want) {
+    return budget > 0 ? std::min(want, budget - result.evaluations) : want;
+  };
+
+  const char* stage = "the objective";
+  std::optional<StopReason> reason;
+  std::vector<Eigen::VectorXd> points;
+  std::vector<double> costs;
+  std::vector<Eigen::VectorXd> chunk;
+  std::vector<double> chunk_costs;
+  // Evaluates `points` (in batches of at most options_.batch), keeps the best seen, records.
+  const auto evaluate = [&](long generation) {
+    stage = "the objective";
+    costs.resize(points.size());
+    const std::size_t per = options_.batch > 0 ? static_cast<std::size_t>(options_.batch) : points.size();
+    for (std::size_t from = 0; from < points.size(); from += per) {
+      const auto first = points.begin() + static_cast<std::ptrdiff_t>(from);
+      chunk.assign(first, first + static_cast<std::ptrdiff_t>(std::min(per, points.size() - from)));
+      evaluate_batch(objective, chunk, chunk_costs, result);
+      std::copy(chunk_costs.begin(), chunk_costs.end(), costs.begin() + static_cast<std::ptrdiff_t>(from));
+    }
+    keep_best(points, costs, result);
+    stage = "the on_batch hook";
+    monitor.record(result, generation, costs);
+    stage = "the should_stop hook";
+  };
+
+  try {
+    Eigen::VectorXd x = x0_unit ? *x0_unit : Eigen::VectorXd::Constant(dim, 0.5);
+    points.assign(1, x);
+    evaluate(0);
+    double f = costs[0];
+    double h = options_.scale;
+    std::vector<double> lo(dim), hi(dim);  // each coordinate's stencil offsets
+    Eigen::VectorXd step(dim), x_prev(dim);
+    bool have_prev = false;
+    while (!(reason = monitor.check(result, true, 1))) {
+      if (h < options_.min_scale) {
+        reason = StopReason::Converged;
+        result.message = "implicit filtering: stencil scale below " + std::to_string(options_.min_scale);
+        break;
+      }
+      // Stencil: -h and +h, or two points inside at a face.
+      points.clear();
+      for (int i = 0; i < dim; ++i) {
+        double a = -h, b = h;
+        if (x[i] - h < 0.0) a = 2.0 * h;  // near the lower face: +h and +2h
+        if (x[i] + h > 1.0) b = -2.0 * h;  // near the upper face: -h and -2h
+        if (a > 0.0 && b < 0.0) a = -x[i], b = 1.0 - x[i];  // h above half the cube: both faces
+        lo[i] = std::min(a, b);
+        hi[i] = std::max(a, b);
+        Eigen::VectorXd p = x;
+        p[i] = std::clamp(x[i] + lo[i], 0.0, 1.0);
+        points.push_back(p);
+        p[i] = std::clamp(x[i] + hi[i], 0.0, 1.0);
+        points.push_back(p);
+      }
+      const long n_stencil = fit(static_cast<long>(points.size()));
+      if (n_stencil <= 0) {
+        reason = StopReason::MaxEvaluations;
+        break;
+      }
+      points.resize(static_cast<std::size_t>(n_stencil));
+      const long generation = result.generations + 1;
+      evaluate(generation);
+      // The best point of the stencil, and the model step from the whole coordinates.
+      std::size_t best_k = 0;
+      for (std::size_t k = 1; k < costs.size(); ++k)
+        if (costs[k] < costs[best_k]) best_k = k;
+      Eigen::VectorXd best_x = points[best_k];
+      double best_f = costs[best_k];
+      const bool stencil_failed = !(best_f < f);
+      const bool whole = n_stencil == 2L * dim;
+      if (whole) {
+        // The model step, coordinate by coordinate; a coordinate with an infinite cost on its
+        // stencil (a diverged run) moves to its better finite point, if that beats f.
+        for (int i = 0; i < dim; ++i) {
+          const double fa = costs[2 * i], fb = costs[2 * i + 1];
+          double s = 0.0;
+          if (std::isfinite(fa) && std::isfinite(fb) && std::isfinite(f)) {
+            double g = 0.0, c = 0.0;
+            parabola(lo[i], fa, f, hi[i], fb, g, c);
+            // Newton's step within 2h: the stencil's model is trusted about as far as it reaches
+            // (a flat or concave coordinate steps 2h along its slope).
+            s = -g / std::max(c, std::abs(g) / (2.0 * h));
+            if (!std::isfinite(s)) s = 0.0;
+          } else if (std::isfinite(fa) && fa < f && !(fb < fa)) {
+            s = lo[i];
+          } else if (std::isfinite(fb) && fb < f) {
+            s = hi[i];
+          }
+          step[i] = s;
+        }
+        const long n_line = fit(options_.line_points);
+        if (n_line > 0 && step.cwiseAbs().maxCoeff() > 0.0) {
+          points.clear();
+          double t = 1.0;
+          for (long k = 0; k < n_line; ++k, t *= 0.5)
+            points.push_back((x + t * step).cwiseMax(0.0).cwiseMin(1.0));
+          // Pattern moves (Hooke & Jeeves): the step plus 1, 2 and 4 times the last move, so
+          // that a run of moves the same way, down a valley the coordinates do not align with,
+          // speeds up instead of being rebuilt from 2h steps each time.
+          if (have_prev) {
+            const Eigen::VectorXd m = x - x_prev;
+            for (double k : {1.0, 2.0, 4.0})
+              if (budget <= 0 || result.evaluations + static_cast<long>(points.size()) < budget)
+                points.push_back((x + step + k * m).cwiseMax(0.0).cwiseMin(1.0));
+          }
+          evaluate(generation);
+          for (std::size_t k = 0; k < costs.size(); ++k)
+            if (costs[k] < best_f) best_f = costs[k], best_x = points[k];
+        }
+      }
+      result.generations = generation;
+      if (best_f < f) {
+        x_prev = x;
+        have_prev = true;
+        x = best_x;
+        f = best_f;
+      }
+      if (stencil_failed) h *= 0.5;
+    }
+  } catch (...) {
+    fail_with_current_exception(result, stage);
+    reason = StopReason::Failed;
+  }
+  result.reason = *reason;
+  result.elapsed_s = monitor.elapsed_s();
+  return result;
+}
+
+}  // namespace quadtune
