@@ -2,7 +2,9 @@
 // What the optimizer tests share: an objective that keeps every batch it was asked and the
 // costs it gave back (to replay a run, or to check where points fell), and "the same run",
 // compared exactly (wall time aside).
+#include <algorithm>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +29,16 @@ struct BatchRecorder {
       }
       costs.push_back(c);
     };
+  }
+
+  /// The lowest cost among the first n evaluations told.
+  double best_within(long n) const {
+    double best = std::numeric_limits<double>::infinity();
+    long seen = 0;
+    for (const auto& batch : costs)
+      for (double c : batch)
+        if (seen++ < n) best = std::min(best, c);
+    return best;
   }
 };
 

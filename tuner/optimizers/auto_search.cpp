@@ -61,6 +61,11 @@ std::optional<std::string> AutoOptions::validate() const {
     return "auto.local_xtol_rel = " + std::to_string(local_xtol_rel) + ": must be in [0, 1)";
   if (!(refine_sigma > 0.0 && refine_sigma <= 1.0))
     return "auto.refine_sigma = " + std::to_string(refine_sigma) + ": must be in (0, 1]";
+  if (!(polish_sigma > 0.0 && polish_sigma <= 1.0))
+    return "auto.polish_sigma = " + std::to_string(polish_sigma) + ": must be in (0, 1]";
+  if (polish_lambda < kCmaesMinLambda)
+    return "auto.polish_lambda = " + std::to_string(polish_lambda) + ": must be at least " +
+           std::to_string(kCmaesMinLambda);
   return std::nullopt;
 }
 
@@ -70,18 +75,34 @@ AutoOptions resolve_auto_batch(AutoOptions o, std::size_t cases_per_evaluation) 
 }
 
 std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
-  const bool batched = o.batch != 1;
-  const std::string local_name = batched ? "implicit-filtering" : o.local_algorithm;
-  const long local_batch = !batched ? 1 : o.batch <= 0 ? 2L * dim : std::min<long>(o.batch, 2L * dim);
   const long global_batch = cmaes_default_lambda(dim);
   const long floor_local = static_cast<long>(o.local_per_dim) * (dim + 1);
-  if (budget <= 0) return {{local_name, floor_local, local_batch, true}, {"cmaes", 0, global_batch, false}};
-  const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
-  long local = std::min(budget, std::max(floor_local, share));
-  // A rest below one CMA-ES generation would be lost: the local phase takes it.
-  if (budget - local < global_batch) local = budget;
-  // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
-  return {{local_name, local, local_batch, true}, {"cmaes", budget - local, global_batch, false}};
+  if (o.batch == 1) {
+    const std::string& local_name = o.local_algorithm;
+    if (budget <= 0)
+      return {{local_name, floor_local, 1, true}, {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
+    const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
+    long local = std::min(budget, std::max(floor_local, share));
+    // A rest below one CMA-ES generation would be lost: the local phase takes it.
+    if (budget - local < global_batch) local = budget;
+    // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
+    return {{local_name, local, 1, true}, {"cmaes", budget - local, global_batch, false, o.refine_sigma, true}};
+  }
+  // Batched: implicit filtering for its first local_per_dim (n + 1) evaluations, where it
+  // is the fastest of the batched methods, then the small-step CMA-ES, which from there
+  // overtakes it (bench/results/auto-batch/), then BIPOP with what a converged polish leaves.
+  const long stencil = 2L * dim;
+  const long local_batch = o.batch <= 0 ? stencil : std::min<long>(o.batch, stencil);
+  const long polish_batch = o.polish_lambda;
+  if (budget <= 0)
+    return {{"implicit-filtering", floor_local, local_batch, true},
+            {"cmaes", 0, polish_batch, false, o.polish_sigma, false},
+            {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
+  long local = std::min(budget, floor_local);
+  if (budget - local < polish_batch) local = budget;
+  return {{"implicit-filtering", local, local_batch, true},
+          {"cmaes", budget - local, polish_batch, false, o.polish_sigma, false},
+          {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
 }
 
 AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
@@ -114,9 +135,10 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       }
     }
     if (stop.max_evaluations > 0) {
-      // Phase 2 gets what phase 1 left (it may have converged early).
-      s.max_evaluations = p + 1 == plan.size() ? stop.max_evaluations - total.evaluations
-                                               : std::min(phase.evaluations, stop.max_evaluations - total.evaluations);
+      // Only phase 1 is held to its plan; each later phase may use all that is left (phase 1
+      // may have converged early, and the polish may itself converge and leave the rest).
+      s.max_evaluations = p > 0 ? stop.max_evaluations - total.evaluations
+                                : std::min(phase.evaluations, stop.max_evaluations - total.evaluations);
     } else {
       s.max_evaluations = phase.evaluations;
     }
@@ -131,8 +153,9 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
     std::unique_ptr<Optimizer> opt;
     if (phase.algorithm == "cmaes") {
       CmaesOptions c;
-      c.sigma0 = options_.refine_sigma;
-      c.restarts = CmaesRestarts::Bipop;
+      c.sigma0 = phase.sigma0;
+      c.restarts = phase.restarts ? CmaesRestarts::Bipop : CmaesRestarts::None;
+      if (!phase.restarts) c.lambda = static_cast<int>(phase.batch);
       // Less than one generation left (a local phase that used the whole budget leaves 0).
       if (stop.max_evaluations > 0 && s.max_evaluations < cmaes_first_lambda(c, dim)) break;
       opt = std::make_unique<CmaesSearch>(c, seed_);
@@ -179,7 +202,9 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       total.best_unit = r.best_unit;
     }
     total.reason = r.reason;
-    phases_run_.push_back({phase.algorithm, r.evaluations, phase.batch, phase.local});
+    AutoPhase ran = phase;
+    ran.evaluations = r.evaluations;
+    phases_run_.push_back(ran);
     notes.push_back(phase.algorithm + ": " + std::to_string(r.evaluations) + " evaluations (" +
                     stop_reason_name(r.reason) + (r.message.empty() ? "" : ": " + r.message) + ")");
     if (!phase_only(r.reason)) break;

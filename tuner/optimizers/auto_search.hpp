@@ -1,38 +1,39 @@
 #pragma once
-// `algorithm = "auto"`: a budget- and dimension-aware portfolio of two methods quadtune already
+// `algorithm = "auto"`: a budget- and dimension-aware portfolio of methods quadtune already
 // has, run one after the other on one budget (docs/optimizers.md#auto).
 //
-//   phase 1, local:   from the start point (tuning: the base gains), for
-//                     B1 = min(B, max(local_per_dim * (n + 1), local_share * B)) evaluations
-//                     (with the default local_share = 1: the whole budget B), or until it
-//                     converges or stagnates. With `batch = 0` implicit filtering
-//                     (implicit_filtering.hpp), which asks for a stencil of 2n points at once,
-//                     then its line; with `batch = 1` LN_SBPLX, one point at a time; the
-//                     default, -1, is 1 for an objective whose evaluation has at least 8
-//                     cases (they fill the SIMD lanes by themselves) and 0 otherwise;
-//   phase 2, global:  BIPOP-CMA-ES from the best point phase 1 found, with step
-//                     refine_sigma, for whatever phase 1 left: B - B1, plus what it saved by
-//                     ending early (skipped when that is less than one CMA-ES generation).
+// With `batch = 1` (serial; the default for an objective of 8 cases or more):
+//   phase 1, local:   LN_SBPLX from the start point (tuning: the base gains), one point at a
+//                     time, for B1 = min(B, max(local_per_dim * (n + 1), local_share * B))
+//                     evaluations (the default local_share = 1: the whole budget B), or until
+//                     it converges or stagnates;
+//   phase 2, global:  BIPOP-CMA-ES from phase 1's best, step refine_sigma, for what phase 1
+//                     left (skipped when that is less than one CMA-ES generation).
+// Batched (`batch = 0` or N >= 2; the default for fewer than 8 cases per evaluation):
+//   phase 1, local:   implicit filtering (implicit_filtering.hpp) from the start point, its
+//                     stencils of 2n points asked at once, for B1 = min(B, local_per_dim (n + 1));
+//   phase 2, polish:  one CMA-ES run without restarts from phase 1's best, step polish_sigma,
+//                     populations of polish_lambda (one batch of lanes), for the rest;
+//   phase 3, global:  BIPOP-CMA-ES, step refine_sigma, for what a converged polish leaves.
 //
-// Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite/): on the paper's
-// problems the base gains are a good start, and a local method from them beats population
-// methods that spend their budget exploring. Subplex is the best such method per evaluation,
-// but it asks for one point at a time: when a point is one simulation it takes the scalar
-// path on one thread, and at equal wall time it lost to CMA-ES's batches in lanes. Implicit
-// filtering keeps most of the local advantage and asks for 2n points at once. When a point
-// is already eight or more simulations (a robust job's draws) it fills the lanes alone, and
-// Subplex's better steps are worth more than the threads a batch would add. The rule reads
-// the job, never the thread or rank count, so the points asked, and the result, are the same
-// at any count. BIPOP's restarts from uniform points then search elsewhere with what a
-// converged local phase leaves.
+// Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite/,
+// bench/results/auto-batch/): on the paper's problems the base gains are a good start, and a
+// local method from them beats population methods that spend their budget exploring. Subplex is
+// the best such method per evaluation, but it asks for one point at a time: when a point is one
+// simulation it takes the scalar path on one thread, and at equal wall time it lost to CMA-ES's
+// batches in lanes. Implicit filtering is the best batched method over the first few hundred
+// evaluations; from there a small-step CMA-ES overtakes it. When a point is already eight or
+// more simulations (a robust job's draws) it fills the lanes alone, and Subplex's better steps
+// are worth more than the threads a batch would add. The rule reads the job, never the thread
+// or rank count, so the points asked, and the result, are the same at any count.
 //
-// Budgets: max_evaluations splits as above; without it (a wall clock or a generation count)
-// phase 1 runs until it converges or uses local_per_dim * (n + 1) evaluations and phase 2
-// gets the rest. Generations count on from phase to phase (a Subplex "generation" is one
-// history record of NloptOptions::record_every evaluations, an implicit-filtering one a
-// stencil and its line, a CMA-ES one a population), and
-// max_generations, the target cost, the wall clock and should_stop end the whole run;
-// stagnation ends a phase (so a stalled local phase hands over to the global one).
+// Budgets: only phase 1 is held to its plan; each later phase may use all that is left.
+// Without max_evaluations (a wall clock or a generation count) phase 1 runs until it converges
+// or uses local_per_dim * (n + 1) evaluations and the later phases get the rest. Generations
+// count on from phase to phase (a Subplex "generation" is one history record of
+// NloptOptions::record_every evaluations, an implicit-filtering one a stencil and its line, a
+// CMA-ES one a population), and max_generations, the target cost, the wall clock and
+// should_stop end the whole run; stagnation ends a phase.
 //
 // Determinism: both local methods are deterministic; CMA-ES draws from Rng(seed); the points
 // asked are a function of the seed and the costs told, so runs are identical at any thread
@@ -70,7 +71,11 @@ struct AutoOptions {
   int local_per_dim = 20;       ///< phase 1 gets at least this many evaluations per (n + 1)
   double local_share = 1.0;     ///< ... and at least this share of a larger budget
   double local_xtol_rel = 1e-6; ///< phase 1 ends when its steps are this small
-  double refine_sigma = 0.1;    ///< CMA-ES's first step, unit-cube coordinates
+  double refine_sigma = 0.1;    ///< BIPOP-CMA-ES's first step, unit-cube coordinates
+  /// The batched plan's polish: a CMA-ES run without restarts from implicit filtering's best,
+  /// with this first step and population (one batch of SIMD lanes, kLaneWidth).
+  double polish_sigma = 0.05;
+  int polish_lambda = 8;
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
@@ -88,15 +93,18 @@ struct AutoOptions {
 [[nodiscard]] const schema::Schema<AutoOptions>& auto_options_schema();
 
 struct AutoPhase {
-  std::string algorithm;  ///< "LN_SBPLX", "cmaes"
-  long evaluations = 0;   ///< its cap; 0 = until it ends by itself or the clock (wall budgets)
+  std::string algorithm;  ///< "LN_SBPLX", "implicit-filtering", "cmaes"
+  long evaluations = 0;   ///< planned (phase 1: its cap; later: what phase 1 leaves); 0 = until it
+                          ///< ends by itself or the clock (wall budgets)
   long batch = 1;         ///< points asked at once (the first CMA-ES run's population)
-  bool local = false;     ///< phase 1 (from the start point), not the global phase
+  bool local = false;     ///< phase 1 (from the start point)
+  double sigma0 = 0.0;    ///< CMA-ES: its first step (unit cube)
+  bool restarts = true;   ///< CMA-ES: BIPOP restarts (the global phase), or one run (the polish)
 };
 
-/// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only): always
-/// the local phase, then CMA-ES. Phase 2's cap is what phase 1 leaves; the plan shows it as
-/// B - B1 (0 when phase 1 may use the whole budget: then CMA-ES runs only if it ends early).
+/// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only): the
+/// local phase, then CMA-ES (serial: BIPOP; batched: the polish, then BIPOP). A later phase is
+/// shown with B - B1, or 0 when it runs only on what an earlier one leaves by ending early.
 [[nodiscard]] std::vector<AutoPhase> auto_plan(const AutoOptions& options, int dim, long budget);
 
 class AutoSearch final : public Optimizer {

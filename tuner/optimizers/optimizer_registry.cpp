@@ -222,9 +222,9 @@ constexpr NloptDoc kNloptDocs[] = {
 std::vector<OptimizerEntry> build_registry() {
   std::vector<OptimizerEntry> v;
   v.push_back({"auto", {}, "auto",
-               "a portfolio: implicit filtering from the base gains, a stencil of 2n points at once (batch = 1: "
-               "LN_SBPLX, one at a time), then BIPOP-CMA-ES from its best, the budget split by dimension and "
-               "size; docs/optimizers.md#auto",
+               "a portfolio: implicit filtering from the base gains, a stencil of 2n points at once, then a "
+               "small-step CMA-ES from its best (batch = 1: LN_SBPLX, one at a time), then BIPOP-CMA-ES, the "
+               "budget split by dimension and size; docs/optimizers.md#auto",
                {"batch", "local_scale"}, &read_auto, &check_auto, nullptr, &make_auto, &auto_planned,
                &auto_phases});
   v.push_back({"csa", {"cuckoo"}, "cuckoo search",

@@ -43,23 +43,61 @@ AutoOptions half_local() {
   return o;
 }
 
-TEST(AutoPlan, ByDefaultTheLocalPhaseIsImplicitFilteringAskingForAWholeStencil) {
-  for (long budget : {300L, 1500L, 6000L}) {
+TEST(AutoPlan, ByDefaultImplicitFilteringStartsThenASmallStepCmaesThenBipop) {
+  // 15 gains: implicit filtering for 20 (15 + 1) = 320 evaluations in stencils of 30, the
+  // polish (sigma 0.05, populations of 8, no restarts) for the rest, BIPOP for what it leaves.
+  for (long budget : {1500L, 6000L}) {
     const auto p = auto_plan({}, 15, budget);
-    ASSERT_EQ(p.size(), 2u);
+    ASSERT_EQ(p.size(), 3u);
     EXPECT_EQ(p[0].algorithm, "implicit-filtering");
     EXPECT_EQ(p[0].batch, 30);
     EXPECT_TRUE(p[0].local);
-    EXPECT_EQ(p[0].evaluations, budget);
+    EXPECT_EQ(p[0].evaluations, 320);
     EXPECT_EQ(p[1].algorithm, "cmaes");
-    EXPECT_EQ(p[1].batch, 12);
-    EXPECT_EQ(p[1].evaluations, 0);
+    EXPECT_EQ(p[1].batch, 8);
+    EXPECT_EQ(p[1].evaluations, budget - 320);
+    EXPECT_DOUBLE_EQ(p[1].sigma0, 0.05);
+    EXPECT_FALSE(p[1].restarts);
+    EXPECT_EQ(p[2].algorithm, "cmaes");
+    EXPECT_EQ(p[2].batch, 12);
+    EXPECT_EQ(p[2].evaluations, 0) << "only what a converged polish leaves";
+    EXPECT_DOUBLE_EQ(p[2].sigma0, 0.1);
+    EXPECT_TRUE(p[2].restarts);
   }
+  // A budget at the floor, or a rest below one polish generation: implicit filtering alone.
+  EXPECT_EQ(auto_plan({}, 15, 300)[0].evaluations, 300);
+  EXPECT_EQ(auto_plan({}, 15, 327)[0].evaluations, 327);
+  EXPECT_EQ(auto_plan({}, 15, 328)[0].evaluations, 320);
   AutoOptions o;
   o.batch = 8;
   EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 8);
   o.batch = 100;
   EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "a batch is never more than a stencil";
+}
+
+TEST(AutoSearchRun, TheBatchedPlanHandsImplicitFilteringsBestToThePolishInPopulationsOfEight) {
+  Recorder rec{shifted("rosenbrock", 4), {}, {}};
+  AutoSearch a(AutoOptions{}, 3);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.3);
+  const OptimizerResult r = a.minimize(rec.objective(), 4, x0, evals(600), {});
+  ASSERT_GE(a.phases_run().size(), 2u) << r.message;
+  EXPECT_EQ(a.phases_run()[0].algorithm, "implicit-filtering");
+  EXPECT_LE(a.phases_run()[0].evaluations, 100);  // 20 (4 + 1)
+  EXPECT_EQ(a.phases_run()[1].algorithm, "cmaes");
+  EXPECT_FALSE(a.phases_run()[1].restarts);
+  long sum = 0;
+  for (const AutoPhase& p : a.phases_run()) sum += p.evaluations;
+  EXPECT_EQ(sum, r.evaluations);
+  EXPECT_LE(r.evaluations, 600);
+  EXPECT_EQ(rec.batches.front().front(), x0);
+  // After implicit filtering's batches, the polish asks whole populations of 8.
+  long seen = 0;
+  std::size_t b = 0;
+  for (; seen < a.phases_run()[0].evaluations; ++b) seen += static_cast<long>(rec.batches[b].size());
+  ASSERT_LT(b, rec.batches.size());
+  EXPECT_EQ(rec.batches[b].size(), 8u);
+  // The polish starts from implicit filtering's best: it never ends above it.
+  EXPECT_LE(r.best_cost, rec.best_within(a.phases_run()[0].evaluations));
 }
 
 TEST(AutoPlan, TheLocalMethodHasTheWholeBudgetAndCmaesWhatItLeaves) {

@@ -62,12 +62,13 @@ TEST(OptimizerPhases, AutoIsItsPlanTheLocalPhaseInStencilsThenCmaesInPopulations
   for (long budget : {0L, 300L, 1500L}) {
     SCOPED_TRACE(budget);
     OptimizerOptions o;
-    o.portfolio.local_share = 0.5;
     const auto p = planned_phases("auto", o, 15, evaluations(budget));
-    ASSERT_EQ(p.size(), 2u);
+    ASSERT_EQ(p.size(), 3u);
     EXPECT_EQ(p[0].algorithm, "implicit-filtering");
     EXPECT_EQ(p[0].batch, 30);
-    EXPECT_EQ(p[1].batch, cmaes_default_lambda(15));
+    EXPECT_EQ(p[1].algorithm, "cmaes");
+    EXPECT_EQ(p[1].batch, 8);  // the polish: one batch of lanes
+    EXPECT_EQ(p[2].batch, cmaes_default_lambda(15));
   }
 }
 
