@@ -1,7 +1,12 @@
 #include "study/study.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <fstream>
 #include <sstream>
 
@@ -270,6 +275,72 @@ bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::str
   return true;
 }
 
+/// One tuning of the study: its job file and text, its run folder, its status line.
+struct TuningJob {
+  fs::path job_file;
+  std::string text;
+  fs::path run_dir;
+  std::string label;
+};
+
+/// The tunings not yet finished, as many at once as the study has threads, each on one thread.
+/// A tuning's batch is often smaller than two lane batches (auto's line and polish, 8 points:
+/// one batch of lanes), so on T threads one tuning at a time leaves cores idle; T tunings side
+/// by side keep them busy. Their results are those of one tuning at a time, as a run does not
+/// depend on its thread count. Not with a back-end of its own (MPI: its ranks serve one job at
+/// a time) nor on one thread: then run_or_load runs each in turn. False when interrupted
+/// (the finished ones are kept, the others resume from their checkpoints).
+bool run_side_by_side(const StudyOptions& o, const std::vector<TuningJob>& all) {
+  const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  if (threads < 2 || o.backend) return true;
+  std::vector<const TuningJob*> todo;
+  for (const TuningJob& t : all)
+    if (!fs::exists(t.run_dir / "best.json")) todo.push_back(&t);
+  if (todo.size() < 2) return true;
+  for (const TuningJob* t : todo) ensure_job_file(t->job_file, t->text);
+
+  std::mutex lock;  // the callbacks are the caller's, written for one thread
+  StudyOptions one = o;
+  one.threads = 1;
+  if (o.on_progress)
+    one.on_progress = [&](const TuneProgress& p) {
+      std::lock_guard<std::mutex> g(lock);
+      o.on_progress(p);
+    };
+  std::atomic<bool> stop{false};
+  one.should_stop = [&] {
+    if (stop) return true;
+    if (!o.should_stop) return false;
+    std::lock_guard<std::mutex> g(lock);
+    return o.should_stop();
+  };
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  auto work = [&] {
+    for (std::size_t i; !stop && (i = next++) < todo.size();) {
+      const TuningJob& t = *todo[i];
+      try {
+        const bool resume = fs::exists(EvaluationLog::checkpoint_file(t.run_dir));
+        if (o.on_status) {
+          std::lock_guard<std::mutex> g(lock);
+          o.on_status((resume ? "resuming " : "") + t.label);
+        }
+        const JobSpec job = parse_job_text(t.text, t.job_file.string(), t.job_file.parent_path());
+        if (run_tuning_job(job, t.text, study_tune_options(one, t.run_dir, resume)).interrupted) stop = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> g(lock);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < std::min<std::size_t>(threads, todo.size()); ++w) workers.emplace_back(work);
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+  return !stop;
+}
+
 ValidationRecord read_validation_record(const fs::path& dir) {
   const ValidationSummary summary = read_validation_summary(dir / "validation.json");
   const ValidationFigures& f = summary.verdict.gains;
@@ -366,40 +437,52 @@ StudyResult run_study(const StudyOptions& o) {
     return std::string(line);
   };
 
-  // One tuning of a slot: its job run (or read back), its record added to `into`.
-  auto tune = [&](const StudySlot& s, int repeat, const std::string& set, const std::string& suffix,
-                  const std::string& text, const char* kind, std::vector<TuningRecord>& into) {
-    const std::string name = job_name(s.profile, s.controller, s.task) + suffix + repeat_suffix(repeat);
-    TuningRecord rec;
-    rec.profile = s.profile;
-    rec.gain_set = set;
-    rec.controller = s.controller;
-    rec.task = s.task;
-    rec.repeat = repeat;
-    if (!run_or_load(o, out / "jobs" / (name + ".toml"), text, out / "tuning" / name, what(kind, s, repeat), rec))
-      return false;
-    rec.untuned = untuned_of(s.controller);
-    into.push_back(std::move(rec));
-    return true;
+  // The study's tunings in their order: TG with the first seed (the study as it always was),
+  // its repeats, TG-A, TG-R. Each job's text is a function of the options alone.
+  struct Tuning {
+    const StudySlot* slot;
+    int repeat;
+    std::string set, name, text, label;
+    std::vector<TuningRecord>* into;
   };
-  // TG with the first seed: the study as it always was; then its repeats; then TG-A; then TG-R.
+  std::vector<Tuning> tunings;
+  auto add = [&](const StudySlot& s, int repeat, const std::string& set, const std::string& suffix,
+                 std::string text, const char* kind, std::vector<TuningRecord>& into) {
+    tunings.push_back({&s, repeat, set, job_name(s.profile, s.controller, s.task) + suffix + repeat_suffix(repeat),
+                       std::move(text), what(kind, s, repeat), &into});
+  };
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots)
-      if (!tune(s, repeat, "TG", "",
-                job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
-                "tuning", repeat == 1 ? res.tunings : res.repeats))
-        return stopped();
+      add(s, repeat, "TG", "",
+          job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
+          "tuning", repeat == 1 ? res.tunings : res.repeats);
   for (int repeat = 1; repeat <= o.seeds && o.compare_auto; ++repeat)
     for (const StudySlot& s : slots)
-      if (!tune(s, repeat, "TG-A", "-auto",
-                auto_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
-                "tuning by auto (TG-A) of", res.auto_tunings))
-        return stopped();
+      add(s, repeat, "TG-A", "-auto",
+          auto_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), tg_seed(o, s.index, repeat), repeat),
+          "tuning by auto (TG-A) of", res.auto_tunings);
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots)
-      if (robust_slot(s) && !tune(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), s.index, repeat),
-                                  "robust tuning (TG-R) of", res.robust))
-        return stopped();
+      if (robust_slot(s))
+        add(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), s.index, repeat),
+            "robust tuning (TG-R) of", res.robust);
+  std::vector<TuningJob> missing;
+  for (const Tuning& t : tunings)
+    missing.push_back({out / "jobs" / (t.name + ".toml"), t.text, out / "tuning" / t.name, t.label});
+  if (!run_side_by_side(o, missing)) return stopped();
+  // Then each is read back (or, on one thread, run here) and recorded in order.
+  for (const Tuning& t : tunings) {
+    TuningRecord rec;
+    rec.profile = t.slot->profile;
+    rec.gain_set = t.set;
+    rec.controller = t.slot->controller;
+    rec.task = t.slot->task;
+    rec.repeat = t.repeat;
+    if (!run_or_load(o, out / "jobs" / (t.name + ".toml"), t.text, out / "tuning" / t.name, t.label, rec))
+      return stopped();
+    rec.untuned = untuned_of(t.slot->controller);
+    t.into->push_back(std::move(rec));
+  }
 
   // The held-out validations: every gain set of a controller and task on the same draw (the
   // robust job's [validation] seed), each written to its folder and read back from it.

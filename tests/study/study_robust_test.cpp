@@ -258,6 +258,26 @@ TEST_F(StudyPipeline, AnInterruptedStudyResumesToBitIdenticalOutputs) {
   expect_same_outputs(out);
 }
 
+TEST_F(StudyPipeline, OneTuningAtATimeGivesTheOutputsOfTuningsSideBySide) {
+  // tiny() has two threads, so the study above ran its tunings two at a time, each on one
+  // thread (run_side_by_side); on one thread it runs them in turn, to the same bytes.
+  const fs::path out = dir_->path() / "one-thread";
+  StudyOptions o = tiny(out);
+  o.threads = 1;
+  std::vector<std::string> lines;
+  o.on_status = [&](const std::string& s) { lines.push_back(s); };
+  finish(run_study(o));
+  expect_same_outputs(out);
+  // In turn, in the study's order: TG of both seeds, TG-A, then TG-R (2 controllers x 2 seeds each).
+  std::vector<std::string> tunings;
+  for (const auto& l : lines)
+    if (l.find("tuning") != std::string::npos) tunings.push_back(l);
+  ASSERT_EQ(tunings.size(), 12u);
+  EXPECT_EQ(tunings.front().find("[1/12] tuning PC"), 0u) << tunings.front();
+  EXPECT_NE(tunings[4].find("] tuning by auto (TG-A) of PC"), std::string::npos) << tunings[4];
+  EXPECT_EQ(tunings.back().find("[12/12] robust tuning (TG-R) of WC"), 0u) << tunings.back();
+}
+
 TEST_F(StudyPipeline, AStudyResumedOverSessionsReportsTheWallTimeOfThemAll) {
   const fs::path d = dir_->path() / "sessions";
   StudyOptions o = tiny(d);
