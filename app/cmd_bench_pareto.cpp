@@ -33,6 +33,7 @@ struct BenchParetoArgs {
   int threads = 0;
   std::string out = "bench/results/pareto";
   std::string jobs;
+  long sum_optimum_evaluations = 6000;
   bool score_only = false;
 };
 
@@ -132,6 +133,10 @@ int run_bench_pareto(const BenchParetoArgs& a, const std::string& command) {
   o.threads = a.threads;
   o.out = a.out;
   o.jobs_dir = a.jobs.empty() ? default_jobs_dir() : a.jobs;
+  if (a.sum_optimum_evaluations < 0)
+    throw UsageError("--sum-optimum-evaluations = " + std::to_string(a.sum_optimum_evaluations) +
+                     ": must be at least 0 (0 = not run)");
+  o.sum_optimum_evaluations = a.sum_optimum_evaluations;
   if (const auto e = o.validate()) throw UsageError(*e);
   const fs::path dir(a.out);
   const std::string commands = record_command(dir, command);
@@ -140,6 +145,12 @@ int run_bench_pareto(const BenchParetoArgs& a, const std::string& command) {
     const long total = static_cast<long>(o.problems.size() * o.budgets.size()) * o.seeds;
     long done = 0;
     o.on_run = [&](const ParetoRunFile& r) {
+      if (r.method == "sum-optimum") {
+        std::cerr << "bench-pareto: " << r.problem << ": the single-objective optimum of the objectives' sum, "
+                  << r.evaluations << " evaluations"
+                  << (r.from_cache ? " (read back)" : " in " + std::to_string(r.wall_s) + " s") << std::endl;
+        return;
+      }
       ++done;
       std::cerr << "bench-pareto: [" << done << "/" << total << "] " << r.problem << " at " << r.budget << ": seed "
                 << r.seed << ", " << r.front.size() << " front points"
@@ -176,6 +187,10 @@ const CommandRegistrar register_bench_pareto(86, [](Command& root, int& exit_cod
       ->capture_default_str();
   sub->add_option("--out", args->out, "output folder DIR (runs/ below it is the cache)")->capture_default_str();
   sub->add_option("--jobs", args->jobs, "folder of pareto-pc-p2p.toml and pareto-sc-helix.toml (default: data/jobs/bench)");
+  sub->add_option("--sum-optimum-evaluations", args->sum_optimum_evaluations,
+                  "evaluations of the single-objective optimum of each job problem's objectives' sum, checked "
+                  "against the fronts (DIR/sum-optimum/; 0 = not run)")
+      ->capture_default_str();
   sub->add_flag("--score-only", args->score_only, "run nothing: score the run files in DIR/runs and write the report");
   sub->callback([args, sub, &exit_code] {
     std::string command = "quadtune bench-pareto";

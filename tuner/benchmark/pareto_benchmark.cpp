@@ -14,6 +14,8 @@
 
 #include "core/join.hpp"
 #include "tuner/benchmark/mo_test_functions.hpp"
+#include "tuner/jobs/run_parts.hpp"
+#include "tuner/optimizers/auto_search.hpp"
 #include "tuner/evaluation/tuning_objective.hpp"
 #include "tuner/jobs/job.hpp"
 #include "tuner/pareto/hypervolume.hpp"
@@ -147,6 +149,7 @@ ParetoBenchProblem make_pareto_benchmark_problem(const std::string& name, const 
       obj->evaluate_scores(points, scores);
     };
     p.owner = state;
+    p.start = start_point(state->job);
     return p;
   }
   const auto& names = mo_test_problem_names();
@@ -204,6 +207,78 @@ ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std
   return f;
 }
 
+fs::path sum_optimum_path(const fs::path& dir, const std::string& problem) {
+  return dir / "sum-optimum" / (problem + ".json");
+}
+
+ParetoRunFile run_sum_optimum_once(const ParetoBenchProblem& problem, long evaluations) {
+  AutoOptions a;
+  a.batch = 1;
+  AutoSearch opt(a, 1);
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_objectives;
+  const BatchObjective sum = [&](const std::vector<Eigen::VectorXd>& points, std::vector<double>& costs) {
+    std::vector<PointScore> scores(points.size());
+    problem.objective(points, scores);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double c = 0.0;
+      for (double o : scores[i].objectives) c += o;
+      if (!scores[i].feasible()) {
+        costs[i] = 1e6 + scores[i].violation;
+        continue;
+      }
+      costs[i] = c;
+      if (c < best) {
+        best = c;
+        best_objectives = scores[i].objectives;
+      }
+    }
+  };
+  StopCriteria stop;
+  stop.max_evaluations = evaluations;
+  const OptimizerResult r = opt.minimize(sum, problem.dim, problem.start, stop, {});
+  if (r.reason == StopReason::Failed) throw std::runtime_error(problem.name + " sum optimum: " + r.message);
+  ParetoRunFile f;
+  f.problem = problem.name;
+  f.method = "sum-optimum";
+  f.budget = evaluations;
+  f.seed = 1;
+  f.evaluations = r.evaluations;
+  f.objectives = problem.objectives;
+  if (!best_objectives.empty()) f.front.push_back(best_objectives);
+  f.wall_s = r.elapsed_s;
+  return f;
+}
+
+FrontProximity front_proximity(const std::vector<std::vector<double>>& front, const std::vector<double>& point) {
+  FrontProximity out;
+  if (front.empty()) {
+    out.distance = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const std::size_t m = point.size();
+  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -std::numeric_limits<double>::infinity());
+  for (const auto& p : front)
+    for (std::size_t k = 0; k < m; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  out.distance = std::numeric_limits<double>::infinity();
+  for (const auto& p : front) {
+    bool no_worse = true, better = false;
+    double d = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      no_worse = no_worse && p[k] <= point[k];
+      better = better || p[k] < point[k];
+      const double range = hi[k] > lo[k] ? hi[k] - lo[k] : 1.0;
+      d = std::max(d, std::abs(p[k] - point[k]) / range);
+    }
+    out.dominated = out.dominated || (no_worse && better);
+    out.distance = std::min(out.distance, d);
+  }
+  return out;
+}
+
 std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& options) {
   if (const auto e = options.validate()) throw std::invalid_argument(*e);
   std::vector<ParetoRunFile> out;
@@ -228,6 +303,22 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
         if (options.on_run) options.on_run(r);
         out.push_back(std::move(r));
       }
+    }
+    if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0) {
+      const fs::path file = sum_optimum_path(options.out, name);
+      std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
+      if (cached && (cached->problem != name || cached->method != "sum-optimum" ||
+                     cached->budget != options.sum_optimum_evaluations))
+        cached.reset();
+      if (cached) {
+        cached->from_cache = true;
+        if (options.on_run) options.on_run(*cached);
+        continue;
+      }
+      if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
+      ParetoRunFile r = run_sum_optimum_once(*problem, options.sum_optimum_evaluations);
+      write_pareto_run_file(file, r);
+      if (options.on_run) options.on_run(r);
     }
   }
   return out;
@@ -325,6 +416,29 @@ ParetoScores score_pareto_runs(const fs::path& dir, std::vector<std::string>* ig
         row.push_back(std::move(c));
       }
       ps.budgets.emplace_back(budget, std::move(row));
+    }
+    if (auto so = read_pareto_run_file(sum_optimum_path(dir, name)); so && !so->front.empty()) {
+      long largest = 0;
+      for (const auto& r : runs_of)
+        if (r.method == "nsga2") largest = std::max(largest, r.budget);
+      SumOptimumCheck check;
+      check.point = so->front.front();
+      check.evaluations = so->evaluations;
+      check.budget = largest;
+      bool dominated = false;
+      std::vector<double> distances;
+      for (const auto& r : runs_of) {
+        if (r.method != "nsga2" || r.budget != largest) continue;
+        const FrontProximity fp = front_proximity(r.front, check.point);
+        check.seeds.push_back({r.seed, fp});
+        dominated = dominated || fp.dominated;
+        distances.push_back(fp.distance);
+      }
+      if (!distances.empty()) {
+        check.median_distance = median_of(distances);
+        check.met = !dominated && check.median_distance <= 0.01;
+        ps.sum_optimum = std::move(check);
+      }
     }
     scores.problems.push_back(std::move(ps));
   }
@@ -443,6 +557,36 @@ std::string pareto_report_markdown(const ParetoScores& scores, const std::string
   }
   md << "Times are each method's median wall time per run (quadtune's NSGA-II: the optimizer's own clock; "
         "the references: the run inside their program, their overheads included).\n\n";
+  bool any_sum = false;
+  for (const auto& ps : scores.problems) any_sum = any_sum || ps.sum_optimum.has_value();
+  if (any_sum) {
+    md << "## The single-objective optimum of the same terms' sum\n\n"
+       << "Target: the optimum of the unweighted sum of a job problem's objectives (sum-optimum/<problem>.json: "
+          "`auto`, Subplex from the base gains then BIPOP-CMA-ES) is dominated by no point of quadtune's NSGA-II "
+          "fronts at the largest budget, and lies within 1 % of the front's range of it (the median over the "
+          "seeds of min over front points p of max_k |p_k - s_k| / range_k).\n\n"
+       << "| problem | optimum's objectives | its sum | evaluations | NSGA-II budget | dominated by a front point | "
+          "distance per seed | median | verdict |\n|---|---|---:|---:|---:|---|---|---:|---|\n";
+    for (const auto& ps : scores.problems) {
+      if (!ps.sum_optimum) continue;
+      const SumOptimumCheck& c = *ps.sum_optimum;
+      double total = 0.0;
+      std::string point, per_seed;
+      for (std::size_t k = 0; k < c.point.size(); ++k) {
+        point += (k ? ", " : "") + ps.objectives[k] + " " + hv_text(c.point[k], 6);
+        total += c.point[k];
+      }
+      bool dominated = false;
+      for (const auto& sd : c.seeds) {
+        per_seed += (per_seed.empty() ? "" : ", ") + hv_text(100.0 * sd.proximity.distance, 3) + " %";
+        dominated = dominated || sd.proximity.dominated;
+      }
+      md << "| " << ps.problem << " | " << point << " | " << hv_text(total, 6) << " | " << c.evaluations << " | "
+         << c.budget << " | " << (dominated ? "yes" : "no") << " | " << per_seed << " | "
+         << hv_text(100.0 * c.median_distance, 3) << " % | **" << (c.met ? "MET" : "NOT MET") << "** |\n";
+    }
+    md << "\n";
+  }
   if (!scores.skipped.empty()) {
     md << "## Budgets left out\n\n";
     for (const auto& s : scores.skipped)
@@ -470,6 +614,14 @@ nlohmann::json pareto_scores_to_json(const ParetoScores& scores) {
                                 {"median", c.median}, {"min", c.min}, {"max", c.max},
                                 {"wall_s_median", c.wall_s_median}});
       p["budgets"].push_back(std::move(b));
+    }
+    if (ps.sum_optimum) {
+      const SumOptimumCheck& c = *ps.sum_optimum;
+      nlohmann::json seeds = nlohmann::json::array();
+      for (const auto& sd : c.seeds)
+        seeds.push_back({{"seed", sd.seed}, {"dominated", sd.proximity.dominated}, {"distance", sd.proximity.distance}});
+      p["sum_optimum"] = {{"objectives", c.point}, {"evaluations", c.evaluations}, {"budget", c.budget},
+                          {"seeds", seeds}, {"median_distance", c.median_distance}, {"met", c.met}};
     }
     j["problems"].push_back(std::move(p));
   }

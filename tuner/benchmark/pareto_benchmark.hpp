@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
 #include "tuner/pareto/pareto_optimizer.hpp"
@@ -89,6 +90,9 @@ struct ParetoBenchProblem {
   std::vector<std::string> objectives;
   ScoreObjective objective;
   std::shared_ptr<void> owner;  ///< keeps the job and its TuningObjective alive
+  /// A job problem's start point (its base gains, unit cube); no benchmark front starts from
+  /// it, only the single-objective optimum of its terms' sum (run_sum_optimum_once).
+  std::optional<Eigen::VectorXd> start;
 };
 
 /// "zdt1", "zdt2", "zdt3", "dtlz2", "pc-p2p", "sc-helix".
@@ -107,6 +111,10 @@ struct ParetoBenchmarkOptions {
   int threads = 0;               ///< evaluation threads of a job problem (0 = all cores); results do not depend on it
   std::filesystem::path out;     ///< DIR: runs/ below it
   std::filesystem::path jobs_dir;  ///< where pareto-pc-p2p.toml and pareto-sc-helix.toml are
+  /// The single-objective optimum of a job problem's objectives' sum, its evaluations (0 = not
+  /// run): the check that no front point dominates it and that the front comes within
+  /// 1 % of its range of it (SumOptimumCheck).
+  long sum_optimum_evaluations = 6000;
   /// After each run (run now or read back), one call at a time: progress.
   std::function<void(const ParetoRunFile&)> on_run;
 
@@ -121,6 +129,41 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
 
 /// One run of quadtune's NSGA-II on a problem: population N, N floor(budget / N) evaluations.
 [[nodiscard]] ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed);
+
+/// The single-objective optimum of the sum of a job problem's objectives (unweighted: the same
+/// terms as the front): `auto` with batch = 1 (Subplex from the base gains, then BIPOP-CMA-ES,
+/// the best method per evaluation on these problems, bench/results/optimizers-suite) for
+/// `evaluations`, seed 1; an infeasible point costs 1e6 plus its violation. Its file (method
+/// "sum-optimum", the best feasible point's objectives as its one-point front) is
+/// DIR/sum-optimum/<problem>.json, outside runs/: it is a check, not a front to score.
+[[nodiscard]] ParetoRunFile run_sum_optimum_once(const ParetoBenchProblem& problem, long evaluations);
+[[nodiscard]] std::filesystem::path sum_optimum_path(const std::filesystem::path& dir, const std::string& problem);
+
+/// Where `point` lies against `front` (all objectives minimised): whether a front point
+/// dominates it, and its distance to the front, min over the front's points p of
+/// max_k |p_k - s_k| / range_k, range_k the front's extent in objective k (1 where that is 0).
+struct FrontProximity {
+  bool dominated = false;
+  double distance = 0.0;
+};
+[[nodiscard]] FrontProximity front_proximity(const std::vector<std::vector<double>>& front,
+                                             const std::vector<double>& point);
+
+/// The check of the single-objective optimum against quadtune's NSGA-II fronts at the largest
+/// budget run: met when no front point of any seed dominates it and the median distance over
+/// the seeds is at most 1 %.
+struct SumOptimumCheck {
+  std::vector<double> point;  ///< the optimum's objectives
+  long evaluations = 0;
+  long budget = 0;            ///< the NSGA-II budget compared
+  struct Seed {
+    std::uint64_t seed = 0;
+    FrontProximity proximity;
+  };
+  std::vector<Seed> seeds;
+  double median_distance = 0.0;
+  bool met = false;
+};
 
 struct ParetoCell {
   std::string method;
@@ -138,6 +181,8 @@ struct ParetoProblemScores {
   std::size_t runs = 0;
   /// budget -> cells by method (methods in the report's order)
   std::vector<std::pair<long, std::vector<ParetoCell>>> budgets;
+  /// A job problem with a sum-optimum file and NSGA-II runs: the check.
+  std::optional<SumOptimumCheck> sum_optimum;
 };
 
 struct ParetoScores {

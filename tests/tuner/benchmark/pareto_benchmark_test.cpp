@@ -1,5 +1,6 @@
 #include "tuner/benchmark/pareto_benchmark.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -158,6 +159,70 @@ TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
   EXPECT_NE(md.find("zdt1, Optuna TPE, budget 1000: 0.5 s per trial"), std::string::npos) << md;
   EXPECT_NE(md.find("a machine"), std::string::npos);
   EXPECT_EQ(pareto_scores_to_json(s)["problems"][0]["budgets"][0]["target"]["verdict"], "MET");
+}
+
+TEST(FrontProximity, DominanceAndTheDistanceInUnitsOfTheFrontsRange) {
+  // A front over tracking 0..4 and power 0..2 (ranges 4 and 2).
+  const std::vector<std::vector<double>> front = {{0.0, 2.0}, {2.0, 1.0}, {4.0, 0.0}};
+  // On the front: distance 0, not dominated (a point equal to a front point is not dominated).
+  FrontProximity on = front_proximity(front, {2.0, 1.0});
+  EXPECT_FALSE(on.dominated);
+  EXPECT_EQ(on.distance, 0.0);
+  // Behind (2, 1) by 0.04 in tracking (1 % of 4) and 0.02 in power (1 % of 2): dominated, 1 %.
+  FrontProximity behind = front_proximity(front, {2.04, 1.02});
+  EXPECT_TRUE(behind.dominated);
+  EXPECT_NEAR(behind.distance, 0.01, 1e-12);
+  // Ahead of the front (a better optimizer than the front's): not dominated; its distance is
+  // to the nearest point by the larger of the two scaled gaps: max(0.4 / 4, 0.2 / 2) = 0.1.
+  FrontProximity ahead = front_proximity(front, {1.6, 0.8});
+  EXPECT_FALSE(ahead.dominated);
+  EXPECT_NEAR(ahead.distance, 0.1, 1e-12);
+  // A one-point front has no range: distances are absolute.
+  EXPECT_NEAR(front_proximity({{1.0, 1.0}}, {1.5, 0.5}).distance, 0.5, 1e-12);
+  EXPECT_TRUE(std::isinf(front_proximity({}, {1.0, 1.0}).distance));
+}
+
+TEST(ParetoScores, TheSumOptimumIsCheckedAgainstTheLargestBudgetsFronts) {
+  const TempDir dir("pareto-sum");
+  auto job_run = [](long budget, std::uint64_t seed, std::vector<std::vector<double>> front) {
+    ParetoRunFile r = sample_run("pc-p2p", "nsga2", budget, seed, std::move(front));
+    r.objectives = {"tracking", "electrical"};
+    return r;
+  };
+  // At 1000 a poor front (ignored: not the largest budget), at 5000 two seeds' fronts.
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 1000, "nsga2", 1), job_run(1000, 1, {{3.0, 3.0}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 1),
+                        job_run(5000, 1, {{0.0, 2.0}, {2.0, 1.0}, {4.0, 0.0}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 2),
+                        job_run(5000, 2, {{0.0, 2.0}, {2.02, 1.0}, {4.0, 0.0}}));
+  ParetoRunFile so = job_run(6000, 1, {{2.0, 1.0}});
+  so.method = "sum-optimum";
+  so.budget = 6000;
+  so.evaluations = 7;
+  write_pareto_run_file(sum_optimum_path(dir.path(), "pc-p2p"), so);
+
+  const ParetoScores s = score_pareto_runs(dir.path());
+  ASSERT_EQ(s.problems.size(), 1u);
+  ASSERT_TRUE(s.problems[0].sum_optimum.has_value());
+  const SumOptimumCheck& c = *s.problems[0].sum_optimum;
+  EXPECT_EQ(c.budget, 5000);
+  ASSERT_EQ(c.seeds.size(), 2u);
+  EXPECT_EQ(c.seeds[0].proximity.distance, 0.0);
+  EXPECT_NEAR(c.seeds[1].proximity.distance, 0.005, 1e-12);  // 0.02 of a range of 4
+  EXPECT_NEAR(c.median_distance, 0.0025, 1e-12);
+  EXPECT_TRUE(c.met);
+  // The sum optimum is not a front to score: one method in the table, nsga2.
+  EXPECT_EQ(s.problems[0].budgets.back().second.size(), 1u);
+  const std::string md = pareto_report_markdown(s, "m", "c");
+  EXPECT_NE(md.find("| pc-p2p | tracking 2, electrical 1 | 3 | 7 | 5000 | no | 0 %, 0.5 % | 0.25 % | **MET** |"),
+            std::string::npos) << md;
+
+  // A front point that dominates it fails the check, however near.
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 3),
+                        job_run(5000, 3, {{1.99, 0.99}, {4.0, 0.0}, {0.0, 2.0}}));
+  const ParetoScores t = score_pareto_runs(dir.path());
+  EXPECT_TRUE(t.problems[0].sum_optimum->seeds[2].proximity.dominated);
+  EXPECT_FALSE(t.problems[0].sum_optimum->met);
 }
 
 TEST(ParetoScores, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
