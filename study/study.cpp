@@ -290,12 +290,12 @@ struct TuningJob {
 /// depend on its thread count. Not with a back-end of its own (MPI: its ranks serve one job at
 /// a time) nor on one thread: then run_or_load runs each in turn. False when interrupted
 /// (the finished ones are kept, the others resume from their checkpoints).
-bool run_side_by_side(const StudyOptions& o, const std::vector<TuningJob>& all) {
+bool run_side_by_side(const StudyOptions& o, const std::vector<const TuningJob*>& all) {
   const unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
   if (threads < 2 || o.backend) return true;
   std::vector<const TuningJob*> todo;
-  for (const TuningJob& t : all)
-    if (!fs::exists(t.run_dir / "best.json")) todo.push_back(&t);
+  for (const TuningJob* t : all)
+    if (!fs::exists(t->run_dir / "best.json")) todo.push_back(t);
   if (todo.size() < 2) return true;
   for (const TuningJob* t : todo) ensure_job_file(t->job_file, t->text);
 
@@ -442,14 +442,16 @@ StudyResult run_study(const StudyOptions& o) {
   struct Tuning {
     const StudySlot* slot;
     int repeat;
-    std::string set, name, text, label;
+    std::string set;
     std::vector<TuningRecord>* into;
+    TuningJob job;
   };
   std::vector<Tuning> tunings;
   auto add = [&](const StudySlot& s, int repeat, const std::string& set, const std::string& suffix,
                  std::string text, const char* kind, std::vector<TuningRecord>& into) {
-    tunings.push_back({&s, repeat, set, job_name(s.profile, s.controller, s.task) + suffix + repeat_suffix(repeat),
-                       std::move(text), what(kind, s, repeat), &into});
+    const std::string name = job_name(s.profile, s.controller, s.task) + suffix + repeat_suffix(repeat);
+    tunings.push_back({&s, repeat, set, &into,
+                       {out / "jobs" / (name + ".toml"), std::move(text), out / "tuning" / name, what(kind, s, repeat)}});
   };
   for (int repeat = 1; repeat <= o.seeds; ++repeat)
     for (const StudySlot& s : slots)
@@ -466,10 +468,9 @@ StudyResult run_study(const StudyOptions& o) {
       if (robust_slot(s))
         add(s, repeat, "TG-R", "-robust", robust_job_text(o, s.profile, s.controller, s.task, untuned_of(s.controller), s.index, repeat),
             "robust tuning (TG-R) of", res.robust);
-  std::vector<TuningJob> missing;
-  for (const Tuning& t : tunings)
-    missing.push_back({out / "jobs" / (t.name + ".toml"), t.text, out / "tuning" / t.name, t.label});
-  if (!run_side_by_side(o, missing)) return stopped();
+  std::vector<const TuningJob*> jobs;
+  for (const Tuning& t : tunings) jobs.push_back(&t.job);
+  if (!run_side_by_side(o, jobs)) return stopped();
   // Then each is read back (or, on one thread, run here) and recorded in order.
   for (const Tuning& t : tunings) {
     TuningRecord rec;
@@ -478,8 +479,7 @@ StudyResult run_study(const StudyOptions& o) {
     rec.controller = t.slot->controller;
     rec.task = t.slot->task;
     rec.repeat = t.repeat;
-    if (!run_or_load(o, out / "jobs" / (t.name + ".toml"), t.text, out / "tuning" / t.name, t.label, rec))
-      return stopped();
+    if (!run_or_load(o, t.job.job_file, t.job.text, t.job.run_dir, t.job.label, rec)) return stopped();
     rec.untuned = untuned_of(t.slot->controller);
     t.into->push_back(std::move(rec));
   }

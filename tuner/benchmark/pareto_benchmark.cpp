@@ -284,42 +284,31 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
   std::vector<ParetoRunFile> out;
   for (const std::string& name : options.problems) {
     std::optional<ParetoBenchProblem> problem;  // built on the first run that needs it: a job's set-up costs
-    for (long budget : options.budgets) {
-      for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(options.seeds); ++seed) {
-        const fs::path file = pareto_run_path(options.out, name, budget, "nsga2", seed);
-        std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
-        if (cached && (cached->problem != name || cached->method != "nsga2" || cached->budget != budget ||
-                       cached->seed != seed))
-          cached.reset();  // another run's file under this name: run this one
-        if (cached) {
-          cached->from_cache = true;
-          if (options.on_run) options.on_run(*cached);
-          out.push_back(std::move(*cached));
-          continue;
-        }
-        if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
-        ParetoRunFile r = run_nsga2_once(*problem, budget, seed);
-        write_pareto_run_file(file, r);
-        if (options.on_run) options.on_run(r);
-        out.push_back(std::move(r));
-      }
-    }
-    if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0) {
-      const fs::path file = sum_optimum_path(options.out, name);
+    // The run in `file` when it is this one's (problem, method, budget, seed), else `run` on the
+    // problem, written there; either way reported to on_run.
+    const auto run_or_read = [&](const fs::path& file, const std::string& method, long budget, std::uint64_t seed,
+                                 const auto& run) {
       std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
-      if (cached && (cached->problem != name || cached->method != "sum-optimum" ||
-                     cached->budget != options.sum_optimum_evaluations))
-        cached.reset();
-      if (cached) {
+      if (cached && cached->problem == name && cached->method == method && cached->budget == budget &&
+          cached->seed == seed) {
         cached->from_cache = true;
         if (options.on_run) options.on_run(*cached);
-        continue;
+        return std::move(*cached);
       }
+      // Missing, or another run's file under this name: run this one.
       if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
-      ParetoRunFile r = run_sum_optimum_once(*problem, options.sum_optimum_evaluations);
+      ParetoRunFile r = run(*problem);
       write_pareto_run_file(file, r);
       if (options.on_run) options.on_run(r);
-    }
+      return r;
+    };
+    for (long budget : options.budgets)
+      for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(options.seeds); ++seed)
+        out.push_back(run_or_read(pareto_run_path(options.out, name, budget, "nsga2", seed), "nsga2", budget, seed,
+                                  [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed); }));
+    if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0)
+      (void)run_or_read(sum_optimum_path(options.out, name), "sum-optimum", options.sum_optimum_evaluations, 1,
+                        [&](const ParetoBenchProblem& p) { return run_sum_optimum_once(p, options.sum_optimum_evaluations); });
   }
   return out;
 }
