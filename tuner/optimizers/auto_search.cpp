@@ -46,28 +46,32 @@ const schema::Schema<AutoOptions>& auto_options_schema() {
                   "evaluation has 8 cases or more (they fill the SIMD lanes), else 0"),
           number("local_scale", &O::local_scale, in_range({0.0, false}, {0.5, true}), "",
                  "auto: implicit filtering's first stencil scale, in unit-cube coordinates"),
+      },
+      // The fixed rules, no job-file keys of their own: checked after the keys.
+      [](const O& o, const Schema<O>&) -> std::optional<Violation> {
+        auto broken = [](std::string message) { return Violation{"", std::move(message)}; };
+        if (!is_local_nlopt(o.local_algorithm))
+          return broken("auto.local_algorithm = " + o.local_algorithm + ": expected one of " +
+                        join(nlopt_local_algorithm_names()));
+        if (o.local_per_dim < 1)
+          return broken("auto.local_per_dim = " + std::to_string(o.local_per_dim) + ": must be at least 1");
+        if (!(o.local_share > 0.0 && o.local_share <= 1.0))
+          return broken("auto.local_share = " + std::to_string(o.local_share) + ": must be in (0, 1]");
+        if (!(o.local_xtol_rel >= 0.0 && o.local_xtol_rel < 1.0))
+          return broken("auto.local_xtol_rel = " + std::to_string(o.local_xtol_rel) + ": must be in [0, 1)");
+        if (!(o.refine_sigma > 0.0 && o.refine_sigma <= 1.0))
+          return broken("auto.refine_sigma = " + std::to_string(o.refine_sigma) + ": must be in (0, 1]");
+        if (!(o.polish_sigma > 0.0 && o.polish_sigma <= 1.0))
+          return broken("auto.polish_sigma = " + std::to_string(o.polish_sigma) + ": must be in (0, 1]");
+        if (o.polish_lambda < kCmaesMinLambda)
+          return broken("auto.polish_lambda = " + std::to_string(o.polish_lambda) + ": must be at least " +
+                        std::to_string(kCmaesMinLambda));
+        return std::nullopt;
       }};
   return s;
 }
 
-std::optional<std::string> AutoOptions::validate() const {
-  if (auto err = auto_options_schema().validate(*this)) return err;
-  if (!is_local_nlopt(local_algorithm))
-    return "auto.local_algorithm = " + local_algorithm + ": expected one of " + join(nlopt_local_algorithm_names());
-  if (local_per_dim < 1) return "auto.local_per_dim = " + std::to_string(local_per_dim) + ": must be at least 1";
-  if (!(local_share > 0.0 && local_share <= 1.0))
-    return "auto.local_share = " + std::to_string(local_share) + ": must be in (0, 1]";
-  if (!(local_xtol_rel >= 0.0 && local_xtol_rel < 1.0))
-    return "auto.local_xtol_rel = " + std::to_string(local_xtol_rel) + ": must be in [0, 1)";
-  if (!(refine_sigma > 0.0 && refine_sigma <= 1.0))
-    return "auto.refine_sigma = " + std::to_string(refine_sigma) + ": must be in (0, 1]";
-  if (!(polish_sigma > 0.0 && polish_sigma <= 1.0))
-    return "auto.polish_sigma = " + std::to_string(polish_sigma) + ": must be in (0, 1]";
-  if (polish_lambda < kCmaesMinLambda)
-    return "auto.polish_lambda = " + std::to_string(polish_lambda) + ": must be at least " +
-           std::to_string(kCmaesMinLambda);
-  return std::nullopt;
-}
+std::optional<std::string> AutoOptions::validate() const { return auto_options_schema().validate(*this); }
 
 AutoOptions resolve_auto_batch(AutoOptions o, std::size_t cases_per_evaluation) {
   if (o.batch == kAutoBatchByCases) o.batch = cases_per_evaluation >= kAutoFullLaneCases ? 1 : 0;

@@ -150,12 +150,11 @@ void read_auto(const OptimizerEntry& e, TableReader& r, OptimizerOptions& o) {
 }
 
 std::optional<std::pair<std::string, std::string>> check_auto(const OptimizerOptions& o) {
-  if (auto v = auto_options_schema().first_violation(o.portfolio)) return std::make_pair(v->key, v->message);
-  if (auto err = o.portfolio.validate()) return std::make_pair(std::string("algorithm"), *err);
+  // A fixed rule has no key of its own: the message is the algorithm's.
+  if (auto v = auto_options_schema().first_violation(o.portfolio))
+    return std::make_pair(v->key.empty() ? std::string("algorithm") : v->key, v->message);
   return std::nullopt;
 }
-
-
 
 std::unique_ptr<Optimizer> make_auto(const OptimizerEntry&, const OptimizerOptions& o) {
   return std::make_unique<AutoSearch>(o.portfolio, o.seed);
