@@ -11,10 +11,11 @@
 // Why it is auto's batched local phase (docs/optimizers.md#auto, bench/results/auto-batch/):
 // Subplex, the best local method per evaluation on the paper's problems, asks for one point
 // at a time; this method asks for 2n, then line_points + 3, and its steps along coordinates
-// suit gains that act mostly on their own axes. Measured on four paper problems: a
-// small-step CMA-ES (population 8 or 16) and this method with a BFGS model (Kelley's
-// quasi-Newton form) were both worse per evaluation, the BFGS one by 0.4 W on MC p2p-T;
-// without the pattern moves it stalled on WC p2p-T (0.14 W behind at 1,500 evaluations).
+// suit gains that act mostly on their own axes. Measured on the paper's problems: over the
+// first few hundred evaluations a small-step CMA-ES (population 8 or 16) was worse per
+// evaluation (by 1,500 it overtakes, so auto hands over to it), and this method with a BFGS
+// model (Kelley's quasi-Newton form) worse by 0.4 W on MC p2p-T; without the pattern moves it
+// stalled on WC p2p-T (0.14 W behind at 1,500 evaluations).
 //
 // One iteration, in the unit cube, centre x with cost f, scale h:
 //   stencil  for each i, offsets a_i < 0 < b_i: -h and +h, or, at a face, the two points at
