@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/schema.hpp"
+
 namespace quadtune {
 
 namespace {
@@ -21,14 +23,34 @@ void parabola(double a, double fa, double f0, double b, double fb, double& slope
 
 }  // namespace
 
+const schema::Schema<ImplicitFilteringOptions>& implicit_filtering_options_schema() {
+  using namespace schema;
+  using O = ImplicitFilteringOptions;
+  static const Schema<O> s{
+      "implicit_filtering",
+      {
+          number("scale", &O::scale, in_range({0.0, false}, {0.5, true}), "",
+                 "first stencil scale, unit-cube coordinates (a stencil point is at most half the box away)"),
+          number("min_scale", &O::min_scale, positive(), "", "the run ends when the stencil scale falls below this"),
+          integer("line_points", &O::line_points, at_least(1), "steps tried along the model step per iteration"),
+          integer("batch", &O::batch, non_negative("(0 = a whole stencil at once)"), "points per objective call"),
+      },
+      {}};  // no rule across fields
+  return s;
+}
+
+std::optional<std::string> ImplicitFilteringOptions::validate() const {
+  return implicit_filtering_options_schema().validate(*this);
+}
+
+ImplicitFiltering::ImplicitFiltering(ImplicitFilteringOptions options) : options_(options) {
+  if (auto err = options_.validate()) throw std::invalid_argument(*err);
+}
+
 OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int dim,
                                             const std::optional<Eigen::VectorXd>& x0_unit, const StopCriteria& stop,
                                             const RunHooks& hooks) {
   check_minimize_arguments(dim, x0_unit, stop);
-  if (!(options_.scale > 0.0 && options_.scale <= 0.5) || !(options_.min_scale > 0.0) || options_.line_points < 1 ||
-      options_.batch < 0)
-    throw std::invalid_argument(
-        "implicit filtering: expected scale in (0, 0.5], min_scale > 0, line_points >= 1, batch >= 0");
   OptimizerResult result;
   result.best_cost = kInf;
   RunMonitor monitor(stop, hooks);

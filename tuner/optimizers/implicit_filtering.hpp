@@ -41,16 +41,30 @@
 
 namespace quadtune {
 
+namespace schema {
+template <class S>
+struct Schema;
+}
+
 struct ImplicitFilteringOptions {
-  double scale = 0.1;        ///< first stencil scale h, unit-cube coordinates
-  double min_scale = 1e-6;   ///< the run ends when h falls below this
+  double scale = 0.1;        ///< first stencil scale h, unit-cube coordinates, in (0, 0.5]
+  double min_scale = 1e-6;   ///< the run ends when h falls below this (> 0)
   int line_points = 4;       ///< steps tried along the model step per iteration (t = 1, 1/2, ...)
   int batch = 0;             ///< points per objective call: 0 = a whole stencil; N: at most N (same points)
+
+  /// "implicit_filtering.<field> = <value>: ..." (implicit_filtering_options_schema()).
+  [[nodiscard]] std::optional<std::string> validate() const;
 };
+
+/// The options' rules. Implicit filtering has no job-file table of its own: auto builds its
+/// options (scale from `[optimizer] local_scale`, batch from `batch`), and this schema is what
+/// both auto's check and the constructor hold them to.
+[[nodiscard]] const schema::Schema<ImplicitFilteringOptions>& implicit_filtering_options_schema();
 
 class ImplicitFiltering final : public Optimizer {
  public:
-  explicit ImplicitFiltering(ImplicitFilteringOptions options) : options_(options) {}
+  /// Throws std::invalid_argument when the options are invalid.
+  explicit ImplicitFiltering(ImplicitFilteringOptions options);
 
   [[nodiscard]] std::string name() const override { return "implicit-filtering"; }
   [[nodiscard]] OptimizerResult minimize(const BatchObjective& objective, int dim,

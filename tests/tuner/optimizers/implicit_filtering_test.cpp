@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "optimizer_runs.hpp"
@@ -175,11 +178,32 @@ TEST(ImplicitFiltering, IsDeterministic) {
   EXPECT_EQ(a.batches, b.batches);
 }
 
-TEST(ImplicitFiltering, RejectsBadOptions) {
+TEST(ImplicitFiltering, RejectsBadOptionsByNameWhenConstructed) {
+  const auto message = [](ImplicitFilteringOptions o) {
+    try {
+      ImplicitFiltering f(o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
   ImplicitFilteringOptions o;
+  EXPECT_EQ(o.validate(), std::nullopt);
+  EXPECT_EQ(message(o), "accepted");
   o.scale = 0.0;
-  EXPECT_THROW((void)ImplicitFiltering(o).minimize([](const auto&, auto&) {}, 2, std::nullopt, evals(10), {}),
-               std::invalid_argument);
+  EXPECT_THAT(message(o), ::testing::HasSubstr("implicit_filtering.scale = 0"));
+  o = {};
+  o.scale = 0.6;  // a stencil point would leave the box from the centre
+  EXPECT_THAT(message(o), ::testing::HasSubstr("implicit_filtering.scale = 0.6"));
+  o = {};
+  o.min_scale = 0.0;
+  EXPECT_THAT(message(o), ::testing::HasSubstr("implicit_filtering.min_scale = 0"));
+  o = {};
+  o.line_points = 0;
+  EXPECT_THAT(message(o), ::testing::HasSubstr("implicit_filtering.line_points = 0"));
+  o = {};
+  o.batch = -1;
+  EXPECT_THAT(message(o), ::testing::HasSubstr("implicit_filtering.batch = -1"));
 }
 
 }  // namespace
