@@ -30,6 +30,7 @@ struct BenchParetoArgs {
   std::string problems = join(pareto_benchmark_problem_names(), ",");
   std::string budgets = "1000,5000,20000";
   int seeds = 5;
+  std::string survivals = "crowding";
   int threads = 0;
   std::string out = "bench/results/pareto";
   std::string jobs;
@@ -137,12 +138,18 @@ int run_bench_pareto(const BenchParetoArgs& a, const std::string& command) {
     throw UsageError("--sum-optimum-evaluations = " + std::to_string(a.sum_optimum_evaluations) +
                      ": must be at least 0 (0 = not run)");
   o.sum_optimum_evaluations = a.sum_optimum_evaluations;
+  o.survivals.clear();
+  for (const std::string& item : split_pareto_list(a.survivals)) {
+    const auto v = nsga2_survival_table().parse(item);
+    if (!v) throw UsageError("--survivals: \"" + item + "\" is not a survival; expected crowding, hypervolume or both");
+    if (std::find(o.survivals.begin(), o.survivals.end(), *v) == o.survivals.end()) o.survivals.push_back(*v);
+  }
   if (const auto e = o.validate()) throw UsageError(*e);
   const fs::path dir(a.out);
   const std::string commands = record_command(dir, command);
 
   if (!a.score_only) {
-    const long total = static_cast<long>(o.problems.size() * o.budgets.size()) * o.seeds;
+    const long total = static_cast<long>(o.problems.size() * o.budgets.size() * o.survivals.size()) * o.seeds;
     long done = 0;
     o.on_run = [&](const ParetoRunFile& r) {
       if (r.method == "sum-optimum") {
@@ -182,6 +189,10 @@ const CommandRegistrar register_bench_pareto(86, [](Command& root, int& exit_cod
       ->capture_default_str();
   sub->add_option("--budgets", args->budgets, "evaluation budgets (comma-separated)")->capture_default_str();
   sub->add_option("--seeds", args->seeds, "runs per problem and budget (seeds 1..K)")->capture_default_str();
+  sub->add_option("--survivals", args->survivals,
+                  "quadtune's NSGA-II variants by survival (comma-separated): crowding (method nsga2, the default), "
+                  "hypervolume (method nsga2-hv)")
+      ->capture_default_str();
   sub->add_option("--threads", args->threads,
                   "evaluation threads of the job problems (0 = all cores); results do not depend on it")
       ->capture_default_str();

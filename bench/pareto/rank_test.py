@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Whether quadtune's NSGA-II and a reference differ, cell by cell, beyond the seeds' noise.
 
-  bench/pareto/rank_test.py DIR/pareto.json [--reference pagmo-nsga2]
+  bench/pareto/rank_test.py DIR/pareto.json [--method nsga2] [--reference pagmo-nsga2]
 
-For each (problem, budget) with runs of both methods it prints a Markdown row: both medians,
+For each (problem, budget) with runs of both methods (quadtune's: nsga2, or nsga2-hv for the
+hypervolume survival) it prints a Markdown row: both medians,
 A = P(quadtune's hypervolume > the reference's) over all pairs of runs (ties count 1/2;
 0.5 = no difference; Vargha and Delaney's A), and the two-sided p-value of the Mann-Whitney
 U test in its normal approximation with the tie correction left out (fine for the 5-25 runs per
@@ -38,18 +39,19 @@ def vargha_delaney_and_p(a, b):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("report", help="pareto.json written by quadtune bench-pareto")
+    ap.add_argument("--method", default="nsga2", help="quadtune's method: nsga2 (default) or nsga2-hv")
     ap.add_argument("--reference", default="pagmo-nsga2", help="the method to compare with (default pagmo-nsga2)")
     args = ap.parse_args()
     with open(args.report) as f:
         report = json.load(f)
-    print("| problem | budget | quadtune median | %s median | A | p |" % args.reference)
+    print("| problem | budget | %s median | %s median | A | p |" % (args.method, args.reference))
     print("|---|---:|---:|---:|---:|---:|")
     for problem in report["problems"]:
         for cell in problem["budgets"]:
             runs = {m["method"]: m["hypervolume"] for m in cell["methods"]}
-            if "nsga2" not in runs or args.reference not in runs:
+            if args.method not in runs or args.reference not in runs:
                 continue
-            q, r = runs["nsga2"], runs[args.reference]
+            q, r = runs[args.method], runs[args.reference]
             a, p = vargha_delaney_and_p(q, r)
             print("| %s | %d | %.4g | %.4g | %.2f | %.2g |" % (problem["problem"], cell["budget"],
                                                                statistics.median(q), statistics.median(r), a, p))

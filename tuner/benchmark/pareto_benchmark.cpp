@@ -32,12 +32,13 @@ constexpr const char* kParetoRunSchema = "quadtune-pareto-run/1";
 
 /// The report's column order: ours first, then the references.
 const std::vector<std::string>& report_method_order() {
-  static const std::vector<std::string> m{"nsga2", "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"};
+  static const std::vector<std::string> m{"nsga2", "nsga2-hv", "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"};
   return m;
 }
 
 std::string pareto_method_label(const std::string& m) {
   if (m == "nsga2") return "quadtune NSGA-II";
+  if (m == "nsga2-hv") return "quadtune NSGA-II, hypervolume survival";
   if (m == "pagmo-nsga2") return "pagmo NSGA-II";
   if (m == "optuna-nsga2") return "Optuna NSGA-II";
   if (m == "optuna-tpe") return "Optuna TPE";
@@ -182,9 +183,15 @@ std::optional<std::string> ParetoBenchmarkOptions::validate() const {
   return std::nullopt;
 }
 
-ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed) {
+std::string pareto_nsga2_method(Nsga2Survival survival) {
+  return survival == Nsga2Survival::Hypervolume ? "nsga2-hv" : "nsga2";
+}
+
+ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed,
+                             Nsga2Survival survival) {
   Nsga2Options o;
   o.population = nsga2_default_population(problem.dim);
+  o.survival = survival;
   if (budget < o.population)
     throw std::invalid_argument("budget " + std::to_string(budget) + " is below the population of " +
                                 std::to_string(o.population) + " of " + problem.name);
@@ -196,7 +203,7 @@ ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std
   if (r.reason == StopReason::Failed) throw std::runtime_error(problem.name + " seed " + std::to_string(seed) + ": " + r.message);
   ParetoRunFile f;
   f.problem = problem.name;
-  f.method = "nsga2";
+  f.method = pareto_nsga2_method(survival);
   f.budget = budget;
   f.seed = seed;
   f.population = o.population;
@@ -302,10 +309,13 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
       if (options.on_run) options.on_run(r);
       return r;
     };
-    for (long budget : options.budgets)
-      for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(options.seeds); ++seed)
-        out.push_back(run_or_read(pareto_run_path(options.out, name, budget, "nsga2", seed), "nsga2", budget, seed,
-                                  [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed); }));
+    for (Nsga2Survival survival : options.survivals) {
+      const std::string method = pareto_nsga2_method(survival);
+      for (long budget : options.budgets)
+        for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(options.seeds); ++seed)
+          out.push_back(run_or_read(pareto_run_path(options.out, name, budget, method, seed), method, budget, seed,
+                                    [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed, survival); }));
+    }
     if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0)
       (void)run_or_read(sum_optimum_path(options.out, name), "sum-optimum", options.sum_optimum_evaluations, 1,
                         [&](const ParetoBenchProblem& p) { return run_sum_optimum_once(p, options.sum_optimum_evaluations); });
@@ -450,8 +460,9 @@ struct ParetoVerdict {
 
 /// The target for one (problem, budget): ours' median against pagmo's median (test
 /// functions) or against the better of Optuna's two samplers' medians (job problems).
-ParetoVerdict pareto_target_verdict(const std::string& problem, const std::vector<ParetoCell>& row, std::string* against) {
-  const ParetoCell* ours = find_pareto_cell(row, "nsga2");
+ParetoVerdict pareto_target_verdict(const std::string& problem, const std::vector<ParetoCell>& row, std::string* against,
+                                    const std::string& ours_method = "nsga2") {
+  const ParetoCell* ours = find_pareto_cell(row, ours_method);
   if (!ours) return {"n/a (no quadtune runs)", false, false};
   double best = -std::numeric_limits<double>::infinity();
   std::string who;
@@ -504,6 +515,27 @@ std::string pareto_report_markdown(const ParetoScores& scores, const std::string
       met += v.met ? 1 : 0;
     }
   md << "\n" << met << " of " << applicable << " (problem, budget) targets with reference runs met.\n\n";
+  // The hypervolume survival, where it was run: the same targets, its own verdicts.
+  bool any_hv = false;
+  for (const auto& ps : scores.problems)
+    for (const auto& [budget, row] : ps.budgets) any_hv = any_hv || find_pareto_cell(row, "nsga2-hv");
+  if (any_hv) {
+    md << "The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"` (method nsga2-hv):\n\n"
+       << "| problem | budget | nsga2-hv median | against | verdict |\n|---|---:|---:|---|---|\n";
+    int hv_met = 0, hv_applicable = 0;
+    for (const auto& ps : scores.problems)
+      for (const auto& [budget, row] : ps.budgets) {
+        const ParetoCell* ours = find_pareto_cell(row, "nsga2-hv");
+        if (!ours) continue;
+        std::string against;
+        const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against, "nsga2-hv");
+        md << "| " << ps.problem << " | " << budget << " | " << hv_text(ours->median) << " | " << against << " | "
+           << (v.applicable ? "**" + v.text + "**" : v.text) << " |\n";
+        hv_applicable += v.applicable ? 1 : 0;
+        hv_met += v.met ? 1 : 0;
+      }
+    md << "\n" << hv_met << " of " << hv_applicable << " met with the hypervolume survival.\n\n";
+  }
 
   md << "## Hypervolume per problem and budget\n\n";
   for (const auto& ps : scores.problems) {

@@ -43,6 +43,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "tuner/pareto/pareto_optimizer.hpp"
+#include "tuner/pareto/nsga2.hpp"
 
 namespace quadtune {
 
@@ -115,6 +116,9 @@ struct ParetoBenchmarkOptions {
   /// run): the check that no front point dominates it and that the front comes within
   /// 1 % of its range of it (SumOptimumCheck).
   long sum_optimum_evaluations = 6000;
+  /// quadtune's NSGA-II variants to run, by survival: crowding (method "nsga2", the default
+  /// survival) and hypervolume ("nsga2-hv"). Each is its own method in DIR/runs and the report.
+  std::vector<Nsga2Survival> survivals{Nsga2Survival::Crowding};
   /// After each run (run now or read back), one call at a time: progress.
   std::function<void(const ParetoRunFile&)> on_run;
 
@@ -127,8 +131,12 @@ struct ParetoBenchmarkOptions {
 /// std::invalid_argument for invalid options or a budget below a problem's population.
 std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& options);
 
-/// One run of quadtune's NSGA-II on a problem: population N, N floor(budget / N) evaluations.
-[[nodiscard]] ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed);
+/// One run of quadtune's NSGA-II on a problem: population N, N floor(budget / N) evaluations,
+/// with the given survival (its method: pareto_nsga2_method).
+[[nodiscard]] ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed,
+                                           Nsga2Survival survival = Nsga2Survival::Crowding);
+/// "nsga2" (crowding survival, the default) or "nsga2-hv" (hypervolume survival).
+[[nodiscard]] std::string pareto_nsga2_method(Nsga2Survival survival);
 
 /// The single-objective optimum of the sum of a job problem's objectives (unweighted: the same
 /// terms as the front): `auto` with batch = 1 (Subplex from the base gains, then BIPOP-CMA-ES,

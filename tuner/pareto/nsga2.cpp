@@ -15,6 +15,15 @@
 
 namespace quadtune {
 
+const EnumTable<Nsga2Survival>& nsga2_survival_table() {
+  static const EnumTable<Nsga2Survival> t({
+      {Nsga2Survival::Crowding, "crowding", "the cut front by crowding distance, largest first (Deb et al. 2002)"},
+      {Nsga2Survival::Hypervolume, "hypervolume",
+       "the cut front by hypervolume contribution, the least contributor removed one at a time (as SMS-EMOA)"},
+  });
+  return t;
+}
+
 const schema::Schema<Nsga2Options>& nsga2_options_schema() {
   using namespace schema;
   using O = Nsga2Options;
@@ -32,6 +41,9 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
                  "", "NSGA-II probability that a coordinate of a child is mutated (polynomial mutation)"),
           number("mutation_eta", &O::mutation_eta, non_negative(), "",
                  "NSGA-II polynomial mutation distribution index: larger makes smaller steps"),
+          enumeration("survival", &O::survival, &nsga2_survival_table,
+                      "NSGA-II: how the front that does not fit into the next population is cut: crowding or "
+                      "hypervolume"),
       },
       [](const O& o, const Schema<O>& sc) -> std::optional<Violation> {
         if (o.population > 0 && o.population < kNsga2MinPopulation)
@@ -93,6 +105,16 @@ struct Nsga2Member {
   double crowding = 0.0;
 };
 
+/// Whether survival can cut `front` by hypervolume: every member feasible, every objective finite.
+bool measurable(std::span<const PointScore> scores, std::span<const std::size_t> front) {
+  for (std::size_t i : front) {
+    if (!scores[i].feasible()) return false;
+    for (double v : scores[i].objectives)
+      if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
 /// The crowded comparison of a tournament: true when `a` wins (or ties).
 bool nsga2_wins(const Nsga2Member& a, const Nsga2Member& b) {
   if (a.rank != b.rank) return a.rank < b.rank;
@@ -153,6 +175,86 @@ std::vector<double> crowding_distances(std::span<const PointScore> scores, std::
     for (std::size_t r = 1; r + 1 < k; ++r) d[order[r]] += (value(order[r + 1]) - value(order[r - 1])) / range;
   }
   return d;
+}
+
+std::vector<std::size_t> hypervolume_survivors(std::span<const PointScore> scores, std::span<const std::size_t> front,
+                                               std::size_t keep) {
+  const std::size_t k = front.size();
+  std::vector<std::size_t> live(k);  // positions into front, in front order
+  std::iota(live.begin(), live.end(), std::size_t{0});
+  if (keep >= k) return live;
+  const std::size_t m = scores[front[0]].objectives.size();
+  const auto f = [&](std::size_t pos, std::size_t o) { return scores[front[pos]].objectives[o]; };
+  // The ends: per objective o the smallest member, ties by o + 1, o + 2, ... (cyclically), then
+  // front order. Kept as crowding keeps them: against a reference point near the front a
+  // corner's exclusive part is a thin slab and would go first, and with it the front's extent.
+  std::vector<bool> end(k, false);
+  for (std::size_t o = 0; o < m; ++o) {
+    const auto before = [&](std::size_t a, std::size_t b) {
+      for (std::size_t j = 0; j < m; ++j) {
+        const std::size_t c = (o + j) % m;
+        if (f(a, c) != f(b, c)) return f(a, c) < f(b, c);
+      }
+      return false;
+    };
+    std::size_t best = 0;
+    for (std::size_t q = 1; q < k; ++q)
+      if (before(q, best)) best = q;
+    end[best] = true;
+  }
+  std::vector<double> reference(m);
+  for (std::size_t o = 0; o < m; ++o) {
+    double lo = f(0, o), hi = f(0, o);
+    for (std::size_t q = 1; q < k; ++q) lo = std::min(lo, f(q, o)), hi = std::max(hi, f(q, o));
+    reference[o] = hi + (hi > lo ? (hi - lo) / 10.0 : std::max(std::abs(hi), 1.0) / 10.0);
+  }
+  // The exclusive contribution of each member left (+infinity for the ends).
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> contribution;
+  const auto contributions = [&]() {
+    contribution.assign(live.size(), inf);
+    if (m == 2) {
+      std::vector<std::size_t> by_f1(live.size());  // indices into live
+      std::iota(by_f1.begin(), by_f1.end(), std::size_t{0});
+      std::stable_sort(by_f1.begin(), by_f1.end(),
+                       [&](std::size_t a, std::size_t b) { return f(live[a], 0) < f(live[b], 0); });
+      for (std::size_t r = 1; r + 1 < by_f1.size(); ++r) {
+        const std::size_t p = live[by_f1[r]], next = live[by_f1[r + 1]], prev = live[by_f1[r - 1]];
+        if (!end[p]) contribution[by_f1[r]] = (f(next, 0) - f(p, 0)) * (f(prev, 1) - f(p, 1));
+      }
+      // An end of the f1 order that is no objective's minimum (possible only with duplicates):
+      // its rectangle reaches the reference point.
+      if (!end[live[by_f1.front()]]) {
+        const std::size_t p = live[by_f1.front()], next = live[by_f1[1]];
+        contribution[by_f1.front()] = (f(next, 0) - f(p, 0)) * (reference[1] - f(p, 1));
+      }
+      if (!end[live[by_f1.back()]]) {
+        const std::size_t p = live[by_f1.back()], prev = live[by_f1[by_f1.size() - 2]];
+        contribution[by_f1.back()] = (reference[0] - f(p, 0)) * (f(prev, 1) - f(p, 1));
+      }
+      return;
+    }
+    std::vector<std::vector<double>> points;
+    points.reserve(live.size());
+    for (std::size_t pos : live) points.push_back(scores[front[pos]].objectives);
+    const double all = hypervolume(points, reference);
+    for (std::size_t i = 0; i < live.size(); ++i) {
+      if (end[live[i]]) continue;
+      std::swap(points[i], points.back());
+      const double without = hypervolume(std::span<const std::vector<double>>(points.data(), points.size() - 1),
+                                         reference);
+      std::swap(points[i], points.back());
+      contribution[i] = all - without;
+    }
+  };
+  while (live.size() > keep) {
+    contributions();
+    std::size_t out = live.size();
+    for (std::size_t i = 0; i < live.size(); ++i)
+      if (out == live.size() || contribution[i] <= contribution[out]) out = i;  // the later on ties
+    live.erase(live.begin() + static_cast<std::ptrdiff_t>(out));
+  }
+  return live;
 }
 
 Nsga2::Nsga2(Nsga2Options options, std::uint64_t seed) : options_(options), seed_(seed) {
@@ -309,8 +411,12 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
       const std::vector<double> crowd = crowding_distances(scores, fronts[r]);
       std::vector<std::size_t> order(fronts[r].size());
       std::iota(order.begin(), order.end(), std::size_t{0});
-      if (next.size() + fronts[r].size() > N)
-        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return crowd[a] > crowd[b]; });
+      if (next.size() + fronts[r].size() > N) {
+        if (options_.survival == Nsga2Survival::Hypervolume && measurable(scores, fronts[r]))
+          order = hypervolume_survivors(scores, fronts[r], N - next.size());
+        else
+          std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return crowd[a] > crowd[b]; });
+      }
       for (std::size_t i = 0; i < order.size() && next.size() < N; ++i) {
         Nsga2Member& member = pool[fronts[r][order[i]]];
         member.rank = r;

@@ -34,7 +34,9 @@
 //      non-domination fronts (the fast non-dominated sort, section III-A); whole fronts fill
 //      the next population in rank order; the front that does not fit is taken by crowding
 //      distance, largest first (ties: parents, in population order, before children, in
-//      batch order). Crowding
+//      batch order), or with survival = "hypervolume" by hypervolume contribution
+//      (hypervolume_survivors, below; a front with an infeasible point or a non-finite
+//      objective is still cut by crowding). Crowding
 //      distance (section III-B): per objective, the front sorted by it (ties by position),
 //      the two ends get +infinity and every other point adds (f_next - f_prev) / (f_max - f_min)
 //      (an objective constant on the front, or with an infinite range, adds nothing to the
@@ -76,6 +78,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_table.hpp"
 #include "tuner/pareto/pareto_optimizer.hpp"
 
 namespace quadtune {
@@ -85,6 +88,13 @@ template <class S>
 struct Schema;
 }
 
+/// How survival cuts the front that does not fit into the next population (step 4).
+enum class Nsga2Survival {
+  Crowding,     ///< by crowding distance, largest first (Deb et al. 2002)
+  Hypervolume,  ///< by hypervolume contribution, the least contributor removed one at a time
+};
+[[nodiscard]] const EnumTable<Nsga2Survival>& nsga2_survival_table();
+
 struct Nsga2Options {
   /// N; 0 = nsga2_default_population(dim); else a multiple of 4, at least 8.
   int population = 0;
@@ -92,6 +102,7 @@ struct Nsga2Options {
   double crossover_eta = 15.0;         ///< SBX distribution index eta_c >= 0: larger, children nearer their parents
   double mutation_probability = 0.0;   ///< per coordinate, in [0, 1]; 0 = 1/dim
   double mutation_eta = 20.0;          ///< polynomial mutation index eta_m >= 0: larger, smaller steps
+  Nsga2Survival survival = Nsga2Survival::Crowding;
   /// Not a job-file key: a warm start's points (unit cube), members 1.. of the initial population
   /// after x0 (0.. without it), as many as fit (tuner/jobs/warm_start.hpp).
   std::vector<Eigen::VectorXd> seeds;
@@ -121,6 +132,20 @@ inline constexpr int kNsga2MinPopulation = 8;
 /// Fronts of one or two points: all +infinity.
 [[nodiscard]] std::vector<double> crowding_distances(std::span<const PointScore> scores,
                                                      std::span<const std::size_t> front);
+
+/// Survival by hypervolume (Nsga2Survival::Hypervolume; the selection of SMS-EMOA, Beume,
+/// Naujoks & Emmerich 2007, applied to the front NSGA-II cuts): which `keep` members of `front`
+/// (indices into `scores`; mutually non-dominated, feasible, finite objectives) survive, as
+/// positions into `front` in increasing order. Each objective's smallest member is an end
+/// (ties: by the next objectives in cyclic order, then front order) and is kept, as crowding
+/// keeps the ends. Of the others, the member of least exclusive contribution HV(S) - HV(S
+/// minus it) is removed, S the members left, until `keep` are left; ties: the later in front
+/// order goes; when only the ends are left and still too many, the later goes. Two
+/// objectives: the contribution is the rectangle to the neighbours in f1 order, (f1_next - f1)
+/// (f2_prev - f2), 0 for a duplicate. More: by hypervolume() against r_k = max_k + (max_k -
+/// min_k) / 10 over the front (+ max(|max_k|, 1) / 10 when the range is 0).
+[[nodiscard]] std::vector<std::size_t> hypervolume_survivors(std::span<const PointScore> scores,
+                                                             std::span<const std::size_t> front, std::size_t keep);
 
 class Nsga2 final : public ParetoOptimizer {
  public:

@@ -118,6 +118,33 @@ TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {
   EXPECT_THROW((void)run_pareto_benchmark(o), std::invalid_argument) << "50 is below zdt1's population of 72";
 }
 
+TEST(ParetoBenchmark, EachSurvivalIsItsOwnMethodWithItsOwnFilesAndVerdicts) {
+  const TempDir dir("pareto-bench");
+  ParetoBenchmarkOptions o;
+  o.problems = {"zdt1"};
+  o.budgets = {1000};  // 13 generations of 72: long enough for the two survivals to part
+  o.seeds = 1;
+  o.out = dir.path();
+  o.survivals = {Nsga2Survival::Crowding, Nsga2Survival::Hypervolume};
+  const std::vector<ParetoRunFile> runs = run_pareto_benchmark(o);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].method, "nsga2");
+  EXPECT_EQ(runs[1].method, "nsga2-hv");
+  EXPECT_TRUE(fs::exists(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1)));
+  // Both runs start from the same population (the survival draws no random number) and part
+  // after it: the fronts differ.
+  EXPECT_NE(runs[0].front, runs[1].front);
+  EXPECT_EQ(runs[1].front, run_nsga2_once(make_pareto_benchmark_problem("zdt1", {}, 1), 1000, 1,
+                                          Nsga2Survival::Hypervolume).front);
+
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
+                        sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 9.0}}));
+  const std::string md = pareto_report_markdown(score_pareto_runs(dir.path()), "m", "c");
+  EXPECT_NE(md.find("quadtune NSGA-II, hypervolume survival"), std::string::npos) << md;
+  EXPECT_NE(md.find("The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"`"), std::string::npos) << md;
+  EXPECT_NE(md.find("of 1 met with the hypervolume survival."), std::string::npos) << md;
+}
+
 TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
   const TempDir dir("pareto-bench");
   // Nadir over every front of zdt1: (1, 2) -> reference (1.1, 2.2).

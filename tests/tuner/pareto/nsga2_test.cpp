@@ -115,7 +115,14 @@ TEST(Nsga2Options, SchemaHasTheOptimizerKeys) {
   for (const auto& f : nsga2_options_schema().fields) keys.emplace_back(f.key);
   EXPECT_EQ(nsga2_options_schema().section, "optimizer");
   EXPECT_EQ(keys, (std::vector<std::string>{"population", "crossover_probability", "crossover_eta",
-                                            "mutation_probability", "mutation_eta"}));
+                                            "mutation_probability", "mutation_eta", "survival"}));
+}
+
+TEST(Nsga2Options, SurvivalIsCrowdingByDefaultOrHypervolumeByName) {
+  EXPECT_EQ(Nsga2Options{}.survival, Nsga2Survival::Crowding);
+  EXPECT_EQ(nsga2_survival_table().parse("hypervolume"), Nsga2Survival::Hypervolume);
+  EXPECT_EQ(nsga2_survival_table().parse("Crowding"), Nsga2Survival::Crowding);
+  EXPECT_EQ(nsga2_survival_table().parse("sms"), std::nullopt);
 }
 
 TEST(Nsga2Options, DefaultPopulationGrowsWithTheDimensionInFours) {
@@ -156,6 +163,86 @@ TEST(CrowdingDistance, EndsAreInfiniteAndInteriorSumsNormalisedGaps) {
   EXPECT_DOUBLE_EQ(d[1], (3.0 - 0.0) / 4.0 + (4.0 - 1.0) / 4.0);
   EXPECT_DOUBLE_EQ(d[2], (4.0 - 1.0) / 4.0 + (2.0 - 0.0) / 4.0);
   EXPECT_EQ(crowding_distances(s, std::vector<std::size_t>{0, 4}), (std::vector<double>{inf, inf}));
+}
+
+// --- survival by hypervolume ---------------------------------------------------------------
+
+TEST(HypervolumeSurvivors, TwoObjectivesDropTheSmallestRectangleAgainAndAgainAndKeepTheEnds) {
+  // Sorted by f1 the interior rectangles to the neighbours are (1.5 - 1)(4 - 2) = 1,
+  // (3 - 1.5)(2 - 1.8) = 0.3 and (4 - 3)(1.8 - 1) = 0.8: (1.5, 1.8) goes first. Then (1, 2)
+  // has (3 - 1)(4 - 2) = 4 and (3, 1) has (4 - 3)(2 - 1) = 1: (3, 1) goes. The ends stay.
+  const std::vector<PointScore> s{{{3, 1}, 0}, {{0, 4}, 0}, {{1.5, 1.8}, 0}, {{4, 0}, 0}, {{1, 2}, 0}};
+  const std::vector<std::size_t> front{0, 1, 2, 3, 4};
+  EXPECT_EQ(hypervolume_survivors(s, front, 5), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(hypervolume_survivors(s, front, 4), (std::vector<std::size_t>{0, 1, 3, 4}));
+  EXPECT_EQ(hypervolume_survivors(s, front, 3), (std::vector<std::size_t>{1, 3, 4}));
+  EXPECT_EQ(hypervolume_survivors(s, front, 2), (std::vector<std::size_t>{1, 3}));
+  // Only the ends left and still too many: the later in front order goes.
+  EXPECT_EQ(hypervolume_survivors(s, front, 1), (std::vector<std::size_t>{1}));
+}
+
+TEST(HypervolumeSurvivors, ADuplicateAddsNothingAndTheLaterCopyGoesFirst) {
+  const std::vector<PointScore> s{{{0, 4}, 0}, {{2, 2}, 0}, {{4, 0}, 0}, {{2, 2}, 0}, {{1, 3}, 0}};
+  const std::vector<std::size_t> front{0, 1, 2, 3, 4};
+  EXPECT_EQ(hypervolume_survivors(s, front, 4), (std::vector<std::size_t>{0, 1, 2, 4}));
+  // Nor does a duplicate of an end.
+  const std::vector<PointScore> e{{{0, 4}, 0}, {{2, 2}, 0}, {{4, 0}, 0}, {{4, 0}, 0}};
+  EXPECT_EQ(hypervolume_survivors(e, std::vector<std::size_t>{0, 1, 2, 3}, 3), (std::vector<std::size_t>{0, 1, 2}));
+}
+
+TEST(HypervolumeSurvivors, ThreeObjectivesKeepTheCornersAndDropTheLeastExclusiveContributor) {
+  // Points on the plane f1 + f2 + f3 = 1, reference r_k = max_k + range_k / 10 = 1.1. Each
+  // corner is an objective's minimum once the tie (two corners have f1 = 0) is broken by the
+  // next objective: (0, 0, 1) for f1, (1, 0, 0) for f2, (0, 1, 0) for f3. The rule for the rest,
+  // written out the slow way: remove the one whose removal loses the least hypervolume (the
+  // later on ties).
+  const std::vector<PointScore> s{{{1, 0, 0}, 0},       {{0, 1, 0}, 0},       {{0, 0, 1}, 0},
+                                  {{0.4, 0.3, 0.3}, 0}, {{0.5, 0.4, 0.1}, 0}, {{0.34, 0.33, 0.33}, 0},
+                                  {{0.1, 0.1, 0.8}, 0}};
+  const std::vector<std::size_t> front{0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> r{1.1, 1.1, 1.1};
+  const auto hv_of = [&](const std::vector<std::size_t>& members) {
+    std::vector<std::vector<double>> pts;
+    for (std::size_t i : members) pts.push_back(s[i].objectives);
+    return hypervolume(pts, r);
+  };
+  std::vector<std::size_t> live = front;
+  for (std::size_t keep = front.size() - 1; keep >= 3; --keep) {
+    std::size_t out = 0;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 3; i < live.size(); ++i) {  // live keeps the corners first
+      std::vector<std::size_t> rest = live;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+      const double c = hv_of(live) - hv_of(rest);
+      EXPECT_GT(c, 0.0);
+      if (c <= least) least = c, out = i;
+    }
+    live.erase(live.begin() + static_cast<std::ptrdiff_t>(out));
+    EXPECT_EQ(hypervolume_survivors(s, front, keep), live) << "keep " << keep;
+  }
+  EXPECT_EQ(hypervolume_survivors(s, front, 3), (std::vector<std::size_t>{0, 1, 2}));
+  // Of the two close interior points, (0.4, 0.3, 0.3) adds less beside (0.34, 0.33, 0.33) than
+  // the other way round: it goes first.
+  EXPECT_EQ(hypervolume_survivors(s, front, 6), (std::vector<std::size_t>{0, 1, 2, 4, 5, 6}));
+  // Fewer places than corners: the later corners go.
+  EXPECT_EQ(hypervolume_survivors(s, front, 2), (std::vector<std::size_t>{0, 1}));
+}
+
+TEST(Nsga2, HypervolumeSurvivalIsDeterministicAndSpreadsTheDtlz2FrontFurther) {
+  // The hypervolume survival keeps the points that add most to the measure the benchmark
+  // scores (bench/results/pareto/seeds-25: better than crowding on DTLZ2 at every budget).
+  // Seeds 1 to 3 at 5,000 evaluations, against the same reference point.
+  const MoTestProblem p = dtlz2();
+  const std::vector<double> ref{1.1, 1.1, 1.1};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Nsga2Options o;
+    o.survival = Nsga2Survival::Hypervolume;
+    const ParetoResult a = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    const ParetoResult b = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    expect_same_front(a, b);
+    const ParetoResult crowding = run(p, seed, 5000, 0, ref);
+    EXPECT_GT(hv_ratio(p, a, ref), hv_ratio(p, crowding, ref)) << "seed " << seed;
+  }
 }
 
 // --- the run ------------------------------------------------------------------------------
