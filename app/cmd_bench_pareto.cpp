@@ -141,7 +141,7 @@ int run_bench_pareto(const BenchParetoArgs& a, const std::string& command) {
   o.survivals.clear();
   for (const std::string& item : split_pareto_list(a.survivals)) {
     const auto v = nsga2_survival_table().parse(item);
-    if (!v) throw UsageError("--survivals: \"" + item + "\" is not a survival; expected crowding, hypervolume or both");
+    if (!v) throw UsageError("--survivals: \"" + item + "\" is not a survival; expected crowding or hypervolume (or both, comma-separated)");
     if (std::find(o.survivals.begin(), o.survivals.end(), *v) == o.survivals.end()) o.survivals.push_back(*v);
   }
   if (const auto e = o.validate()) throw UsageError(*e);

@@ -100,5 +100,16 @@ TEST(ExitCodes, BadFlagsAndMissingFilesAre2) {
   EXPECT_EQ(run_quadtune("export /nonexistent/best.json --format json").exit_code, 2);
 }
 
+TEST(ExitCodes, ABenchParetoSurvivalThatIsNotOneIs2AndWritesNothing) {
+  const TempDir dir("bench-pareto-survival");
+  const fs::path out = dir / "out";
+  const auto r = run_quadtune("bench-pareto --problems zdt1 --budgets 144 --seeds 1 --survivals crowding,sms --out " +
+                                   out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--survivals: \"sms\" is not a survival; expected crowding or hypervolume"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace quadtune
