@@ -503,37 +503,33 @@ std::string pareto_report_markdown(const ParetoScores& scores, const std::string
      << "quadtune's median hypervolume >= pagmo's NSGA-II median on the test functions, and >= the better "
         "of Optuna's two samplers' medians on the quadtune problems, at every budget.\n\n"
      << "| problem | budget | quadtune median | against | verdict |\n|---|---:|---:|---|---|\n";
-  int met = 0, applicable = 0;
-  for (const auto& ps : scores.problems)
-    for (const auto& [budget, row] : ps.budgets) {
-      std::string against;
-      const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against);
-      const ParetoCell* ours = find_pareto_cell(row, "nsga2");
-      md << "| " << ps.problem << " | " << budget << " | " << (ours ? hv_text(ours->median) : "") << " | " << against
-         << " | " << (v.applicable ? "**" + v.text + "**" : v.text) << " |\n";
-      applicable += v.applicable ? 1 : 0;
-      met += v.met ? 1 : 0;
-    }
-  md << "\n" << met << " of " << applicable << " (problem, budget) targets with reference runs met.\n\n";
-  // The hypervolume survival, where it was run: the same targets, its own verdicts.
-  bool any_hv = false;
-  for (const auto& ps : scores.problems)
-    for (const auto& [budget, row] : ps.budgets) any_hv = any_hv || find_pareto_cell(row, "nsga2-hv");
-  if (any_hv) {
-    md << "The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"` (method nsga2-hv):\n\n"
-       << "| problem | budget | nsga2-hv median | against | verdict |\n|---|---:|---:|---|---|\n";
-    int hv_met = 0, hv_applicable = 0;
+  // The target rows of one quadtune method; every_cell keeps the cells it has no run in.
+  const auto target_rows = [&](const std::string& method, bool every_cell) {
+    int met = 0, applicable = 0;
     for (const auto& ps : scores.problems)
       for (const auto& [budget, row] : ps.budgets) {
-        const ParetoCell* ours = find_pareto_cell(row, "nsga2-hv");
-        if (!ours) continue;
+        const ParetoCell* ours = find_pareto_cell(row, method);
+        if (!ours && !every_cell) continue;
         std::string against;
-        const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against, "nsga2-hv");
-        md << "| " << ps.problem << " | " << budget << " | " << hv_text(ours->median) << " | " << against << " | "
-           << (v.applicable ? "**" + v.text + "**" : v.text) << " |\n";
-        hv_applicable += v.applicable ? 1 : 0;
-        hv_met += v.met ? 1 : 0;
+        const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against, method);
+        md << "| " << ps.problem << " | " << budget << " | " << (ours ? hv_text(ours->median) : "") << " | "
+           << against << " | " << (v.applicable ? "**" + v.text + "**" : v.text) << " |\n";
+        applicable += v.applicable ? 1 : 0;
+        met += v.met ? 1 : 0;
       }
+    return std::pair{met, applicable};
+  };
+  const auto [met, applicable] = target_rows(pareto_nsga2_method(Nsga2Survival::Crowding), true);
+  md << "\n" << met << " of " << applicable << " (problem, budget) targets with reference runs met.\n\n";
+  // The hypervolume survival, where it was run: the same targets, its own verdicts.
+  const std::string hv = pareto_nsga2_method(Nsga2Survival::Hypervolume);
+  bool any_hv = false;
+  for (const auto& ps : scores.problems)
+    for (const auto& [budget, row] : ps.budgets) any_hv = any_hv || find_pareto_cell(row, hv);
+  if (any_hv) {
+    md << "The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"` (method " << hv << "):\n\n"
+       << "| problem | budget | " << hv << " median | against | verdict |\n|---|---:|---:|---|---|\n";
+    const auto [hv_met, hv_applicable] = target_rows(hv, false);
     md << "\n" << hv_met << " of " << hv_applicable << " met with the hypervolume survival.\n\n";
   }
 
