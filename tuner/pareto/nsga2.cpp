@@ -222,12 +222,9 @@ std::vector<std::size_t> hypervolume_survivors(std::span<const PointScore> score
         const std::size_t p = live[by_f1[r]], next = live[by_f1[r + 1]], prev = live[by_f1[r - 1]];
         if (!end[p]) contribution[by_f1[r]] = (f(next, 0) - f(p, 0)) * (f(prev, 1) - f(p, 1));
       }
-      // An end of the f1 order that is no objective's minimum (possible only with duplicates):
-      // its rectangle reaches the reference point.
-      if (!end[live[by_f1.front()]]) {
-        const std::size_t p = live[by_f1.front()], next = live[by_f1[1]];
-        contribution[by_f1.front()] = (f(next, 0) - f(p, 0)) * (reference[1] - f(p, 1));
-      }
+      // The first in f1 order is always f1's end (points of a front with equal f1 are equal, and
+      // both orders break that tie by front order). The last may be a later copy of f2's end:
+      // its rectangle reaches the reference point, 0 high.
       if (!end[live[by_f1.back()]]) {
         const std::size_t p = live[by_f1.back()], prev = live[by_f1[by_f1.size() - 2]];
         contribution[by_f1.back()] = (reference[0] - f(p, 0)) * (f(prev, 1) - f(p, 1));
