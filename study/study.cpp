@@ -250,17 +250,22 @@ TuneOptions study_tune_options(const StudyOptions& o, const fs::path& run_dir, b
   return to;
 }
 
+/// Runs (or resumes) one tuning whose job file is written, unless it has finished; false when
+/// it was interrupted.
+bool run_unfinished(const StudyOptions& o, const fs::path& job_file, const std::string& text,
+                    const fs::path& run_dir, const std::string& what) {
+  if (fs::exists(run_dir / "best.json")) return true;
+  const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
+  if (o.on_status) o.on_status((resume ? "resuming " : "") + what);
+  const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
+  return !run_tuning_job(job, text, study_tune_options(o, run_dir, resume)).interrupted;
+}
+
 /// Runs (or resumes, or reads back) one tuning; false when it was interrupted.
 bool run_or_load(const StudyOptions& o, const fs::path& job_file, const std::string& text,
                  const fs::path& run_dir, const std::string& what, TuningRecord& rec) {
   ensure_job_file(job_file, text);
-  if (!fs::exists(run_dir / "best.json")) {
-    const bool resume = fs::exists(EvaluationLog::checkpoint_file(run_dir));
-    if (o.on_status) o.on_status((resume ? "resuming " : "") + what);
-    const JobSpec job = parse_job_text(text, job_file.string(), job_file.parent_path());
-    const TuneResult tr = run_tuning_job(job, text, study_tune_options(o, run_dir, resume));
-    if (tr.interrupted) return false;
-  }
+  if (!run_unfinished(o, job_file, text, run_dir, what)) return false;
   const std::string profile = rec.profile, set = rec.gain_set;
   const ControllerKind c = rec.controller;
   const TaskKind t = rec.task;
@@ -307,6 +312,11 @@ bool run_side_by_side(const StudyOptions& o, const std::vector<const TuningJob*>
       std::lock_guard<std::mutex> g(lock);
       o.on_progress(p);
     };
+  if (o.on_status)
+    one.on_status = [&](const std::string& line) {
+      std::lock_guard<std::mutex> g(lock);
+      o.on_status(line);
+    };
   std::atomic<bool> stop{false};
   one.should_stop = [&] {
     if (stop) return true;
@@ -320,13 +330,7 @@ bool run_side_by_side(const StudyOptions& o, const std::vector<const TuningJob*>
     for (std::size_t i; !stop && (i = next++) < todo.size();) {
       const TuningJob& t = *todo[i];
       try {
-        const bool resume = fs::exists(EvaluationLog::checkpoint_file(t.run_dir));
-        if (o.on_status) {
-          std::lock_guard<std::mutex> g(lock);
-          o.on_status((resume ? "resuming " : "") + t.label);
-        }
-        const JobSpec job = parse_job_text(t.text, t.job_file.string(), t.job_file.parent_path());
-        if (run_tuning_job(job, t.text, study_tune_options(one, t.run_dir, resume)).interrupted) stop = true;
+        if (!run_unfinished(one, t.job_file, t.text, t.run_dir, t.label)) stop = true;
       } catch (...) {
         std::lock_guard<std::mutex> g(lock);
         if (!failure) failure = std::current_exception();
