@@ -30,7 +30,7 @@ struct BenchParetoArgs {
   std::string problems = join(pareto_benchmark_problem_names(), ",");
   std::string budgets = "1000,5000,20000";
   int seeds = 5;
-  std::string survivals = "crowding";
+  std::string survivals = "hypervolume";
   int threads = 0;
   std::string out = "bench/results/pareto";
   std::string jobs;
@@ -190,8 +190,8 @@ const CommandRegistrar register_bench_pareto(86, [](Command& root, int& exit_cod
   sub->add_option("--budgets", args->budgets, "evaluation budgets (comma-separated)")->capture_default_str();
   sub->add_option("--seeds", args->seeds, "runs per problem and budget (seeds 1..K)")->capture_default_str();
   sub->add_option("--survivals", args->survivals,
-                  "quadtune's NSGA-II variants by survival (comma-separated): crowding (method nsga2, the default), "
-                  "hypervolume (method nsga2-hv)")
+                  "quadtune's NSGA-II variants by survival (comma-separated): hypervolume (method nsga2-hv, the "
+                  "default), crowding (method nsga2)")
       ->capture_default_str();
   sub->add_option("--threads", args->threads,
                   "evaluation threads of the job problems (0 = all cores); results do not depend on it")

@@ -46,27 +46,18 @@ std::optional<std::string> StudyOptions::validate() const {
   for (const std::string& p : robust_profiles)
     if (p != "paper" && p != "default")
       return "reproduce.robust-profiles = " + p + ": expected paper or default";
-  if (pareto) {
-    // Every Pareto job must afford NSGA-II's initial population (the job reader refuses less):
-    // the largest of the selected controllers' decides.
-    long population = 0;
-    ControllerKind largest = ControllerKind::PC;
-    for (ControllerKind c : kAllControllerKinds) {
-      if (!controllers.empty() && std::find(controllers.begin(), controllers.end(), c) == controllers.end()) continue;
-      const long n = nsga2_default_population(static_cast<int>(gain_names(c).size()));
-      if (n > population) population = n, largest = c;
-    }
-    if (pareto_evaluations < population)
-      return "reproduce.pareto-evaluations = " + std::to_string(pareto_evaluations) +
-             ": below NSGA-II's initial population of " + std::to_string(population) + " points (" +
-             std::string(controller_kind_label(largest)) + "'s " + std::to_string(gain_names(largest).size()) +
-             " gains); expected at least " + std::to_string(population);
-  }
+  // NSGA-II's default population fits any budget from its smallest up (it is at most
+  // max_evaluations / 25): only a budget below that is refused.
+  if (pareto && pareto_evaluations < kNsga2MinPopulation)
+    return "reproduce.pareto-evaluations = " + std::to_string(pareto_evaluations) +
+           ": below NSGA-II's smallest population; expected at least " + std::to_string(kNsga2MinPopulation);
   return std::nullopt;
 }
 
 long StudyOptions::effective_pareto_evaluations(ControllerKind c) const {
   if (!quick) return pareto_evaluations;
+  // Twice the dimension's population (80 to 120), run as 10 to 15 generations of 8: the
+  // population by the budget (nsga2_default_population).
   const long population = nsga2_default_population(static_cast<int>(gain_names(c).size()));
   return std::max(population, std::min(pareto_evaluations, 2 * population));
 }

@@ -10,7 +10,8 @@ directly, and on the two Pareto jobs of data/jobs/bench/ through one long-lived
 Each run (problem, sampler, budget, seed k) writes DIR/runs/<problem>-b<budget>/optuna-<sampler>-seed<k>.json
 in quadtune-pareto-run/1 (tuner/benchmark/pareto_benchmark.hpp), atomically (a temporary file,
 then a rename), and a run whose file is whole is not run again. The run is the one quadtune's
-NSGA-II gets: the same population N per problem (4 ceil((10 + 2 n) / 4)), N floor(budget / N)
+NSGA-II gets: the same population N per problem and budget (4 ceil((10 + 2 n) / 4), at most
+4 floor(budget / 100) and at least 8), N floor(budget / N)
 trials asked a population at a time (ask N, evaluate them as one chunk, tell N), no start point,
 and as its front the non-dominated feasible trials of the whole study. Samplers: Optuna 3.1's
 NSGAIISampler(population_size=N, seed=k) with its defaults otherwise (uniform crossover,
@@ -43,9 +44,10 @@ TEST_FUNCTIONS = {"zdt1": (30, 2), "zdt2": (30, 2), "zdt3": (30, 2), "dtlz2": (1
 JOB_PROBLEMS = ("pc-p2p", "sc-helix")
 
 
-def population_for(dim):
-    """nsga2_default_population: 4 ceil((10 + 2 dim) / 4)."""
-    return 4 * ((10 + 2 * dim + 3) // 4)
+def population_for(dim, budget):
+    """nsga2_default_population: 4 ceil((10 + 2 dim) / 4), at most 4 floor(budget / 100) (room for
+    25 generations) and at least 8."""
+    return max(8, min(4 * ((10 + 2 * dim + 3) // 4), 4 * (budget // 100)))
 
 
 def test_function(name, x):
@@ -140,7 +142,7 @@ def run_once(problem, kind, budget, seed, quadtune, jobs_dir, seconds_limit=None
                                           capture_output=True, text=True, check=True).stdout)
         dim = len(space)
         m = None
-    population = population_for(dim)
+    population = population_for(dim, budget)
     trials_total = population * (budget // population)
     if problem not in TEST_FUNCTIONS:
         evaluator = JobEvaluator(quadtune, os.path.join(jobs_dir, "pareto-%s.toml" % problem), population)
@@ -221,12 +223,14 @@ def write_atomically(path, obj):
     os.replace(tmp, path)
 
 
-def whole(path, problem, method, budget, seed):
+def whole(path, problem, method, budget, seed, population):
+    """Whether the file is this run's, made with the population the rule gives now."""
     try:
         with open(path) as f:
             j = json.load(f)
         return (j["schema"] == "quadtune-pareto-run/1" and j["problem"] == problem and j["method"] == method
-                and j["budget"] == budget and j["seed"] == seed and isinstance(j["front"], list))
+                and j["budget"] == budget and j["seed"] == seed and j["population"] == population
+                and isinstance(j["front"], list))
     except (OSError, ValueError, KeyError):
         return False
 
@@ -256,12 +260,13 @@ def main():
                      (problem, ", ".join(list(TEST_FUNCTIONS) + list(JOB_PROBLEMS))))
         for budget in [int(b) for b in a.budgets.split(",")]:
             folder = os.path.join(a.out, "runs", "%s-b%d" % (problem, budget))
+            population = population_for(dimension_and_objectives(problem, a.quadtune, a.jobs)[0], budget)
             for kind in a.samplers.split(","):
                 method = "optuna-" + kind
                 if kind == "tpe":
                     pending = [s for s in range(1, a.seeds + 1)
                                if not whole(os.path.join(folder, "%s-seed%d.json" % (method, s)), problem, method,
-                                            budget, s)]
+                                            budget, s, population)]
                     if pending and os.path.exists(os.path.join(folder, method + ".skipped.json")):
                         print("optuna_reference: %s at %d: TPE left out before (%s)" % (
                             problem, budget, method + ".skipped.json"), file=sys.stderr, flush=True)
@@ -289,7 +294,7 @@ def main():
                             continue
                 for seed in range(1, a.seeds + 1):
                     path = os.path.join(folder, "%s-seed%d.json" % (method, seed))
-                    if whole(path, problem, method, budget, seed):
+                    if whole(path, problem, method, budget, seed, population):
                         print("optuna_reference: %s at %d, %s seed %d: read back" % (problem, budget, method, seed),
                               file=sys.stderr, flush=True)
                         continue

@@ -8,8 +8,9 @@
 // Per (problem, budget, seed k) it writes DIR/runs/<problem>-b<budget>/pagmo-nsga2-seed<k>.json
 // in quadtune-pareto-run/1 (tuner/benchmark/pareto_benchmark.hpp), atomically, and skips a run
 // whose file is already whole (resumable). The run is the one quadtune's gets:
-//   - population N = 4 ceil((10 + 2 n) / 4) (nsga2_default_population: 72 for ZDT's n = 30,
-//     36 for DTLZ2's n = 12; pagmo wants a multiple of 4 of at least 5), generations =
+//   - population N = 4 ceil((10 + 2 n) / 4), at most 4 floor(budget / 100) and at least 8
+//     (nsga2_default_population: 72 for ZDT's n = 30 and 36 for DTLZ2's n = 12, at 1,000
+//     evaluations 40 and 36; pagmo wants a multiple of 4 of at least 5), generations =
 //     budget / N - 1, so N floor(budget / N) evaluations with the initial population;
 //   - Deb's settings, as quadtune's defaults: crossover probability 0.9, eta_c 15, mutation
 //     probability 1 / n, eta_m 20 (pagmo's own defaults are 0.95, 10, 0.01, 50);
@@ -142,13 +143,14 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-bool whole_run_file(const fs::path& f, const std::string& problem, long budget, unsigned seed) {
+bool whole_run_file(const fs::path& f, const std::string& problem, long budget, unsigned seed, unsigned population) {
   std::ifstream in(f);
   if (!in) return false;
   try {
     const auto j = nlohmann::json::parse(in);
     return j.at("schema") == "quadtune-pareto-run/1" && j.at("problem") == problem && j.at("budget") == budget &&
-           j.at("seed") == seed && j.at("method") == "pagmo-nsga2" && j.at("front").is_array();
+           j.at("seed") == seed && j.at("population") == population && j.at("method") == "pagmo-nsga2" &&
+           j.at("front").is_array();
   } catch (const std::exception&) {
     return false;
   }
@@ -201,14 +203,16 @@ int main(int argc, char** argv) {
       const pagmo::problem base = make_problem(name);
       check_problem(name, base);
       const unsigned n = static_cast<unsigned>(base.get_nx());
-      const unsigned population = 4 * ((10 + 2 * n + 3) / 4);
       for (const std::string& bs : split(budgets)) {
         const long budget = std::stol(bs);
+        // quadtune's rule (nsga2_default_population): by the dimension, but room for 25 generations.
+        const unsigned population = static_cast<unsigned>(
+            std::max(8L, std::min(4L * ((10 + 2 * n + 3) / 4), 4 * (budget / 100))));
         if (budget < 2L * population)
           throw std::invalid_argument("--budgets: " + bs + " is below two generations of " + std::to_string(population));
         for (unsigned seed = 1; seed <= seeds; ++seed) {
           const fs::path file = fs::path(out) / "runs" / (name + "-b" + bs) / ("pagmo-nsga2-seed" + std::to_string(seed) + ".json");
-          if (whole_run_file(file, name, budget, seed)) {
+          if (whole_run_file(file, name, budget, seed, population)) {
             std::cerr << "pagmo_reference: " << name << " at " << budget << ", seed " << seed << ": read back\n";
             continue;
           }

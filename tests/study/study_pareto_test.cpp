@@ -202,16 +202,16 @@ TEST_F(ParetoStudy, AnInterruptedParetoPartResumesToTheSameFronts) {
     EXPECT_EQ(read_file(other / "pareto" / file), read_file(out() / "pareto" / file)) << file;
 }
 
-TEST(ParetoStudyOptions, ABudgetBelowOnePopulationNamesTheFlagAndTheLargestPopulation) {
+TEST(ParetoStudyOptions, ABudgetBelowTheSmallestPopulationNamesTheFlag) {
   StudyOptions o;
   o.pareto = true;
-  o.pareto_evaluations = 50;
+  o.pareto_evaluations = 7;
   ASSERT_TRUE(o.validate().has_value());
-  EXPECT_EQ(*o.validate(),
-            "reproduce.pareto-evaluations = 50: below NSGA-II's initial population of 60 points (SC's 24 gains); "
-            "expected at least 60");
-  o.controllers = {ControllerKind::PC, ControllerKind::WC};
-  EXPECT_FALSE(o.validate().has_value());  // 40 for their 15 gains
+  EXPECT_EQ(*o.validate(), "reproduce.pareto-evaluations = 7: below NSGA-II's smallest population; expected at least 8");
+  // 50 affords SC's 24 gains a population of 8 (at most a 25th of the budget), not the 60 of
+  // its dimension.
+  o.pareto_evaluations = 50;
+  EXPECT_FALSE(o.validate().has_value());
   o.pareto = false;
   o.pareto_evaluations = 1;
   EXPECT_FALSE(o.validate().has_value());  // no Pareto part, no check

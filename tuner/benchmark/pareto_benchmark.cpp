@@ -30,15 +30,15 @@ namespace {
 
 constexpr const char* kParetoRunSchema = "quadtune-pareto-run/1";
 
-/// The report's column order: ours first, then the references.
+/// The report's column order: ours first (the default survival, then the other), then the references.
 const std::vector<std::string>& report_method_order() {
-  static const std::vector<std::string> m{"nsga2", "nsga2-hv", "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"};
+  static const std::vector<std::string> m{"nsga2-hv", "nsga2", "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"};
   return m;
 }
 
 std::string pareto_method_label(const std::string& m) {
-  if (m == "nsga2") return "quadtune NSGA-II";
-  if (m == "nsga2-hv") return "quadtune NSGA-II, hypervolume survival";
+  if (m == "nsga2-hv") return "quadtune NSGA-II";
+  if (m == "nsga2") return "quadtune NSGA-II, crowding survival";
   if (m == "pagmo-nsga2") return "pagmo NSGA-II";
   if (m == "optuna-nsga2") return "Optuna NSGA-II";
   if (m == "optuna-tpe") return "Optuna TPE";
@@ -187,10 +187,12 @@ std::string pareto_nsga2_method(Nsga2Survival survival) {
   return survival == Nsga2Survival::Hypervolume ? "nsga2-hv" : "nsga2";
 }
 
+std::string pareto_default_method() { return pareto_nsga2_method(Nsga2Options{}.survival); }
+
 ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed,
                              Nsga2Survival survival) {
   Nsga2Options o;
-  o.population = nsga2_default_population(problem.dim);
+  o.population = nsga2_default_population(problem.dim, budget);
   o.survival = survival;
   if (budget < o.population)
     throw std::invalid_argument("budget " + std::to_string(budget) + " is below the population of " +
@@ -293,11 +295,12 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
     std::optional<ParetoBenchProblem> problem;  // built on the first run that needs it: a job's set-up costs
     // The run in `file` when it is this one's (problem, method, budget, seed), else `run` on the
     // problem, written there; either way reported to on_run.
+    // `population` > 0: the run must have been made with it (NSGA-II's, by the rule of now).
     const auto run_or_read = [&](const fs::path& file, const std::string& method, long budget, std::uint64_t seed,
-                                 const auto& run) {
+                                 const auto& population, const auto& run) {
       std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
       if (cached && cached->problem == name && cached->method == method && cached->budget == budget &&
-          cached->seed == seed) {
+          cached->seed == seed && (cached->population <= 0 || cached->population == population())) {
         cached->from_cache = true;
         if (options.on_run) options.on_run(*cached);
         return std::move(*cached);
@@ -313,11 +316,17 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
       const std::string method = pareto_nsga2_method(survival);
       for (long budget : options.budgets)
         for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(options.seeds); ++seed)
-          out.push_back(run_or_read(pareto_run_path(options.out, name, budget, method, seed), method, budget, seed,
-                                    [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed, survival); }));
+          out.push_back(run_or_read(
+              pareto_run_path(options.out, name, budget, method, seed), method, budget, seed,
+              [&] {
+                if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
+                return nsga2_default_population(problem->dim, budget);
+              },
+              [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed, survival); }));
     }
     if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0)
       (void)run_or_read(sum_optimum_path(options.out, name), "sum-optimum", options.sum_optimum_evaluations, 1,
+                        [] { return 0; },
                         [&](const ParetoBenchProblem& p) { return run_sum_optimum_once(p, options.sum_optimum_evaluations); });
   }
   return out;
@@ -387,6 +396,20 @@ ParetoScores score_pareto_runs(const fs::path& dir, std::vector<std::string>* ig
     }
     if (!any) ps.nadir.assign(m, 0.0);
     for (double z : ps.nadir) ps.reference.push_back(z + 0.1 * std::abs(z));
+    // The protocol gives every method of a (problem, budget) the same population: a run left
+    // from before a change of the population rule would compare unlike with like.
+    std::map<long, const ParetoRunFile*> population_of;
+    for (const auto& r : runs_of) {
+      if (r.population <= 0) continue;
+      const auto [it, first] = population_of.emplace(r.budget, &r);
+      if (!first && it->second->population != r.population)
+        throw std::runtime_error(
+            name + " at " + std::to_string(r.budget) + " evaluations: runs with populations " +
+            std::to_string(it->second->population) + " (" + it->second->method + " seed " +
+            std::to_string(it->second->seed) + ") and " + std::to_string(r.population) + " (" + r.method + " seed " +
+            std::to_string(r.seed) + "); every method must have the same population: delete the stale runs in " +
+            (dir / "runs" / (name + "-b" + std::to_string(r.budget))).string() + " and make them again");
+    }
 
     std::map<long, std::map<std::string, ParetoCell>> cells;
     std::map<long, std::map<std::string, std::vector<double>>> walls;
@@ -419,7 +442,7 @@ ParetoScores score_pareto_runs(const fs::path& dir, std::vector<std::string>* ig
     if (auto so = read_pareto_run_file(sum_optimum_path(dir, name)); so && !so->front.empty()) {
       long largest = 0;
       for (const auto& r : runs_of)
-        if (r.method == "nsga2") largest = std::max(largest, r.budget);
+        if (r.method == pareto_default_method()) largest = std::max(largest, r.budget);
       SumOptimumCheck check;
       check.point = so->front.front();
       check.evaluations = so->evaluations;
@@ -427,7 +450,7 @@ ParetoScores score_pareto_runs(const fs::path& dir, std::vector<std::string>* ig
       bool dominated = false;
       std::vector<double> distances;
       for (const auto& r : runs_of) {
-        if (r.method != "nsga2" || r.budget != largest) continue;
+        if (r.method != pareto_default_method() || r.budget != largest) continue;
         const FrontProximity fp = front_proximity(r.front, check.point);
         check.seeds.push_back({r.seed, fp});
         dominated = dominated || fp.dominated;
@@ -461,7 +484,7 @@ struct ParetoVerdict {
 /// The target for one (problem, budget): ours' median against pagmo's median (test
 /// functions) or against the better of Optuna's two samplers' medians (job problems).
 ParetoVerdict pareto_target_verdict(const std::string& problem, const std::vector<ParetoCell>& row, std::string* against,
-                                    const std::string& ours_method = "nsga2") {
+                                    const std::string& ours_method) {
   const ParetoCell* ours = find_pareto_cell(row, ours_method);
   if (!ours) return {"n/a (no quadtune runs)", false, false};
   double best = -std::numeric_limits<double>::infinity();
@@ -519,18 +542,22 @@ std::string pareto_report_markdown(const ParetoScores& scores, const std::string
       }
     return std::pair{met, applicable};
   };
-  const auto [met, applicable] = target_rows(pareto_nsga2_method(Nsga2Survival::Crowding), true);
+  const auto [met, applicable] = target_rows(pareto_default_method(), true);
   md << "\n" << met << " of " << applicable << " (problem, budget) targets with reference runs met.\n\n";
-  // The hypervolume survival, where it was run: the same targets, its own verdicts.
-  const std::string hv = pareto_nsga2_method(Nsga2Survival::Hypervolume);
-  bool any_hv = false;
+  // The other survival, where it was run: the same targets, its own verdicts.
+  const Nsga2Survival other_survival =
+      Nsga2Options{}.survival == Nsga2Survival::Hypervolume ? Nsga2Survival::Crowding : Nsga2Survival::Hypervolume;
+  const std::string other = pareto_nsga2_method(other_survival);
+  bool any_other = false;
   for (const auto& ps : scores.problems)
-    for (const auto& [budget, row] : ps.budgets) any_hv = any_hv || find_pareto_cell(row, hv);
-  if (any_hv) {
-    md << "The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"` (method " << hv << "):\n\n"
-       << "| problem | budget | " << hv << " median | against | verdict |\n|---|---:|---:|---|---|\n";
-    const auto [hv_met, hv_applicable] = target_rows(hv, false);
-    md << "\n" << hv_met << " of " << hv_applicable << " met with the hypervolume survival.\n\n";
+    for (const auto& [budget, row] : ps.budgets) any_other = any_other || find_pareto_cell(row, other);
+  if (any_other) {
+    const std::string survival_name{nsga2_survival_table().name(other_survival)};
+    md << "The same targets for quadtune's NSGA-II with `survival = \"" << survival_name << "\"` (method " << other
+       << "):\n\n"
+       << "| problem | budget | " << other << " median | against | verdict |\n|---|---:|---:|---|---|\n";
+    const auto [other_met, other_applicable] = target_rows(other, false);
+    md << "\n" << other_met << " of " << other_applicable << " met with the " << survival_name << " survival.\n\n";
   }
 
   md << "## Hypervolume per problem and budget\n\n";
@@ -624,8 +651,8 @@ nlohmann::json pareto_scores_to_json(const ParetoScores& scores) {
     for (const auto& [budget, row] : ps.budgets) {
       nlohmann::json b = {{"budget", budget}, {"methods", nlohmann::json::array()}};
       std::string against;
-      const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against);
-      b["target"] = {{"verdict", v.text}, {"against", against}};
+      const ParetoVerdict v = pareto_target_verdict(ps.problem, row, &against, pareto_default_method());
+      b["target"] = {{"method", pareto_default_method()}, {"verdict", v.text}, {"against", against}};
       for (const auto& c : row)
         b["methods"].push_back({{"method", c.method}, {"seeds", c.seeds}, {"hypervolume", c.hypervolumes},
                                 {"median", c.median}, {"min", c.min}, {"max", c.max},

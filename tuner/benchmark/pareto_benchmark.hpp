@@ -9,7 +9,7 @@
 // electrical), evaluated through the job's TuningObjective as a tuning run evaluates them.
 //
 // A run is (problem, method, budget, seed). Every method gets the same population N =
-// nsga2_default_population(dim) and the same count of evaluations, N floor(budget / N) (what
+// nsga2_default_population(dim, budget) and the same count of evaluations, N floor(budget / N) (what
 // NSGA-II spends: a generation that would exceed the budget is not started), no start point
 // (the base gains are not given to anyone), and reports as its front the non-dominated
 // feasible points of everything it evaluated (quadtune's NSGA-II keeps that archive itself;
@@ -50,7 +50,7 @@ namespace quadtune {
 /// One run's front as written and read back.
 struct ParetoRunFile {
   std::string problem;   ///< "zdt1", "pc-p2p", ...
-  std::string method;    ///< "nsga2" (quadtune), "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"
+  std::string method;    ///< "nsga2-hv", "nsga2" (quadtune's two survivals), "pagmo-nsga2", "optuna-nsga2", "optuna-tpe"
   long budget = 0;       ///< the budget asked for
   std::uint64_t seed = 0;
   int population = 0;
@@ -116,9 +116,9 @@ struct ParetoBenchmarkOptions {
   /// run): the check that no front point dominates it and that the front comes within
   /// 1 % of its range of it (SumOptimumCheck).
   long sum_optimum_evaluations = 6000;
-  /// quadtune's NSGA-II variants to run, by survival: crowding (method "nsga2", the default
-  /// survival) and hypervolume ("nsga2-hv"). Each is its own method in DIR/runs and the report.
-  std::vector<Nsga2Survival> survivals{Nsga2Survival::Crowding};
+  /// quadtune's NSGA-II variants to run, by survival: hypervolume (method "nsga2-hv", the
+  /// default survival) and crowding ("nsga2"). Each is its own method in DIR/runs and the report.
+  std::vector<Nsga2Survival> survivals{Nsga2Options{}.survival};
   /// After each run (run now or read back), one call at a time: progress.
   std::function<void(const ParetoRunFile&)> on_run;
 
@@ -134,9 +134,11 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
 /// One run of quadtune's NSGA-II on a problem: population N, N floor(budget / N) evaluations,
 /// with the given survival (its method: pareto_nsga2_method).
 [[nodiscard]] ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std::uint64_t seed,
-                                           Nsga2Survival survival = Nsga2Survival::Crowding);
-/// "nsga2" (crowding survival, the default) or "nsga2-hv" (hypervolume survival).
+                                           Nsga2Survival survival = Nsga2Options{}.survival);
+/// "nsga2" (crowding survival) or "nsga2-hv" (hypervolume survival, the default).
 [[nodiscard]] std::string pareto_nsga2_method(Nsga2Survival survival);
+/// The method of NSGA-II's default survival ("nsga2-hv"): the targets' and the sum check's.
+[[nodiscard]] std::string pareto_default_method();
 
 /// The single-objective optimum of the sum of a job problem's objectives (unweighted: the same
 /// terms as the front): `auto` with batch = 1 (Subplex from the base gains, then BIPOP-CMA-ES,

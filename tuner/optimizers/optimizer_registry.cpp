@@ -113,7 +113,7 @@ std::optional<std::pair<std::string, std::string>> check_nsga2(const OptimizerOp
 }
 
 std::optional<std::string> nsga2_budget(const OptimizerOptions& o, const StopCriteria& b) {
-  const int n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1);
+  const int n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1, b.max_evaluations);
   if (b.max_evaluations > 0 && b.max_evaluations < n)
     return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
            ": below NSGA-II's initial population of " + std::to_string(n) + " points";
@@ -128,7 +128,7 @@ std::unique_ptr<ParetoOptimizer> make_nsga2(const OptimizerEntry&, const Optimiz
 /// Without the dimension the default N is unknown: max_evaluations bounds the plan.
 long nsga2_planned(const OptimizerOptions& o, const StopCriteria& b) {
   if (o.dim <= 0 && o.nsga2.population == 0) return b.max_evaluations;
-  const long n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1);
+  const long n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1, b.max_evaluations);
   long plan = b.max_evaluations > 0 ? (b.max_evaluations / n) * n : 0;
   if (b.max_generations > 0) {
     const long by_gen = n * (1 + b.max_generations);
@@ -139,7 +139,7 @@ long nsga2_planned(const OptimizerOptions& o, const StopCriteria& b) {
 
 std::vector<OptimizerPhase> nsga2_phases(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
                                          const StopCriteria& b) {
-  return {{e.name, nsga2_planned(in_dimension(o, dim), b), nsga2_population(o.nsga2, dim)}};
+  return {{e.name, nsga2_planned(in_dimension(o, dim), b), nsga2_population(o.nsga2, dim, b.max_evaluations)}};
 }
 
 // ---- auto ------------------------------------------------------------------------------

@@ -31,7 +31,8 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
       "optimizer",
       {
           integer("population", &O::population,
-                  at_least(0, "(0 = 4 ceil((10 + 2 n) / 4); else a multiple of 4, at least 8)"),
+                  at_least(0, "(0 = 4 ceil((10 + 2 n) / 4), at most 4 floor(max_evaluations / 100) and at least 8; else a "
+                           "multiple of 4, at least 8)"),
                   "NSGA-II population, the batch of every generation"),
           number("crossover_probability", &O::crossover_probability, in_range({0.0, true}, {1.0, true}), "",
                  "NSGA-II probability that a parent pair is crossed (SBX)"),
@@ -59,13 +60,18 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
 
 std::optional<std::string> Nsga2Options::validate() const { return nsga2_options_schema().validate(*this); }
 
-int nsga2_default_population(int dim) {
+int nsga2_default_population(int dim, long max_evaluations) {
   const int n = std::max(dim, 1);
-  return std::max(kNsga2MinPopulation, 4 * ((10 + 2 * n + 3) / 4));
+  int population = std::max(kNsga2MinPopulation, 4 * ((10 + 2 * n + 3) / 4));
+  if (max_evaluations > 0) {
+    const long by_budget = 4 * (max_evaluations / (4L * kNsga2MinGenerations));
+    population = static_cast<int>(std::max<long>(kNsga2MinPopulation, std::min<long>(population, by_budget)));
+  }
+  return population;
 }
 
-int nsga2_population(const Nsga2Options& o, int dim) {
-  return o.population > 0 ? o.population : nsga2_default_population(dim);
+int nsga2_population(const Nsga2Options& o, int dim, long max_evaluations) {
+  return o.population > 0 ? o.population : nsga2_default_population(dim, max_evaluations);
 }
 
 namespace {
@@ -285,7 +291,7 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
                                 " is a single-objective rule: end a multi-objective run by max_evaluations, "
                                 "max_generations or wall_seconds");
   }
-  const int n_pop = nsga2_population(options_, dim);
+  const int n_pop = nsga2_population(options_, dim, stop.max_evaluations);
   const auto N = static_cast<std::size_t>(n_pop);
   if (stop.max_evaluations > 0 && stop.max_evaluations < n_pop) {
     std::ostringstream os;

@@ -96,13 +96,16 @@ enum class Nsga2Survival {
 [[nodiscard]] const EnumTable<Nsga2Survival>& nsga2_survival_table();
 
 struct Nsga2Options {
-  /// N; 0 = nsga2_default_population(dim); else a multiple of 4, at least 8.
+  /// N; 0 = nsga2_default_population(dim, max_evaluations); else a multiple of 4, at least 8.
   int population = 0;
   double crossover_probability = 0.9;  ///< per parent pair, in [0, 1]
   double crossover_eta = 15.0;         ///< SBX distribution index eta_c >= 0: larger, children nearer their parents
   double mutation_probability = 0.0;   ///< per coordinate, in [0, 1]; 0 = 1/dim
   double mutation_eta = 20.0;          ///< polynomial mutation index eta_m >= 0: larger, smaller steps
-  Nsga2Survival survival = Nsga2Survival::Crowding;
+  /// The hypervolume survival by default: better than crowding on DTLZ2 at every budget, on
+  /// ZDT1-3 at 20,000 evaluations and on SC helix-T at 20,000, no worse elsewhere (25 seeds,
+  /// bench/results/pareto/seeds-25/).
+  Nsga2Survival survival = Nsga2Survival::Hypervolume;
   /// Not a job-file key: a warm start's points (unit cube), members 1.. of the initial population
   /// after x0 (0.. without it), as many as fit (tuner/jobs/warm_start.hpp).
   std::vector<Eigen::VectorXd> seeds;
@@ -114,12 +117,21 @@ struct Nsga2Options {
 /// The smallest population accepted: two tournaments of four in each permutation.
 inline constexpr int kNsga2MinPopulation = 8;
 
+/// The generations a default population leaves room for within an evaluation budget.
+inline constexpr int kNsga2MinGenerations = 25;
+
 /// 4 ceil((10 + 2 dim) / 4): 12 for one gain, 40 for the 15 PC gains, 72 for ZDT's 30
 /// variables. Grows with the dimension (more coordinates to mix), a multiple of 4 (the
-/// tournaments take the population four at a time), at least kNsga2MinPopulation.
-[[nodiscard]] int nsga2_default_population(int dim);
-/// options.population, or the default for `dim`.
-[[nodiscard]] int nsga2_population(const Nsga2Options& options, int dim);
+/// tournaments take the population four at a time), at least kNsga2MinPopulation. With an
+/// evaluation budget B (> 0) it is at most 4 floor(B / (4 kNsga2MinGenerations)), so that the
+/// run has about 25 generations at least, and never below kNsga2MinPopulation: at 1,000
+/// evaluations 40 for ZDT's 30 variables and SC's 24 gains, not 72 and 60. Why: at 1,000
+/// evaluations the smaller population raised the hypervolume on ZDT1-3 (A = 0.93-1.00 over
+/// 25 seeds) and on SC helix-T (A = 0.77 over 20), for pagmo's NSGA-II as much
+/// (docs/pareto.md#the-population). B >= 8 therefore always affords the initial population.
+[[nodiscard]] int nsga2_default_population(int dim, long max_evaluations = 0);
+/// options.population, or the default for `dim` and the budget (0 = none).
+[[nodiscard]] int nsga2_population(const Nsga2Options& options, int dim, long max_evaluations = 0);
 
 /// NSGA-II's keys of the [optimizer] table.
 [[nodiscard]] const schema::Schema<Nsga2Options>& nsga2_options_schema();

@@ -26,8 +26,8 @@ ParetoRunFile sample_run(const std::string& problem, const std::string& method, 
   r.method = method;
   r.budget = budget;
   r.seed = seed;
-  r.population = 72;
-  r.evaluations = 72 * (budget / 72);
+  r.population = 40;  // ZDT's at 1,000 evaluations: the benchmark refuses a cell of mixed populations
+  r.evaluations = 40 * (budget / 40);
   r.objectives = {"f1", "f2"};
   r.front = std::move(front);
   r.wall_s = 0.25;
@@ -47,8 +47,8 @@ TEST(ParetoRunFile, RoundTripsThroughItsFileUnderTheDocumentedName) {
   EXPECT_EQ(back->method, "nsga2");
   EXPECT_EQ(back->budget, 1000);
   EXPECT_EQ(back->seed, 3u);
-  EXPECT_EQ(back->population, 72);
-  EXPECT_EQ(back->evaluations, 936);
+  EXPECT_EQ(back->population, 40);
+  EXPECT_EQ(back->evaluations, 1000);
   EXPECT_EQ(back->objectives, r.objectives);
   EXPECT_EQ(back->front, r.front);
   std::ifstream in(file);
@@ -73,7 +73,7 @@ TEST(ParetoBenchmark, ReadsFinishedRunsBackAndRerunsOnlyTheMissingOrBrokenOnes) 
   const TempDir dir("pareto-bench");
   ParetoBenchmarkOptions o;
   o.problems = {"zdt1", "dtlz2"};
-  o.budgets = {150, 80};  // zdt1: 2 generations of 72; dtlz2: 4 and 2 generations of 36
+  o.budgets = {150, 80};  // populations of 8 (a 25th of the budget at most): 18 and 10 generations
   o.seeds = 2;
   o.out = dir.path();
   int ran = 0, read = 0;
@@ -82,7 +82,8 @@ TEST(ParetoBenchmark, ReadsFinishedRunsBackAndRerunsOnlyTheMissingOrBrokenOnes) 
   ASSERT_EQ(first.size(), 8u);
   EXPECT_EQ(ran, 8);
   EXPECT_EQ(read, 0);
-  EXPECT_EQ(first[0].population, nsga2_default_population(30));
+  EXPECT_EQ(first[0].population, nsga2_default_population(30, 150));
+  EXPECT_EQ(first[0].population, 8);
   EXPECT_EQ(first[0].evaluations, 144) << "N floor(budget / N): a generation that would exceed it is not started";
   for (const auto& r : first) EXPECT_FALSE(r.front.empty());
 
@@ -94,14 +95,47 @@ TEST(ParetoBenchmark, ReadsFinishedRunsBackAndRerunsOnlyTheMissingOrBrokenOnes) 
 
   // One file removed, one cut short (as by a kill without the rename): those two run again, to
   // the same fronts (each run a function of its seed).
-  fs::remove(pareto_run_path(dir.path(), "zdt1", 150, "nsga2", 2));
-  const fs::path cut = pareto_run_path(dir.path(), "dtlz2", 80, "nsga2", 1);
+  fs::remove(pareto_run_path(dir.path(), "zdt1", 150, "nsga2-hv", 2));
+  const fs::path cut = pareto_run_path(dir.path(), "dtlz2", 80, "nsga2-hv", 1);
   fs::resize_file(cut, fs::file_size(cut) / 2);
   ran = read = 0;
   const std::vector<ParetoRunFile> third = run_pareto_benchmark(o);
   EXPECT_EQ(ran, 2);
   EXPECT_EQ(read, 6);
   for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(third[i].front, first[i].front) << i;
+}
+
+TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell) {
+  const TempDir dir("pareto-bench");
+  // A run left from before the population rule gave ZDT 40 at 1,000 evaluations (it was 72).
+  ParetoRunFile stale = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
+  stale.population = 72;
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), stale);
+  ParetoBenchmarkOptions o;
+  o.problems = {"zdt1"};
+  o.budgets = {1000};
+  o.seeds = 1;
+  o.out = dir.path();
+  int ran = 0;
+  o.on_run = [&](const ParetoRunFile& r) { ran += r.from_cache ? 0 : 1; };
+  const std::vector<ParetoRunFile> runs = run_pareto_benchmark(o);
+  EXPECT_EQ(ran, 1) << "made again, not read back";
+  EXPECT_EQ(runs[0].population, 40);
+  EXPECT_EQ(read_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1))->population, 40);
+
+  // A reference's run of the old population beside it: the scores refuse the cell, naming it.
+  ParetoRunFile old_reference = sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}});
+  old_reference.population = 72;
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1), old_reference);
+  try {
+    (void)score_pareto_runs(dir.path());
+    FAIL() << "a cell of two populations was scored";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "zdt1 at 1000 evaluations: runs with populations 40 (nsga2-hv seed 1) and 72 (pagmo-nsga2 seed 1); "
+              "every method must have the same population: delete the stale runs in " +
+                  (dir.path() / "runs" / "zdt1-b1000").string() + " and make them again");
+  }
 }
 
 TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {
@@ -113,16 +147,18 @@ TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {
   o.problems = {"zdt1"};
   o.budgets = {4};
   EXPECT_EQ(*o.validate(), "--budgets: 4 is below the smallest population (8)");
-  o.budgets = {50};
-  EXPECT_FALSE(o.validate());
-  EXPECT_THROW((void)run_pareto_benchmark(o), std::invalid_argument) << "50 is below zdt1's population of 72";
+  o.budgets = {8};
+  EXPECT_FALSE(o.validate()) << "the default population fits any budget from 8";
+  EXPECT_EQ(nsga2_default_population(30, 8), 8);
+  EXPECT_THROW((void)run_nsga2_once(make_pareto_benchmark_problem("zdt1", {}, 1), 7, 1), std::invalid_argument)
+      << "7 is below the smallest population";
 }
 
 TEST(ParetoBenchmark, EachSurvivalIsItsOwnMethodWithItsOwnFilesAndVerdicts) {
   const TempDir dir("pareto-bench");
   ParetoBenchmarkOptions o;
   o.problems = {"zdt1"};
-  o.budgets = {1000};  // 13 generations of 72: long enough for the two survivals to part
+  o.budgets = {1000};  // 25 generations of 40: long enough for the two survivals to part
   o.seeds = 1;
   o.out = dir.path();
   o.survivals = {Nsga2Survival::Crowding, Nsga2Survival::Hypervolume};
@@ -140,21 +176,22 @@ TEST(ParetoBenchmark, EachSurvivalIsItsOwnMethodWithItsOwnFilesAndVerdicts) {
   write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
                         sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 9.0}}));
   const std::string md = pareto_report_markdown(score_pareto_runs(dir.path()), "m", "c");
-  EXPECT_NE(md.find("quadtune NSGA-II, hypervolume survival"), std::string::npos) << md;
-  EXPECT_NE(md.find("The same targets for quadtune's NSGA-II with `survival = \"hypervolume\"`"), std::string::npos) << md;
-  EXPECT_NE(md.find("of 1 met with the hypervolume survival."), std::string::npos) << md;
+  // The default survival's targets first, then the other's.
+  EXPECT_NE(md.find("quadtune NSGA-II, crowding survival"), std::string::npos) << md;
+  EXPECT_NE(md.find("The same targets for quadtune's NSGA-II with `survival = \"crowding\"`"), std::string::npos) << md;
+  EXPECT_NE(md.find("of 1 met with the crowding survival."), std::string::npos) << md;
 }
 
 TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
   const TempDir dir("pareto-bench");
   // Nadir over every front of zdt1: (1, 2) -> reference (1.1, 2.2).
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 1),
-                        sample_run("zdt1", "nsga2", 1000, 1, {{0.0, 1.0}, {0.5, 0.5}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 2),
-                        sample_run("zdt1", "nsga2", 1000, 2, {{1.0, 0.0}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1),
+                        sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}, {0.5, 0.5}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 2),
+                        sample_run("zdt1", "nsga2-hv", 1000, 2, {{1.0, 0.0}}));
   write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
                         sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}}));
-  std::ofstream(dir / "runs" / "zdt1-b1000" / "nsga2-seed3.json.tmp") << "{";  // a run in flight
+  std::ofstream(dir / "runs" / "zdt1-b1000" / "nsga2-hv-seed3.json.tmp") << "{";  // a run in flight
   std::ofstream(dir / "runs" / "zdt1-b1000" / "optuna-tpe.skipped.json")
       << R"({"problem": "zdt1", "method": "optuna-tpe", "budget": 1000, "reason": "0.5 s per trial"})";
 
@@ -169,7 +206,7 @@ TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
   ASSERT_EQ(p.budgets.size(), 1u);
   const auto& row = p.budgets[0].second;
   ASSERT_EQ(row.size(), 2u);
-  EXPECT_EQ(row[0].method, "nsga2");
+  EXPECT_EQ(row[0].method, "nsga2-hv");
   // Seed 1: 1.1 * 1.2 (the strip of (0, 1)) + 0.6 * 0.5 (what (0.5, 0.5) adds below it) = 1.62;
   // seed 2: 0.1 * 2.2 = 0.22.
   ASSERT_EQ(row[0].hypervolumes.size(), 2u);
@@ -212,15 +249,15 @@ TEST(FrontProximity, DominanceAndTheDistanceInUnitsOfTheFrontsRange) {
 TEST(ParetoScores, TheSumOptimumIsCheckedAgainstTheLargestBudgetsFronts) {
   const TempDir dir("pareto-sum");
   auto job_run = [](long budget, std::uint64_t seed, std::vector<std::vector<double>> front) {
-    ParetoRunFile r = sample_run("pc-p2p", "nsga2", budget, seed, std::move(front));
+    ParetoRunFile r = sample_run("pc-p2p", "nsga2-hv", budget, seed, std::move(front));
     r.objectives = {"tracking", "electrical"};
     return r;
   };
   // At 1000 a poor front (ignored: not the largest budget), at 5000 two seeds' fronts.
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 1000, "nsga2", 1), job_run(1000, 1, {{3.0, 3.0}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 1),
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 1000, "nsga2-hv", 1), job_run(1000, 1, {{3.0, 3.0}}));
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 1),
                         job_run(5000, 1, {{0.0, 2.0}, {2.0, 1.0}, {4.0, 0.0}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 2),
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 2),
                         job_run(5000, 2, {{0.0, 2.0}, {2.02, 1.0}, {4.0, 0.0}}));
   ParetoRunFile so = job_run(6000, 1, {{2.0, 1.0}});
   so.method = "sum-optimum";
@@ -238,14 +275,14 @@ TEST(ParetoScores, TheSumOptimumIsCheckedAgainstTheLargestBudgetsFronts) {
   EXPECT_NEAR(c.seeds[1].proximity.distance, 0.005, 1e-12);  // 0.02 of a range of 4
   EXPECT_NEAR(c.median_distance, 0.0025, 1e-12);
   EXPECT_TRUE(c.met);
-  // The sum optimum is not a front to score: one method in the table, nsga2.
+  // The sum optimum is not a front to score: one method in the table, nsga2-hv.
   EXPECT_EQ(s.problems[0].budgets.back().second.size(), 1u);
   const std::string md = pareto_report_markdown(s, "m", "c");
   EXPECT_NE(md.find("| pc-p2p | tracking 2, electrical 1 | 3 | 7 | 5000 | no | 0 %, 0.5 % | 0.25 % | **MET** |"),
             std::string::npos) << md;
 
   // A front point that dominates it fails the check, however near.
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2", 3),
+  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 3),
                         job_run(5000, 3, {{1.99, 0.99}, {4.0, 0.0}, {0.0, 2.0}}));
   const ParetoScores t = score_pareto_runs(dir.path());
   EXPECT_TRUE(t.problems[0].sum_optimum->seeds[2].proximity.dominated);

@@ -94,7 +94,8 @@ TEST(Nsga2Options, ValidateNamesKeyValueAndExpectation) {
   EXPECT_EQ(o.validate().value_or(""), "optimizer.population = 4: below the smallest population, 8 (or 0 for the default)");
   o.population = -4;
   EXPECT_EQ(o.validate().value_or(""),
-            "optimizer.population = -4: must be at least 0 (0 = 4 ceil((10 + 2 n) / 4); else a multiple of 4, at least 8)");
+            "optimizer.population = -4: must be at least 0 (0 = 4 ceil((10 + 2 n) / 4), at most 4 floor(max_evaluations "
+            "/ 100) and at least 8; else a multiple of 4, at least 8)");
   o = {};
   o.crossover_probability = 1.5;
   EXPECT_EQ(o.validate().value_or(""), "optimizer.crossover_probability = 1.5: must be in [0, 1]");
@@ -118,8 +119,8 @@ TEST(Nsga2Options, SchemaHasTheOptimizerKeys) {
                                             "mutation_probability", "mutation_eta", "survival"}));
 }
 
-TEST(Nsga2Options, SurvivalIsCrowdingByDefaultOrHypervolumeByName) {
-  EXPECT_EQ(Nsga2Options{}.survival, Nsga2Survival::Crowding);
+TEST(Nsga2Options, SurvivalIsHypervolumeByDefaultOrCrowdingByName) {
+  EXPECT_EQ(Nsga2Options{}.survival, Nsga2Survival::Hypervolume);
   EXPECT_EQ(nsga2_survival_table().parse("hypervolume"), Nsga2Survival::Hypervolume);
   EXPECT_EQ(nsga2_survival_table().parse("Crowding"), Nsga2Survival::Crowding);
   EXPECT_EQ(nsga2_survival_table().parse("sms"), std::nullopt);
@@ -137,6 +138,29 @@ TEST(Nsga2Options, DefaultPopulationGrowsWithTheDimensionInFours) {
   Nsga2Options o;
   o.population = 24;
   EXPECT_EQ(nsga2_population(o, 30), 24);
+  EXPECT_EQ(nsga2_population(o, 30, 100), 24) << "a population given is kept at any budget";
+}
+
+TEST(Nsga2Options, DefaultPopulationLeavesRoomFor25GenerationsOfTheBudget) {
+  // At most 4 floor(B / 100), so B / N >= 25: ZDT's 72 is 40 at 1,000 evaluations, SC's 60 too.
+  EXPECT_EQ(nsga2_default_population(30, 1000), 40);
+  EXPECT_EQ(nsga2_default_population(24, 1000), 40);
+  EXPECT_EQ(nsga2_default_population(24, 1099), 40);
+  EXPECT_EQ(nsga2_default_population(24, 1100), 44);
+  // A budget that leaves the dimension's population 25 generations does not change it.
+  EXPECT_EQ(nsga2_default_population(30, 1800), 72);
+  EXPECT_EQ(nsga2_default_population(30, 20000), 72);
+  EXPECT_EQ(nsga2_default_population(15, 1000), 40);
+  EXPECT_EQ(nsga2_default_population(30, 0), 72) << "0: no evaluation budget (a clock or a generation count)";
+  // Never below the smallest population, so any budget from 8 affords the initial population.
+  EXPECT_EQ(nsga2_default_population(30, 150), kNsga2MinPopulation);
+  EXPECT_EQ(nsga2_default_population(30, 8), kNsga2MinPopulation);
+  for (long b = 8; b < 3000; b += 7) {
+    const int n = nsga2_default_population(30, b);
+    EXPECT_EQ(n % 4, 0) << b;
+    EXPECT_LE(n, b) << b;
+    EXPECT_TRUE(n == kNsga2MinPopulation || b / n >= kNsga2MinGenerations) << b;
+  }
 }
 
 // --- sorting and crowding -----------------------------------------------------------------
@@ -240,7 +264,10 @@ TEST(Nsga2, HypervolumeSurvivalIsDeterministicAndSpreadsTheDtlz2FrontFurther) {
     const ParetoResult a = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
     const ParetoResult b = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
     expect_same_front(a, b);
-    const ParetoResult crowding = run(p, seed, 5000, 0, ref);
+    Nsga2Options c;
+    c.survival = Nsga2Survival::Crowding;
+    const ParetoResult crowding =
+        Nsga2(c, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
     EXPECT_GT(hv_ratio(p, a, ref), hv_ratio(p, crowding, ref)) << "seed " << seed;
   }
 }
@@ -498,11 +525,19 @@ TEST(Nsga2, RefusesBadSetUps) {
                std::invalid_argument);
   EXPECT_THROW((void)nsga.minimize(o, p.dim, 2, Eigen::VectorXd::Constant(p.dim, 1.5), std::nullopt, evals(1000), {}),
                std::invalid_argument);
+  Nsga2Options of72;
+  of72.population = 72;  // the default fits any budget from 8 (nsga2_default_population); a given one may not
   try {
-    (void)nsga.minimize(o, p.dim, 2, std::nullopt, std::nullopt, evals(71), {});
+    (void)Nsga2(of72, 1).minimize(o, p.dim, 2, std::nullopt, std::nullopt, evals(71), {});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "NSGA-II: stop.max_evaluations = 71 is less than the initial population of 72 points");
+  }
+  try {
+    (void)nsga.minimize(o, p.dim, 2, std::nullopt, std::nullopt, evals(7), {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "NSGA-II: stop.max_evaluations = 7 is less than the initial population of 8 points");
   }
   StopCriteria target = evals(1000);
   target.target_cost = 0.0;
