@@ -32,11 +32,11 @@
 //   3. the N children are ONE batch of the objective.
 //   4. survival, (mu + lambda): parents and children together (parents first) are sorted into
 //      non-domination fronts (the fast non-dominated sort, section III-A); whole fronts fill
-//      the next population in rank order; the front that does not fit is taken by crowding
-//      distance, largest first (ties: parents, in population order, before children, in
-//      batch order), or with survival = "hypervolume" by hypervolume contribution
-//      (hypervolume_survivors, below; a front with an infeasible point or a non-finite
-//      objective is still cut by crowding). Crowding
+//      the next population in rank order; the front that does not fit is cut by hypervolume
+//      contribution (survival = "hypervolume", the default: hypervolume_survivors, below; a
+//      front with an infeasible point or a non-finite objective is cut by crowding), or with
+//      survival = "crowding" taken by crowding distance, largest first (ties: parents, in
+//      population order, before children, in batch order). Crowding
 //      distance (section III-B): per objective, the front sorted by it (ties by position),
 //      the two ends get +infinity and every other point adds (f_next - f_prev) / (f_max - f_min)
 //      (an objective constant on the front, or with an infinite range, adds nothing to the
