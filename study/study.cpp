@@ -17,6 +17,7 @@
 #include "study/study_pareto.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/run_directory.hpp"
 #include "tuner/jobs/run_history.hpp"
@@ -294,6 +295,23 @@ bool run_side_by_side(const StudyOptions& o, const std::vector<const TuningJob*>
     if (!fs::exists(t->run_dir / "best.json")) todo.push_back(t);
   if (todo.size() < 2) return true;
   for (const TuningJob* t : todo) ensure_job_file(t->job_file, t->text);
+  // Longest first (Graham's rule): a long tuning started last would run alone at the end with
+  // the other core idle. The cost of a tuning is its simulations, evaluations x cases; the
+  // order changes only when each starts, not what it computes.
+  std::vector<std::pair<long, const TuningJob*>> by_cost;
+  for (const TuningJob* t : todo) {
+    long cost = 0;
+    try {
+      const JobSpec job = parse_job_text(t->text, t->job_file.string(), t->job_file.parent_path());
+      cost = planned_evaluations(job.algorithm, job.optimizer, job.budget) *
+             static_cast<long>(job.scenarios.size()) * static_cast<long>(std::max<std::size_t>(1, job.uncertainty.samples));
+    } catch (const std::exception&) {
+      // Left where it is: its run reports what is wrong with it.
+    }
+    by_cost.emplace_back(cost, t);
+  }
+  std::stable_sort(by_cost.begin(), by_cost.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = by_cost[i].second;
 
   std::mutex lock;  // the callbacks are the caller's, written for one thread
   StudyOptions one = o;

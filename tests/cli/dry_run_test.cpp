@@ -38,19 +38,19 @@ TEST(TuneDryRun, PrintsEachAlgorithmsBatchesAndAutosPhasesFromTheRegistry) {
       {"isres", "algorithm = \"GN_ISRES\"\npopulation = 30", "max_evaluations = 90",
        "GN_ISRES, seed 1, 15 free gains, batches of 1", ""},
       // 15 gains: the local floor is 20 x 16 = 320 evaluations, CMA-ES's lambda 12.
-      // auto's local phase asks for a stencil of 2 x 15 points at a time, or (batch = 1) one;
+      // auto's local phase asks for a stencil of 2 x 4 points (a block of 4 gains) at a time, or (batch = 1) one;
       // its polish 8.
       {"auto", "algorithm = \"auto\"", "max_evaluations = 400",
-       "auto, seed 1, 15 free gains, batches of 30",
-       "implicit-filtering for 320 evaluations (batches of 30), then cmaes for 80 evaluations "
-       "(batches of 8), then cmaes for what the phase before leaves if it ends early (batches of 12)"},
-      {"auto-clock", "algorithm = \"auto\"", "wall_seconds = 60",
-       "auto, seed 1, 15 free gains, batches of 30",
-       "implicit-filtering for 320 evaluations (batches of 30), then cmaes until it ends (batches of 8), "
-       "then cmaes until it ends (batches of 12)"},
-      {"auto-chunks", "algorithm = \"auto\"\nbatch = 8", "max_evaluations = 400",
        "auto, seed 1, 15 free gains, batches of 8",
        "implicit-filtering for 320 evaluations (batches of 8), then cmaes for 80 evaluations "
+       "(batches of 8), then cmaes for what the phase before leaves if it ends early (batches of 12)"},
+      {"auto-clock", "algorithm = \"auto\"", "wall_seconds = 60",
+       "auto, seed 1, 15 free gains, batches of 8",
+       "implicit-filtering for 320 evaluations (batches of 8), then cmaes until it ends (batches of 8), "
+       "then cmaes until it ends (batches of 12)"},
+      {"auto-chunks", "algorithm = \"auto\"\nbatch = 6", "max_evaluations = 400",
+       "auto, seed 1, 15 free gains, batches of 6",
+       "implicit-filtering for 320 evaluations (batches of 6), then cmaes for 80 evaluations "
        "(batches of 8), then cmaes for what the phase before leaves if it ends early (batches of 12)"},
       {"auto-serial", "algorithm = \"auto\"\nbatch = 1", "max_evaluations = 400",
        "auto, seed 1, 15 free gains, batches of 1",
@@ -88,7 +88,7 @@ TEST(TuneDryRun, AutosDefaultLocalPhaseIsSubplexWhenAnEvaluationHasEightCases) {
                       "[uncertainty]\nsamples = 8\nm = { dist = \"uniform\", rel = 0.1 }\n");
   const auto stencils = run_quadtune("tune " + job.string() + " --dry-run --threads 2 --out " + (dir / "out").string());
   ASSERT_EQ(stencils.exit_code, 0) << stencils.err;
-  EXPECT_NE(stencils.out.find("\n  phases       implicit-filtering for 320 evaluations (batches of 30)"), std::string::npos)
+  EXPECT_NE(stencils.out.find("\n  phases       implicit-filtering for 320 evaluations (batches of 8)"), std::string::npos)
       << stencils.out;
 }
 

@@ -40,12 +40,14 @@ const schema::Schema<AutoOptions>& auto_options_schema() {
       "optimizer",
       {
           integer("batch", &O::batch,
-                  at_least(-1, "(-1 = by the cases per evaluation; 0 = a whole stencil of 2n points; 1 = Subplex)"),
-                  "auto: the local phase's batches: 0 implicit filtering, a stencil of 2n points at once; N >= 2 "
+                  at_least(-1, "(-1 = by the cases per evaluation; 0 = a whole stencil at once; 1 = Subplex)"),
+                  "auto: the local phase's batches: 0 implicit filtering, a stencil (2 local_block points) at once; N >= 2 "
                   "the same, N points at a time (same result); 1 LN_SBPLX, one point at a time; -1: 1 when an "
                   "evaluation has 8 cases or more (they fill the SIMD lanes), else 0"),
           number("local_scale", &O::local_scale, in_range({0.0, false}, {0.5, true}), "",
                  "auto: implicit filtering's first stencil scale, in unit-cube coordinates"),
+          integer("local_block", &O::local_block, non_negative("(0 = all of them in one stencil)"),
+                  "auto: implicit filtering's coordinates per stencil, taken in turn"),
       },
       // The fixed rules, no job-file keys of their own: checked after the keys.
       [](const O& o, const Schema<O>&) -> std::optional<Violation> {
@@ -95,7 +97,7 @@ std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   // Batched: implicit filtering for its first local_per_dim (n + 1) evaluations, where it
   // is the fastest of the batched methods, then the small-step CMA-ES, which from there
   // overtakes it (bench/results/auto-batch/), then BIPOP with what a converged polish leaves.
-  const long stencil = 2L * dim;
+  const long stencil = 2L * (o.local_block > 0 ? std::min(o.local_block, dim) : dim);
   const long local_batch = o.batch <= 0 ? stencil : std::min<long>(o.batch, stencil);
   const long polish_batch = o.polish_lambda;
   if (budget <= 0)
@@ -166,6 +168,7 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
     } else if (phase.algorithm == "implicit-filtering") {
       ImplicitFilteringOptions f;
       f.scale = options_.local_scale;
+      f.block = options_.local_block;
       f.batch = std::max(options_.batch, 0);
       opt = std::make_unique<ImplicitFiltering>(f);
     } else {

@@ -10,8 +10,9 @@
 //   phase 2, global:  BIPOP-CMA-ES from phase 1's best, step refine_sigma, for what phase 1
 //                     left (skipped when that is less than one CMA-ES generation).
 // Batched (`batch = 0` or N >= 2; the default for fewer than 8 cases per evaluation):
-//   phase 1, local:   implicit filtering (implicit_filtering.hpp) from the start point, its
-//                     stencils of 2n points asked at once, for B1 = min(B, local_per_dim (n + 1));
+//   phase 1, local:   implicit filtering (implicit_filtering.hpp) from the start point, on
+//                     blocks of local_block coordinates, each block's stencil of 2 local_block
+//                     points asked at once, for B1 = min(B, local_per_dim (n + 1));
 //   phase 2, polish:  one CMA-ES run without restarts from phase 1's best, step polish_sigma,
 //                     populations of polish_lambda (one batch of lanes), for the rest;
 //   phase 3, global:  BIPOP-CMA-ES, step refine_sigma, for what a converged polish leaves.
@@ -61,12 +62,13 @@ inline constexpr int kAutoBatchByCases = -1;
 inline constexpr std::size_t kAutoFullLaneCases = 8;
 
 struct AutoOptions {
-  /// The local phase's batches: 0 implicit filtering, each stencil of 2n points asked at
-  /// once; N >= 2 the same method, its stencils asked N points at a time (the same points and
+  /// The local phase's batches: 0 implicit filtering, each stencil (2 local_block points)
+  /// asked at once; N >= 2 the same method, its stencils asked N points at a time (the same points and
   /// result, less parallelism); 1 local_algorithm (Subplex), one point at a time; -1 (the
   /// default) by the cases per evaluation, resolve_auto_batch.
   int batch = kAutoBatchByCases;
   double local_scale = 0.1;  ///< implicit filtering's first stencil scale, unit-cube coordinates
+  int local_block = 4;       ///< implicit filtering's coordinates per stencil (0 = all n at once)
   std::string local_algorithm = "LN_SBPLX";  ///< the serial local phase (batch = 1)
   int local_per_dim = 20;       ///< phase 1 gets at least this many evaluations per (n + 1)
   double local_share = 1.0;     ///< ... and at least this share of a larger budget
@@ -89,7 +91,7 @@ struct AutoOptions {
 /// any thread, lane or rank count. Another batch is returned as it is.
 [[nodiscard]] AutoOptions resolve_auto_batch(AutoOptions options, std::size_t cases_per_evaluation);
 
-/// auto's keys of the [optimizer] table (batch, local_scale); the other fields are fixed rules.
+/// auto's keys of the [optimizer] table (batch, local_scale, local_block); the other fields are fixed rules.
 [[nodiscard]] const schema::Schema<AutoOptions>& auto_options_schema();
 
 struct AutoPhase {

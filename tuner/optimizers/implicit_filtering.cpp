@@ -34,6 +34,8 @@ const schema::Schema<ImplicitFilteringOptions>& implicit_filtering_options_schem
           number("min_scale", &O::min_scale, positive(), "", "the run ends when the stencil scale falls below this"),
           integer("line_points", &O::line_points, at_least(1), "steps tried along the model step per iteration"),
           integer("batch", &O::batch, non_negative("(0 = a whole stencil at once)"), "points per objective call"),
+          integer("block", &O::block, non_negative("(0 = every coordinate in each stencil)"),
+                  "coordinates per stencil, taken in turn"),
       },
       {}};  // no rule across fields
   return s;
@@ -88,22 +90,56 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
     points.assign(1, x);
     evaluate(0);
     double f = costs[0];
-    double h = options_.scale;
+    // Each coordinate's stencil scale, halved on its own when neither of its two stencil points
+    // beats the centre.
+    std::vector<double> h(static_cast<std::size_t>(dim), options_.scale);
+    const int block = options_.block > 0 ? std::min(options_.block, dim) : dim;
+    const int blocks = (dim + block - 1) / block;
+    // The coordinates in block order, cut into blocks of `block`: first every blocks-th together
+    // (a gain vector lists one kind for each axis in a row, so a block mixes kinds and axes),
+    // then, after each cycle through the blocks, sorted by how far each moved in it, largest
+    // first (Subplex's rule: the coordinates that are moving go together).
+    std::vector<int> order;
+    for (int b = 0; b < blocks; ++b)
+      for (int i = b; i < dim; i += blocks) order.push_back(i);
+    int next_block = 0;
+    long iterations = 0;
+    Eigen::VectorXd x_cycle = x;
     std::vector<double> lo(dim), hi(dim);  // each coordinate's stencil offsets
+    std::vector<bool> failed;
     Eigen::VectorXd step(dim), x_prev(dim);
     bool have_prev = false;
     while (!(reason = monitor.check(result, true, 1))) {
-      if (h < options_.min_scale) {
+      if (*std::max_element(h.begin(), h.end()) < options_.min_scale) {
         reason = StopReason::Converged;
         result.message = "implicit filtering: stencil scale below " + std::to_string(options_.min_scale);
         break;
       }
+      // This iteration's coordinates, order[c0, c1); a block whose scales are all below
+      // min_scale is passed over.
+      if (next_block == 0 && iterations > 0 && blocks > 1) {
+        const Eigen::VectorXd moved = (x - x_cycle).cwiseAbs();
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return moved[a] > moved[b]; });
+        x_cycle = x;
+      }
+      ++iterations;
+      int c0 = 0, c1 = dim;
+      for (int tries = 0; tries < blocks; ++tries) {
+        c0 = next_block * block;
+        c1 = std::min(dim, c0 + block);
+        next_block = (next_block + 1) % blocks;
+        double largest = 0.0;
+        for (int j = c0; j < c1; ++j) largest = std::max(largest, h[static_cast<std::size_t>(order[j])]);
+        if (largest >= options_.min_scale) break;
+      }
       // Stencil: -h and +h, or two points inside at a face.
       points.clear();
-      for (int i = 0; i < dim; ++i) {
-        double a = -h, b = h;
-        if (x[i] - h < 0.0) a = 2.0 * h;  // near the lower face: +h and +2h
-        if (x[i] + h > 1.0) b = -2.0 * h;  // near the upper face: -h and -2h
+      for (int j = c0; j < c1; ++j) {
+        const int i = order[j];
+        const double hi_ = h[static_cast<std::size_t>(i)];
+        double a = -hi_, b = hi_;
+        if (x[i] - hi_ < 0.0) a = 2.0 * hi_;  // near the lower face: +h and +2h
+        if (x[i] + hi_ > 1.0) b = -2.0 * hi_;  // near the upper face: -h and -2h
         if (a > 0.0 && b < 0.0) a = -x[i], b = 1.0 - x[i];  // h above half the cube: both faces
         lo[i] = std::min(a, b);
         hi[i] = std::max(a, b);
@@ -121,26 +157,36 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
       points.resize(static_cast<std::size_t>(n_stencil));
       const long generation = result.generations + 1;
       evaluate(generation);
-      // The best point of the stencil, and the model step from the whole coordinates.
+      // The best point of the stencil, and the model step from the block's coordinates.
       std::size_t best_k = 0;
       for (std::size_t k = 1; k < costs.size(); ++k)
         if (costs[k] < costs[best_k]) best_k = k;
       Eigen::VectorXd best_x = points[best_k];
       double best_f = costs[best_k];
-      const bool stencil_failed = !(best_f < f);
-      const bool whole = n_stencil == 2L * dim;
+      // A stencil cut short by the budget ends the run: no model step, no scale changes.
+      const bool whole = n_stencil == 2L * (c1 - c0);
+      // The coordinates whose two stencil points both fail to beat the centre.
+      failed.assign(static_cast<std::size_t>(dim), false);
+      if (whole)
+        for (int j = c0; j < c1; ++j) {
+          const auto k = static_cast<std::size_t>(2 * (j - c0));
+          failed[static_cast<std::size_t>(order[j])] = !(costs[k] < f) && !(costs[k + 1] < f);
+        }
       if (whole) {
         // The model step, coordinate by coordinate; a coordinate with an infinite cost on its
         // stencil (a diverged run) moves to its better finite point, if that beats f.
-        for (int i = 0; i < dim; ++i) {
-          const double fa = costs[2 * i], fb = costs[2 * i + 1];
+        step.setZero();
+        for (int j = c0; j < c1; ++j) {
+          const int i = order[j];
+          const std::size_t k = static_cast<std::size_t>(2 * (j - c0));
+          const double fa = costs[k], fb = costs[k + 1];
           double s = 0.0;
           if (std::isfinite(fa) && std::isfinite(fb) && std::isfinite(f)) {
             double g = 0.0, c = 0.0;
             parabola(lo[i], fa, f, hi[i], fb, g, c);
             // Newton's step within 2h: the stencil's model is trusted about as far as it reaches
             // (a flat or concave coordinate steps 2h along its slope).
-            s = -g / std::max(c, std::abs(g) / (2.0 * h));
+            s = -g / std::max(c, std::abs(g) / (2.0 * h[static_cast<std::size_t>(i)]));
             if (!std::isfinite(s)) s = 0.0;
           } else if (std::isfinite(fa) && fa < f && !(fb < fa)) {
             s = lo[i];
@@ -176,7 +222,8 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
         x = best_x;
         f = best_f;
       }
-      if (stencil_failed) h *= 0.5;
+      for (int i = 0; i < dim; ++i)
+        if (failed[static_cast<std::size_t>(i)]) h[static_cast<std::size_t>(i)] *= 0.5;
     }
   } catch (...) {
     fail_with_current_exception(result, stage);

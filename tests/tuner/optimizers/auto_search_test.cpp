@@ -44,13 +44,14 @@ AutoOptions half_local() {
 }
 
 TEST(AutoPlan, ByDefaultImplicitFilteringStartsThenASmallStepCmaesThenBipop) {
-  // 15 gains: implicit filtering for 20 (15 + 1) = 320 evaluations in stencils of 30, the
-  // polish (sigma 0.05, populations of 8, no restarts) for the rest, BIPOP for what it leaves.
+  // 15 gains: implicit filtering for 20 (15 + 1) = 320 evaluations in stencils of 8 (blocks of
+  // 4 gains), the polish (sigma 0.05, populations of 8, no restarts) for the rest, BIPOP for
+  // what it leaves.
   for (long budget : {1500L, 6000L}) {
     const auto p = auto_plan({}, 15, budget);
     ASSERT_EQ(p.size(), 3u);
     EXPECT_EQ(p[0].algorithm, "implicit-filtering");
-    EXPECT_EQ(p[0].batch, 30);
+    EXPECT_EQ(p[0].batch, 8);
     EXPECT_TRUE(p[0].local);
     EXPECT_EQ(p[0].evaluations, 320);
     EXPECT_EQ(p[1].algorithm, "cmaes");
@@ -69,10 +70,14 @@ TEST(AutoPlan, ByDefaultImplicitFilteringStartsThenASmallStepCmaesThenBipop) {
   EXPECT_EQ(auto_plan({}, 15, 327)[0].evaluations, 327);
   EXPECT_EQ(auto_plan({}, 15, 328)[0].evaluations, 320);
   AutoOptions o;
-  o.batch = 8;
-  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 8);
+  o.batch = 6;
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 6);
   o.batch = 100;
-  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "a batch is never more than a stencil";
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 8) << "a batch is never more than a stencil";
+  o.local_block = 0;
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "local_block = 0: one stencil of all 2n points";
+  o.local_block = 40;
+  EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "a block larger than n is all of them";
 }
 
 TEST(AutoSearchRun, TheBatchedPlanHandsImplicitFilteringsBestToThePolishInPopulationsOfEight) {
@@ -183,7 +188,7 @@ TEST(AutoSearch, IsRegisteredAndIsTheDefaultAlgorithm) {
   const OptimizerEntry* e = find_optimizer("AUTO");
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->name, "auto");
-  EXPECT_EQ(e->keys, (std::vector<std::string>{"batch", "local_scale"}));
+  EXPECT_EQ(e->keys, (std::vector<std::string>{"batch", "local_scale", "local_block"}));
   EXPECT_EQ(make_optimizer("auto", {})->name(), "auto");
   EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` (`\"nsga2\"` with objective.mode = `\"pareto\"`) |"), std::string::npos);
 }
@@ -321,7 +326,7 @@ TEST(AutoSearch, AThrowingObjectiveFailsTheRunWithThePhaseNamed) {
   EXPECT_EQ(a.phases_run().size(), 1u);
 }
 
-TEST(AutoSearch, TheBatchedLocalPhaseAsksForTheStartThenStencilsOfTwoNPoints) {
+TEST(AutoSearch, TheBatchedLocalPhaseAsksForTheStartThenStencilsOfABlockOfFourGains) {
   Recorder r{shifted("rosenbrock", 5), {}, {}};
   AutoSearch a({}, 1);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(5, 0.3);
@@ -330,7 +335,7 @@ TEST(AutoSearch, TheBatchedLocalPhaseAsksForTheStartThenStencilsOfTwoNPoints) {
   ASSERT_GE(a.phases_run().size(), 1u);
   EXPECT_EQ(a.phases_run()[0].algorithm, "implicit-filtering");
   EXPECT_EQ(r.batches[0], std::vector<Eigen::VectorXd>{x0});
-  EXPECT_EQ(r.batches[1].size(), 10u);
+  EXPECT_EQ(r.batches[1].size(), 8u) << "2 x 4 points: the first block";
   EXPECT_NE(res.message.find("auto: implicit-filtering: "), std::string::npos) << res.message;
 }
 

@@ -25,13 +25,14 @@ double bowl(const Eigen::VectorXd& x, const Eigen::VectorXd& c) {
 }
 
 TEST(ImplicitFiltering, AsksForTheStartThenAStencilOfTwoNPointsThenItsLinePoints) {
+  // Three coordinates, within one block of 4: the stencil is all 2n points.
   const Eigen::VectorXd c = Eigen::VectorXd::Constant(3, 0.6);
   Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
   ImplicitFilteringOptions o;
   o.scale = 0.05;
   ImplicitFiltering m(o);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(3, 0.5);
-  (void)m.minimize(r.objective(), 3, x0, evals(1 + 6 + 4), {});
+  (void)m.minimize(r.objective(), 3, x0, evals(1 + 6 + 2), {});
   ASSERT_EQ(r.batches.size(), 3u);
   EXPECT_EQ(r.batches[0], std::vector<Eigen::VectorXd>{x0});
   ASSERT_EQ(r.batches[1].size(), 6u);
@@ -42,7 +43,81 @@ TEST(ImplicitFiltering, AsksForTheStartThenAStencilOfTwoNPointsThenItsLinePoints
     EXPECT_EQ(r.batches[1][2 * i], minus);
     EXPECT_EQ(r.batches[1][2 * i + 1], plus);
   }
-  EXPECT_EQ(r.batches[2].size(), 4u);
+  EXPECT_EQ(r.batches[2].size(), 2u) << "line_points: t = 1 and 1/2";
+}
+
+/// The coordinates where two points differ.
+std::vector<int> differing(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  std::vector<int> out;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+TEST(ImplicitFiltering, TakesTheBlocksInTurnEveryThirdCoordinateTogetherAtFirst) {
+  // Six coordinates in blocks of 2: three blocks, {0, 3}, {1, 4}, {2, 5}.
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(6, 0.7);
+  Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
+  ImplicitFilteringOptions o;
+  o.block = 2;
+  ImplicitFiltering m(o);
+  (void)m.minimize(r.objective(), 6, Eigen::VectorXd::Constant(6, 0.5), evals(1 + 4 + 2 + 4 + 5 + 4), {});
+  ASSERT_EQ(r.batches.size(), 6u);  // start, then per block a stencil and its line
+  const int blocks[3][2] = {{0, 3}, {1, 4}, {2, 5}};
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<Eigen::VectorXd>& stencil = r.batches[1 + 2 * k];
+    ASSERT_EQ(stencil.size(), 4u) << "2 x 2 points";
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_EQ(differing(stencil[2 * j], stencil[2 * j + 1]), std::vector<int>{blocks[k][j]});
+      EXPECT_NEAR(stencil[2 * j + 1][blocks[k][j]] - stencil[2 * j][blocks[k][j]], 0.2, 1e-12) << "+-h";
+    }
+  }
+}
+
+TEST(ImplicitFiltering, AfterACycleTheCoordinatesThatMovedMostGoTogether) {
+  // Four coordinates in blocks of 2: {0, 2}, then {1, 3}. Coordinates 0 to 2 start at their
+  // minimum, coordinate 3 does not: after the first cycle only 3 has moved, so the next cycle
+  // takes {3, 0} (3 first, then the others in their order before: 0, 2, 1), then {2, 1}.
+  // Scales and centres exact in binary, so the slopes at a minimum are exactly 0.
+  const Eigen::VectorXd c = (Eigen::VectorXd(4) << 0.5, 0.5, 0.5, 0.9).finished();
+  Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
+  ImplicitFilteringOptions o;
+  o.block = 2;
+  o.scale = 0.125;
+  ImplicitFiltering m(o);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.5);
+  (void)m.minimize(r.objective(), 4, x0, evals(1 + 4 + 4 + 2 + 4 + 5 + 4), {});
+  // start; {0, 2}: a stencil and no line (a zero step); {1, 3}: a stencil and its line; {3, 0}
+  // and its line (with the pattern points); {2, 1}.
+  ASSERT_EQ(r.batches.size(), 7u);
+  EXPECT_EQ(differing(r.batches[1][0], x0), std::vector<int>{0});
+  EXPECT_EQ(differing(r.batches[1][2], x0), std::vector<int>{2});
+  EXPECT_EQ(differing(r.batches[2][0], x0), std::vector<int>{1});
+  EXPECT_EQ(differing(r.batches[2][2], x0), std::vector<int>{3});
+  ASSERT_EQ(r.batches[3].size(), 2u) << "the line of {1, 3}";
+  const Eigen::VectorXd x1 = r.batches[3][0];  // t = 1, coordinate 3 by 2h: the best
+  EXPECT_EQ(x1, (Eigen::VectorXd(4) << 0.5, 0.5, 0.5, 0.75).finished());
+  EXPECT_EQ(differing(r.batches[4][0], x1), std::vector<int>{3});
+  EXPECT_EQ(differing(r.batches[4][2], x1), std::vector<int>{0});
+  Eigen::VectorXd x2 = r.batches[6][0];  // the centre after {3, 0}'s line: coordinate 2 is still 0.5
+  x2[2] = 0.5;
+  EXPECT_EQ(differing(r.batches[6][0], x2), std::vector<int>{2});
+  EXPECT_EQ(differing(r.batches[6][2], x2), std::vector<int>{1});
+}
+
+TEST(ImplicitFiltering, ACoordinateWhoseTwoStencilPointsFailHalvesItsOwnScale) {
+  // Coordinate 0 starts at its minimum, coordinate 1 does not: after the first stencil h_0 is
+  // 1/16 and h_1 still 1/8 (exact in binary). Coordinate 1's step is capped at 2 h_1 = 1/4.
+  const Eigen::VectorXd c = (Eigen::VectorXd(2) << 0.5, 0.9).finished();
+  Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
+  ImplicitFilteringOptions o;
+  o.scale = 0.125;
+  (void)ImplicitFiltering(o).minimize(r.objective(), 2, Eigen::VectorXd::Constant(2, 0.5), evals(1 + 4 + 2 + 4), {});
+  ASSERT_EQ(r.batches.size(), 4u);
+  const Eigen::VectorXd x1 = r.batches[2][0];
+  EXPECT_EQ(x1, (Eigen::VectorXd(2) << 0.5, 0.75).finished());
+  EXPECT_EQ(r.batches[3][1] - x1, (Eigen::VectorXd(2) << 0.0625, 0.0).finished());
+  EXPECT_EQ(r.batches[3][3] - x1, (Eigen::VectorXd(2) << 0.0, 0.125).finished());
 }
 
 TEST(ImplicitFiltering, OneStepReachesTheMinimumOfASeparableQuadratic) {
@@ -51,7 +126,7 @@ TEST(ImplicitFiltering, OneStepReachesTheMinimumOfASeparableQuadratic) {
   const Eigen::VectorXd c = (Eigen::VectorXd(4) << 0.55, 0.68, 0.45, 0.62).finished();
   Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
   ImplicitFiltering m({});
-  const OptimizerResult res = m.minimize(r.objective(), 4, Eigen::VectorXd::Constant(4, 0.5), evals(1 + 8 + 4), {});
+  const OptimizerResult res = m.minimize(r.objective(), 4, Eigen::VectorXd::Constant(4, 0.5), evals(1 + 8 + 2), {});
   EXPECT_LT(res.best_cost, 1e-20);
   EXPECT_LT((res.best_unit - c).cwiseAbs().maxCoeff(), 1e-10);
   EXPECT_EQ(res.best_unit, r.batches[2][0]) << "the best is the line's first point, t = 1";
@@ -116,10 +191,10 @@ TEST(ImplicitFiltering, AfterAMoveTheLineAlsoTriesTheStepPlusOneTwoAndFourTimesT
   ImplicitFilteringOptions o;
   o.scale = 0.05;
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(2, 0.2);
-  (void)ImplicitFiltering(o).minimize(r.objective(), 2, x0, evals(1 + 4 + 4 + 4 + 7), {});
+  (void)ImplicitFiltering(o).minimize(r.objective(), 2, x0, evals(1 + 4 + 2 + 4 + 5), {});
   ASSERT_EQ(r.batches.size(), 5u);
-  EXPECT_EQ(r.batches[2].size(), 4u) << "no move yet: the line alone";
-  ASSERT_EQ(r.batches[4].size(), 7u);
+  EXPECT_EQ(r.batches[2].size(), 2u) << "no move yet: the line alone";
+  ASSERT_EQ(r.batches[4].size(), 5u);
   // The first move went to x1 = x0 + 2h per coordinate (the line's t = 1 point); the second
   // step s is again 2h, so the pattern points are x1 + s + k (x1 - x0).
   const Eigen::VectorXd x1 = r.batches[2][0];
@@ -127,7 +202,7 @@ TEST(ImplicitFiltering, AfterAMoveTheLineAlsoTriesTheStepPlusOneTwoAndFourTimesT
   const Eigen::VectorXd s = r.batches[4][0] - x1, m = x1 - x0;
   for (int k = 0; k < 3; ++k) {
     const double times = k == 0 ? 1.0 : k == 1 ? 2.0 : 4.0;
-    EXPECT_LT((r.batches[4][4 + k] - (x1 + s + times * m).cwiseMin(1.0)).norm(), 1e-15) << k;
+    EXPECT_LT((r.batches[4][2 + k] - (x1 + s + times * m).cwiseMin(1.0)).norm(), 1e-15) << k;
   }
 }
 
@@ -137,7 +212,7 @@ TEST(ImplicitFiltering, AStepIsAtMostTwiceTheScalePerCoordinate) {
   Recorder r{[&](const Eigen::VectorXd& x) { return bowl(x, c); }, {}, {}};
   ImplicitFilteringOptions o;
   o.scale = 0.05;
-  (void)ImplicitFiltering(o).minimize(r.objective(), 3, Eigen::VectorXd::Constant(3, 0.2), evals(1 + 6 + 4), {});
+  (void)ImplicitFiltering(o).minimize(r.objective(), 3, Eigen::VectorXd::Constant(3, 0.2), evals(1 + 6 + 2), {});
   ASSERT_EQ(r.batches.size(), 3u);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.batches[2][0][i], 0.3, 1e-12);
 }

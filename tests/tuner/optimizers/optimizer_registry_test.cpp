@@ -65,7 +65,7 @@ TEST(OptimizerPhases, AutoIsItsPlanTheLocalPhaseInStencilsThenCmaesInPopulations
     const auto p = planned_phases("auto", o, 15, evaluations(budget));
     ASSERT_EQ(p.size(), 3u);
     EXPECT_EQ(p[0].algorithm, "implicit-filtering");
-    EXPECT_EQ(p[0].batch, 30);
+    EXPECT_EQ(p[0].batch, 8) << "a block of 4 gains";
     EXPECT_EQ(p[1].algorithm, "cmaes");
     EXPECT_EQ(p[1].batch, 8);  // the polish: one batch of lanes
     EXPECT_EQ(p[2].batch, cmaes_default_lambda(15));
