@@ -278,6 +278,39 @@ TEST_F(StudyPipeline, OneTuningAtATimeGivesTheOutputsOfTuningsSideBySide) {
   EXPECT_EQ(tunings.back().find("[12/12] robust tuning (TG-R) of WC"), 0u) << tunings.back();
 }
 
+TEST_F(StudyPipeline, TuningsSideBySideStartLongestFirstToTheSameOutputs) {
+  // Two threads: the tunings start in order of their simulations (evaluations x cases), so
+  // that a long one does not run alone at the end. With 10 evaluations of 2 draws the TG-R
+  // tunings (20 simulations) outweigh TG's and TG-A's (10) and start first; the outputs are
+  // those of one tuning at a time in the study's order.
+  std::map<std::string, std::string> by_threads[2];
+  for (int threads : {2, 1}) {
+    const fs::path out = dir_->path() / ("longest-first-" + std::to_string(threads));
+    StudyOptions o = tiny(out);
+    o.threads = threads;
+    o.robust_evaluations = 10;
+    std::vector<std::string> lines;
+    o.on_status = [&](const std::string& s) { lines.push_back(s); };
+    finish(run_study(o));
+    std::vector<std::string> tunings;
+    for (const auto& l : lines)
+      if (l.find("tuning") != std::string::npos) tunings.push_back(l);
+    ASSERT_EQ(tunings.size(), 12u);
+    if (threads == 2) {
+      for (std::size_t i = 0; i < 4; ++i)
+        EXPECT_NE(tunings[i].find("robust tuning (TG-R)"), std::string::npos) << i << ": " << tunings[i];
+      for (std::size_t i = 4; i < tunings.size(); ++i)
+        EXPECT_EQ(tunings[i].find("robust tuning (TG-R)"), std::string::npos) << i << ": " << tunings[i];
+    }
+    for (auto [rel, text] : outputs(out)) {
+      for (std::size_t p; (p = text.find(out.string())) != std::string::npos;) text.replace(p, out.string().size(), "<study>");
+      by_threads[threads - 1][rel] = text;
+    }
+  }
+  ASSERT_EQ(by_threads[0].size(), by_threads[1].size());
+  for (const auto& [rel, text] : by_threads[1]) EXPECT_EQ(text, by_threads[0][rel]) << rel;
+}
+
 TEST_F(StudyPipeline, AStudyResumedOverSessionsReportsTheWallTimeOfThemAll) {
   const fs::path d = dir_->path() / "sessions";
   StudyOptions o = tiny(d);
