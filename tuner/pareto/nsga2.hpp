@@ -128,7 +128,7 @@ inline constexpr int kNsga2MinGenerations = 25;
 /// evaluations 40 for ZDT's 30 variables and SC's 24 gains, not 72 and 60. Why: at 1,000
 /// evaluations the smaller population raised the hypervolume on ZDT1-3 (A = 0.93-1.00 over
 /// 25 seeds) and on SC helix-T (A = 0.77 over 20), for pagmo's NSGA-II as much
-/// (docs/pareto.md#the-population). B >= 8 therefore always affords the initial population.
+/// (docs/pareto.md#nsga-ii). B >= 8 therefore always affords the initial population.
 [[nodiscard]] int nsga2_default_population(int dim, long max_evaluations = 0);
 /// options.population, or the default for `dim` and the budget (0 = none).
 [[nodiscard]] int nsga2_population(const Nsga2Options& options, int dim, long max_evaluations = 0);
