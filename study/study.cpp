@@ -17,10 +17,10 @@
 #include "study/study_pareto.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
 #include "tuner/jobs/job.hpp"
-#include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/jobs/pareto_run.hpp"
 #include "tuner/jobs/run_directory.hpp"
 #include "tuner/jobs/run_history.hpp"
+#include "tuner/optimizers/optimizer_registry.hpp"
 #include "tuner/pareto/nsga2.hpp"
 #include "tuner/robust/validation.hpp"
 

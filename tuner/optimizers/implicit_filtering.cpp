@@ -106,7 +106,7 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
     long iterations = 0;
     Eigen::VectorXd x_cycle = x;
     std::vector<double> lo(dim), hi(dim);  // each coordinate's stencil offsets
-    std::vector<bool> failed;
+    std::vector<bool> failed;  // per coordinate of this iteration's block
     Eigen::VectorXd step(dim), x_prev(dim);
     bool have_prev = false;
     while (!(reason = monitor.check(result, true, 1))) {
@@ -165,14 +165,10 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
       double best_f = costs[best_k];
       // A stencil cut short by the budget ends the run: no model step, no scale changes.
       const bool whole = n_stencil == 2L * (c1 - c0);
-      // The coordinates whose two stencil points both fail to beat the centre.
-      failed.assign(static_cast<std::size_t>(dim), false);
-      if (whole)
-        for (int j = c0; j < c1; ++j) {
-          const auto k = static_cast<std::size_t>(2 * (j - c0));
-          failed[static_cast<std::size_t>(order[j])] = !(costs[k] < f) && !(costs[k + 1] < f);
-        }
+      // Which of the block's coordinates failed: both stencil points no better than the centre.
+      failed.assign(whole ? static_cast<std::size_t>(c1 - c0) : 0, false);
       if (whole) {
+        for (std::size_t k = 0; k < failed.size(); ++k) failed[k] = !(costs[2 * k] < f) && !(costs[2 * k + 1] < f);
         // The model step, coordinate by coordinate; a coordinate with an infinite cost on its
         // stencil (a diverged run) moves to its better finite point, if that beats f.
         step.setZero();
@@ -222,8 +218,8 @@ OptimizerResult ImplicitFiltering::minimize(const BatchObjective& objective, int
         x = best_x;
         f = best_f;
       }
-      for (int i = 0; i < dim; ++i)
-        if (failed[static_cast<std::size_t>(i)]) h[static_cast<std::size_t>(i)] *= 0.5;
+      for (std::size_t k = 0; k < failed.size(); ++k)
+        if (failed[k]) h[static_cast<std::size_t>(order[static_cast<std::size_t>(c0) + k])] *= 0.5;
     }
   } catch (...) {
     fail_with_current_exception(result, stage);
