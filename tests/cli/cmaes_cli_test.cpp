@@ -27,6 +27,7 @@ using testing::write_file;
 std::string cmaes_job() {
   return testing::JobBuilder()
       .name("cmaes-killable")
+      .checkpoint_seconds(0)  // the test waits for four checkpointed batches
       .seed(3)
       .task("p2p")
       .traj("T")

@@ -87,10 +87,12 @@ std::string small_job(const fs::path& dir) {
       .toml(beside);
 }
 
-// Long enough (10 generations) for a kill to land mid-run.
+// Long enough (10 generations) for a kill to land mid-run; it checkpoints every batch, so
+// that the tests can wait for a number of them.
 std::string long_job() {
   return testing::JobBuilder()
       .name("mpi-long")
+      .checkpoint_seconds(0)
       .seed(5)
       .task("p2p")
       .traj("T")

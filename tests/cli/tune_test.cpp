@@ -23,10 +23,12 @@ using testing::source_path;
 using testing::TempDir;
 using testing::write_file;
 
-// A job slower than the quick one (210 evaluations), so that a signal can land mid-run.
+// A job slower than the quick one (210 evaluations), so that a signal can land mid-run; it
+// checkpoints every batch, so that the tests can wait for a number of them.
 const std::string& killable_job() {
   static const std::string text = testing::JobBuilder()
                                       .name("killable")
+                                      .checkpoint_seconds(0)
                                       .seed(7)
                                       .controller("pc")
                                       .task("p2p")
@@ -191,6 +193,41 @@ TEST_F(TuneJob, ARunKilledBySigkillResumesToTheUninterruptedResult) {
   const auto r = run_quadtune("tune " + (*dir_ / "killable.toml").string() + " --out " + out.string() +
                               " --resume --threads 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = read_json(out / "best.json"), b = read_json(*dir_ / "killable-ref" / "best.json");
+  EXPECT_EQ(a["gains"], b["gains"]);
+  EXPECT_EQ(a["cost"], b["cost"]);
+  EXPECT_EQ(history_without_time(out), history_without_time(*dir_ / "killable-ref"));
+}
+
+TEST_F(TuneJob, ARunKilledBetweenTimedCheckpointsEvaluatesTheLostBatchesAgainToTheSameResult) {
+  // The default schedule: a checkpoint after the first batch, the next one 2 s later. A kill
+  // a few batches in finds history.csv (flushed every batch) ahead of the checkpoint.
+  std::string text = killable_job();
+  text.erase(text.find("checkpoint_seconds = 0\n"), std::string("checkpoint_seconds = 0\n").size());
+  const auto job = *dir_ / "killable-timed.toml";
+  write_file(job, text);
+  const auto out = *dir_ / "sigkill-timed";
+  const pid_t pid = spawn_tune(job.string(), out, 2);
+  auto history_rows = [&] {
+    if (!std::filesystem::exists(out / "history.csv")) return -1L;
+    std::istringstream in(read_file(out / "history.csv"));
+    long n = -1;  // the header
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((checkpoint_batches(out) < 1 || history_rows() < 4) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_FALSE(std::filesystem::exists(out / "best.json")) << kEndedBeforeTheSignal;
+  const long checkpointed = checkpoint_batches(out);
+  EXPECT_LT(checkpointed, history_rows());
+
+  const auto r = run_quadtune("tune " + job.string() + " --out " + out.string() + " --resume --threads 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(out / "summary.json")["replayed_batches"].get<long>(), checkpointed);
   const auto a = read_json(out / "best.json"), b = read_json(*dir_ / "killable-ref" / "best.json");
   EXPECT_EQ(a["gains"], b["gains"]);
   EXPECT_EQ(a["cost"], b["cost"]);

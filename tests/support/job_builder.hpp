@@ -45,6 +45,8 @@ class JobBuilder {
   JobBuilder& seed(std::uint64_t s) { seed_ = s; return *this; }
   JobBuilder& output(std::filesystem::path p) { output_ = std::move(p); return *this; }
   JobBuilder& checkpoint_every(long n) { checkpoint_every_ = n; return *this; }
+  /// 0: after every batch, what a test that waits for N checkpointed batches needs.
+  JobBuilder& checkpoint_seconds(double s) { checkpoint_seconds_ = s; return *this; }
 
   // ---- [controller] ----
   JobBuilder& controller(std::string_view kind) { kind_ = parse_name(controller_kind_table(), kind, "controller.kind"); return *this; }
@@ -201,6 +203,7 @@ class JobBuilder {
     j.seed = seed_;
     j.output = output_;
     j.checkpoint_every = checkpoint_every_;
+    j.checkpoint_seconds = checkpoint_seconds_;
     j.base_dir = ".";
     j.controller = kind_;
     if (gains_file_) {
@@ -282,6 +285,7 @@ class JobBuilder {
   std::uint64_t seed_ = JobSpec{}.seed;
   std::filesystem::path output_;
   long checkpoint_every_ = JobSpec{}.checkpoint_every;
+  double checkpoint_seconds_ = JobSpec{}.checkpoint_seconds;
   ControllerKind kind_ = ControllerKind::PC;
   std::optional<std::filesystem::path> gains_file_;
   std::vector<std::string> free_;

@@ -62,11 +62,13 @@ struct ParetoJobProblemState {
 }  // namespace
 
 nlohmann::json pareto_run_to_json(const ParetoRunFile& r) {
-  return {{"schema", kParetoRunSchema},           {"problem", r.problem},
-          {"method", r.method},             {"budget", r.budget},
-          {"seed", r.seed},                 {"population", r.population},
-          {"evaluations", r.evaluations},   {"objectives", r.objectives},
-          {"front", r.front},               {"wall_s", r.wall_s}};
+  nlohmann::json j = {{"schema", kParetoRunSchema},           {"problem", r.problem},
+                      {"method", r.method},             {"budget", r.budget},
+                      {"seed", r.seed},                 {"population", r.population},
+                      {"evaluations", r.evaluations},   {"objectives", r.objectives},
+                      {"front", r.front},               {"wall_s", r.wall_s}};
+  if (r.swap_probability) j["swap_probability"] = *r.swap_probability;
+  return j;
 }
 
 ParetoRunFile pareto_run_from_json(const nlohmann::json& j) {
@@ -83,6 +85,7 @@ ParetoRunFile pareto_run_from_json(const nlohmann::json& j) {
     r.budget = field("budget").get<long>();
     r.seed = field("seed").get<std::uint64_t>();
     r.population = field("population").get<int>();
+    if (j.contains("swap_probability")) r.swap_probability = j.at("swap_probability").get<double>();
     r.evaluations = field("evaluations").get<long>();
     r.objectives = field("objectives").get<std::vector<std::string>>();
     r.front = field("front").get<std::vector<std::vector<double>>>();
@@ -209,6 +212,7 @@ ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std
   f.budget = budget;
   f.seed = seed;
   f.population = o.population;
+  f.swap_probability = o.swap_probability;
   f.evaluations = r.evaluations;
   f.objectives = problem.objectives;
   for (const FrontPoint& p : r.front) f.front.push_back(p.score.objectives);
@@ -295,12 +299,15 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
     std::optional<ParetoBenchProblem> problem;  // built on the first run that needs it: a job's set-up costs
     // The run in `file` when it is this one's (problem, method, budget, seed), else `run` on the
     // problem, written there; either way reported to on_run.
-    // `population` > 0: the run must have been made with it (NSGA-II's, by the rule of now).
+    // `population` > 0: the run must have been made with it (NSGA-II's, by the rule of now);
+    // quadtune's NSGA-II runs also with today's variation (swap_probability).
     const auto run_or_read = [&](const fs::path& file, const std::string& method, long budget, std::uint64_t seed,
                                  const auto& population, const auto& run) {
       std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
+      const bool ours = method != "sum-optimum";
       if (cached && cached->problem == name && cached->method == method && cached->budget == budget &&
-          cached->seed == seed && (cached->population <= 0 || cached->population == population())) {
+          cached->seed == seed && (cached->population <= 0 || cached->population == population()) &&
+          (!ours || cached->swap_probability.value_or(0.0) == Nsga2Options{}.swap_probability)) {
         cached->from_cache = true;
         if (options.on_run) options.on_run(*cached);
         return std::move(*cached);

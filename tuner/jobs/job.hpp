@@ -59,7 +59,10 @@ struct JobSpec {
   std::string algorithm = "auto";  ///< canonical name of an optimizer_registry() entry
   OptimizerOptions optimizer;      ///< its options as [optimizer] set them (seed: see `seed`)
   StopCriteria budget;
-  long checkpoint_every = 1;      ///< batches between checkpoints (a stop always checkpoints)
+  /// When checkpoints are written (tuner/evaluation/checkpoint_schedule.hpp); a stop always
+  /// checkpoints.
+  double checkpoint_seconds = 2.0;  ///< seconds between checkpoints; 0: after every batch
+  long checkpoint_every = 0;        ///< also after this many batches; 0: by time alone
 
   /// The full gain vector for a point of the search space (free gains replaced).
   GainSet gains_at(const Eigen::VectorXd& free_params) const;

@@ -18,8 +18,11 @@ const schema::Schema<JobSpec>& job_schema() {
                   "the optimizer's seed; the result is a function of it (and the job) alone"),
           custom<J>("output", "string", "`runs/<name>`", "", "",
                     "output directory, relative to the working directory; `--out` overrides"),
-          integer("checkpoint_every", &J::checkpoint_every, at_least(1),
-                  "batches between checkpoints (a stop always checkpoints)"),
+          number("checkpoint_seconds", &J::checkpoint_seconds, non_negative(), "s",
+                 "checkpoints follow the first batch, then the first batch to end this long after "
+                 "the last checkpoint (0: every batch); a stop always checkpoints"),
+          integer("checkpoint_every", &J::checkpoint_every, at_least(0),
+                  "also checkpoint after this many batches, if sooner (0: by time alone)"),
           table("vehicle", "table", "the nominal vehicle (optional)"),
           table("controller", "table", "the controller and its free gains (required)"),
           table("task", "table", "the reference"),

@@ -7,6 +7,7 @@
 
 #include "core/version.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/evaluation/checkpoint_schedule.hpp"
 #include "tuner/evaluation/lane_coverage.hpp"
 #include "tuner/evaluation/logged_objective.hpp"
 #include "tuner/evaluation/replay_objective.hpp"
@@ -170,13 +171,14 @@ ParetoTuneResult run_pareto_job(const JobSpec& job, const std::string& job_text,
   ParetoHistoryWriter history(dir.history_file(), names);
   const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
   long batch = 0;
+  CheckpointSchedule checkpoints(job.checkpoint_seconds, job.checkpoint_every);
   ParetoHooks hooks;
   hooks.on_generation = [&](const ParetoRecord& rec, const ParetoResult& so_far) {
     ++batch;
     ParetoRecord row = rec;
     row.elapsed_s = replay.last_elapsed();
     history.append(row, so_far.reference);
-    if (!replay.last_replayed() && batch % job.checkpoint_every == 0)
+    if (!replay.last_replayed() && checkpoints.due())
       elog.checkpoint({{"job", job.name}, {"status", "running"}});
     if (o.on_progress) {
       TuneProgress p = progress_after(batch, rec.generation, rec.evaluations, planned, replay, logged, job.budget);

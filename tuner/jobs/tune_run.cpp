@@ -9,6 +9,7 @@
 #include "core/run_summary.hpp"
 #include "core/version.hpp"
 #include "tuner/evaluation/checkpoint.hpp"
+#include "tuner/evaluation/checkpoint_schedule.hpp"
 #include "tuner/evaluation/lane_coverage.hpp"
 #include "tuner/evaluation/logged_objective.hpp"
 #include "tuner/evaluation/replay_objective.hpp"
@@ -196,6 +197,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   HistoryWriter history(dir.history_file());
   const long planned = planned_evaluations(job.algorithm, job.optimizer, job.budget);
   long batch = 0;
+  CheckpointSchedule checkpoints(job.checkpoint_seconds, job.checkpoint_every);
 
   // The optimizer reports a record after each batch (NLopt: after each group of evaluations);
   // history, checkpoints and progress follow those records.
@@ -203,7 +205,7 @@ TuneResult run_tuning_job(const JobSpec& job, const std::string& job_text, const
   hooks.on_batch = [&](const BatchRecord& rec, const OptimizerResult&) {
     ++batch;
     history.append({batch, rec.generation, rec.evaluations, rec.best, rec.median, replay.last_elapsed()});
-    if (!replay.last_replayed() && batch % job.checkpoint_every == 0)
+    if (!replay.last_replayed() && checkpoints.due())
       elog.checkpoint({{"job", job.name}, {"status", "running"}});
     if (o.on_progress) {
       TuneProgress p = progress_after(batch, rec.generation, rec.evaluations, planned, replay, logged, job.budget);

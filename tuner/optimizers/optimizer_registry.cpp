@@ -239,8 +239,8 @@ std::vector<OptimizerEntry> build_registry() {
     OptimizerEntry e{"nsga2", {"nsga-ii"}, "NSGA-II",
                      "NSGA-II with Deb's constrained domination (Deb et al. 2002), population-parallel, for "
                      "objective.mode = \"pareto\"; docs/pareto.md",
-                     {"population", "crossover_probability", "crossover_eta", "mutation_probability", "mutation_eta",
-                      "survival"},
+                     {"population", "crossover_probability", "crossover_eta", "swap_probability",
+                      "mutation_probability", "mutation_eta", "survival"},
                      &read_nsga2, &check_nsga2, &nsga2_budget, nullptr, &nsga2_planned, &nsga2_phases};
     e.make_pareto = &make_nsga2;
     v.push_back(std::move(e));

@@ -38,6 +38,9 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
                  "NSGA-II probability that a parent pair is crossed (SBX)"),
           number("crossover_eta", &O::crossover_eta, non_negative(), "",
                  "NSGA-II SBX distribution index: larger keeps children nearer their parents"),
+          number("swap_probability", &O::swap_probability, in_range({0.0, true}, {1.0, true}, "(0 = SBX alone)"), "",
+                 "NSGA-II probability that a coordinate SBX does not cross is exchanged between the two children "
+                 "(uniform crossover)"),
           number("mutation_probability", &O::mutation_probability, in_range({0.0, true}, {1.0, true}, "(0 = 1/n)"),
                  "", "NSGA-II probability that a coordinate of a child is mutated (polynomial mutation)"),
           number("mutation_eta", &O::mutation_eta, non_negative(), "",
@@ -303,6 +306,7 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
   const double inf = std::numeric_limits<double>::infinity();
   const double p_cross = options_.crossover_probability;
   const double eta_c = options_.crossover_eta;
+  const double p_swap = options_.swap_probability;
   const double p_mut = options_.mutation_probability > 0.0 ? options_.mutation_probability : 1.0 / dim;
   const double eta_m = options_.mutation_eta;
 
@@ -433,7 +437,10 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
   auto sbx = [&](Eigen::VectorXd& c1, Eigen::VectorXd& c2) {
     if (!(rng.uniform() < p_cross)) return;
     for (int j = 0; j < dim; ++j) {
-      if (!(rng.uniform() < 0.5)) continue;
+      if (!(rng.uniform() < 0.5)) {
+        if (p_swap > 0.0 && rng.uniform() < p_swap) std::swap(c1[j], c2[j]);
+        continue;
+      }
       const double y1 = std::min(c1[j], c2[j]);
       const double y2 = std::max(c1[j], c2[j]);
       if (!(y2 - y1 > 1e-14)) continue;

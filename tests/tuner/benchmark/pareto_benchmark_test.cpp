@@ -36,7 +36,8 @@ ParetoRunFile sample_run(const std::string& problem, const std::string& method, 
 
 TEST(ParetoRunFile, RoundTripsThroughItsFileUnderTheDocumentedName) {
   const TempDir dir("pareto-bench");
-  const ParetoRunFile r = sample_run("zdt1", "nsga2", 1000, 3, {{0.0, 1.0}, {0.25, 0.5}});
+  ParetoRunFile r = sample_run("zdt1", "nsga2", 1000, 3, {{0.0, 1.0}, {0.25, 0.5}});
+  r.swap_probability = 0.5;
   const fs::path file = pareto_run_path(dir.path(), "zdt1", 1000, "nsga2", 3);
   EXPECT_EQ(file, dir.path() / "runs" / "zdt1-b1000" / "nsga2-seed3.json");
   write_pareto_run_file(file, r);
@@ -48,6 +49,7 @@ TEST(ParetoRunFile, RoundTripsThroughItsFileUnderTheDocumentedName) {
   EXPECT_EQ(back->budget, 1000);
   EXPECT_EQ(back->seed, 3u);
   EXPECT_EQ(back->population, 40);
+  EXPECT_EQ(back->swap_probability, 0.5);
   EXPECT_EQ(back->evaluations, 1000);
   EXPECT_EQ(back->objectives, r.objectives);
   EXPECT_EQ(back->front, r.front);
@@ -105,17 +107,24 @@ TEST(ParetoBenchmark, ReadsFinishedRunsBackAndRerunsOnlyTheMissingOrBrokenOnes) 
   for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(third[i].front, first[i].front) << i;
 }
 
+/// The benchmark of one cell, ZDT1 at 1,000 evaluations, seed 1, in `dir`: where the cache
+/// tests leave a stale run.
+ParetoBenchmarkOptions zdt1_seed1_at_1000(const fs::path& dir) {
+  ParetoBenchmarkOptions o;
+  o.problems = {"zdt1"};
+  o.budgets = {1000};
+  o.seeds = 1;
+  o.out = dir;
+  return o;
+}
+
 TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell) {
   const TempDir dir("pareto-bench");
   // A run left from before the population rule gave ZDT 40 at 1,000 evaluations (it was 72).
   ParetoRunFile stale = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
   stale.population = 72;
   write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), stale);
-  ParetoBenchmarkOptions o;
-  o.problems = {"zdt1"};
-  o.budgets = {1000};
-  o.seeds = 1;
-  o.out = dir.path();
+  ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
   int ran = 0;
   o.on_run = [&](const ParetoRunFile& r) { ran += r.from_cache ? 0 : 1; };
   const std::vector<ParetoRunFile> runs = run_pareto_benchmark(o);
@@ -136,6 +145,25 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
               "every method must have the same population: delete the stale runs in " +
                   (dir.path() / "runs" / "zdt1-b1000").string() + " and make them again");
   }
+}
+
+TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
+  // Runs from before swap_probability have none: SBX alone, made again with today's default.
+  const TempDir dir("pareto-bench-variation");
+  ParetoRunFile before = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
+  before.population = 40;
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), before);
+  ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
+  std::vector<std::string> ran;
+  o.on_run = [&](const ParetoRunFile& r) { if (!r.from_cache) ran.push_back(r.method); };
+  (void)run_pareto_benchmark(o);
+  EXPECT_EQ(ran, std::vector<std::string>{"nsga2-hv"});
+  const auto remade = read_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1));
+  ASSERT_TRUE(remade);
+  EXPECT_EQ(remade->swap_probability, Nsga2Options{}.swap_probability);
+  ran.clear();
+  (void)run_pareto_benchmark(o);
+  EXPECT_TRUE(ran.empty()) << "today's run is read back";
 }
 
 TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {

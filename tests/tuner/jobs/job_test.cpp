@@ -95,7 +95,8 @@ TEST(JobFile, TheSmallestJobGetsTheDocumentedDefaults) {
   EXPECT_EQ(j.name, "job");  // the file's stem
   EXPECT_EQ(j.seed, 1u);
   EXPECT_EQ(j.output, std::filesystem::path("runs") / "job");
-  EXPECT_EQ(j.checkpoint_every, 1);
+  EXPECT_EQ(j.checkpoint_seconds, 2.0);  // and after the first batch, and at a stop
+  EXPECT_EQ(j.checkpoint_every, 0);      // by time alone
   EXPECT_EQ(j.algorithm, "auto");
   EXPECT_EQ(j.controller, ControllerKind::PC);
   EXPECT_EQ(j.base_gains_source, "paper");
@@ -114,12 +115,13 @@ TEST(JobFile, TheSmallestJobGetsTheDocumentedDefaults) {
 }
 
 TEST(JobFile, TopLevelKeysAreRead) {
-  const JobSpec j = parse("name = \"n\"\nseed = 42\noutput = \"o/p\"\ncheckpoint_every = 3\n" +
-                          kController + kBudget);
+  const JobSpec j = parse("name = \"n\"\nseed = 42\noutput = \"o/p\"\ncheckpoint_every = 3\n"
+                          "checkpoint_seconds = 0.5\n" + kController + kBudget);
   EXPECT_EQ(j.name, "n");
   EXPECT_EQ(j.seed, 42u);
   EXPECT_EQ(j.output, std::filesystem::path("o/p"));
   EXPECT_EQ(j.checkpoint_every, 3);
+  EXPECT_EQ(j.checkpoint_seconds, 0.5);
   EXPECT_EQ(parse("name = \"n\"\n" + kController + kBudget).output, std::filesystem::path("runs") / "n");
 }
 
@@ -360,8 +362,10 @@ TEST(JobFileErrors, EveryEnumNamesTheValueAndWhatIsOffered) {
 
 TEST(JobFileErrors, ValuesOutOfRangeAtTheTopLevel) {
   expect_refused("seed = -1\n" + kController + kBudget, "seed", "seed = -1", "must be at least 0");
-  expect_refused("checkpoint_every = 0\n" + kController + kBudget, "checkpoint_every",
-                 "checkpoint_every = 0", "must be at least 1");
+  expect_refused("checkpoint_every = -1\n" + kController + kBudget, "checkpoint_every",
+                 "checkpoint_every = -1", "must be at least 0");
+  expect_refused("checkpoint_seconds = -0.5\n" + kController + kBudget, "checkpoint_seconds",
+                 "checkpoint_seconds = -0.5", "must be finite and >= 0");
 }
 
 TEST(JobFileErrors, MissingTablesAreNamed) {

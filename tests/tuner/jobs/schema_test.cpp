@@ -119,7 +119,8 @@ TEST(JobFile, TheRemainingTablesComeFromTheirSchemas) {
   const std::string head = "[controller]\nkind = \"pc\"\n" + kTail;  // lines 1-4
   // Top level and [controller]: the unknown-key message lists the schema's keys.
   EXPECT_EQ(job_error("colour = 1\n" + head),
-            "j.toml:1:10: colour: unknown key; expected one of name, seed, output, checkpoint_every, "
+            "j.toml:1:10: colour: unknown key; expected one of name, seed, output, checkpoint_seconds, "
+            "checkpoint_every, "
             "vehicle, controller, task, cost, simulation, scenarios, uncertainty, objective, "
             "constraints, validation, optimizer, budget");
   EXPECT_EQ(job_error("seed = -1\n" + head), "j.toml:1:8: seed = -1: must be at least 0");

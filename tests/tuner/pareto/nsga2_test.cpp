@@ -103,6 +103,9 @@ TEST(Nsga2Options, ValidateNamesKeyValueAndExpectation) {
   o.crossover_eta = -1;
   EXPECT_EQ(o.validate().value_or(""), "optimizer.crossover_eta = -1: must be finite and >= 0");
   o = {};
+  o.swap_probability = -0.1;
+  EXPECT_EQ(o.validate().value_or(""), "optimizer.swap_probability = -0.1: must be in [0, 1] (0 = SBX alone)");
+  o = {};
   o.mutation_probability = 2;
   EXPECT_EQ(o.validate().value_or(""), "optimizer.mutation_probability = 2: must be in [0, 1] (0 = 1/n)");
   o = {};
@@ -116,7 +119,8 @@ TEST(Nsga2Options, SchemaHasTheOptimizerKeys) {
   for (const auto& f : nsga2_options_schema().fields) keys.emplace_back(f.key);
   EXPECT_EQ(nsga2_options_schema().section, "optimizer");
   EXPECT_EQ(keys, (std::vector<std::string>{"population", "crossover_probability", "crossover_eta",
-                                            "mutation_probability", "mutation_eta", "survival"}));
+                                            "swap_probability", "mutation_probability", "mutation_eta",
+                                            "survival"}));
 }
 
 TEST(Nsga2Options, SurvivalIsHypervolumeByDefaultOrCrowdingByName) {
@@ -270,6 +274,28 @@ TEST(Nsga2, HypervolumeSurvivalIsDeterministicAndSpreadsTheDtlz2FrontFurther) {
         Nsga2(c, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
     EXPECT_GT(hv_ratio(p, a, ref), hv_ratio(p, crowding, ref)) << "seed " << seed;
   }
+}
+
+TEST(Nsga2, ExchangingTheCoordinatesSbxLeavesAloneReachesFurtherOnZdt1) {
+  // The default exchanges each coordinate SBX does not cross between the two children with
+  // probability 1/2; Deb's SBX alone (0) keeps it with its parent. On ZDT1 the optimum lies on
+  // the bounds x_2..x_30 = 0, where SBX's bounded spread cannot take a child past the nearer
+  // parent, and the exchange copies it. Seeds 1 to 5 at 5,000 evaluations (25 seeds: A = 0.92,
+  // docs/pareto.md#nsga-ii).
+  const MoTestProblem p = zdt1();
+  const std::vector<double> ref{1.1, 1.1 * 10.0};
+  std::vector<double> swapped, sbx_alone;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Nsga2Options sbx;
+    sbx.swap_probability = 0.0;
+    const ParetoResult a = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    const ParetoResult b = Nsga2(sbx, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    swapped.push_back(hv_ratio(p, a, ref));
+    sbx_alone.push_back(hv_ratio(p, b, ref));
+  }
+  std::sort(swapped.begin(), swapped.end());
+  std::sort(sbx_alone.begin(), sbx_alone.end());
+  EXPECT_GT(swapped[2], sbx_alone[2]);  // the medians
 }
 
 // --- the run ------------------------------------------------------------------------------
