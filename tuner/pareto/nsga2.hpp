@@ -15,8 +15,8 @@
 //      probability crossover_probability; each coordinate is crossed with probability 1/2 and
 //      only where the parents differ by more than 1e-14. A coordinate SBX leaves alone is
 //      exchanged between the two children with probability swap_probability (uniform
-//      crossover, Syswerda 1989; 0 = Deb's SBX alone), so that with the default 1/2 each child
-//      takes every coordinate from either parent alike. For y1 < y2 in [0, 1] and u uniform,
+//      crossover, Syswerda 1989; 0, the default, = Deb's SBX alone; with 1/2 each child takes
+//      every coordinate from either parent alike). For y1 < y2 in [0, 1] and u uniform,
 //      the bounded variant of Deb's reference code (each child's spread limited by its own
 //      bound):
 //        beta  = 1 + 2 (y1 - 0) / (y2 - y1)   (lower child)  or  1 + 2 (1 - y2) / (y2 - y1)  (upper),
@@ -105,10 +105,10 @@ struct Nsga2Options {
   double crossover_probability = 0.9;  ///< per parent pair, in [0, 1]
   double crossover_eta = 15.0;         ///< SBX distribution index eta_c >= 0: larger, children nearer their parents
   /// Per coordinate SBX leaves alone (a crossed pair), in [0, 1]: the chance the two children
-  /// exchange it. 1/2 by default, which raised the hypervolume on ZDT1-3 and DTLZ2 at every
-  /// budget over Deb's SBX alone (0), 25 seeds each (docs/pareto.md#nsga-ii): SBX's bounded
-  /// spread never moves a child past the nearer parent toward a bound, an exchange copies it.
-  double swap_probability = 0.5;
+  /// exchange it; 0 (the default) is Deb's SBX alone. 1/2 raises the hypervolume on ZDT1-3 and
+  /// DTLZ2 at every budget (25 seeds) but not on the controller problems, and lowers it on
+  /// SC helix-T at 20,000 evaluations (docs/pareto.md#nsga-ii).
+  double swap_probability = 0.0;
   double mutation_probability = 0.0;   ///< per coordinate, in [0, 1]; 0 = 1/dim
   double mutation_eta = 20.0;          ///< polynomial mutation index eta_m >= 0: larger, smaller steps
   /// The hypervolume survival by default: better than crowding on DTLZ2 at every budget, on

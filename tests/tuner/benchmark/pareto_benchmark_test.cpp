@@ -148,11 +148,12 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
 }
 
 TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
-  // Runs from before swap_probability have none: SBX alone, made again with today's default.
+  // A run made with another swap_probability than the default is made again with the default;
+  // a run file from before the key has none, and was made with SBX alone, the default (0).
   const TempDir dir("pareto-bench-variation");
-  ParetoRunFile before = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
-  before.population = 40;
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), before);
+  ParetoRunFile other = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
+  other.swap_probability = 0.5;
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), other);
   ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
   std::vector<std::string> ran;
   o.on_run = [&](const ParetoRunFile& r) { if (!r.from_cache) ran.push_back(r.method); };
@@ -164,6 +165,12 @@ TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
   ran.clear();
   (void)run_pareto_benchmark(o);
   EXPECT_TRUE(ran.empty()) << "today's run is read back";
+
+  ParetoRunFile before_the_key = *remade;
+  before_the_key.swap_probability.reset();
+  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), before_the_key);
+  (void)run_pareto_benchmark(o);
+  EXPECT_TRUE(ran.empty()) << "a run from before the key is SBX alone, read back";
 }
 
 TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {

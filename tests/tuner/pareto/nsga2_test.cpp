@@ -277,19 +277,19 @@ TEST(Nsga2, HypervolumeSurvivalIsDeterministicAndSpreadsTheDtlz2FrontFurther) {
 }
 
 TEST(Nsga2, ExchangingTheCoordinatesSbxLeavesAloneReachesFurtherOnZdt1) {
-  // The default exchanges each coordinate SBX does not cross between the two children with
-  // probability 1/2; Deb's SBX alone (0) keeps it with its parent. On ZDT1 the optimum lies on
-  // the bounds x_2..x_30 = 0, where SBX's bounded spread cannot take a child past the nearer
-  // parent, and the exchange copies it. Seeds 1 to 5 at 5,000 evaluations (25 seeds: A = 0.92,
-  // docs/pareto.md#nsga-ii).
+  // swap_probability = 1/2 exchanges each coordinate SBX does not cross between the two
+  // children; Deb's SBX alone (0, the default) keeps it with its parent. On ZDT1 the optimum
+  // lies on the bounds x_2..x_30 = 0, where SBX's bounded spread cannot take a child past the
+  // nearer parent, and the exchange copies it. Seeds 1 to 5 at 5,000 evaluations (25 seeds:
+  // A = 0.92, docs/pareto.md#nsga-ii).
   const MoTestProblem p = zdt1();
   const std::vector<double> ref{1.1, 1.1 * 10.0};
   std::vector<double> swapped, sbx_alone;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    Nsga2Options sbx;
-    sbx.swap_probability = 0.0;
-    const ParetoResult a = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
-    const ParetoResult b = Nsga2(sbx, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    Nsga2Options exchange;
+    exchange.swap_probability = 0.5;
+    const ParetoResult a = Nsga2(exchange, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    const ParetoResult b = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
     swapped.push_back(hv_ratio(p, a, ref));
     sbx_alone.push_back(hv_ratio(p, b, ref));
   }
