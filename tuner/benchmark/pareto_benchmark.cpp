@@ -300,14 +300,13 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
     // The run in `file` when it is this one's (problem, method, budget, seed), else `run` on the
     // problem, written there; either way reported to on_run.
     // `population` > 0: the run must have been made with it (NSGA-II's, by the rule of now);
-    // quadtune's NSGA-II runs also with today's variation (swap_probability).
+    // `swap`, when set: with that swap_probability (a file without one was made with 0).
     const auto run_or_read = [&](const fs::path& file, const std::string& method, long budget, std::uint64_t seed,
-                                 const auto& population, const auto& run) {
+                                 const auto& population, std::optional<double> swap, const auto& run) {
       std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
-      const bool ours = method != "sum-optimum";
       if (cached && cached->problem == name && cached->method == method && cached->budget == budget &&
           cached->seed == seed && (cached->population <= 0 || cached->population == population()) &&
-          (!ours || cached->swap_probability.value_or(0.0) == Nsga2Options{}.swap_probability)) {
+          (!swap || cached->swap_probability.value_or(0.0) == *swap)) {
         cached->from_cache = true;
         if (options.on_run) options.on_run(*cached);
         return std::move(*cached);
@@ -329,11 +328,12 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
                 if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
                 return nsga2_default_population(problem->dim, budget);
               },
+              Nsga2Options{}.swap_probability,  // what run_nsga2_once runs with
               [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed, survival); }));
     }
     if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0)
       (void)run_or_read(sum_optimum_path(options.out, name), "sum-optimum", options.sum_optimum_evaluations, 1,
-                        [] { return 0; },
+                        [] { return 0; }, std::nullopt,
                         [&](const ParetoBenchProblem& p) { return run_sum_optimum_once(p, options.sum_optimum_evaluations); });
   }
   return out;

@@ -34,6 +34,11 @@ ParetoRunFile sample_run(const std::string& problem, const std::string& method, 
   return r;
 }
 
+/// Writes `r` where the benchmark keeps it: at the path its problem, budget, method and seed name.
+void write_run(const fs::path& dir, const ParetoRunFile& r) {
+  write_pareto_run_file(pareto_run_path(dir, r.problem, r.budget, r.method, r.seed), r);
+}
+
 TEST(ParetoRunFile, RoundTripsThroughItsFileUnderTheDocumentedName) {
   const TempDir dir("pareto-bench");
   ParetoRunFile r = sample_run("zdt1", "nsga2", 1000, 3, {{0.0, 1.0}, {0.25, 0.5}});
@@ -123,7 +128,7 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
   // A run left from before the population rule gave ZDT 40 at 1,000 evaluations (it was 72).
   ParetoRunFile stale = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
   stale.population = 72;
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), stale);
+  write_run(dir.path(), stale);
   ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
   int ran = 0;
   o.on_run = [&](const ParetoRunFile& r) { ran += r.from_cache ? 0 : 1; };
@@ -135,7 +140,7 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
   // A reference's run of the old population beside it: the scores refuse the cell, naming it.
   ParetoRunFile old_reference = sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}});
   old_reference.population = 72;
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1), old_reference);
+  write_run(dir.path(), old_reference);
   try {
     (void)score_pareto_runs(dir.path());
     FAIL() << "a cell of two populations was scored";
@@ -153,7 +158,7 @@ TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
   const TempDir dir("pareto-bench-variation");
   ParetoRunFile other = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
   other.swap_probability = 0.5;
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), other);
+  write_run(dir.path(), other);
   ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
   std::vector<std::string> ran;
   o.on_run = [&](const ParetoRunFile& r) { if (!r.from_cache) ran.push_back(r.method); };
@@ -168,7 +173,7 @@ TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
 
   ParetoRunFile before_the_key = *remade;
   before_the_key.swap_probability.reset();
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1), before_the_key);
+  write_run(dir.path(), before_the_key);
   (void)run_pareto_benchmark(o);
   EXPECT_TRUE(ran.empty()) << "a run from before the key is SBX alone, read back";
 }
@@ -208,8 +213,7 @@ TEST(ParetoBenchmark, EachSurvivalIsItsOwnMethodWithItsOwnFilesAndVerdicts) {
   EXPECT_EQ(runs[1].front, run_nsga2_once(make_pareto_benchmark_problem("zdt1", {}, 1), 1000, 1,
                                           Nsga2Survival::Hypervolume).front);
 
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
-                        sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 9.0}}));
+  write_run(dir.path(), sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 9.0}}));
   const std::string md = pareto_report_markdown(score_pareto_runs(dir.path()), "m", "c");
   // The default survival's targets first, then the other's.
   EXPECT_NE(md.find("quadtune NSGA-II, crowding survival"), std::string::npos) << md;
@@ -220,12 +224,9 @@ TEST(ParetoBenchmark, EachSurvivalIsItsOwnMethodWithItsOwnFilesAndVerdicts) {
 TEST(ParetoScores, FixOneReferencePerProblemFromAllFrontsAndMarkTheTargets) {
   const TempDir dir("pareto-bench");
   // Nadir over every front of zdt1: (1, 2) -> reference (1.1, 2.2).
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1),
-                        sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}, {0.5, 0.5}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 2),
-                        sample_run("zdt1", "nsga2-hv", 1000, 2, {{1.0, 0.0}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "pagmo-nsga2", 1),
-                        sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}}));
+  write_run(dir.path(), sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}, {0.5, 0.5}}));
+  write_run(dir.path(), sample_run("zdt1", "nsga2-hv", 1000, 2, {{1.0, 0.0}}));
+  write_run(dir.path(), sample_run("zdt1", "pagmo-nsga2", 1000, 1, {{0.0, 2.0}}));
   std::ofstream(dir / "runs" / "zdt1-b1000" / "nsga2-hv-seed3.json.tmp") << "{";  // a run in flight
   std::ofstream(dir / "runs" / "zdt1-b1000" / "optuna-tpe.skipped.json")
       << R"({"problem": "zdt1", "method": "optuna-tpe", "budget": 1000, "reason": "0.5 s per trial"})";
@@ -289,11 +290,9 @@ TEST(ParetoScores, TheSumOptimumIsCheckedAgainstTheLargestBudgetsFronts) {
     return r;
   };
   // At 1000 a poor front (ignored: not the largest budget), at 5000 two seeds' fronts.
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 1000, "nsga2-hv", 1), job_run(1000, 1, {{3.0, 3.0}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 1),
-                        job_run(5000, 1, {{0.0, 2.0}, {2.0, 1.0}, {4.0, 0.0}}));
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 2),
-                        job_run(5000, 2, {{0.0, 2.0}, {2.02, 1.0}, {4.0, 0.0}}));
+  write_run(dir.path(), job_run(1000, 1, {{3.0, 3.0}}));
+  write_run(dir.path(), job_run(5000, 1, {{0.0, 2.0}, {2.0, 1.0}, {4.0, 0.0}}));
+  write_run(dir.path(), job_run(5000, 2, {{0.0, 2.0}, {2.02, 1.0}, {4.0, 0.0}}));
   ParetoRunFile so = job_run(6000, 1, {{2.0, 1.0}});
   so.method = "sum-optimum";
   so.budget = 6000;
@@ -317,8 +316,7 @@ TEST(ParetoScores, TheSumOptimumIsCheckedAgainstTheLargestBudgetsFronts) {
             std::string::npos) << md;
 
   // A front point that dominates it fails the check, however near.
-  write_pareto_run_file(pareto_run_path(dir.path(), "pc-p2p", 5000, "nsga2-hv", 3),
-                        job_run(5000, 3, {{1.99, 0.99}, {4.0, 0.0}, {0.0, 2.0}}));
+  write_run(dir.path(), job_run(5000, 3, {{1.99, 0.99}, {4.0, 0.0}, {0.0, 2.0}}));
   const ParetoScores t = score_pareto_runs(dir.path());
   EXPECT_TRUE(t.problems[0].sum_optimum->seeds[2].proximity.dominated);
   EXPECT_FALSE(t.problems[0].sum_optimum->met);
