@@ -68,6 +68,7 @@ nlohmann::json pareto_run_to_json(const ParetoRunFile& r) {
                       {"evaluations", r.evaluations},   {"objectives", r.objectives},
                       {"front", r.front},               {"wall_s", r.wall_s}};
   if (r.swap_probability) j["swap_probability"] = *r.swap_probability;
+  if (r.offspring) j["offspring"] = *r.offspring;
   return j;
 }
 
@@ -86,6 +87,7 @@ ParetoRunFile pareto_run_from_json(const nlohmann::json& j) {
     r.seed = field("seed").get<std::uint64_t>();
     r.population = field("population").get<int>();
     if (j.contains("swap_probability")) r.swap_probability = j.at("swap_probability").get<double>();
+    if (j.contains("offspring")) r.offspring = j.at("offspring").get<int>();
     r.evaluations = field("evaluations").get<long>();
     r.objectives = field("objectives").get<std::vector<std::string>>();
     r.front = field("front").get<std::vector<std::vector<double>>>();
@@ -202,7 +204,8 @@ ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std
                                 std::to_string(o.population) + " of " + problem.name);
   Nsga2 nsga(o, seed);
   StopCriteria stop;
-  stop.max_evaluations = budget;
+  // N floor(budget / N), what the references spend (with offspring < N more could fit).
+  stop.max_evaluations = (budget / o.population) * o.population;
   const ParetoResult r = nsga.minimize(problem.objective, problem.dim, static_cast<int>(problem.objectives.size()),
                                        std::nullopt, std::nullopt, stop, {});
   if (r.reason == StopReason::Failed) throw std::runtime_error(problem.name + " seed " + std::to_string(seed) + ": " + r.message);
@@ -213,6 +216,7 @@ ParetoRunFile run_nsga2_once(const ParetoBenchProblem& problem, long budget, std
   f.seed = seed;
   f.population = o.population;
   f.swap_probability = o.swap_probability;
+  f.offspring = nsga2_offspring(o, o.population);
   f.evaluations = r.evaluations;
   f.objectives = problem.objectives;
   for (const FrontPoint& p : r.front) f.front.push_back(p.score.objectives);
@@ -300,13 +304,16 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
     // The run in `file` when it is this one's (problem, method, budget, seed), else `run` on the
     // problem, written there; either way reported to on_run.
     // `population` > 0: the run must have been made with it (NSGA-II's, by the rule of now);
-    // `swap`, when set: with that swap_probability (a file without one was made with 0).
+    // `nsga2`, when set: with its swap_probability and offspring (a file without them was made
+    // with 0 and with lambda = its population).
     const auto run_or_read = [&](const fs::path& file, const std::string& method, long budget, std::uint64_t seed,
-                                 const auto& population, std::optional<double> swap, const auto& run) {
+                                 const auto& population, const std::optional<Nsga2Options>& nsga2, const auto& run) {
       std::optional<ParetoRunFile> cached = read_pareto_run_file(file);
       if (cached && cached->problem == name && cached->method == method && cached->budget == budget &&
           cached->seed == seed && (cached->population <= 0 || cached->population == population()) &&
-          (!swap || cached->swap_probability.value_or(0.0) == *swap)) {
+          (!nsga2 || (cached->swap_probability.value_or(0.0) == nsga2->swap_probability &&
+                      cached->offspring.value_or(cached->population) ==
+                          nsga2_offspring(*nsga2, cached->population)))) {
         cached->from_cache = true;
         if (options.on_run) options.on_run(*cached);
         return std::move(*cached);
@@ -328,7 +335,7 @@ std::vector<ParetoRunFile> run_pareto_benchmark(const ParetoBenchmarkOptions& op
                 if (!problem) problem = make_pareto_benchmark_problem(name, options.jobs_dir, options.threads);
                 return nsga2_default_population(problem->dim, budget);
               },
-              Nsga2Options{}.swap_probability,  // what run_nsga2_once runs with
+              Nsga2Options{},  // what run_nsga2_once runs with
               [&](const ParetoBenchProblem& p) { return run_nsga2_once(p, budget, seed, survival); }));
     }
     if (is_pareto_job_problem(name) && options.sum_optimum_evaluations > 0)

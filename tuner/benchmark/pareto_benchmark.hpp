@@ -57,6 +57,9 @@ struct ParetoRunFile {
   /// quadtune's NSGA-II: the swap_probability it ran with. A run file from before the option
   /// existed has none, and was made with SBX alone (0).
   std::optional<double> swap_probability;
+  /// quadtune's NSGA-II: the children per generation (lambda) it ran with. A run file from before
+  /// the option existed has none, and was made with lambda = population.
+  std::optional<int> offspring;
   long evaluations = 0;  ///< spent
   std::vector<std::string> objectives;           ///< names, in the vectors' order
   std::vector<std::vector<double>> front;        ///< non-dominated feasible objective vectors
@@ -72,7 +75,7 @@ struct ParetoSkipNote {
 };
 
 /// "quadtune-pareto-run/1": {schema, problem, method, budget, seed, population, evaluations,
-/// objectives, front, wall_s}, and swap_probability when set.
+/// objectives, front, wall_s}, and swap_probability and offspring when set.
 [[nodiscard]] nlohmann::json pareto_run_to_json(const ParetoRunFile& run);
 /// Its inverse; throws std::runtime_error naming the field when malformed.
 [[nodiscard]] ParetoRunFile pareto_run_from_json(const nlohmann::json& j);

@@ -117,21 +117,25 @@ std::optional<std::string> nsga2_budget(const OptimizerOptions& o, const StopCri
   if (b.max_evaluations > 0 && b.max_evaluations < n)
     return "budget.max_evaluations = " + std::to_string(b.max_evaluations) +
            ": below NSGA-II's initial population of " + std::to_string(n) + " points";
-  return std::nullopt;
+  // The options' own checks, now that the job gives the default population its size.
+  Nsga2Options sized = o.nsga2;
+  sized.population = n;
+  return sized.validate();
 }
 
 std::unique_ptr<ParetoOptimizer> make_nsga2(const OptimizerEntry&, const OptimizerOptions& o) {
   return std::make_unique<Nsga2>(o.nsga2, o.seed);
 }
 
-/// Whole generations of N: the largest multiple of N within max_evaluations, or N (G + 1).
-/// Without the dimension the default N is unknown: max_evaluations bounds the plan.
+/// The initial population N, then whole generations of lambda: the most within max_evaluations,
+/// or N + lambda G. Without the dimension the default N is unknown: max_evaluations bounds the plan.
 long nsga2_planned(const OptimizerOptions& o, const StopCriteria& b) {
   if (o.dim <= 0 && o.nsga2.population == 0) return b.max_evaluations;
   const long n = nsga2_population(o.nsga2, o.dim > 0 ? o.dim : 1, b.max_evaluations);
-  long plan = b.max_evaluations > 0 ? (b.max_evaluations / n) * n : 0;
+  const long lambda = nsga2_offspring(o.nsga2, static_cast<int>(n));
+  long plan = b.max_evaluations >= n ? n + ((b.max_evaluations - n) / lambda) * lambda : 0;
   if (b.max_generations > 0) {
-    const long by_gen = n * (1 + b.max_generations);
+    const long by_gen = n + lambda * b.max_generations;
     plan = plan > 0 ? std::min(plan, by_gen) : by_gen;
   }
   return plan;
@@ -139,7 +143,9 @@ long nsga2_planned(const OptimizerOptions& o, const StopCriteria& b) {
 
 std::vector<OptimizerPhase> nsga2_phases(const OptimizerEntry& e, const OptimizerOptions& o, int dim,
                                          const StopCriteria& b) {
-  return {{e.name, nsga2_planned(in_dimension(o, dim), b), nsga2_population(o.nsga2, dim, b.max_evaluations)}};
+  // The batch of every generation but the first (the population's).
+  return {{e.name, nsga2_planned(in_dimension(o, dim), b),
+           nsga2_offspring(o.nsga2, nsga2_population(o.nsga2, dim, b.max_evaluations))}};
 }
 
 // ---- auto ------------------------------------------------------------------------------
@@ -240,7 +246,7 @@ std::vector<OptimizerEntry> build_registry() {
                      "NSGA-II with Deb's constrained domination (Deb et al. 2002), population-parallel, for "
                      "objective.mode = \"pareto\"; docs/pareto.md",
                      {"population", "crossover_probability", "crossover_eta", "swap_probability",
-                      "mutation_probability", "mutation_eta", "survival"},
+                      "mutation_probability", "mutation_eta", "offspring", "survival"},
                      &read_nsga2, &check_nsga2, &nsga2_budget, nullptr, &nsga2_planned, &nsga2_phases};
     e.make_pareto = &make_nsga2;
     v.push_back(std::move(e));

@@ -33,7 +33,7 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
           integer("population", &O::population,
                   at_least(0, "(0 = 4 ceil((10 + 2 n) / 4), at most 4 floor(max_evaluations / 100) and at least 8; else a "
                            "multiple of 4, at least 8)"),
-                  "NSGA-II population, the batch of every generation"),
+                  "NSGA-II population N, the first batch"),
           number("crossover_probability", &O::crossover_probability, in_range({0.0, true}, {1.0, true}), "",
                  "NSGA-II probability that a parent pair is crossed (SBX)"),
           number("crossover_eta", &O::crossover_eta, non_negative(), "",
@@ -45,6 +45,9 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
                  "", "NSGA-II probability that a coordinate of a child is mutated (polynomial mutation)"),
           number("mutation_eta", &O::mutation_eta, non_negative(), "",
                  "NSGA-II polynomial mutation distribution index: larger makes smaller steps"),
+          integer("offspring", &O::offspring,
+                  at_least(0, "(0 = the population; else a multiple of 2, at most the population)"),
+                  "NSGA-II children per generation (lambda), the batch of every generation after the first"),
           enumeration("survival", &O::survival, &nsga2_survival_table,
                       "NSGA-II: how the front that does not fit into the next population is cut: crowding or "
                       "hypervolume"),
@@ -56,6 +59,14 @@ const schema::Schema<Nsga2Options>& nsga2_options_schema() {
           return sc.violation(o, "population",
                               "not a multiple of 4 (the tournaments take the population four at a time): "
                               "use 4 ceil(population / 4), or 0 for the default");
+        if (o.offspring % 2 != 0)
+          return sc.violation(o, "offspring",
+                              "not a multiple of 2 (the children come in pairs): use offspring + 1, or 0 for "
+                              "the population");
+        if (o.population > 0 && o.offspring > o.population)
+          return sc.violation(o, "offspring",
+                              "more than the population of " + std::to_string(o.population) +
+                                  " (two tournaments per individual at most): use at most the population, or 0");
         return std::nullopt;
       }};
   return s;
@@ -76,6 +87,8 @@ int nsga2_default_population(int dim, long max_evaluations) {
 int nsga2_population(const Nsga2Options& o, int dim, long max_evaluations) {
   return o.population > 0 ? o.population : nsga2_default_population(dim, max_evaluations);
 }
+
+int nsga2_offspring(const Nsga2Options& o, int population) { return o.offspring > 0 ? o.offspring : population; }
 
 namespace {
 
@@ -302,6 +315,11 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
        << " is less than the initial population of " << n_pop << " points";
     throw std::invalid_argument(os.str());
   }
+  Nsga2Options sized = options_;  // the checks that need N, now that the default has its size
+  sized.population = n_pop;
+  if (auto e = sized.validate()) throw std::invalid_argument("NSGA-II: " + *e);
+  const int n_children = nsga2_offspring(options_, n_pop);
+  const auto lambda = static_cast<std::size_t>(n_children);
   const auto m = static_cast<std::size_t>(objectives);
   const double inf = std::numeric_limits<double>::infinity();
   const double p_cross = options_.crossover_probability;
@@ -400,7 +418,7 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
     stage = "the should_stop hook";
     if (hooks.should_stop && hooks.should_stop()) return StopReason::Interrupted;
     if (stop.max_generations > 0 && result.generations >= stop.max_generations) return StopReason::MaxGenerations;
-    if (stop.max_evaluations > 0 && result.evaluations + n_pop > stop.max_evaluations)
+    if (stop.max_evaluations > 0 && result.evaluations + n_children > stop.max_evaluations)
       return StopReason::MaxEvaluations;
     if (stop.wall_seconds > 0.0 && nsga2_now_s() - start_s >= stop.wall_seconds) return StopReason::WallClock;
     return std::nullopt;
@@ -477,9 +495,9 @@ ParetoResult Nsga2::minimize(const ScoreObjective& objective, int dim, int objec
     const std::vector<std::size_t> perm1 = nsga2_permutation(rng, N);
     const std::vector<std::size_t> perm2 = nsga2_permutation(rng, N);
     std::vector<Eigen::VectorXd> children;
-    children.reserve(N);
+    children.reserve(lambda);
     for (const auto* perm : {&perm1, &perm2}) {
-      for (std::size_t i = 0; i + 3 < N; i += 4) {
+      for (std::size_t i = 0; i + 3 < N && children.size() < lambda; i += 4) {
         const auto& p = *perm;
         const std::size_t a = nsga2_wins(pop[p[i]], pop[p[i + 1]]) ? p[i] : p[i + 1];
         const std::size_t b = nsga2_wins(pop[p[i + 2]], pop[p[i + 3]]) ? p[i + 2] : p[i + 3];

@@ -4,12 +4,15 @@
 // domination (pareto_optimizer.hpp) throughout: a feasible point beats an infeasible one,
 // of two infeasible ones the smaller violation wins.
 //
-// One generation, population N (a multiple of 4):
-//   1. selection: two random permutations of the population; each is read four at a time,
-//      and two binary tournaments on (a, b) and (c, d) give a parent pair. The crowded
-//      comparison decides a tournament: the lower non-domination rank wins, at equal rank the
-//      larger crowding distance, at equal both the first of the two. Two permutations of N give
-//      N/2 pairs, so every individual enters exactly two tournaments.
+// One generation, population N (a multiple of 4), lambda children (offspring: N by default,
+// any even number up to N):
+//   1. selection: two random permutations of the population; the first, then the second, is
+//      read four at a time, and two binary tournaments on (a, b) and (c, d) give a parent pair,
+//      until there are lambda / 2 pairs. The crowded comparison decides a tournament: the lower
+//      non-domination rank wins, at equal rank the larger crowding distance, at equal both the
+//      first of the two. With lambda = N (Deb's generation) every individual enters exactly two
+//      tournaments; with N / 2 one, from the first permutation (the second is drawn all the same,
+//      so that the random numbers do not depend on lambda's use of it).
 //   2. variation, pair by pair: simulated binary crossover (SBX; Deb & Agrawal, "Simulated
 //      binary crossover for continuous search space", Complex Systems 9, 1995) with
 //      probability crossover_probability; each coordinate is crossed with probability 1/2 and
@@ -32,7 +35,9 @@
 //        u >= 1/2:  delta_q = 1 - (2(1 - u) + 2(u - 1/2) (1 - delta_2)^p)^(1/p),
 //        y <- clip(y + delta_q, 0, 1),
 //      so a coordinate never leaves the cube and a mutation at a bound never pushes outwards.
-//   3. the N children are ONE batch of the objective.
+//   3. the lambda children are ONE batch of the objective. lambda < N is a step towards the
+//      steady-state selection of SMS-EMOA (Beume et al. 2007) and ssNSGA-II (Durillo et al.
+//      2009): the population is sorted again after fewer evaluations.
 //   4. survival, (mu + lambda): parents and children together (parents first) are sorted into
 //      non-domination fronts (the fast non-dominated sort, section III-A); whole fronts fill
 //      the next population in rank order; the front that does not fit is cut by hypervolume
@@ -56,7 +61,7 @@
 // pareto_default_reference of the initial population's scores, fixed then), a ParetoRecord,
 // on_generation, then the stopping rules in this order: should_stop (Interrupted),
 // max_generations (completed generations, the initial population not counted),
-// max_evaluations (a generation that would exceed it is not started: each is N points),
+// max_evaluations (a generation that would exceed it is not started: each is lambda points),
 // wall_seconds.
 //
 // Objectives and violations: NaN counts as +infinity (pareto_optimizer.hpp). A negative
@@ -111,6 +116,11 @@ struct Nsga2Options {
   double swap_probability = 0.0;
   double mutation_probability = 0.0;   ///< per coordinate, in [0, 1]; 0 = 1/dim
   double mutation_eta = 20.0;          ///< polynomial mutation index eta_m >= 0: larger, smaller steps
+  /// lambda, the children of a generation (one batch); 0 = N (Deb's generation); else a multiple
+  /// of 2 from 2 to N. N / 2 raises the hypervolume on ZDT1-3 at every budget and on DTLZ2
+  /// at 1,000 and 5,000 evaluations (25 seeds), but not on the controller problems, and halves
+  /// the batch (docs/pareto.md#nsga-ii).
+  int offspring = 0;
   /// The hypervolume survival by default: better than crowding on DTLZ2 at every budget, on
   /// ZDT1-3 at 20,000 evaluations and on SC helix-T at 20,000, no worse elsewhere (25 seeds,
   /// bench/results/pareto/seeds-25/).
@@ -141,6 +151,9 @@ inline constexpr int kNsga2MinGenerations = 25;
 [[nodiscard]] int nsga2_default_population(int dim, long max_evaluations = 0);
 /// options.population, or the default for `dim` and the budget (0 = none).
 [[nodiscard]] int nsga2_population(const Nsga2Options& options, int dim, long max_evaluations = 0);
+
+/// lambda for a population of N: options.offspring, or N when it is 0.
+[[nodiscard]] int nsga2_offspring(const Nsga2Options& options, int population);
 
 /// NSGA-II's keys of the [optimizer] table.
 [[nodiscard]] const schema::Schema<Nsga2Options>& nsga2_options_schema();

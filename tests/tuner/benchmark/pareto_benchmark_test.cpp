@@ -153,7 +153,7 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
 }
 
 TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
-  // A run made with another swap_probability than the default is made again with the default;
+  // A run made with another swap_probability or offspring than the default is made again with the default;
   // a run file from before the key has none, and was made with SBX alone, the default (0).
   const TempDir dir("pareto-bench-variation");
   ParetoRunFile other = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
@@ -176,6 +176,21 @@ TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
   write_run(dir.path(), before_the_key);
   (void)run_pareto_benchmark(o);
   EXPECT_TRUE(ran.empty()) << "a run from before the key is SBX alone, read back";
+
+  // The same for offspring: a run with half the population's children is made again; a file
+  // without the field was made with lambda = its population, the default.
+  EXPECT_EQ(remade->offspring, remade->population);
+  ParetoRunFile half = *remade;
+  half.offspring = remade->population / 2;
+  write_run(dir.path(), half);
+  (void)run_pareto_benchmark(o);
+  EXPECT_EQ(ran, std::vector<std::string>{"nsga2-hv"});
+  ran.clear();
+  ParetoRunFile before_offspring = *remade;
+  before_offspring.offspring.reset();
+  write_run(dir.path(), before_offspring);
+  (void)run_pareto_benchmark(o);
+  EXPECT_TRUE(ran.empty()) << "a run from before the offspring key is Deb's generation, read back";
 }
 
 TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {

@@ -233,7 +233,7 @@ TEST(JobWriter, EveryOptimizerWithEachOfItsKeys) {
       {"tol_fun", "1e-10"},   {"tol_x", "1e-9"},     {"xtol_rel", "1e-5"},     {"ftol_rel", "1e-6"},
       {"population", "20"},   {"local_algorithm", "\"LN_BOBYQA\""}, {"crossover_probability", "0.8"},
       {"crossover_eta", "10"}, {"swap_probability", "0.25"}, {"mutation_probability", "0.1"},
-      {"mutation_eta", "25"},
+      {"mutation_eta", "25"},     {"offspring", "12"},
       {"batch", "6"},         {"local_scale", "0.05"}, {"local_block", "3"}, {"survival", "\"crowding\""},
   };
   for (const OptimizerEntry& e : optimizer_registry()) {

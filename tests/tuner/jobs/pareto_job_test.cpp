@@ -93,6 +93,11 @@ TEST(ParetoJob, BadCombinationsExitWithTheKeyPath) {
             std::string::npos);
   EXPECT_NE(refusal(job_text(kPareto, "[optimizer]\npopulation = 6")).find("optimizer.population"),
             std::string::npos);
+  // The default population is the job's (its gains and budget): an offspring above it is refused
+  // before the run, like a budget below it.
+  EXPECT_NE(refusal(job_text(kPareto, "[optimizer]\nalgorithm = \"nsga2\"\noffspring = 1000"))
+                .find("optimizer.offspring = 1000: more than the population of"),
+            std::string::npos);
 }
 
 struct ParetoRunFiles {

@@ -106,6 +106,16 @@ TEST(Nsga2Options, ValidateNamesKeyValueAndExpectation) {
   o.swap_probability = -0.1;
   EXPECT_EQ(o.validate().value_or(""), "optimizer.swap_probability = -0.1: must be in [0, 1] (0 = SBX alone)");
   o = {};
+  o.offspring = 7;
+  EXPECT_EQ(o.validate().value_or(""),
+            "optimizer.offspring = 7: not a multiple of 2 (the children come in pairs): use offspring + 1, or 0 for "
+            "the population");
+  o.population = 16;
+  o.offspring = 20;
+  EXPECT_EQ(o.validate().value_or(""),
+            "optimizer.offspring = 20: more than the population of 16 (two tournaments per individual at most): use "
+            "at most the population, or 0");
+  o = {};
   o.mutation_probability = 2;
   EXPECT_EQ(o.validate().value_or(""), "optimizer.mutation_probability = 2: must be in [0, 1] (0 = 1/n)");
   o = {};
@@ -120,7 +130,7 @@ TEST(Nsga2Options, SchemaHasTheOptimizerKeys) {
   EXPECT_EQ(nsga2_options_schema().section, "optimizer");
   EXPECT_EQ(keys, (std::vector<std::string>{"population", "crossover_probability", "crossover_eta",
                                             "swap_probability", "mutation_probability", "mutation_eta",
-                                            "survival"}));
+                                            "offspring", "survival"}));
 }
 
 TEST(Nsga2Options, SurvivalIsHypervolumeByDefaultOrCrowdingByName) {
@@ -332,6 +342,53 @@ TEST(Nsga2, EveryBatchIsThePopulationAndX0IsEvaluationOne) {
   ScoreRecorder r2{zdt1(8).evaluate, {}, {}};
   (void)nsga.minimize(r2.objective(), 8, 2, std::nullopt, std::nullopt, evals(16), {});
   EXPECT_NE(r2.batches[0][0], x0);
+}
+
+TEST(Nsga2, OffspringIsTheBatchOfEveryGenerationAfterTheFirst) {
+  // offspring = lambda < N: the initial population, then generations of lambda children, each
+  // one batch, as many as the budget holds whole.
+  ScoreRecorder r{zdt1(8).evaluate, {}, {}};
+  Nsga2Options o;
+  o.population = 16;
+  o.offspring = 6;
+  const ParetoResult res = Nsga2(o, 3).minimize(r.objective(), 8, 2, std::nullopt, std::nullopt, evals(16 + 6 * 9 + 5), {});
+  ASSERT_EQ(r.batches.size(), 10u);
+  EXPECT_EQ(r.batches[0].size(), 16u);
+  for (std::size_t b = 1; b < r.batches.size(); ++b) EXPECT_EQ(r.batches[b].size(), 6u);
+  EXPECT_EQ(res.evaluations, 16 + 6 * 9);
+  EXPECT_EQ(res.generations, 9);
+  EXPECT_EQ(res.reason, StopReason::MaxEvaluations);
+  // offspring = N is Deb's generation, the default: the same run.
+  o.offspring = 16;
+  expect_same_front(Nsga2(o, 3).minimize(zdt1(8).objective(), 8, 2, std::nullopt, std::nullopt, evals(160), {}),
+                    Nsga2(Nsga2Options{.population = 16}, 3)
+                        .minimize(zdt1(8).objective(), 8, 2, std::nullopt, std::nullopt, evals(160), {}));
+  // More than the population (here the default's 16 for 2 variables) is refused when the run starts.
+  Nsga2Options big;
+  big.offspring = 18;
+  const MoTestProblem p2 = zdt1(2);
+  EXPECT_THROW((void)Nsga2(big, 1).minimize(p2.objective(), 2, 2, std::nullopt, std::nullopt, evals(100), {}),
+               std::invalid_argument);
+}
+
+TEST(Nsga2, HalfThePopulationPerGenerationReachesFurtherOnZdt3) {
+  // offspring = N / 2 sorts the population again after half as many evaluations: on ZDT3 at
+  // 5,000 evaluations the median of seeds 1 to 5 is higher (25 seeds: A = 0.89,
+  // docs/pareto.md#nsga-ii; on the controller problems it is not better, hence not the default).
+  const MoTestProblem p = zdt3();
+  const std::vector<double> ref{1.1, 1.1 * 10.0};
+  std::vector<double> half, whole;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Nsga2Options o;
+    o.offspring = nsga2_default_population(p.dim, 5000) / 2;
+    const ParetoResult a = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    const ParetoResult b = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
+    half.push_back(a.history.back().hypervolume);
+    whole.push_back(b.history.back().hypervolume);
+  }
+  std::sort(half.begin(), half.end());
+  std::sort(whole.begin(), whole.end());
+  EXPECT_GT(half[2], whole[2]);  // the medians
 }
 
 TEST(Nsga2, NeverExceedsTheBudgetAndHonoursEveryStopRule) {
