@@ -123,18 +123,25 @@ ParetoBenchmarkOptions zdt1_seed1_at_1000(const fs::path& dir) {
   return o;
 }
 
+/// Leaves `left` in dir's runs, then runs the benchmark of zdt1_seed1_at_1000: the runs it made
+/// (not read back).
+std::vector<ParetoRunFile> runs_made_after_leaving(const fs::path& dir, const ParetoRunFile& left) {
+  write_run(dir, left);
+  ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir);
+  std::vector<ParetoRunFile> made;
+  o.on_run = [&](const ParetoRunFile& r) { if (!r.from_cache) made.push_back(r); };
+  (void)run_pareto_benchmark(o);
+  return made;
+}
+
 TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell) {
   const TempDir dir("pareto-bench");
   // A run left from before the population rule gave ZDT 40 at 1,000 evaluations (it was 72).
   ParetoRunFile stale = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
   stale.population = 72;
-  write_run(dir.path(), stale);
-  ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
-  int ran = 0;
-  o.on_run = [&](const ParetoRunFile& r) { ran += r.from_cache ? 0 : 1; };
-  const std::vector<ParetoRunFile> runs = run_pareto_benchmark(o);
-  EXPECT_EQ(ran, 1) << "made again, not read back";
-  EXPECT_EQ(runs[0].population, 40);
+  const std::vector<ParetoRunFile> made = runs_made_after_leaving(dir.path(), stale);
+  ASSERT_EQ(made.size(), 1u) << "made again, not read back";
+  EXPECT_EQ(made[0].population, 40);
   EXPECT_EQ(read_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1))->population, 40);
 
   // A reference's run of the old population beside it: the scores refuse the cell, naming it.
@@ -153,44 +160,36 @@ TEST(ParetoBenchmark, RunsAgainARunMadeWithAnotherPopulationAndScoresNoMixedCell
 }
 
 TEST(ParetoBenchmark, RunsAgainAQuadtuneRunMadeWithAnotherVariation) {
-  // A run made with another swap_probability or offspring than the default is made again with the default;
-  // a run file from before the key has none, and was made with SBX alone, the default (0).
+  // A run made with another swap_probability or offspring than the default is made again with
+  // the default; a run file from before either key has none, and was made with the default
+  // (SBX alone, 0; lambda = its population), so it is read back.
   const TempDir dir("pareto-bench-variation");
+  const auto methods_made_after_leaving = [&](const ParetoRunFile& left) {
+    std::vector<std::string> methods;
+    for (const ParetoRunFile& r : runs_made_after_leaving(dir.path(), left)) methods.push_back(r.method);
+    return methods;
+  };
   ParetoRunFile other = sample_run("zdt1", "nsga2-hv", 1000, 1, {{0.0, 1.0}});
   other.swap_probability = 0.5;
-  write_run(dir.path(), other);
-  ParetoBenchmarkOptions o = zdt1_seed1_at_1000(dir.path());
-  std::vector<std::string> ran;
-  o.on_run = [&](const ParetoRunFile& r) { if (!r.from_cache) ran.push_back(r.method); };
-  (void)run_pareto_benchmark(o);
-  EXPECT_EQ(ran, std::vector<std::string>{"nsga2-hv"});
+  EXPECT_EQ(methods_made_after_leaving(other), std::vector<std::string>{"nsga2-hv"});
   const auto remade = read_pareto_run_file(pareto_run_path(dir.path(), "zdt1", 1000, "nsga2-hv", 1));
   ASSERT_TRUE(remade);
   EXPECT_EQ(remade->swap_probability, Nsga2Options{}.swap_probability);
-  ran.clear();
-  (void)run_pareto_benchmark(o);
-  EXPECT_TRUE(ran.empty()) << "today's run is read back";
+  EXPECT_TRUE(methods_made_after_leaving(*remade).empty()) << "today's run is read back";
 
   ParetoRunFile before_the_key = *remade;
   before_the_key.swap_probability.reset();
-  write_run(dir.path(), before_the_key);
-  (void)run_pareto_benchmark(o);
-  EXPECT_TRUE(ran.empty()) << "a run from before the key is SBX alone, read back";
+  EXPECT_TRUE(methods_made_after_leaving(before_the_key).empty())
+      << "a run from before the key is SBX alone, read back";
 
-  // The same for offspring: a run with half the population's children is made again; a file
-  // without the field was made with lambda = its population, the default.
   EXPECT_EQ(remade->offspring, remade->population);
   ParetoRunFile half = *remade;
   half.offspring = remade->population / 2;
-  write_run(dir.path(), half);
-  (void)run_pareto_benchmark(o);
-  EXPECT_EQ(ran, std::vector<std::string>{"nsga2-hv"});
-  ran.clear();
+  EXPECT_EQ(methods_made_after_leaving(half), std::vector<std::string>{"nsga2-hv"});
   ParetoRunFile before_offspring = *remade;
   before_offspring.offspring.reset();
-  write_run(dir.path(), before_offspring);
-  (void)run_pareto_benchmark(o);
-  EXPECT_TRUE(ran.empty()) << "a run from before the offspring key is Deb's generation, read back";
+  EXPECT_TRUE(methods_made_after_leaving(before_offspring).empty())
+      << "a run from before the offspring key is Deb's generation, read back";
 }
 
 TEST(ParetoBenchmark, RefusesUnknownProblemsAndTinyBudgetsNamingTheFlag) {

@@ -60,6 +60,18 @@ double hv_ratio(const MoTestProblem& p, const ParetoResult& r, const std::vector
   return hypervolume(objectives_of(r.front), ref) / hypervolume(p.sample_front(10000), ref);
 }
 
+/// The median over seeds 1 to 5 of hv_ratio for runs with `o` at `budget` evaluations: how a
+/// variation is held to what its 25-seed measurement found.
+double median_hv_ratio_of_seeds_1_to_5(const MoTestProblem& p, const Nsga2Options& o, long budget,
+                                       const std::vector<double>& ref) {
+  std::vector<double> ratios;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    ratios.push_back(hv_ratio(
+        p, Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(budget), {}), ref));
+  std::sort(ratios.begin(), ratios.end());
+  return ratios[2];
+}
+
 void expect_same_front(const ParetoResult& a, const ParetoResult& b) {
   ASSERT_EQ(a.front.size(), b.front.size());
   for (std::size_t i = 0; i < a.front.size(); ++i) {
@@ -294,18 +306,9 @@ TEST(Nsga2, ExchangingTheCoordinatesSbxLeavesAloneReachesFurtherOnZdt1) {
   // A = 0.92, docs/pareto.md#nsga-ii).
   const MoTestProblem p = zdt1();
   const std::vector<double> ref{1.1, 1.1 * 10.0};
-  std::vector<double> swapped, sbx_alone;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    Nsga2Options exchange;
-    exchange.swap_probability = 0.5;
-    const ParetoResult a = Nsga2(exchange, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
-    const ParetoResult b = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
-    swapped.push_back(hv_ratio(p, a, ref));
-    sbx_alone.push_back(hv_ratio(p, b, ref));
-  }
-  std::sort(swapped.begin(), swapped.end());
-  std::sort(sbx_alone.begin(), sbx_alone.end());
-  EXPECT_GT(swapped[2], sbx_alone[2]);  // the medians
+  Nsga2Options exchange;
+  exchange.swap_probability = 0.5;
+  EXPECT_GT(median_hv_ratio_of_seeds_1_to_5(p, exchange, 5000, ref), median_hv_ratio_of_seeds_1_to_5(p, {}, 5000, ref));
 }
 
 // --- the run ------------------------------------------------------------------------------
@@ -351,7 +354,8 @@ TEST(Nsga2, OffspringIsTheBatchOfEveryGenerationAfterTheFirst) {
   Nsga2Options o;
   o.population = 16;
   o.offspring = 6;
-  const ParetoResult res = Nsga2(o, 3).minimize(r.objective(), 8, 2, std::nullopt, std::nullopt, evals(16 + 6 * 9 + 5), {});
+  const ParetoResult res =
+      Nsga2(o, 3).minimize(r.objective(), 8, 2, std::nullopt, std::nullopt, evals(16 + 6 * 9 + 5), {});
   ASSERT_EQ(r.batches.size(), 10u);
   EXPECT_EQ(r.batches[0].size(), 16u);
   for (std::size_t b = 1; b < r.batches.size(); ++b) EXPECT_EQ(r.batches[b].size(), 6u);
@@ -377,18 +381,9 @@ TEST(Nsga2, HalfThePopulationPerGenerationReachesFurtherOnZdt3) {
   // docs/pareto.md#nsga-ii; on the controller problems it is not better, hence not the default).
   const MoTestProblem p = zdt3();
   const std::vector<double> ref{1.1, 1.1 * 10.0};
-  std::vector<double> half, whole;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    Nsga2Options o;
-    o.offspring = nsga2_default_population(p.dim, 5000) / 2;
-    const ParetoResult a = Nsga2(o, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
-    const ParetoResult b = Nsga2({}, seed).minimize(p.objective(), p.dim, p.objectives, std::nullopt, ref, evals(5000), {});
-    half.push_back(a.history.back().hypervolume);
-    whole.push_back(b.history.back().hypervolume);
-  }
-  std::sort(half.begin(), half.end());
-  std::sort(whole.begin(), whole.end());
-  EXPECT_GT(half[2], whole[2]);  // the medians
+  Nsga2Options half;
+  half.offspring = nsga2_default_population(p.dim, 5000) / 2;
+  EXPECT_GT(median_hv_ratio_of_seeds_1_to_5(p, half, 5000, ref), median_hv_ratio_of_seeds_1_to_5(p, {}, 5000, ref));
 }
 
 TEST(Nsga2, NeverExceedsTheBudgetAndHonoursEveryStopRule) {
