@@ -33,6 +33,15 @@ bool phase_only(StopReason r) {
 
 }  // namespace
 
+const EnumTable<AutoGlobalStart>& auto_global_start_table() {
+  static const EnumTable<AutoGlobalStart> t({
+      {AutoGlobalStart::Best, "best", "the global phase from the best point so far, step 0.1"},
+      {AutoGlobalStart::Base, "base",
+       "the global phase from the base gains with CMA-ES's own step, after a polish that ends when it stalls"},
+  });
+  return t;
+}
+
 const schema::Schema<AutoOptions>& auto_options_schema() {
   using namespace schema;
   using O = AutoOptions;
@@ -48,6 +57,9 @@ const schema::Schema<AutoOptions>& auto_options_schema() {
                  "auto: implicit filtering's first stencil scale, in unit-cube coordinates"),
           integer("local_block", &O::local_block, non_negative("(0 = all of them in one stencil)"),
                   "auto: implicit filtering's coordinates per stencil, taken in turn"),
+          enumeration("global_start", &O::global_start, &auto_global_start_table,
+                      "auto: where the global phase (BIPOP-CMA-ES) begins: best (the best point so far) or base "
+                      "(the base gains, a second search; the polish ends when it stalls)"),
       },
       // The fixed rules, no job-file keys of their own: checked after the keys.
       [](const O& o, const Schema<O>&) -> std::optional<Violation> {
@@ -82,17 +94,21 @@ AutoOptions resolve_auto_batch(AutoOptions o, std::size_t cases_per_evaluation) 
 
 std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   const long global_batch = cmaes_default_lambda(dim);
+  const bool from_base = o.global_start == AutoGlobalStart::Base;
+  const double global_sigma = from_base ? CmaesOptions{}.sigma0 : o.refine_sigma;
+  const long stall = from_base ? kAutoPolishStallGenerations : 0;
   const long floor_local = static_cast<long>(o.local_per_dim) * (dim + 1);
   if (o.batch == 1) {
     const std::string& local_name = o.local_algorithm;
     if (budget <= 0)
-      return {{local_name, floor_local, 1, true}, {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
+      return {{local_name, floor_local, 1, true}, {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
     const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
     long local = std::min(budget, std::max(floor_local, share));
     // A rest below one CMA-ES generation would be lost: the local phase takes it.
     if (budget - local < global_batch) local = budget;
     // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
-    return {{local_name, local, 1, true}, {"cmaes", budget - local, global_batch, false, o.refine_sigma, true}};
+    return {{local_name, local, 1, true},
+            {"cmaes", budget - local, global_batch, false, global_sigma, true, from_base}};
   }
   // Batched: implicit filtering for its first local_per_dim (n + 1) evaluations, where it
   // is the fastest of the batched methods, then the small-step CMA-ES, which from there
@@ -102,13 +118,13 @@ std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   const long polish_batch = o.polish_lambda;
   if (budget <= 0)
     return {{"implicit-filtering", floor_local, local_batch, true},
-            {"cmaes", 0, polish_batch, false, o.polish_sigma, false},
-            {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
+            {"cmaes", 0, polish_batch, false, o.polish_sigma, false, false, stall},
+            {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
   long local = std::min(budget, floor_local);
   if (budget - local < polish_batch) local = budget;
   return {{"implicit-filtering", local, local_batch, true},
-          {"cmaes", budget - local, polish_batch, false, o.polish_sigma, false},
-          {"cmaes", 0, global_batch, false, o.refine_sigma, true}};
+          {"cmaes", budget - local, polish_batch, false, o.polish_sigma, false, false, stall},
+          {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
 }
 
 AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
@@ -156,6 +172,11 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       }
       s.wall_seconds = left;
     }
+    // The polish's stall rule (global_start = "base"), unless the job has a stagnation rule of its own.
+    if (phase.stall_generations > 0 && s.stagnation_generations == 0) {
+      s.stagnation_generations = phase.stall_generations;
+      s.stagnation_tolerance = kAutoPolishStallTolerance;
+    }
     std::unique_ptr<Optimizer> opt;
     if (phase.algorithm == "cmaes") {
       CmaesOptions c;
@@ -198,8 +219,9 @@ OptimizerResult AutoSearch::minimize(const BatchObjective& objective, int dim,
       total.history.push_back(r);
       if (hooks.on_batch) hooks.on_batch(r, total);
     };
-    const std::optional<Eigen::VectorXd> from =
-        total.best_unit.size() == dim ? std::optional<Eigen::VectorXd>(total.best_unit) : x0_unit;
+    const std::optional<Eigen::VectorXd> from = !phase.from_start && total.best_unit.size() == dim
+                                                    ? std::optional<Eigen::VectorXd>(total.best_unit)
+                                                    : x0_unit;
     const OptimizerResult r = opt->minimize(objective, dim, from, s, h);
 
     total.evaluations = eval_offset + r.evaluations;

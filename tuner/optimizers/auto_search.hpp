@@ -16,6 +16,16 @@
 //   phase 2, polish:  one CMA-ES run without restarts from phase 1's best, step polish_sigma,
 //                     populations of polish_lambda (one batch of lanes), for the rest;
 //   phase 3, global:  BIPOP-CMA-ES, step refine_sigma, for what a converged polish leaves.
+// global_start = "base" (not the default) starts the global phase of either plan at the start
+// point instead, with CMA-ES's own first step (CmaesOptions::sigma0): a second search that does
+// not follow phase 1 into its basin; and the polish then also ends when it stalls (its best
+// lowered by less than kAutoPolishStallTolerance of itself in kAutoPolishStallGenerations
+// generations), so that a polish creeping along a basin's floor leaves the rest to it. Why:
+// on pc-helix implicit filtering settles 35 mW above the best cost any method finds, and the
+// polish spends all of 6,000 evaluations there; a larger polish step or a stalled polish handing
+// over to BIPOP from its point did not leave the basin, a second CMA-ES run from the base gains
+// did (0.53 mW above it, 3 seeds;
+// docs/optimizers.md#a-second-start-from-the-base-gains).
 //
 // Why this shape (docs/optimizers.md#auto, bench/results/optimizers-suite/,
 // bench/results/auto-batch/): on the paper's problems the base gains are a good start, and a
@@ -45,6 +55,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_table.hpp"
 #include "tuner/optimizers/optimizer.hpp"
 
 namespace quadtune {
@@ -60,6 +71,18 @@ inline constexpr int kAutoBatchByCases = -1;
 /// The cases of one evaluation that fill a batch of SIMD lanes by themselves
 /// (core/simd/lane_batch.hpp's kLaneWidth; tuner/jobs checks that the two agree).
 inline constexpr std::size_t kAutoFullLaneCases = 8;
+
+/// Where auto's global phase (BIPOP-CMA-ES) begins.
+enum class AutoGlobalStart {
+  Best,  ///< the best point so far, step refine_sigma: a wider look around what phase 1 found
+  Base,  ///< the start point (the base gains), CMA-ES's own step: a second, independent search
+};
+[[nodiscard]] const EnumTable<AutoGlobalStart>& auto_global_start_table();
+
+/// global_start = "base": the polish ends when, for this many generations (of polish_lambda
+/// points: 480 evaluations), its best has not been lowered by more than this fraction of itself.
+inline constexpr long kAutoPolishStallGenerations = 60;
+inline constexpr double kAutoPolishStallTolerance = 1e-7;
 
 struct AutoOptions {
   /// The local phase's batches: 0 implicit filtering, each stencil (2 local_block points)
@@ -78,6 +101,9 @@ struct AutoOptions {
   /// with this first step and population (one batch of SIMD lanes, kLaneWidth).
   double polish_sigma = 0.05;
   int polish_lambda = 8;
+  /// "best" (the default): the global phase from the best point so far; "base": from the start
+  /// point with CMA-ES's own step, after a polish that ends when it stalls (see the top).
+  AutoGlobalStart global_start = AutoGlobalStart::Best;
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
@@ -91,7 +117,8 @@ struct AutoOptions {
 /// any thread, lane or rank count. Another batch is returned as it is.
 [[nodiscard]] AutoOptions resolve_auto_batch(AutoOptions options, std::size_t cases_per_evaluation);
 
-/// auto's keys of the [optimizer] table (batch, local_scale, local_block); the other fields are fixed rules.
+/// auto's keys of the [optimizer] table (batch, local_scale, local_block, global_start); the other
+/// fields are fixed rules.
 [[nodiscard]] const schema::Schema<AutoOptions>& auto_options_schema();
 
 struct AutoPhase {
@@ -102,6 +129,8 @@ struct AutoPhase {
   bool local = false;     ///< phase 1 (from the start point)
   double sigma0 = 0.0;    ///< CMA-ES: its first step (unit cube)
   bool restarts = true;   ///< CMA-ES: BIPOP restarts (the global phase), or one run (the polish)
+  bool from_start = false;      ///< begins at the start point, not at the best point so far
+  long stall_generations = 0;   ///< ends after this many generations without progress (0 = off)
 };
 
 /// The phases auto plans for dimension n and evaluation budget B (0 = wall clock only): the

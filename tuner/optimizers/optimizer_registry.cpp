@@ -230,7 +230,7 @@ std::vector<OptimizerEntry> build_registry() {
                "a portfolio: implicit filtering from the base gains, a block of 4 gains at a time (8 points at once), then a "
                "small-step CMA-ES from its best (batch = 1: LN_SBPLX, one at a time), then BIPOP-CMA-ES, the "
                "budget split by dimension and size; docs/optimizers.md#auto",
-               {"batch", "local_scale", "local_block"}, &read_auto, &check_auto, nullptr, &make_auto, &auto_planned,
+               {"batch", "local_scale", "local_block", "global_start"}, &read_auto, &check_auto, nullptr, &make_auto, &auto_planned,
                &auto_phases});
   v.push_back({"csa", {"cuckoo"}, "cuckoo search",
                "cuckoo search (Yang & Deb 2009), population-parallel; docs/optimizers.md",

@@ -235,6 +235,7 @@ TEST(JobWriter, EveryOptimizerWithEachOfItsKeys) {
       {"crossover_eta", "10"}, {"swap_probability", "0.25"}, {"mutation_probability", "0.1"},
       {"mutation_eta", "25"},     {"offspring", "12"},
       {"batch", "6"},         {"local_scale", "0.05"}, {"local_block", "3"}, {"survival", "\"crowding\""},
+      {"global_start", "\"base\""},
   };
   for (const OptimizerEntry& e : optimizer_registry()) {
     SCOPED_TRACE(e.name);

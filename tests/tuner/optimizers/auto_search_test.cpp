@@ -80,6 +80,63 @@ TEST(AutoPlan, ByDefaultImplicitFilteringStartsThenASmallStepCmaesThenBipop) {
   EXPECT_EQ(auto_plan(o, 15, 300)[0].batch, 30) << "a block larger than n is all of them";
 }
 
+TEST(AutoPlan, GlobalStartBaseBeginsTheGlobalPhaseAtTheStartWithCmaesOwnStepAfterAStallingPolish) {
+  AutoOptions o;
+  for (const AutoPhase& p : auto_plan(o, 15, 6000)) {
+    EXPECT_FALSE(p.from_start) << "the default: every later phase from the best point so far";
+    EXPECT_EQ(p.stall_generations, 0);
+  }
+  o.global_start = AutoGlobalStart::Base;
+  const auto p = auto_plan(o, 15, 6000);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_FALSE(p[0].from_start);
+  EXPECT_EQ(p[1].stall_generations, kAutoPolishStallGenerations) << "the polish ends when it stalls";
+  EXPECT_FALSE(p[1].from_start);
+  EXPECT_DOUBLE_EQ(p[1].sigma0, 0.05);
+  EXPECT_TRUE(p[2].from_start);
+  EXPECT_DOUBLE_EQ(p[2].sigma0, CmaesOptions{}.sigma0);
+  EXPECT_TRUE(p[2].restarts);
+  o.batch = 1;  // the serial plan: Subplex, then the global phase from the start
+  const auto q = auto_plan(o, 15, 6000);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_TRUE(q[1].from_start);
+  EXPECT_DOUBLE_EQ(q[1].sigma0, CmaesOptions{}.sigma0);
+}
+
+TEST(AutoSearchRun, GlobalStartBaseHandsAStalledPolishsRestToCmaesFromTheStartPoint) {
+  // A bowl on a floor of 10: the polish's relative progress falls below 1e-7 long before
+  // CMA-ES's own criteria end it, so it stalls; the global phase then samples around x0, far
+  // from the bowl's centre c where the polish ended.
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(4, 0.7);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.2);
+  Recorder rec{[&](const Eigen::VectorXd& u) { return 10.0 + (u - c).squaredNorm(); }, {}, {}};
+  AutoOptions o;
+  o.global_start = AutoGlobalStart::Base;
+  AutoSearch a(o, 5);
+  const OptimizerResult r = a.minimize(rec.objective(), 4, x0, evals(4000), {});
+  ASSERT_EQ(a.phases_run().size(), 3u) << r.message;
+  EXPECT_NE(r.message.find("cmaes: " + std::to_string(a.phases_run()[1].evaluations) + " evaluations (stagnation)"),
+            std::string::npos)
+      << r.message;
+  EXPECT_TRUE(a.phases_run()[2].from_start);
+  EXPECT_GT(a.phases_run()[2].evaluations, 0);
+  // The global phase's first population: around x0, not around the polish's point.
+  long seen = a.phases_run()[0].evaluations + a.phases_run()[1].evaluations;
+  std::size_t b = 0;
+  for (long n = 0; n < seen; ++b) n += static_cast<long>(rec.batches[b].size());
+  ASSERT_LT(b, rec.batches.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(4);
+  for (const Eigen::VectorXd& x : rec.batches[b]) mean += x;
+  mean /= static_cast<double>(rec.batches[b].size());
+  EXPECT_LT((mean - x0).norm(), (mean - c).norm()) << "mean " << mean.transpose();
+  EXPECT_LE(r.best_cost, rec.best_within(seen)) << "the best so far is kept";
+  // The default on the same problem: the polish runs until CMA-ES's own criteria end it.
+  Recorder same{rec.f, {}, {}};
+  AutoSearch d(AutoOptions{}, 5);
+  const OptimizerResult rd = d.minimize(same.objective(), 4, x0, evals(4000), {});
+  EXPECT_EQ(rd.message.find("(stagnation)"), std::string::npos) << rd.message;
+}
+
 TEST(AutoSearchRun, TheBatchedPlanHandsImplicitFilteringsBestToThePolishInPopulationsOfEight) {
   Recorder rec{shifted("rosenbrock", 4), {}, {}};
   AutoSearch a(AutoOptions{}, 3);
@@ -188,7 +245,7 @@ TEST(AutoSearch, IsRegisteredAndIsTheDefaultAlgorithm) {
   const OptimizerEntry* e = find_optimizer("AUTO");
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->name, "auto");
-  EXPECT_EQ(e->keys, (std::vector<std::string>{"batch", "local_scale", "local_block"}));
+  EXPECT_EQ(e->keys, (std::vector<std::string>{"batch", "local_scale", "local_block", "global_start"}));
   EXPECT_EQ(make_optimizer("auto", {})->name(), "auto");
   EXPECT_NE(optimizer_markdown().find("| `algorithm` | string | `\"auto\"` (`\"nsga2\"` with objective.mode = `\"pareto\"`) |"), std::string::npos);
 }
