@@ -97,18 +97,20 @@ std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   const bool from_base = o.global_start == AutoGlobalStart::Base;
   const double global_sigma = from_base ? CmaesOptions{}.sigma0 : o.refine_sigma;
   const long stall = from_base ? kAutoPolishStallGenerations : 0;
+  // The global phase of either plan (the batched plan shows it at 0: it runs on what a converged
+  // polish leaves).
+  AutoPhase global{"cmaes", 0, global_batch, false, global_sigma, true, from_base};
   const long floor_local = static_cast<long>(o.local_per_dim) * (dim + 1);
   if (o.batch == 1) {
     const std::string& local_name = o.local_algorithm;
-    if (budget <= 0)
-      return {{local_name, floor_local, 1, true}, {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
+    if (budget <= 0) return {{local_name, floor_local, 1, true}, global};
     const long share = static_cast<long>(std::floor(o.local_share * static_cast<double>(budget)));
     long local = std::min(budget, std::max(floor_local, share));
     // A rest below one CMA-ES generation would be lost: the local phase takes it.
     if (budget - local < global_batch) local = budget;
     // Phase 2 is planned even at 0: it gets what phase 1 leaves when it converges early.
-    return {{local_name, local, 1, true},
-            {"cmaes", budget - local, global_batch, false, global_sigma, true, from_base}};
+    global.evaluations = budget - local;
+    return {{local_name, local, 1, true}, global};
   }
   // Batched: implicit filtering for its first local_per_dim (n + 1) evaluations, where it
   // is the fastest of the batched methods, then the small-step CMA-ES, which from there
@@ -116,15 +118,12 @@ std::vector<AutoPhase> auto_plan(const AutoOptions& o, int dim, long budget) {
   const long stencil = 2L * (o.local_block > 0 ? std::min(o.local_block, dim) : dim);
   const long local_batch = o.batch <= 0 ? stencil : std::min<long>(o.batch, stencil);
   const long polish_batch = o.polish_lambda;
-  if (budget <= 0)
-    return {{"implicit-filtering", floor_local, local_batch, true},
-            {"cmaes", 0, polish_batch, false, o.polish_sigma, false, false, stall},
-            {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
+  AutoPhase polish{"cmaes", 0, polish_batch, false, o.polish_sigma, false, false, stall};
+  if (budget <= 0) return {{"implicit-filtering", floor_local, local_batch, true}, polish, global};
   long local = std::min(budget, floor_local);
   if (budget - local < polish_batch) local = budget;
-  return {{"implicit-filtering", local, local_batch, true},
-          {"cmaes", budget - local, polish_batch, false, o.polish_sigma, false, false, stall},
-          {"cmaes", 0, global_batch, false, global_sigma, true, from_base}};
+  polish.evaluations = budget - local;
+  return {{"implicit-filtering", local, local_batch, true}, polish, global};
 }
 
 AutoSearch::AutoSearch(AutoOptions options, std::uint64_t seed) : options_(std::move(options)), seed_(seed) {
